@@ -1,0 +1,89 @@
+cmake_minimum_required(VERSION 3.16)
+project(skelconv VERSION 0.1.0 LANGUAGES C CXX)
+
+option(SKELCONV_BUILD_CONVERTER "Build skelconv (needs assimp, cJSON, zstd)" ON)
+option(SKELCONV_BUILD_PLAYER "Build the player (needs GLFW, OpenGL, stb)" ON)
+option(SKELCONV_BUILD_TESTS "Build the tests" ON)
+option(SKELCONV_WERROR "Treat warnings as errors" OFF)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+
+# Warnings are per target, never global.
+function(skelconv_warnings target)
+  if(MSVC)
+    target_compile_options(${target} PRIVATE /W4 $<$<BOOL:${SKELCONV_WERROR}>:/WX>)
+  else()
+    target_compile_options(${target} PRIVATE
+      -Wall -Wextra -Wshadow -Wcast-qual -Wno-missing-field-initializers
+      $<$<COMPILE_LANGUAGE:C>:-Wstrict-prototypes>
+      $<$<BOOL:${SKELCONV_WERROR}>:-Werror>)
+  endif()
+endfunction()
+
+# ---- runtime: libc, libm, zstd only ----------------------------------------
+add_library(skr STATIC
+  runtime/src/skr_result.c
+  runtime/src/skr_crc32.c
+  runtime/src/skr_math.c
+  runtime/src/skr_pack.c
+  runtime/src/skr_sample.c
+  runtime/src/skr_model.c
+  runtime/src/skr_blend.c
+  runtime/src/skr_skin.c
+  runtime/src/skr_root_motion.c)
+target_include_directories(skr PUBLIC runtime/include formats)
+target_link_libraries(skr PUBLIC PkgConfig::ZSTD m)
+skelconv_warnings(skr)
+
+# ---- converter -------------------------------------------------------------
+if(SKELCONV_BUILD_CONVERTER)
+  pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+  pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+  pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+
+  # Everything but the importer: no assimp here, so tests can drive it.
+  add_library(skc_core STATIC
+    tools/skelconv/skc_model.c
+    tools/skelconv/skc_log.c
+    tools/skelconv/skc_process.c
+    tools/skelconv/skc_resample.c
+    tools/skelconv/skc_write.c
+    tools/skelconv/skc_dump.c
+    tools/skelconv/skc_map.c
+    tools/skelconv/skc_retarget.c)
+  target_include_directories(skc_core PUBLIC tools/skelconv)
+  target_link_libraries(skc_core PUBLIC skr PkgConfig::ZSTD PkgConfig::CJSON PkgConfig::STB m)
+  skelconv_warnings(skc_core)
+
+  add_library(skc_import STATIC tools/skelconv/skc_import.c)
+  target_link_libraries(skc_import PUBLIC skc_core PRIVATE PkgConfig::ASSIMP)
+  skelconv_warnings(skc_import)
+
+  add_executable(skelconv tools/skelconv/skelconv_main.c)
+  target_link_libraries(skelconv PRIVATE skc_import skc_core)
+  skelconv_warnings(skelconv)
+
+  add_executable(mksample tools/mksample/mksample.c)
+  target_link_libraries(mksample PRIVATE skr PkgConfig::STB m)
+  skelconv_warnings(mksample)
+endif()
+
+# ---- player ----------------------------------------------------------------
+if(SKELCONV_BUILD_PLAYER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/player/CMakeLists.txt)
+  add_subdirectory(runtime/player)
+endif()
+
+if(SKELCONV_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+add_subdirectory(bench)

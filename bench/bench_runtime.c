@@ -1,0 +1,415 @@
+/* bench_runtime.c - runtime figures: sampling cost per joint, CPU skinning
+ * throughput against a naive loop, and pack load time.
+ *
+ * Usage: bench_runtime [PACK]
+ *   PACK defaults to $SKELCONV_SOURCE_DIR/baked/sample.pack; when it does
+ *   not exist, sampling uses a synthetic pack built in memory and the load
+ *   figures use a small synthetic file written to the temp directory (when
+ *   the bench was built with the test pack builder).
+ *
+ * Every figure is the best of several repetitions, which is the number
+ * least disturbed by other processes on a shared machine. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "skr_math.h"
+#include "skr_pose.h"
+
+#ifdef SKR_BENCH_HAVE_BUILDER
+#include "test_pack_builder.h"
+#endif
+
+static double now_s(void)
+{
+    struct timespec ts;
+    timespec_get(&ts, TIME_UTC);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+static uint32_t rng = 0x9E3779B9u;
+
+static float frand(float lo, float hi)
+{
+    rng ^= rng << 13;
+    rng ^= rng >> 17;
+    rng ^= rng << 5;
+    return lo + (hi - lo) * (float)(rng >> 8) / 16777216.0f;
+}
+
+/* Keeps results alive so the compiler cannot drop the work. */
+static volatile float sink;
+
+/* ---- synthetic pack for sampling ---------------------------------------- */
+
+#define SYN_JOINTS 80
+#define SYN_RATE 30.0f
+#define SYN_FRAMES 301 /* 10 s */
+
+typedef struct synthetic {
+    skr_joint joints[SYN_JOINTS];
+    skr_track tracks[3 * SYN_JOINTS];
+    float *values;
+    skr_clip clip;
+    skr_pack pack;
+} synthetic;
+
+/* Every joint animated the way a converted clip usually is: uniform
+ * translation and rotation tracks, constant scale. */
+static void synthetic_make(synthetic *s)
+{
+    memset(s, 0, sizeof(*s));
+    s->values = malloc(sizeof(float) * SYN_JOINTS * (SYN_FRAMES * 7 + 3));
+    float *v = s->values;
+    for (uint32_t j = 0; j < SYN_JOINTS; ++j) {
+        skr_joint *jt = &s->joints[j];
+        jt->name = "joint";
+        jt->parent = (int32_t)j - 1;
+        jt->rotation[3] = 1.0f;
+        jt->scale[0] = jt->scale[1] = jt->scale[2] = 1.0f;
+        skr_mat4_identity(jt->inverse_bind);
+
+        const float *t = v;
+        for (uint32_t f = 0; f < SYN_FRAMES; ++f, v += 3) {
+            v[0] = frand(-1, 1);
+            v[1] = frand(-1, 1);
+            v[2] = frand(-1, 1);
+        }
+        const float *r = v;
+        for (uint32_t f = 0; f < SYN_FRAMES; ++f, v += 4) {
+            float q[4] = {frand(-1, 1), frand(-1, 1), frand(-1, 1), frand(-1, 1)};
+            skr_quat_normalize(v, q);
+        }
+        const float *sc = v;
+        v[0] = v[1] = v[2] = 1.0f;
+        v += 3;
+        s->tracks[3 * j + 0] = (skr_track){(uint16_t)j, SKP_TRACK_TRANSLATION, SKP_TRACK_UNIFORM, t};
+        s->tracks[3 * j + 1] = (skr_track){(uint16_t)j, SKP_TRACK_ROTATION, SKP_TRACK_UNIFORM, r};
+        s->tracks[3 * j + 2] = (skr_track){(uint16_t)j, SKP_TRACK_SCALE, SKP_TRACK_CONSTANT, sc};
+    }
+    s->clip = (skr_clip){"synthetic", (SYN_FRAMES - 1) / SYN_RATE, SYN_RATE, SYN_FRAMES,
+                         SKP_CLIP_LOOP, 0, 3 * SYN_JOINTS, s->tracks};
+    s->pack.version_major = SKP_VERSION_MAJOR;
+    s->pack.joint_count = SYN_JOINTS;
+    s->pack.joints = s->joints;
+    s->pack.clip_count = 1;
+    s->pack.clips = &s->clip;
+}
+
+/* ---- sampling ----------------------------------------------------------- */
+
+enum { SAMPLE_FORWARD, SAMPLE_BACKWARD, SAMPLE_RANDOM };
+
+static double bench_sampling(const skr_pack *pack, const skr_clip *clip, int order)
+{
+    enum { CALLS = 20000, REPS = 7 };
+    skr_transform *pose = malloc(sizeof(skr_transform) * pack->joint_count);
+    float *times = malloc(sizeof(float) * CALLS);
+    float d = clip->duration > 0.0f ? clip->duration : 1.0f;
+    for (int i = 0; i < CALLS; ++i) {
+        float step = (float)i / 60.0f;
+        times[i] = order == SAMPLE_FORWARD ? fmodf(step, d)
+                   : order == SAMPLE_BACKWARD ? d - fmodf(step, d)
+                                              : frand(0.0f, d);
+    }
+    double best = 1e30;
+    for (int rep = 0; rep < REPS; ++rep) {
+        double t0 = now_s();
+        for (int i = 0; i < CALLS; ++i) {
+            skr_sample_job job = {pack, clip, times[i], SKR_WRAP_LOOP, pose, pack->joint_count};
+            skr_sample_job_run(&job);
+            sink = pose[i % pack->joint_count].rotation[0];
+        }
+        double t = now_s() - t0;
+        if (t < best)
+            best = t;
+    }
+    free(times);
+    free(pose);
+    return best * 1e9 / ((double)CALLS * pack->joint_count);
+}
+
+static void report_sampling(const char *what, const skr_pack *pack, const skr_clip *clip)
+{
+    uint32_t tracks = clip->track_count;
+    printf("sampling %s: %u joints, %u tracks, clip \"%s\" %.2f s at %.0f Hz\n"
+           "  (no target set; sampling keeps no cache, so the three orders should cost the same)\n", what,
+           pack->joint_count, tracks, clip->name ? clip->name : "", clip->duration, clip->sample_rate);
+    static const char *const names[] = {"forward (1/60 s steps)", "backward", "random seek"};
+    for (int o = 0; o < 3; ++o)
+        printf("  %-24s %7.2f ns/joint\n",
+               names[o], bench_sampling(pack, clip, o));
+}
+
+/* ---- skinning ----------------------------------------------------------- */
+
+#define PALETTE_JOINTS 64
+
+/* The straightforward loop: a 4x4 blended per vertex, its full inverse,
+ * transposed, applied to the normal. This is what skr_skin_job replaces. */
+static void naive_skin(uint32_t n, const float *palette, const uint16_t *joints,
+                       const float *weights, const float *pos, const float *nrm,
+                       float *out_pos, float *out_nrm)
+{
+    for (uint32_t i = 0; i < n; ++i) {
+        float m[16] = {0};
+        for (int k = 0; k < 4; ++k) {
+            const float *p = palette + 16 * (size_t)joints[4 * i + k];
+            for (int e = 0; e < 16; ++e)
+                m[e] += weights[4 * i + k] * p[e];
+        }
+        skr_mat4_transform_point(out_pos + 3 * i, m, pos + 3 * i);
+        float inv[16], it[16];
+        skr_mat4_invert(inv, m);
+        for (int c = 0; c < 4; ++c)
+            for (int r = 0; r < 4; ++r)
+                it[c * 4 + r] = inv[r * 4 + c];
+        float v[3];
+        skr_mat4_transform_vector(v, it, nrm + 3 * i);
+        float l = sqrtf(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        float s = l > 0.0f ? 1.0f / l : 0.0f;
+        out_nrm[3 * i + 0] = v[0] * s;
+        out_nrm[3 * i + 1] = v[1] * s;
+        out_nrm[3 * i + 2] = v[2] * s;
+    }
+}
+
+typedef struct interleaved {
+    float pos[3], nrm[3], uv[2];
+    uint16_t joints[4];
+    float weights[4];
+} interleaved;
+
+static void bench_skinning(uint32_t n, int reps)
+{
+    float *palette = malloc(sizeof(float) * 16 * PALETTE_JOINTS);
+    for (int j = 0; j < PALETTE_JOINTS; ++j) {
+        float q[4] = {frand(-0.3f, 0.3f), frand(-0.3f, 0.3f), frand(-0.3f, 0.3f), 1.0f};
+        float r[4], t[3] = {frand(-1, 1), frand(-1, 1), frand(-1, 1)}, s[3] = {1, 1, 1};
+        skr_quat_normalize(r, q);
+        skr_mat4_from_trs(palette + 16 * j, t, r, s);
+    }
+    float *pos = malloc(sizeof(float) * 3 * n), *nrm = malloc(sizeof(float) * 3 * n);
+    float *w = malloc(sizeof(float) * 4 * n);
+    uint16_t *jt = malloc(sizeof(uint16_t) * 4 * n);
+    float *op = malloc(sizeof(float) * 3 * n), *on = malloc(sizeof(float) * 3 * n);
+    float *rp = malloc(sizeof(float) * 3 * n), *rn = malloc(sizeof(float) * 3 * n);
+    interleaved *iv = malloc(sizeof(interleaved) * n);
+    for (uint32_t i = 0; i < n; ++i) {
+        float sum = 0;
+        for (int k = 0; k < 3; ++k) {
+            pos[3 * i + k] = frand(-1, 1);
+            nrm[3 * i + k] = frand(-1, 1);
+        }
+        float nl = sqrtf(nrm[3 * i] * nrm[3 * i] + nrm[3 * i + 1] * nrm[3 * i + 1] + nrm[3 * i + 2] * nrm[3 * i + 2]);
+        for (int k = 0; k < 3; ++k)
+            nrm[3 * i + k] /= nl;
+        /* neighbouring joints, as a real mesh has */
+        uint16_t base = (uint16_t)(i * PALETTE_JOINTS / n);
+        for (int k = 0; k < 4; ++k) {
+            jt[4 * i + k] = (uint16_t)((base + k) % PALETTE_JOINTS);
+            w[4 * i + k] = frand(0.05f, 1.0f);
+            sum += w[4 * i + k];
+        }
+        for (int k = 0; k < 4; ++k)
+            w[4 * i + k] /= sum;
+        memcpy(iv[i].pos, pos + 3 * i, 12);
+        memcpy(iv[i].nrm, nrm + 3 * i, 12);
+        iv[i].uv[0] = iv[i].uv[1] = 0.5f;
+        memcpy(iv[i].joints, jt + 4 * i, 8);
+        memcpy(iv[i].weights, w + 4 * i, 16);
+    }
+
+    skr_skin_job job = {0};
+    job.vertex_count = n;
+    job.palette = palette;
+    job.palette_count = PALETTE_JOINTS;
+    job.joints = jt;
+    job.weights = w;
+    job.in_positions = pos;
+    job.in_normals = nrm;
+    job.out_positions = op;
+    job.out_normals = on;
+
+    skr_skin_job ijob = job;
+    ijob.joints = iv[0].joints;
+    ijob.joints_stride = sizeof(interleaved);
+    ijob.weights = iv[0].weights;
+    ijob.weights_stride = sizeof(interleaved);
+    ijob.in_positions = iv[0].pos;
+    ijob.in_positions_stride = sizeof(interleaved);
+    ijob.in_normals = iv[0].nrm;
+    ijob.in_normals_stride = sizeof(interleaved);
+
+    double best_fast = 1e30, best_inter = 1e30, best_naive = 1e30;
+    for (int rep = 0; rep < reps; ++rep) {
+        double t0 = now_s();
+        skr_skin_job_run(&job);
+        double t1 = now_s();
+        skr_skin_job_run(&ijob);
+        double t2 = now_s();
+        naive_skin(n, palette, jt, w, pos, nrm, rp, rn);
+        double t3 = now_s();
+        if (t1 - t0 < best_fast)
+            best_fast = t1 - t0;
+        if (t2 - t1 < best_inter)
+            best_inter = t2 - t1;
+        if (t3 - t2 < best_naive)
+            best_naive = t3 - t2;
+    }
+    /* the packed run came before the interleaved one in every repetition,
+     * so redo it to compare its own output */
+    skr_skin_job_run(&job);
+    double err = 0;
+    for (uint32_t i = 0; i < 3 * n; ++i) {
+        err = fmax(err, fabs(op[i] - rp[i]));
+        err = fmax(err, fabs(on[i] - rn[i]));
+    }
+    double mf = n / best_fast * 1e-6, mi = n / best_inter * 1e-6, mn = n / best_naive * 1e-6;
+    /* bytes that must move per vertex: 48 in (pos, normal, joints, weights), 24 out */
+    printf("skinning %u vertices, position + normal, 4 influences, %d joints, best of %d:\n", n,
+           PALETTE_JOINTS, reps);
+    printf("  skr_skin_job packed streams   %7.1f M vertices/s  (%.1f GB/s)  target >= 300; %.1fx naive\n",
+           mf, mf * 72e-3, mf / mn);
+    printf("  skr_skin_job interleaved      %7.1f M vertices/s  (%.1f GB/s)  %.1fx naive\n",
+           mi, mi * 72e-3, mi / mn);
+    printf("  naive 4x4 + inverse-transpose %7.1f M vertices/s  (baseline)\n", mn);
+    printf("  max difference skr vs naive: %.2g\n", err);
+
+    free(palette);
+    free(pos);
+    free(nrm);
+    free(w);
+    free(jt);
+    free(op);
+    free(on);
+    free(rp);
+    free(rn);
+    free(iv);
+}
+
+/* ---- loading ------------------------------------------------------------ */
+
+static void *read_file(const char *path, size_t *size)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    void *data = NULL;
+    if (fseek(f, 0, SEEK_END) == 0) {
+        long len = ftell(f);
+        if (len > 0 && fseek(f, 0, SEEK_SET) == 0) {
+            data = malloc((size_t)len);
+            if (data && fread(data, 1, (size_t)len, f) != (size_t)len) {
+                free(data);
+                data = NULL;
+            }
+            *size = (size_t)len;
+        }
+    }
+    fclose(f);
+    return data;
+}
+
+static void bench_load(const char *path, const char *what)
+{
+    size_t size = 0;
+    void *data = read_file(path, &size);
+    if (!data) {
+        printf("load: cannot read %s\n", path);
+        return;
+    }
+    enum { REPS = 20 };
+    double best_mem = 1e30, best_file = 1e30;
+    skr_result r = SKR_OK;
+    for (int rep = 0; rep < REPS && r == SKR_OK; ++rep) {
+        skr_pack *pack = NULL;
+        double t0 = now_s();
+        r = skr_pack_load_memory(data, size, NULL, &pack);
+        double t1 = now_s();
+        skr_pack_free(pack);
+        if (r != SKR_OK)
+            break;
+        double t2 = now_s();
+        r = skr_pack_load_file(path, NULL, &pack);
+        double t3 = now_s();
+        skr_pack_free(pack);
+        if (t1 - t0 < best_mem)
+            best_mem = t1 - t0;
+        if (t3 - t2 < best_file)
+            best_file = t3 - t2;
+    }
+    if (r != SKR_OK) {
+        printf("load: %s: %s\n", path, skr_result_str(r));
+    } else {
+        printf("load %s (%s, %zu bytes), best of %d:\n", what, path, size, REPS);
+        printf("  skr_pack_load_memory %9.1f us  (%.0f MB/s of file)\n", best_mem * 1e6, size / best_mem * 1e-6);
+        printf("  skr_pack_load_file   %9.1f us  (includes the read; file in the page cache)\n", best_file * 1e6);
+    }
+    free(data);
+}
+
+int main(int argc, char **argv)
+{
+    char default_path[4096];
+    const char *path = argc > 1 ? argv[1] : NULL;
+    if (!path) {
+        const char *src = getenv("SKELCONV_SOURCE_DIR");
+        snprintf(default_path, sizeof(default_path), "%s/baked/sample.pack", src ? src : ".");
+        path = default_path;
+    }
+    printf("skelconv runtime bench (one thread; figures are best-of-N wall time)\n\n");
+
+    synthetic *syn = malloc(sizeof(synthetic));
+    synthetic_make(syn);
+    report_sampling("synthetic pack", &syn->pack, &syn->clip);
+
+    skr_pack *pack = NULL;
+    skr_result r = skr_pack_load_file(path, NULL, &pack);
+    if (r == SKR_OK) {
+        for (uint32_t c = 0; c < pack->clip_count && c < 2; ++c)
+            report_sampling(path, pack, &pack->clips[c]);
+    } else {
+        printf("sampling %s: not loaded (%s); synthetic figures only\n", path, skr_result_str(r));
+    }
+    printf("\n");
+
+    bench_skinning(100000, 30);
+    bench_skinning(1000000, 8);
+    printf("\n");
+
+    if (r == SKR_OK) {
+        bench_load(path, "pack");
+    } else {
+#ifdef SKR_BENCH_HAVE_BUILDER
+        tpb_pack tp;
+        tpb_options opt = {SKP_ENCODING_ZSTD, 0};
+        tpb_make_sample(&tp, &opt);
+        size_t size = 0;
+        uint8_t *file = tpb_assemble(&tp, &size);
+        tpb_pack_free(&tp);
+        const char *tmp = getenv("TMPDIR");
+        char tmp_path[4096];
+        snprintf(tmp_path, sizeof(tmp_path), "%s/skelconv_bench.pack", tmp ? tmp : "/tmp");
+        FILE *f = fopen(tmp_path, "wb");
+        int ok = f && fwrite(file, 1, size, f) == size;
+        if (f)
+            ok = (fclose(f) == 0) && ok;
+        free(file);
+        if (ok) {
+            bench_load(tmp_path, "small synthetic pack (test builder)");
+            remove(tmp_path);
+        } else {
+            printf("load: cannot write %s\n", tmp_path);
+        }
+#else
+        printf("load: no pack at %s and no test builder; skipped\n", path);
+#endif
+    }
+    skr_pack_free(pack);
+    free(syn->values);
+    free(syn);
+    return 0;
+}

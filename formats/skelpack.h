@@ -1,0 +1,259 @@
+/*
+ * skelpack.h - on-disk layout of a skelconv pack, format version 1.0.
+ *
+ * This header is the machine-readable half of formats/pack.md, which is
+ * normative: where the two disagree, fix the header. Both the writer
+ * (tools/skelconv) and the reader (runtime/) include this file and nothing
+ * else redefines these structures.
+ *
+ * All values are little-endian. Every record size below is pinned by a
+ * static assertion; a record may grow in a later minor version (the payload
+ * header says how large each record is), never shrink.
+ *
+ * File layout:
+ *
+ *     skp_file_header                       32 bytes
+ *     skp_section_entry[section_count]      48 bytes each
+ *     zero padding to a multiple of 16
+ *     section 0 stored bytes, zero padding to a multiple of 16
+ *     section 1 ...
+ *
+ * Every byte of a valid file is covered: the header and section table by
+ * table_checksum, each section by its own checksum, padding by being zero.
+ */
+#ifndef SKELPACK_H
+#define SKELPACK_H
+
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- identification ---------------------------------------------------- */
+
+/* 8 bytes. The high first byte and the trailing newline catch transfers that
+ * strip the top bit or rewrite line endings, as PNG's signature does. */
+#define SKP_MAGIC "\x89SKPACK\n"
+#define SKP_MAGIC_SIZE 8
+
+#define SKP_VERSION_MAJOR 1
+#define SKP_VERSION_MINOR 0
+
+/* Section tags are four ASCII characters read as a little-endian uint32. */
+#define SKP_TAG(a, b, c, d) \
+    ((uint32_t)(uint8_t)(a) | ((uint32_t)(uint8_t)(b) << 8) | \
+     ((uint32_t)(uint8_t)(c) << 16) | ((uint32_t)(uint8_t)(d) << 24))
+
+#define SKP_TAG_STRINGS   SKP_TAG('S', 'T', 'R', 'S')
+#define SKP_TAG_META      SKP_TAG('M', 'E', 'T', 'A')
+#define SKP_TAG_SKELETON  SKP_TAG('S', 'K', 'E', 'L')
+#define SKP_TAG_MESHES    SKP_TAG('M', 'E', 'S', 'H')
+#define SKP_TAG_MATERIALS SKP_TAG('M', 'A', 'T', 'L')
+#define SKP_TAG_TEXTURES  SKP_TAG('T', 'E', 'X', 'S')
+#define SKP_TAG_CLIPS     SKP_TAG('C', 'L', 'I', 'P')
+
+/* Section and blob alignment, in bytes, within the file and within a
+ * decompressed payload. */
+#define SKP_ALIGN 16
+
+/* "No index" in any uint32 index field. */
+#define SKP_NONE 0xFFFFFFFFu
+
+/* ---- hard limits ---------------------------------------------------------
+ * A reader refuses a file that exceeds any of these before it allocates;
+ * a writer refuses to produce one. */
+#define SKP_MAX_SECTIONS        64u
+#define SKP_MAX_SECTION_BYTES   (1u << 30)  /* raw or stored size of one section */
+#define SKP_MAX_STRING_BYTES    (16u << 20) /* whole string table */
+#define SKP_MAX_JOINTS          4096u
+#define SKP_MAX_MESHES          1024u
+#define SKP_MAX_VERTICES        (1u << 24)  /* per mesh */
+#define SKP_MAX_INDICES         (3u << 24)  /* per mesh */
+#define SKP_MAX_MATERIALS       1024u
+#define SKP_MAX_TEXTURES        256u
+#define SKP_MAX_TEXTURE_BYTES   (64u << 20) /* one embedded image */
+#define SKP_MAX_TEXTURE_SIZE    16384u      /* width or height in pixels */
+#define SKP_MAX_CLIPS           4096u
+#define SKP_MAX_TRACKS          (1u << 20)  /* all clips together */
+#define SKP_MAX_FRAMES          (1u << 20)  /* per clip */
+#define SKP_MAX_META            256u
+#define SKP_MAX_INFLUENCES      4u          /* joint influences per vertex */
+
+/* ---- file header and section table ------------------------------------- */
+
+typedef struct skp_file_header {
+    uint8_t magic[SKP_MAGIC_SIZE]; /* SKP_MAGIC */
+    uint16_t version_major;        /* a reader refuses a larger major */
+    uint16_t version_minor;        /* a larger minor loads; unknown sections are skipped */
+    uint32_t section_count;        /* 1 .. SKP_MAX_SECTIONS */
+    uint32_t table_checksum;       /* CRC-32 of this header (this field as 0) and the table */
+    uint32_t flags;                /* 0 in version 1 */
+    uint64_t file_size;            /* exact size of the file; trailing bytes are an error */
+} skp_file_header;
+
+enum skp_encoding {
+    SKP_ENCODING_INVALID = 0,
+    SKP_ENCODING_RAW = 1,  /* stored bytes are the payload */
+    SKP_ENCODING_ZSTD = 2  /* stored bytes are one zstd frame holding the payload */
+};
+
+typedef struct skp_section_entry {
+    uint32_t tag;          /* SKP_TAG_* */
+    uint32_t encoding;     /* enum skp_encoding */
+    uint64_t offset;       /* from the start of the file; multiple of SKP_ALIGN */
+    uint64_t stored_size;  /* bytes in the file */
+    uint64_t raw_size;     /* bytes of the payload after decoding */
+    uint32_t checksum;     /* CRC-32 of the stored bytes */
+    uint32_t item_count;   /* records in the section (see each section) */
+    uint32_t aux_count;    /* secondary records (tracks for CLIP), else 0 */
+    uint32_t reserved;     /* 0 */
+} skp_section_entry;
+
+/* ---- payloads ------------------------------------------------------------
+ * Every payload except STRS starts with this header. Records follow at byte
+ * 16, then the auxiliary records, then data blobs. Blob offsets in records
+ * are byte offsets from the start of the payload, multiples of SKP_ALIGN.
+ * count and aux_count equal the section entry's item_count and aux_count.
+ */
+typedef struct skp_payload_header {
+    uint32_t count;           /* records */
+    uint32_t record_size;     /* >= sizeof the record in this header, multiple of 4 */
+    uint32_t aux_count;       /* auxiliary records */
+    uint32_t aux_record_size; /* >= sizeof the auxiliary record, multiple of 4; 0 if none */
+} skp_payload_header;
+
+/* STRS: the string table, no payload header. UTF-8 strings, each ended by a
+ * NUL. The first byte is NUL, so string offset 0 is the empty string.
+ * Strings are referenced by byte offset; every reference must point at the
+ * start of a string inside the table. item_count is 0. */
+
+/* META: key/value pairs of strings, in the order written. Keys used by
+ * skelconv: "converter", "source", "anim", "option". */
+typedef struct skp_meta {
+    uint32_t key;   /* string offset */
+    uint32_t value; /* string offset */
+} skp_meta;
+
+/* SKEL: joints in topological order (a parent comes before its children). */
+typedef struct skp_joint {
+    uint32_t name;           /* string offset, unique in the skeleton */
+    int32_t parent;          /* -1 for a root, else < this joint's index */
+    float translation[3];    /* bind pose, local to the parent */
+    float rotation[4];       /* bind pose, unit quaternion x, y, z, w */
+    float scale[3];          /* bind pose */
+    float inverse_bind[16];  /* column-major; model space -> joint space; row 3 is 0 0 0 1 */
+} skp_joint;
+
+/* MESH: triangle lists. Each stream is a blob of vertex_count elements. */
+enum skp_mesh_flags {
+    SKP_MESH_HAS_UVS = 1u << 0 /* uvs hold texture coordinates; else they are 0 */
+};
+
+typedef struct skp_mesh {
+    uint32_t name;           /* string offset */
+    uint32_t material;       /* index into MATL, or SKP_NONE */
+    uint32_t vertex_count;   /* 1 .. SKP_MAX_VERTICES */
+    uint32_t index_count;    /* multiple of 3, 3 .. SKP_MAX_INDICES */
+    uint32_t flags;          /* enum skp_mesh_flags */
+    uint32_t positions;      /* blob: float[3] per vertex, bind pose, model space */
+    uint32_t normals;        /* blob: float[3] per vertex, unit length */
+    uint32_t uvs;            /* blob: float[2] per vertex, origin top-left (v down) */
+    uint32_t joints;         /* blob: uint16[4] per vertex, indices into SKEL */
+    uint32_t weights;        /* blob: float[4] per vertex, >= 0, sum to 1 (1e-5) */
+    uint32_t indices;        /* blob: uint32 per index, each < vertex_count */
+    uint32_t reserved;       /* 0 */
+    float bounds_min[3];     /* of positions */
+    float bounds_max[3];
+} skp_mesh;
+
+/* MATL */
+typedef struct skp_material {
+    uint32_t name;       /* string offset */
+    uint32_t texture;    /* diffuse texture, index into TEXS, or SKP_NONE */
+    float diffuse[4];    /* linear RGBA, each 0..1 */
+    uint32_t flags;      /* 0 */
+    uint32_t reserved;   /* 0 */
+} skp_material;
+
+/* TEXS: images embedded as the original file bytes. */
+enum skp_image_format {
+    SKP_IMAGE_INVALID = 0,
+    SKP_IMAGE_PNG = 1,
+    SKP_IMAGE_JPEG = 2,
+    SKP_IMAGE_OTHER = 3 /* another format stb_image decodes (BMP, TGA, ...) */
+};
+
+typedef struct skp_texture {
+    uint32_t name;      /* string offset: the path as written in the source file */
+    uint32_t format;    /* enum skp_image_format */
+    uint32_t width;     /* 1 .. SKP_MAX_TEXTURE_SIZE, as decoded at bake time */
+    uint32_t height;
+    uint32_t channels;  /* 1 .. 4, as stored in the image */
+    uint32_t data;      /* blob: the image file's bytes */
+    uint32_t size;      /* bytes in the blob, 1 .. SKP_MAX_TEXTURE_BYTES */
+    uint32_t reserved;  /* 0 */
+} skp_texture;
+
+/* CLIP: records are clips, auxiliary records are tracks. A clip's tracks are
+ * tracks[first_track .. first_track + track_count), sorted by joint then
+ * kind, at most one per (joint, kind). A joint/kind without a track keeps
+ * the bind pose. Sample i of a clip lies at time i / sample_rate seconds;
+ * (frame_count - 1) / sample_rate equals duration to float precision. */
+enum skp_clip_flags {
+    SKP_CLIP_LOOP = 1u << 0 /* meant to loop */
+};
+
+typedef struct skp_clip {
+    uint32_t name;         /* string offset, unique among clips */
+    float duration;        /* seconds, >= 0, finite */
+    float sample_rate;     /* samples per second, > 0, finite */
+    uint32_t frame_count;  /* 1 .. SKP_MAX_FRAMES */
+    uint32_t first_track;  /* index into the track records */
+    uint32_t track_count;
+    uint32_t root_joint;   /* joint whose translation is root motion, or SKP_NONE */
+    uint32_t flags;        /* enum skp_clip_flags */
+} skp_clip;
+
+enum skp_track_kind {
+    SKP_TRACK_INVALID = 0,
+    SKP_TRACK_TRANSLATION = 1, /* 3 floats per value */
+    SKP_TRACK_ROTATION = 2,    /* 4 floats per value: unit quaternion x, y, z, w */
+    SKP_TRACK_SCALE = 3        /* 3 floats per value */
+};
+
+enum skp_track_encoding {
+    SKP_TRACK_ENCODING_INVALID = 0,
+    SKP_TRACK_CONSTANT = 1, /* one value for the whole clip */
+    SKP_TRACK_UNIFORM = 2   /* frame_count values, one per sample */
+};
+
+typedef struct skp_track {
+    uint16_t joint;    /* index into SKEL */
+    uint8_t kind;      /* enum skp_track_kind */
+    uint8_t encoding;  /* enum skp_track_encoding */
+    uint32_t data;     /* blob: float values, see kind and encoding */
+} skp_track;
+
+/* ---- record sizes are part of the format -------------------------------- */
+#if defined(__cplusplus)
+#define SKP_STATIC_ASSERT(c, m) static_assert(c, m)
+#else
+#define SKP_STATIC_ASSERT(c, m) _Static_assert(c, m)
+#endif
+SKP_STATIC_ASSERT(sizeof(skp_file_header) == 32, "skp_file_header is 32 bytes");
+SKP_STATIC_ASSERT(sizeof(skp_section_entry) == 48, "skp_section_entry is 48 bytes");
+SKP_STATIC_ASSERT(sizeof(skp_payload_header) == 16, "skp_payload_header is 16 bytes");
+SKP_STATIC_ASSERT(sizeof(skp_meta) == 8, "skp_meta is 8 bytes");
+SKP_STATIC_ASSERT(sizeof(skp_joint) == 112, "skp_joint is 112 bytes");
+SKP_STATIC_ASSERT(sizeof(skp_mesh) == 72, "skp_mesh is 72 bytes");
+SKP_STATIC_ASSERT(sizeof(skp_material) == 32, "skp_material is 32 bytes");
+SKP_STATIC_ASSERT(sizeof(skp_texture) == 32, "skp_texture is 32 bytes");
+SKP_STATIC_ASSERT(sizeof(skp_clip) == 32, "skp_clip is 32 bytes");
+SKP_STATIC_ASSERT(sizeof(skp_track) == 8, "skp_track is 8 bytes");
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SKELPACK_H */

@@ -1,0 +1,951 @@
+/* skr_pack.c - the pack reader.
+ *
+ * The file is hostile: every count, offset and size is checked before it is
+ * used, sums of file-controlled values are formed only after a check that
+ * they cannot wrap, and nothing is allocated until the header, table,
+ * layout and checksums have passed and the table's counts are within the
+ * limits.
+ *
+ * Loading runs in two passes:
+ *   scan: header, table, layout, padding, checksums and zstd frame headers;
+ *         yields the exact size of the loaded pack (skr_pack_size()).
+ *   fill: decode the known sections into the block, then check each payload
+ *         while building the descriptor arrays that point into it.
+ * The block holds, each 16-aligned: the skr_pack, the section infos, the
+ * descriptor arrays and the decoded payloads. */
+#include "skr.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <zstd.h>
+
+#if defined(__BYTE_ORDER__) && defined(__ORDER_LITTLE_ENDIAN__) &&                                 \
+    __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
+#error "the pack reader copies little-endian records directly; it needs a little-endian host"
+#endif
+
+/* ---- known sections ----------------------------------------------------- */
+
+enum {
+    SKR_K_STRS,
+    SKR_K_META,
+    SKR_K_SKEL,
+    SKR_K_MESH,
+    SKR_K_MATL,
+    SKR_K_TEXS,
+    SKR_K_CLIP,
+    SKR_K_COUNT
+};
+
+typedef struct skr_known_section {
+    uint32_t tag;
+    uint32_t record_size;     /* 0 for STRS, which has no payload header */
+    uint32_t aux_record_size; /* 0 where the section has no aux records */
+    uint32_t max_items;
+    uint32_t max_aux;
+} skr_known_section;
+
+static const skr_known_section skr_known[SKR_K_COUNT] = {
+    {SKP_TAG_STRINGS, 0, 0, 0, 0},
+    {SKP_TAG_META, sizeof(skp_meta), 0, SKP_MAX_META, 0},
+    {SKP_TAG_SKELETON, sizeof(skp_joint), 0, SKP_MAX_JOINTS, 0},
+    {SKP_TAG_MESHES, sizeof(skp_mesh), 0, SKP_MAX_MESHES, 0},
+    {SKP_TAG_MATERIALS, sizeof(skp_material), 0, SKP_MAX_MATERIALS, 0},
+    {SKP_TAG_TEXTURES, sizeof(skp_texture), 0, SKP_MAX_TEXTURES, 0},
+    {SKP_TAG_CLIPS, sizeof(skp_clip), sizeof(skp_track), SKP_MAX_CLIPS, SKP_MAX_TRACKS},
+};
+
+static int skr_known_index(uint32_t tag)
+{
+    int k;
+
+    for (k = 0; k < SKR_K_COUNT; ++k) {
+        if (skr_known[k].tag == tag)
+            return k;
+    }
+    return -1;
+}
+
+/* Tolerances of the format (formats/pack.md). */
+#define SKR_UNIT_TOLERANCE 1e-3 /* quaternion length, weight sum */
+#define SKR_DURATION_TOLERANCE 1e-4
+
+/* ---- failure reports ---------------------------------------------------- */
+
+typedef struct skr_ctx {
+    skr_load_report *report;
+    uint16_t file_major, file_minor;
+} skr_ctx;
+
+static skr_result skr_fail(const skr_ctx *ctx, skr_result result, uint32_t tag, uint64_t offset)
+{
+    if (ctx->report) {
+        ctx->report->section_tag = tag;
+        ctx->report->offset = offset;
+        ctx->report->file_major = ctx->file_major;
+        ctx->report->file_minor = ctx->file_minor;
+    }
+    return result;
+}
+
+/* ---- pass 1: scan ------------------------------------------------------- */
+
+static uint64_t skr_align16(uint64_t v)
+{
+    return (v + (SKP_ALIGN - 1)) & ~(uint64_t)(SKP_ALIGN - 1);
+}
+
+typedef struct skr_plan {
+    uint32_t section_count;
+    int table_index[SKR_K_COUNT];         /* -1 when absent */
+    skp_section_entry entry[SKR_K_COUNT]; /* valid where table_index >= 0 */
+    /* Offsets inside the block. */
+    uint64_t at_sections, at_joints, at_meshes, at_materials, at_textures, at_clips, at_tracks,
+        at_meta;
+    uint64_t at_payload[SKR_K_COUNT];
+    uint64_t total;
+} skr_plan;
+
+static skp_section_entry skr_read_entry(const uint8_t *data, uint32_t i)
+{
+    skp_section_entry e;
+
+    memcpy(&e, data + sizeof(skp_file_header) + (size_t)i * sizeof e, sizeof e);
+    return e;
+}
+
+/* The first nonzero byte in [begin, end), or end. */
+static uint64_t skr_first_nonzero(const uint8_t *data, uint64_t begin, uint64_t end)
+{
+    uint64_t i;
+
+    for (i = begin; i < end; ++i) {
+        if (data[i] != 0)
+            return i;
+    }
+    return end;
+}
+
+/* Table-level rules for one known section, before anything is allocated. */
+static skr_result skr_scan_known(const skr_ctx *ctx, int k, const skp_section_entry *e,
+                                 uint64_t entry_at)
+{
+    const skr_known_section *ks = &skr_known[k];
+    uint64_t min_raw;
+
+    if (e->encoding != SKP_ENCODING_RAW && e->encoding != SKP_ENCODING_ZSTD)
+        return skr_fail(ctx, SKR_ERR_CORRUPT_SECTION, e->tag, entry_at + 4);
+    if (e->encoding == SKP_ENCODING_RAW && e->stored_size != e->raw_size)
+        return skr_fail(ctx, SKR_ERR_CORRUPT_SECTION, e->tag, entry_at + 24);
+    if (k == SKR_K_STRS) {
+        if (e->item_count != 0 || e->aux_count != 0)
+            return skr_fail(ctx, SKR_ERR_CORRUPT_SECTION, e->tag, entry_at + 36);
+        if (e->raw_size > SKP_MAX_STRING_BYTES)
+            return skr_fail(ctx, SKR_ERR_LIMIT_EXCEEDED, e->tag, entry_at + 24);
+        if (e->raw_size < 1)
+            return skr_fail(ctx, SKR_ERR_CORRUPT_SECTION, e->tag, entry_at + 24);
+        return SKR_OK;
+    }
+    if (e->item_count > ks->max_items)
+        return skr_fail(ctx, SKR_ERR_LIMIT_EXCEEDED, e->tag, entry_at + 36);
+    if (ks->aux_record_size == 0 && e->aux_count != 0)
+        return skr_fail(ctx, SKR_ERR_CORRUPT_SECTION, e->tag, entry_at + 40);
+    if (e->aux_count > ks->max_aux)
+        return skr_fail(ctx, SKR_ERR_LIMIT_EXCEEDED, e->tag, entry_at + 40);
+    /* Counts are bounded by the limits, so this cannot wrap. */
+    min_raw = sizeof(skp_payload_header) + (uint64_t)e->item_count * ks->record_size +
+              (uint64_t)e->aux_count * ks->aux_record_size;
+    if (e->raw_size < min_raw)
+        return skr_fail(ctx, SKR_ERR_OUT_OF_RANGE, e->tag, entry_at + 24);
+    return SKR_OK;
+}
+
+static skr_result skr_scan(const uint8_t *data, size_t size, skr_ctx *ctx, skr_plan *plan)
+{
+    skp_file_header h;
+    uint8_t header_copy[sizeof(skp_file_header)];
+    uint64_t table_end, expected, prev_end, bad, at;
+    uint32_t n, i, crc;
+    int k;
+
+    memset(plan, 0, sizeof *plan);
+    for (k = 0; k < SKR_K_COUNT; ++k)
+        plan->table_index[k] = -1;
+
+    if (!data || size < sizeof h)
+        return skr_fail(ctx, SKR_ERR_TRUNCATED, 0, size);
+    memcpy(&h, data, sizeof h);
+    if (memcmp(h.magic, SKP_MAGIC, SKP_MAGIC_SIZE) != 0)
+        return skr_fail(ctx, SKR_ERR_BAD_MAGIC, 0, 0);
+    ctx->file_major = h.version_major;
+    ctx->file_minor = h.version_minor;
+    if (h.version_major == 0)
+        return skr_fail(ctx, SKR_ERR_VERSION_TOO_OLD, 0, 8);
+    if (h.version_major > SKP_VERSION_MAJOR)
+        return skr_fail(ctx, SKR_ERR_VERSION_TOO_NEW, 0, 8);
+    n = h.section_count;
+    if (n == 0)
+        return skr_fail(ctx, SKR_ERR_CORRUPT_SECTION, 0, 12);
+    if (n > SKP_MAX_SECTIONS)
+        return skr_fail(ctx, SKR_ERR_LIMIT_EXCEEDED, 0, 12);
+    table_end = sizeof h + (uint64_t)n * sizeof(skp_section_entry);
+    if (size < table_end)
+        return skr_fail(ctx, SKR_ERR_TRUNCATED, 0, size);
+
+    memcpy(header_copy, data, sizeof header_copy);
+    memset(header_copy + 16, 0, 4); /* table_checksum counts as 0 */
+    crc = skr_crc32(0, header_copy, sizeof header_copy);
+    crc = skr_crc32(crc, data + sizeof h, (size_t)(table_end - sizeof h));
+    if (crc != h.table_checksum)
+        return skr_fail(ctx, SKR_ERR_TABLE_CHECKSUM, 0, 16);
+    if (h.flags != 0)
+        return skr_fail(ctx, SKR_ERR_CORRUPT_SECTION, 0, 20);
+    if ((uint64_t)size < h.file_size)
+        return skr_fail(ctx, SKR_ERR_TRUNCATED, 0, size);
+    if ((uint64_t)size > h.file_size)
+        return skr_fail(ctx, SKR_ERR_TRAILING_BYTES, 0, h.file_size);
+
+    /* Layout: sections follow each other in table order, each at the first
+     * multiple of 16 after the previous one, with only zero bytes between;
+     * together with the checksums this covers every byte of the file. */
+    prev_end = table_end;
+    expected = skr_align16(table_end);
+    for (i = 0; i < n; ++i) {
+        const skp_section_entry e = skr_read_entry(data, i);
+        const uint64_t entry_at = sizeof h + (uint64_t)i * sizeof e;
+
+        if (e.reserved != 0)
+            return skr_fail(ctx, SKR_ERR_CORRUPT_SECTION, e.tag, entry_at + 44);
+        if (e.stored_size > SKP_MAX_SECTION_BYTES)
+            return skr_fail(ctx, SKR_ERR_LIMIT_EXCEEDED, e.tag, entry_at + 16);
+        if (e.raw_size > SKP_MAX_SECTION_BYTES)
+            return skr_fail(ctx, SKR_ERR_LIMIT_EXCEEDED, e.tag, entry_at + 24);
+        if (e.offset % SKP_ALIGN != 0)
+            return skr_fail(ctx, SKR_ERR_BAD_LAYOUT, e.tag, entry_at + 8);
+        if (e.offset > h.file_size || e.stored_size > h.file_size - e.offset)
+            return skr_fail(ctx, SKR_ERR_OUT_OF_RANGE, e.tag, entry_at + 8);
+        if (e.offset != expected) /* overlapping, out of order, or a gap */
+            return skr_fail(ctx, SKR_ERR_BAD_LAYOUT, e.tag, entry_at + 8);
+        bad = skr_first_nonzero(data, prev_end, e.offset);
+        if (bad != e.offset)
+            return skr_fail(ctx, SKR_ERR_BAD_LAYOUT, 0, bad);
+        prev_end = e.offset + e.stored_size;
+        expected = skr_align16(prev_end);
+
+        k = skr_known_index(e.tag);
+        if (k < 0)
+            continue; /* unknown: skipped, but its layout and checksum count */
+        if (plan->table_index[k] >= 0)
+            return skr_fail(ctx, SKR_ERR_MISSING_SECTION, e.tag, entry_at);
+        {
+            const skr_result r = skr_scan_known(ctx, k, &e, entry_at);
+            if (r != SKR_OK)
+                return r;
+        }
+        plan->table_index[k] = (int)i;
+        plan->entry[k] = e;
+    }
+    if (expected != h.file_size)
+        return skr_fail(ctx, SKR_ERR_BAD_LAYOUT, 0, prev_end);
+    bad = skr_first_nonzero(data, prev_end, h.file_size);
+    if (bad != h.file_size)
+        return skr_fail(ctx, SKR_ERR_BAD_LAYOUT, 0, bad);
+    if (plan->table_index[SKR_K_STRS] < 0)
+        return skr_fail(ctx, SKR_ERR_MISSING_SECTION, SKP_TAG_STRINGS, 0);
+    if (plan->table_index[SKR_K_SKEL] < 0)
+        return skr_fail(ctx, SKR_ERR_MISSING_SECTION, SKP_TAG_SKELETON, 0);
+
+    for (i = 0; i < n; ++i) {
+        const skp_section_entry e = skr_read_entry(data, i);
+        const uint8_t *stored = data + e.offset;
+
+        if (skr_crc32(0, stored, (size_t)e.stored_size) != e.checksum)
+            return skr_fail(ctx, SKR_ERR_SECTION_CHECKSUM, e.tag, e.offset);
+        if (skr_known_index(e.tag) < 0 || e.encoding != SKP_ENCODING_ZSTD)
+            continue;
+        /* One frame, exactly filling the stored bytes, whose header (when it
+         * states a size) agrees with raw_size: checked before allocating. */
+        {
+            const unsigned long long content =
+                ZSTD_getFrameContentSize(stored, (size_t)e.stored_size);
+            const size_t frame = ZSTD_findFrameCompressedSize(stored, (size_t)e.stored_size);
+
+            if (content == ZSTD_CONTENTSIZE_ERROR ||
+                (content != ZSTD_CONTENTSIZE_UNKNOWN && content != e.raw_size) ||
+                ZSTD_isError(frame) || frame != e.stored_size)
+                return skr_fail(ctx, SKR_ERR_DECOMPRESS, e.tag, e.offset);
+        }
+    }
+
+    /* The block's layout, from the table's counts alone. */
+    plan->section_count = n;
+    at = skr_align16(sizeof(skr_pack));
+    plan->at_sections = at;
+    at = skr_align16(at + (uint64_t)n * sizeof(skr_section_info));
+#define SKR_PLAN_ARRAY(field, k, type, count_field)                                                \
+    plan->field = at;                                                                              \
+    at = skr_align16(at + (plan->table_index[k] >= 0 ? plan->entry[k].count_field : 0) *           \
+                              (uint64_t)sizeof(type))
+    SKR_PLAN_ARRAY(at_joints, SKR_K_SKEL, skr_joint, item_count);
+    SKR_PLAN_ARRAY(at_meshes, SKR_K_MESH, skr_mesh, item_count);
+    SKR_PLAN_ARRAY(at_materials, SKR_K_MATL, skr_material, item_count);
+    SKR_PLAN_ARRAY(at_textures, SKR_K_TEXS, skr_texture, item_count);
+    SKR_PLAN_ARRAY(at_clips, SKR_K_CLIP, skr_clip, item_count);
+    SKR_PLAN_ARRAY(at_tracks, SKR_K_CLIP, skr_track, aux_count);
+    SKR_PLAN_ARRAY(at_meta, SKR_K_META, skr_meta, item_count);
+#undef SKR_PLAN_ARRAY
+    for (k = 0; k < SKR_K_COUNT; ++k) {
+        plan->at_payload[k] = at;
+        if (plan->table_index[k] >= 0)
+            at = skr_align16(at + plan->entry[k].raw_size);
+    }
+    /* At most seven payloads of 2^30 bytes plus bounded arrays: no wrap in
+     * 64 bits, but it may not fit a 32-bit size_t. */
+    if (at > (uint64_t)SIZE_MAX)
+        return skr_fail(ctx, SKR_ERR_OUT_OF_MEMORY, 0, 0);
+    plan->total = at;
+    return SKR_OK;
+}
+
+/* ---- pass 2: payload checks --------------------------------------------- */
+
+typedef struct skr_payload {
+    const uint8_t *data; /* NULL when the section is absent */
+    uint64_t size;
+    uint32_t tag;
+    uint64_t file_offset; /* of the stored bytes */
+    int raw;              /* payload offsets map to file offsets */
+    uint32_t count, record_size, aux_count, aux_record_size;
+    uint64_t records_end;
+} skr_payload;
+
+static skr_result skr_payload_fail(const skr_ctx *ctx, skr_result result, const skr_payload *p,
+                                   uint64_t at)
+{
+    return skr_fail(ctx, result, p->tag, p->file_offset + (p->raw ? at : 0));
+}
+
+static skr_result skr_payload_open(const skr_ctx *ctx, const skr_plan *plan, const uint8_t *block,
+                                   int k, skr_payload *p)
+{
+    const skr_known_section *ks = &skr_known[k];
+    const skp_section_entry *e = &plan->entry[k];
+    skp_payload_header ph;
+
+    memset(p, 0, sizeof *p);
+    p->tag = ks->tag;
+    if (plan->table_index[k] < 0)
+        return SKR_OK;
+    p->data = block + plan->at_payload[k];
+    p->size = e->raw_size;
+    p->file_offset = e->offset;
+    p->raw = e->encoding == SKP_ENCODING_RAW;
+    if (k == SKR_K_STRS)
+        return SKR_OK;
+
+    memcpy(&ph, p->data, sizeof ph); /* raw_size >= 16 was checked in scan */
+    if (ph.count != e->item_count)
+        return skr_payload_fail(ctx, SKR_ERR_CORRUPT_SECTION, p, 0);
+    if (ph.record_size < ks->record_size || ph.record_size % 4 != 0)
+        return skr_payload_fail(ctx, SKR_ERR_CORRUPT_SECTION, p, 4);
+    if (ph.aux_count != e->aux_count)
+        return skr_payload_fail(ctx, SKR_ERR_CORRUPT_SECTION, p, 8);
+    if (ks->aux_record_size == 0) {
+        if (ph.aux_record_size != 0)
+            return skr_payload_fail(ctx, SKR_ERR_CORRUPT_SECTION, p, 12);
+    } else if (!(ph.aux_count == 0 && ph.aux_record_size == 0) &&
+               (ph.aux_record_size < ks->aux_record_size || ph.aux_record_size % 4 != 0)) {
+        return skr_payload_fail(ctx, SKR_ERR_CORRUPT_SECTION, p, 12);
+    }
+    p->count = ph.count;
+    p->record_size = ph.record_size;
+    p->aux_count = ph.aux_count;
+    p->aux_record_size = ph.aux_record_size;
+    /* count and aux_count are bounded by the limits and the record sizes
+     * by 2^32, so the products stay below 2^53. */
+    p->records_end = sizeof ph + (uint64_t)p->count * p->record_size +
+                     (uint64_t)p->aux_count * p->aux_record_size;
+    if (p->records_end > p->size)
+        return skr_payload_fail(ctx, SKR_ERR_OUT_OF_RANGE, p, 0);
+    return SKR_OK;
+}
+
+static uint64_t skr_record_at(const skr_payload *p, uint32_t i)
+{
+    return sizeof(skp_payload_header) + (uint64_t)i * p->record_size;
+}
+
+static uint64_t skr_aux_record_at(const skr_payload *p, uint32_t i)
+{
+    return sizeof(skp_payload_header) + (uint64_t)p->count * p->record_size +
+           (uint64_t)i * p->aux_record_size;
+}
+
+/* Locates a blob of bytes at payload offset offset; field_at is where the
+ * reference was read, for the report. */
+static skr_result skr_blob(const skr_ctx *ctx, const skr_payload *p, uint32_t offset,
+                           uint64_t bytes, uint64_t field_at, const void **out)
+{
+    if (offset % SKP_ALIGN != 0)
+        return skr_payload_fail(ctx, SKR_ERR_CORRUPT_SECTION, p, field_at);
+    if (offset < p->records_end || offset > p->size || bytes > p->size - offset)
+        return skr_payload_fail(ctx, SKR_ERR_OUT_OF_RANGE, p, field_at);
+    *out = p->data + offset;
+    return SKR_OK;
+}
+
+static skr_result skr_string(const skr_ctx *ctx, const skr_payload *strs, const skr_payload *p,
+                             uint32_t ref, uint64_t field_at, const char **out)
+{
+    if (ref >= strs->size)
+        return skr_payload_fail(ctx, SKR_ERR_OUT_OF_RANGE, p, field_at);
+    if (ref != 0 && strs->data[ref - 1] != 0)
+        return skr_payload_fail(ctx, SKR_ERR_CORRUPT_SECTION, p, field_at);
+    *out = (const char *)strs->data + ref;
+    return SKR_OK;
+}
+
+static int skr_finite_all(const float *v, uint64_t n)
+{
+    uint64_t i;
+
+    for (i = 0; i < n; ++i) {
+        if (!isfinite(v[i]))
+            return 0;
+    }
+    return 1;
+}
+
+static int skr_unit_quat(const float q[4])
+{
+    const double len =
+        sqrt((double)q[0] * q[0] + (double)q[1] * q[1] + (double)q[2] * q[2] + (double)q[3] * q[3]);
+    return fabs(len - 1.0) <= SKR_UNIT_TOLERANCE;
+}
+
+#define SKR_CHECK(expr)                                                                            \
+    do {                                                                                           \
+        const skr_result r_ = (expr);                                                              \
+        if (r_ != SKR_OK)                                                                          \
+            return r_;                                                                             \
+    } while (0)
+
+#define SKR_REQUIRE(cond, code, p, at)                                                             \
+    do {                                                                                           \
+        if (!(cond))                                                                               \
+            return skr_payload_fail(ctx, (code), (p), (at));                                       \
+    } while (0)
+
+static skr_result skr_check_strings(const skr_ctx *ctx, const skr_payload *strs)
+{
+    SKR_REQUIRE(strs->data[0] == 0, SKR_ERR_CORRUPT_SECTION, strs, 0);
+    SKR_REQUIRE(strs->data[strs->size - 1] == 0, SKR_ERR_CORRUPT_SECTION, strs, strs->size - 1);
+    return SKR_OK;
+}
+
+static skr_result skr_load_meta(const skr_ctx *ctx, const skr_payload *strs, const skr_payload *p,
+                                skr_meta *out)
+{
+    uint32_t i;
+
+    for (i = 0; i < p->count; ++i) {
+        const uint64_t at = skr_record_at(p, i);
+        skp_meta m;
+
+        memcpy(&m, p->data + at, sizeof m);
+        SKR_CHECK(skr_string(ctx, strs, p, m.key, at, &out[i].key));
+        SKR_CHECK(skr_string(ctx, strs, p, m.value, at + 4, &out[i].value));
+    }
+    return SKR_OK;
+}
+
+static skr_result skr_load_joints(const skr_ctx *ctx, const skr_payload *strs, const skr_payload *p,
+                                  skr_joint *out)
+{
+    uint32_t i, j;
+
+    for (i = 0; i < p->count; ++i) {
+        const uint64_t at = skr_record_at(p, i);
+        skp_joint jt;
+        skr_joint *o = &out[i];
+
+        memcpy(&jt, p->data + at, sizeof jt);
+        SKR_CHECK(skr_string(ctx, strs, p, jt.name, at, &o->name));
+        SKR_REQUIRE(jt.parent >= -1 && jt.parent < (int64_t)p->count, SKR_ERR_OUT_OF_RANGE, p,
+                    at + 4);
+        SKR_REQUIRE(jt.parent < (int64_t)i, SKR_ERR_CORRUPT_SECTION, p, at + 4);
+        SKR_REQUIRE(skr_finite_all(jt.translation, 3) && skr_finite_all(jt.rotation, 4) &&
+                        skr_finite_all(jt.scale, 3) && skr_finite_all(jt.inverse_bind, 16),
+                    SKR_ERR_CORRUPT_SECTION, p, at + 8);
+        SKR_REQUIRE(skr_unit_quat(jt.rotation), SKR_ERR_CORRUPT_SECTION, p, at + 20);
+        SKR_REQUIRE(jt.inverse_bind[3] == 0.0f && jt.inverse_bind[7] == 0.0f &&
+                        jt.inverse_bind[11] == 0.0f && jt.inverse_bind[15] == 1.0f,
+                    SKR_ERR_CORRUPT_SECTION, p, at + 48);
+        o->parent = jt.parent;
+        memcpy(o->translation, jt.translation, sizeof o->translation);
+        memcpy(o->rotation, jt.rotation, sizeof o->rotation);
+        memcpy(o->scale, jt.scale, sizeof o->scale);
+        memcpy(o->inverse_bind, jt.inverse_bind, sizeof o->inverse_bind);
+    }
+    /* Quadratic, but bounded by SKP_MAX_JOINTS and needs no scratch memory. */
+    for (i = 1; i < p->count; ++i) {
+        for (j = 0; j < i; ++j)
+            SKR_REQUIRE(strcmp(out[i].name, out[j].name) != 0, SKR_ERR_CORRUPT_SECTION, p,
+                        skr_record_at(p, i));
+    }
+    return SKR_OK;
+}
+
+static skr_result skr_load_textures(const skr_ctx *ctx, const skr_payload *strs,
+                                    const skr_payload *p, skr_texture *out)
+{
+    uint32_t i;
+
+    for (i = 0; i < p->count; ++i) {
+        const uint64_t at = skr_record_at(p, i);
+        skp_texture t;
+        skr_texture *o = &out[i];
+        const void *blob;
+
+        memcpy(&t, p->data + at, sizeof t);
+        SKR_CHECK(skr_string(ctx, strs, p, t.name, at, &o->name));
+        SKR_REQUIRE(t.format >= SKP_IMAGE_PNG && t.format <= SKP_IMAGE_OTHER,
+                    SKR_ERR_CORRUPT_SECTION, p, at + 4);
+        SKR_REQUIRE(t.width >= 1 && t.height >= 1, SKR_ERR_CORRUPT_SECTION, p, at + 8);
+        SKR_REQUIRE(t.width <= SKP_MAX_TEXTURE_SIZE && t.height <= SKP_MAX_TEXTURE_SIZE,
+                    SKR_ERR_LIMIT_EXCEEDED, p, at + 8);
+        SKR_REQUIRE(t.channels >= 1 && t.channels <= 4, SKR_ERR_CORRUPT_SECTION, p, at + 16);
+        SKR_REQUIRE(t.size >= 1, SKR_ERR_CORRUPT_SECTION, p, at + 24);
+        SKR_REQUIRE(t.size <= SKP_MAX_TEXTURE_BYTES, SKR_ERR_LIMIT_EXCEEDED, p, at + 24);
+        SKR_REQUIRE(t.reserved == 0, SKR_ERR_CORRUPT_SECTION, p, at + 28);
+        SKR_CHECK(skr_blob(ctx, p, t.data, t.size, at + 20, &blob));
+        o->format = t.format;
+        o->width = t.width;
+        o->height = t.height;
+        o->channels = t.channels;
+        o->data = (const uint8_t *)blob;
+        o->size = t.size;
+    }
+    return SKR_OK;
+}
+
+static skr_result skr_load_materials(const skr_ctx *ctx, const skr_payload *strs,
+                                     const skr_payload *p, uint32_t texture_count,
+                                     skr_material *out)
+{
+    uint32_t i, c;
+
+    for (i = 0; i < p->count; ++i) {
+        const uint64_t at = skr_record_at(p, i);
+        skp_material m;
+        skr_material *o = &out[i];
+
+        memcpy(&m, p->data + at, sizeof m);
+        SKR_CHECK(skr_string(ctx, strs, p, m.name, at, &o->name));
+        SKR_REQUIRE(m.texture == SKP_NONE || m.texture < texture_count, SKR_ERR_OUT_OF_RANGE, p,
+                    at + 4);
+        for (c = 0; c < 4; ++c) {
+            /* The comparison form also rejects NaN. */
+            SKR_REQUIRE(m.diffuse[c] >= 0.0f && m.diffuse[c] <= 1.0f, SKR_ERR_CORRUPT_SECTION, p,
+                        at + 8 + 4 * c);
+        }
+        SKR_REQUIRE(m.flags == 0 && m.reserved == 0, SKR_ERR_CORRUPT_SECTION, p, at + 24);
+        o->texture = m.texture;
+        memcpy(o->diffuse, m.diffuse, sizeof o->diffuse);
+    }
+    return SKR_OK;
+}
+
+static skr_result skr_load_meshes(const skr_ctx *ctx, const skr_payload *strs, const skr_payload *p,
+                                  uint32_t material_count, uint32_t joint_count, skr_mesh *out)
+{
+    uint32_t i, v, c;
+
+    for (i = 0; i < p->count; ++i) {
+        const uint64_t at = skr_record_at(p, i);
+        skp_mesh m;
+        skr_mesh *o = &out[i];
+        const void *blob;
+
+        memcpy(&m, p->data + at, sizeof m);
+        SKR_CHECK(skr_string(ctx, strs, p, m.name, at, &o->name));
+        SKR_REQUIRE(m.material == SKP_NONE || m.material < material_count, SKR_ERR_OUT_OF_RANGE, p,
+                    at + 4);
+        SKR_REQUIRE(m.vertex_count >= 1, SKR_ERR_CORRUPT_SECTION, p, at + 8);
+        SKR_REQUIRE(m.vertex_count <= SKP_MAX_VERTICES, SKR_ERR_LIMIT_EXCEEDED, p, at + 8);
+        SKR_REQUIRE(m.index_count >= 3 && m.index_count % 3 == 0, SKR_ERR_CORRUPT_SECTION, p,
+                    at + 12);
+        SKR_REQUIRE(m.index_count <= SKP_MAX_INDICES, SKR_ERR_LIMIT_EXCEEDED, p, at + 12);
+        SKR_REQUIRE((m.flags & ~(uint32_t)SKP_MESH_HAS_UVS) == 0, SKR_ERR_CORRUPT_SECTION, p,
+                    at + 16);
+        SKR_REQUIRE(m.reserved == 0, SKR_ERR_CORRUPT_SECTION, p, at + 44);
+        SKR_REQUIRE(skr_finite_all(m.bounds_min, 3) && skr_finite_all(m.bounds_max, 3),
+                    SKR_ERR_CORRUPT_SECTION, p, at + 48);
+        for (c = 0; c < 3; ++c)
+            SKR_REQUIRE(m.bounds_min[c] <= m.bounds_max[c], SKR_ERR_CORRUPT_SECTION, p, at + 48);
+
+        SKR_CHECK(skr_blob(ctx, p, m.positions, (uint64_t)m.vertex_count * 12, at + 20, &blob));
+        o->positions = (const float *)blob;
+        SKR_CHECK(skr_blob(ctx, p, m.normals, (uint64_t)m.vertex_count * 12, at + 24, &blob));
+        o->normals = (const float *)blob;
+        SKR_CHECK(skr_blob(ctx, p, m.uvs, (uint64_t)m.vertex_count * 8, at + 28, &blob));
+        o->uvs = (const float *)blob;
+        SKR_CHECK(skr_blob(ctx, p, m.joints, (uint64_t)m.vertex_count * 8, at + 32, &blob));
+        o->joints = (const uint16_t *)blob;
+        SKR_CHECK(skr_blob(ctx, p, m.weights, (uint64_t)m.vertex_count * 16, at + 36, &blob));
+        o->weights = (const float *)blob;
+        SKR_CHECK(skr_blob(ctx, p, m.indices, (uint64_t)m.index_count * 4, at + 40, &blob));
+        o->indices = (const uint32_t *)blob;
+
+        SKR_REQUIRE(skr_finite_all(o->positions, (uint64_t)m.vertex_count * 3),
+                    SKR_ERR_CORRUPT_SECTION, p, m.positions);
+        SKR_REQUIRE(skr_finite_all(o->normals, (uint64_t)m.vertex_count * 3),
+                    SKR_ERR_CORRUPT_SECTION, p, m.normals);
+        SKR_REQUIRE(skr_finite_all(o->uvs, (uint64_t)m.vertex_count * 2), SKR_ERR_CORRUPT_SECTION,
+                    p, m.uvs);
+        for (v = 0; v < m.index_count; ++v)
+            SKR_REQUIRE(o->indices[v] < m.vertex_count, SKR_ERR_OUT_OF_RANGE, p,
+                        m.indices + 4 * (uint64_t)v);
+        for (v = 0; v < m.vertex_count; ++v) {
+            const float *w = o->weights + 4 * (size_t)v;
+            double sum = 0.0;
+
+            for (c = 0; c < SKP_MAX_INFLUENCES; ++c) {
+                SKR_REQUIRE(o->joints[4 * (size_t)v + c] < joint_count, SKR_ERR_OUT_OF_RANGE, p,
+                            m.joints + 8 * (uint64_t)v);
+                SKR_REQUIRE(isfinite(w[c]) && w[c] >= 0.0f, SKR_ERR_CORRUPT_SECTION, p,
+                            m.weights + 16 * (uint64_t)v);
+                sum += w[c];
+            }
+            SKR_REQUIRE(fabs(sum - 1.0) <= SKR_UNIT_TOLERANCE, SKR_ERR_CORRUPT_SECTION, p,
+                        m.weights + 16 * (uint64_t)v);
+        }
+        o->material = m.material;
+        o->flags = m.flags;
+        o->vertex_count = m.vertex_count;
+        o->index_count = m.index_count;
+        memcpy(o->bounds_min, m.bounds_min, sizeof o->bounds_min);
+        memcpy(o->bounds_max, m.bounds_max, sizeof o->bounds_max);
+    }
+    return SKR_OK;
+}
+
+static skr_result skr_load_clips(const skr_ctx *ctx, const skr_payload *strs, const skr_payload *p,
+                                 uint32_t joint_count, skr_clip *out, skr_track *tracks)
+{
+    uint32_t i, j;
+
+    /* Track records on their own; their blobs need the owning clip's
+     * frame count, so they are checked per clip below. */
+    for (i = 0; i < p->aux_count; ++i) {
+        const uint64_t at = skr_aux_record_at(p, i);
+        skp_track t;
+
+        memcpy(&t, p->data + at, sizeof t);
+        SKR_REQUIRE(t.joint < joint_count, SKR_ERR_OUT_OF_RANGE, p, at);
+        SKR_REQUIRE(t.kind >= SKP_TRACK_TRANSLATION && t.kind <= SKP_TRACK_SCALE,
+                    SKR_ERR_CORRUPT_SECTION, p, at + 2);
+        SKR_REQUIRE(t.encoding >= SKP_TRACK_CONSTANT && t.encoding <= SKP_TRACK_UNIFORM,
+                    SKR_ERR_CORRUPT_SECTION, p, at + 3);
+        tracks[i].joint = t.joint;
+        tracks[i].kind = t.kind;
+        tracks[i].encoding = t.encoding;
+        tracks[i].values = NULL;
+    }
+
+    for (i = 0; i < p->count; ++i) {
+        const uint64_t at = skr_record_at(p, i);
+        skp_clip c;
+        skr_clip *o = &out[i];
+        double span;
+
+        memcpy(&c, p->data + at, sizeof c);
+        SKR_CHECK(skr_string(ctx, strs, p, c.name, at, &o->name));
+        SKR_REQUIRE(isfinite(c.duration) && c.duration >= 0.0f, SKR_ERR_CORRUPT_SECTION, p, at + 4);
+        SKR_REQUIRE(isfinite(c.sample_rate) && c.sample_rate > 0.0f, SKR_ERR_CORRUPT_SECTION, p,
+                    at + 8);
+        SKR_REQUIRE(c.frame_count >= 1, SKR_ERR_CORRUPT_SECTION, p, at + 12);
+        SKR_REQUIRE(c.frame_count <= SKP_MAX_FRAMES, SKR_ERR_LIMIT_EXCEEDED, p, at + 12);
+        span = (double)(c.frame_count - 1) / (double)c.sample_rate;
+        SKR_REQUIRE(fabs(span - (double)c.duration) <=
+                        SKR_DURATION_TOLERANCE * fmax(1.0, (double)c.duration),
+                    SKR_ERR_CORRUPT_SECTION, p, at + 12);
+        SKR_REQUIRE(c.first_track <= p->aux_count && c.track_count <= p->aux_count - c.first_track,
+                    SKR_ERR_OUT_OF_RANGE, p, at + 16);
+        SKR_REQUIRE(c.root_joint == SKP_NONE || c.root_joint < joint_count, SKR_ERR_OUT_OF_RANGE, p,
+                    at + 24);
+        SKR_REQUIRE((c.flags & ~(uint32_t)SKP_CLIP_LOOP) == 0, SKR_ERR_CORRUPT_SECTION, p, at + 28);
+
+        for (j = 0; j < c.track_count; ++j) {
+            const uint32_t ti = c.first_track + j;
+            const uint64_t tat = skr_aux_record_at(p, ti);
+            skr_track *t = &tracks[ti];
+            const uint64_t comps = t->kind == SKP_TRACK_ROTATION ? 4 : 3;
+            const uint64_t values = t->encoding == SKP_TRACK_CONSTANT ? 1 : c.frame_count;
+            skp_track rec;
+            const void *blob;
+            uint64_t v;
+
+            if (j > 0) {
+                const skr_track *prev = t - 1;
+                SKR_REQUIRE(prev->joint < t->joint ||
+                                (prev->joint == t->joint && prev->kind < t->kind),
+                            SKR_ERR_CORRUPT_SECTION, p, tat);
+            }
+            memcpy(&rec, p->data + tat, sizeof rec);
+            SKR_CHECK(skr_blob(ctx, p, rec.data, values * comps * 4, tat + 4, &blob));
+            t->values = (const float *)blob;
+            SKR_REQUIRE(skr_finite_all(t->values, values * comps), SKR_ERR_CORRUPT_SECTION, p,
+                        rec.data);
+            if (t->kind == SKP_TRACK_ROTATION) {
+                for (v = 0; v < values; ++v)
+                    SKR_REQUIRE(skr_unit_quat(t->values + 4 * v), SKR_ERR_CORRUPT_SECTION, p,
+                                rec.data + 16 * v);
+            }
+        }
+        o->duration = c.duration;
+        o->sample_rate = c.sample_rate;
+        o->frame_count = c.frame_count;
+        o->flags = c.flags;
+        o->root_joint = c.root_joint;
+        o->track_count = c.track_count;
+        o->tracks = tracks + c.first_track;
+    }
+    for (i = 1; i < p->count; ++i) {
+        for (j = 0; j < i; ++j)
+            SKR_REQUIRE(strcmp(out[i].name, out[j].name) != 0, SKR_ERR_CORRUPT_SECTION, p,
+                        skr_record_at(p, i));
+    }
+    return SKR_OK;
+}
+
+static skr_result skr_fill(const uint8_t *data, const skr_plan *plan, skr_ctx *ctx, uint8_t *block,
+                           skr_pack **out)
+{
+    skr_pack *pack = (skr_pack *)(void *)block;
+    skr_section_info *infos = (skr_section_info *)(void *)(block + plan->at_sections);
+    skr_payload pl[SKR_K_COUNT];
+    uint32_t i;
+    int k;
+
+    memset(block, 0, (size_t)plan->at_payload[0]);
+    for (i = 0; i < plan->section_count; ++i) {
+        const skp_section_entry e = skr_read_entry(data, i);
+
+        infos[i].tag = e.tag;
+        infos[i].encoding = e.encoding;
+        infos[i].offset = e.offset;
+        infos[i].stored_size = e.stored_size;
+        infos[i].raw_size = e.raw_size;
+        infos[i].item_count = e.item_count;
+        infos[i].known = skr_known_index(e.tag) >= 0;
+    }
+
+    for (k = 0; k < SKR_K_COUNT; ++k) {
+        const skp_section_entry *e = &plan->entry[k];
+        uint8_t *dst = block + plan->at_payload[k];
+
+        if (plan->table_index[k] < 0)
+            continue;
+        if (e->encoding == SKP_ENCODING_RAW) {
+            memcpy(dst, data + e->offset, (size_t)e->raw_size);
+        } else {
+            const size_t got =
+                ZSTD_decompress(dst, (size_t)e->raw_size, data + e->offset, (size_t)e->stored_size);
+            if (ZSTD_isError(got) || got != e->raw_size)
+                return skr_fail(ctx, SKR_ERR_DECOMPRESS, e->tag, e->offset);
+        }
+    }
+    for (k = 0; k < SKR_K_COUNT; ++k)
+        SKR_CHECK(skr_payload_open(ctx, plan, block, k, &pl[k]));
+
+    pack->joints = (const skr_joint *)(const void *)(block + plan->at_joints);
+    pack->meshes = (const skr_mesh *)(const void *)(block + plan->at_meshes);
+    pack->materials = (const skr_material *)(const void *)(block + plan->at_materials);
+    pack->textures = (const skr_texture *)(const void *)(block + plan->at_textures);
+    pack->clips = (const skr_clip *)(const void *)(block + plan->at_clips);
+    pack->meta = (const skr_meta *)(const void *)(block + plan->at_meta);
+    pack->sections = infos;
+
+    SKR_CHECK(skr_check_strings(ctx, &pl[SKR_K_STRS]));
+    SKR_CHECK(skr_load_meta(ctx, &pl[SKR_K_STRS], &pl[SKR_K_META],
+                            (skr_meta *)(void *)(block + plan->at_meta)));
+    SKR_CHECK(skr_load_joints(ctx, &pl[SKR_K_STRS], &pl[SKR_K_SKEL],
+                              (skr_joint *)(void *)(block + plan->at_joints)));
+    if (pl[SKR_K_SKEL].count == 0 && (pl[SKR_K_MESH].count > 0 || pl[SKR_K_CLIP].count > 0))
+        return skr_payload_fail(ctx, SKR_ERR_CORRUPT_SECTION, &pl[SKR_K_SKEL], 0);
+    SKR_CHECK(skr_load_textures(ctx, &pl[SKR_K_STRS], &pl[SKR_K_TEXS],
+                                (skr_texture *)(void *)(block + plan->at_textures)));
+    SKR_CHECK(skr_load_materials(ctx, &pl[SKR_K_STRS], &pl[SKR_K_MATL], pl[SKR_K_TEXS].count,
+                                 (skr_material *)(void *)(block + plan->at_materials)));
+    SKR_CHECK(skr_load_meshes(ctx, &pl[SKR_K_STRS], &pl[SKR_K_MESH], pl[SKR_K_MATL].count,
+                              pl[SKR_K_SKEL].count, (skr_mesh *)(void *)(block + plan->at_meshes)));
+    SKR_CHECK(skr_load_clips(ctx, &pl[SKR_K_STRS], &pl[SKR_K_CLIP], pl[SKR_K_SKEL].count,
+                             (skr_clip *)(void *)(block + plan->at_clips),
+                             (skr_track *)(void *)(block + plan->at_tracks)));
+
+    {
+        skp_file_header h;
+        memcpy(&h, data, sizeof h);
+        pack->version_major = h.version_major;
+        pack->version_minor = h.version_minor;
+        pack->file_size = h.file_size;
+    }
+    pack->joint_count = pl[SKR_K_SKEL].count;
+    pack->mesh_count = pl[SKR_K_MESH].count;
+    pack->material_count = pl[SKR_K_MATL].count;
+    pack->texture_count = pl[SKR_K_TEXS].count;
+    pack->clip_count = pl[SKR_K_CLIP].count;
+    pack->meta_count = pl[SKR_K_META].count;
+    pack->section_count = plan->section_count;
+    pack->owns_memory = 0;
+    *out = pack;
+    return SKR_OK;
+}
+
+/* ---- public API --------------------------------------------------------- */
+
+static void *skr_default_alloc(size_t size, void *user)
+{
+    (void)user;
+    return malloc(size);
+}
+
+static void skr_default_free(void *ptr, void *user)
+{
+    (void)user;
+    free(ptr);
+}
+
+static const skr_allocator skr_default_allocator = {skr_default_alloc, skr_default_free, NULL};
+
+skr_load_desc skr_load_desc_defaults(const skr_load_desc *desc)
+{
+    skr_load_desc d;
+
+    if (desc)
+        d = *desc;
+    else
+        memset(&d, 0, sizeof d);
+    if (!d.allocator)
+        d.allocator = &skr_default_allocator;
+    return d;
+}
+
+static skr_result skr_fail_early(skr_load_report *report, skr_result result)
+{
+    const skr_ctx ctx = {report, 0, 0};
+    return skr_fail(&ctx, result, 0, 0);
+}
+
+skr_result skr_pack_size(const void *data, size_t size, size_t *out_size)
+{
+    skr_ctx ctx = {NULL, 0, 0};
+    skr_plan plan;
+    skr_result r;
+
+    if (!out_size || (!data && size != 0))
+        return SKR_ERR_INVALID_ARGUMENT;
+    r = skr_scan((const uint8_t *)data, size, &ctx, &plan);
+    if (r == SKR_OK)
+        *out_size = (size_t)plan.total;
+    return r;
+}
+
+skr_result skr_pack_load_into(const void *data, size_t size, void *buffer, size_t buffer_size,
+                              skr_load_report *report, skr_pack **out)
+{
+    skr_ctx ctx = {report, 0, 0};
+    skr_plan plan;
+    skr_result r;
+
+    if (!out || !buffer || (!data && size != 0) || (uintptr_t)buffer % SKP_ALIGN != 0)
+        return skr_fail_early(report, SKR_ERR_INVALID_ARGUMENT);
+    r = skr_scan((const uint8_t *)data, size, &ctx, &plan);
+    if (r != SKR_OK)
+        return r;
+    if (buffer_size < plan.total)
+        return skr_fail(&ctx, SKR_ERR_BUFFER_TOO_SMALL, 0, 0);
+    return skr_fill((const uint8_t *)data, &plan, &ctx, (uint8_t *)buffer, out);
+}
+
+skr_result skr_pack_load_memory(const void *data, size_t size, const skr_load_desc *desc,
+                                skr_pack **out)
+{
+    const skr_load_desc d = skr_load_desc_defaults(desc);
+    skr_ctx ctx = {d.report, 0, 0};
+    skr_plan plan;
+    skr_pack *pack = NULL;
+    void *block;
+    skr_result r;
+
+    if (!out || (!data && size != 0) || !d.allocator->alloc || !d.allocator->free)
+        return skr_fail_early(d.report, SKR_ERR_INVALID_ARGUMENT);
+    r = skr_scan((const uint8_t *)data, size, &ctx, &plan);
+    if (r != SKR_OK)
+        return r;
+    block = d.allocator->alloc((size_t)plan.total, d.allocator->user);
+    if (!block)
+        return skr_fail(&ctx, SKR_ERR_OUT_OF_MEMORY, 0, 0);
+    r = skr_fill((const uint8_t *)data, &plan, &ctx, (uint8_t *)block, &pack);
+    if (r != SKR_OK) {
+        d.allocator->free(block, d.allocator->user);
+        return r;
+    }
+    pack->allocator = *d.allocator;
+    pack->owns_memory = 1;
+    *out = pack;
+    return SKR_OK;
+}
+
+skr_result skr_pack_load_file(const char *path, const skr_load_desc *desc, skr_pack **out)
+{
+    const skr_load_desc d = skr_load_desc_defaults(desc);
+    FILE *f;
+    long length;
+    size_t size;
+    void *buffer = NULL;
+    skr_result r;
+
+    if (!path || !out || !d.allocator->alloc || !d.allocator->free)
+        return skr_fail_early(d.report, SKR_ERR_INVALID_ARGUMENT);
+    f = fopen(path, "rb");
+    if (!f)
+        return skr_fail_early(d.report, SKR_ERR_IO);
+    if (fseek(f, 0, SEEK_END) != 0 || (length = ftell(f)) < 0 || fseek(f, 0, SEEK_SET) != 0) {
+        fclose(f);
+        return skr_fail_early(d.report, SKR_ERR_IO);
+    }
+    if ((unsigned long)length > (unsigned long)(SIZE_MAX / 2)) {
+        fclose(f);
+        return skr_fail_early(d.report, SKR_ERR_OUT_OF_MEMORY);
+    }
+    size = (size_t)length;
+    if (size > 0) {
+        buffer = d.allocator->alloc(size, d.allocator->user);
+        if (!buffer) {
+            fclose(f);
+            return skr_fail_early(d.report, SKR_ERR_OUT_OF_MEMORY);
+        }
+        /* A file that changed size since ftell reads short or has more. */
+        if (fread(buffer, 1, size, f) != size || fgetc(f) != EOF) {
+            d.allocator->free(buffer, d.allocator->user);
+            fclose(f);
+            return skr_fail_early(d.report, SKR_ERR_IO);
+        }
+    }
+    fclose(f);
+    r = skr_pack_load_memory(buffer, size, &d, out);
+    if (buffer)
+        d.allocator->free(buffer, d.allocator->user);
+    return r;
+}
+
+void skr_pack_free(skr_pack *pack)
+{
+    if (pack && pack->owns_memory)
+        pack->allocator.free(pack, pack->allocator.user);
+}

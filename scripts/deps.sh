@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Installs the Debian packages skelconv needs, if any is missing.
+# Sourced by demo.sh and test.sh; safe to run on its own.
+set -euo pipefail
+
+skelconv_packages=(
+    build-essential cmake pkg-config
+    libzstd-dev              # runtime and converter
+    libassimp-dev libcjson-dev libstb-dev   # converter
+    libglfw3-dev libgl-dev libgl1-mesa-dri  # player (Mesa)
+    xvfb xauth               # headless rendering and its tests
+)
+
+missing=()
+for p in "${skelconv_packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -gt 0 ]; then
+    echo "skelconv: installing: ${missing[*]}"
+    sudo=""
+    [ "$(id -u)" -eq 0 ] || sudo="sudo"
+    $sudo apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi

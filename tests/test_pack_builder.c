@@ -1,0 +1,475 @@
+/* test_pack_builder.c - see test_pack_builder.h. */
+#include "test_pack_builder.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <zstd.h>
+
+#include "skr_math.h"
+
+static void tpb_die(const char *what)
+{
+    fprintf(stderr, "test_pack_builder: %s\n", what);
+    abort();
+}
+
+void tpb_buf_put(tpb_buf *b, const void *data, size_t size)
+{
+    if (b->size + size > b->cap) {
+        size_t cap = b->cap ? b->cap : 256;
+        while (cap < b->size + size)
+            cap *= 2;
+        b->data = (uint8_t *)realloc(b->data, cap);
+        if (!b->data)
+            tpb_die("out of memory");
+        b->cap = cap;
+    }
+    if (size)
+        memcpy(b->data + b->size, data, size);
+    b->size += size;
+}
+
+void tpb_buf_zeros(tpb_buf *b, size_t size)
+{
+    static const uint8_t zero[64];
+
+    while (size > 0) {
+        const size_t n = size < sizeof zero ? size : sizeof zero;
+        tpb_buf_put(b, zero, n);
+        size -= n;
+    }
+}
+
+size_t tpb_buf_align(tpb_buf *b)
+{
+    tpb_buf_zeros(b, (16 - b->size % 16) % 16);
+    return b->size;
+}
+
+void tpb_buf_free(tpb_buf *b)
+{
+    free(b->data);
+    memset(b, 0, sizeof *b);
+}
+
+tpb_section *tpb_add(tpb_pack *p, uint32_t tag, uint32_t encoding)
+{
+    tpb_section *s;
+
+    if (p->section_count >= TPB_MAX_SECTIONS)
+        tpb_die("too many sections");
+    s = &p->sections[p->section_count++];
+    memset(s, 0, sizeof *s);
+    s->tag = tag;
+    s->encoding = encoding;
+    return s;
+}
+
+tpb_section *tpb_find(tpb_pack *p, uint32_t tag)
+{
+    uint32_t i;
+
+    for (i = 0; i < p->section_count; ++i) {
+        if (p->sections[i].tag == tag)
+            return &p->sections[i];
+    }
+    return NULL;
+}
+
+void tpb_remove(tpb_pack *p, uint32_t tag)
+{
+    uint32_t i;
+
+    for (i = 0; i < p->section_count; ++i) {
+        if (p->sections[i].tag == tag) {
+            tpb_buf_free(&p->sections[i].payload);
+            memmove(&p->sections[i], &p->sections[i + 1],
+                    (p->section_count - i - 1) * sizeof p->sections[0]);
+            --p->section_count;
+            return;
+        }
+    }
+    tpb_die("tpb_remove: no such section");
+}
+
+void tpb_pack_copy(tpb_pack *dst, const tpb_pack *src)
+{
+    uint32_t i;
+
+    *dst = *src;
+    for (i = 0; i < src->section_count; ++i) {
+        memset(&dst->sections[i].payload, 0, sizeof(tpb_buf));
+        tpb_buf_put(&dst->sections[i].payload, src->sections[i].payload.data,
+                    src->sections[i].payload.size);
+    }
+}
+
+void tpb_pack_free(tpb_pack *p)
+{
+    uint32_t i;
+
+    for (i = 0; i < p->section_count; ++i)
+        tpb_buf_free(&p->sections[i].payload);
+    p->section_count = 0;
+}
+
+void *tpb_at(tpb_pack *p, uint32_t tag, size_t offset)
+{
+    tpb_section *s = tpb_find(p, tag);
+
+    if (!s || offset >= s->payload.size)
+        tpb_die("tpb_at: no such section or offset");
+    return s->payload.data + offset;
+}
+
+skp_section_entry tpb_entry_get(const uint8_t *file, uint32_t index)
+{
+    skp_section_entry e;
+
+    memcpy(&e, file + sizeof(skp_file_header) + index * sizeof e, sizeof e);
+    return e;
+}
+
+void tpb_fix_table_checksum(uint8_t *file)
+{
+    skp_file_header h;
+    uint32_t crc;
+
+    memcpy(&h, file, sizeof h);
+    h.table_checksum = 0;
+    crc = skr_crc32(0, &h, sizeof h);
+    crc = skr_crc32(crc, file + sizeof h, (size_t)h.section_count * sizeof(skp_section_entry));
+    h.table_checksum = crc;
+    memcpy(file, &h, sizeof h);
+}
+
+void tpb_entry_set(uint8_t *file, uint32_t index, const skp_section_entry *e)
+{
+    memcpy(file + sizeof(skp_file_header) + index * sizeof *e, e, sizeof *e);
+    tpb_fix_table_checksum(file);
+}
+
+uint8_t *tpb_assemble(const tpb_pack *p, size_t *size)
+{
+    tpb_buf file = {0};
+    skp_file_header h;
+    skp_section_entry entries[TPB_MAX_SECTIONS];
+    uint8_t *out;
+    uint32_t i;
+
+    memset(&h, 0, sizeof h);
+    memset(entries, 0, sizeof entries);
+    tpb_buf_zeros(&file, sizeof h + p->section_count * sizeof(skp_section_entry));
+    tpb_buf_align(&file);
+    for (i = 0; i < p->section_count; ++i) {
+        const tpb_section *s = &p->sections[i];
+        skp_section_entry *e = &entries[i];
+
+        e->tag = s->tag;
+        e->encoding = s->encoding;
+        e->offset = file.size;
+        e->raw_size = s->payload.size;
+        e->item_count = s->item_count;
+        e->aux_count = s->aux_count;
+        if (s->encoding == SKP_ENCODING_ZSTD) {
+            const size_t bound = ZSTD_compressBound(s->payload.size);
+            void *z = malloc(bound);
+            size_t n;
+
+            if (!z)
+                tpb_die("out of memory");
+            n = ZSTD_compress(z, bound, s->payload.data, s->payload.size, 3);
+            if (ZSTD_isError(n))
+                tpb_die("ZSTD_compress failed");
+            tpb_buf_put(&file, z, n);
+            e->stored_size = n;
+            free(z);
+        } else {
+            tpb_buf_put(&file, s->payload.data, s->payload.size);
+            e->stored_size = s->payload.size;
+        }
+        e->checksum = skr_crc32(0, file.data + e->offset, (size_t)e->stored_size);
+        tpb_buf_align(&file);
+    }
+    memcpy(h.magic, SKP_MAGIC, SKP_MAGIC_SIZE);
+    h.version_major = p->version_major;
+    h.version_minor = p->version_minor;
+    h.section_count = p->section_count;
+    h.file_size = file.size;
+    memcpy(file.data, &h, sizeof h);
+    memcpy(file.data + sizeof h, entries, p->section_count * sizeof entries[0]);
+    tpb_fix_table_checksum(file.data);
+
+    /* Exactly sized, so AddressSanitizer sees any read past the end. */
+    out = (uint8_t *)malloc(file.size ? file.size : 1);
+    if (!out)
+        tpb_die("out of memory");
+    memcpy(out, file.data, file.size);
+    *size = file.size;
+    tpb_buf_free(&file);
+    return out;
+}
+
+/* ---- the sample character ---------------------------------------------- */
+
+#define TPB_S45 0.70710678118654752f
+
+const char *const tpb_joint_names[TPB_JOINT_COUNT] = {"root", "spine", "head"};
+const int32_t tpb_joint_parents[TPB_JOINT_COUNT] = {-1, 0, 1};
+const float tpb_joint_t[TPB_JOINT_COUNT][3] = {{0, 0, 0}, {0, 1, 0}, {0, 0.5f, 0}};
+const float tpb_joint_r[TPB_JOINT_COUNT][4] = {
+    {0, 0, 0, 1}, {0, 0, TPB_S45, TPB_S45}, {0, 0, 0, 1}};
+const float tpb_joint_s[TPB_JOINT_COUNT][3] = {{1, 1, 1}, {1, 1, 1}, {1, 1, 1}};
+
+const char *const tpb_mesh_name = "body";
+const float tpb_positions[TPB_VERTEX_COUNT][3] = {{0, 0, 0}, {1, 0, 0}, {1, 2, 0}, {0, 2, 0}};
+const float tpb_normals[TPB_VERTEX_COUNT][3] = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+const float tpb_uvs[TPB_VERTEX_COUNT][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+const uint16_t tpb_joints[TPB_VERTEX_COUNT][4] = {
+    {0, 1, 0, 0}, {1, 0, 0, 0}, {2, 1, 0, 0}, {2, 0, 0, 0}};
+const float tpb_weights[TPB_VERTEX_COUNT][4] = {
+    {0.5f, 0.5f, 0, 0}, {1, 0, 0, 0}, {0.75f, 0.25f, 0, 0}, {1, 0, 0, 0}};
+const uint32_t tpb_indices[TPB_INDEX_COUNT] = {0, 1, 2, 0, 2, 3};
+
+const char *const tpb_material_name = "skin";
+const float tpb_diffuse[4] = {0.8f, 0.6f, 0.4f, 1.0f};
+const char *const tpb_texture_name = "textures/skin.png";
+const uint8_t tpb_texture_bytes[TPB_TEXTURE_BYTES] = {
+    0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n', 1,  2,  3,  4,  5,  6,  7,  8,  9,  10, 11,
+    12,   13,  14,  15,  16,   17,   18,   19,   20, 21, 22, 23, 24, 25, 26, 27, 28, 29};
+
+const float tpb_walk_root_t[TPB_WALK_FRAMES][3] = {
+    {0, 0, 0}, {0.5f, 0.1f, 0}, {1.0f, 0.4f, 0}, {1.5f, 0.9f, 0}, {2.0f, 1.6f, 0}};
+/* sin and cos of 0, 15, 30, 45, 60 degrees (half angles). */
+const float tpb_walk_spine_r[TPB_WALK_FRAMES][4] = {
+    {0, 0, 0, 1},
+    {0, 0, 0.25881904510252076f, 0.96592582628906831f},
+    {0, 0, -0.5f, -0.86602540378443865f},
+    {0, 0, TPB_S45, TPB_S45},
+    {0, 0, 0.86602540378443865f, 0.5f}};
+const float tpb_walk_spine_s[3] = {1.5f, 1.5f, 1.5f};
+const float tpb_walk_head_r[4] = {0.38268343236508977f, 0, 0, 0.92387953251128676f};
+const float tpb_idle_head_t[3] = {0, 0.6f, 0};
+
+/* A payload under construction: header and room for the records, then
+ * blobs appended at 16-aligned offsets. */
+typedef struct tpb_payload {
+    tpb_buf *b;
+    uint32_t count, record_size, aux_count, aux_record_size;
+} tpb_payload;
+
+static void tpb_payload_begin(tpb_payload *w, tpb_section *s, uint32_t count, uint32_t record_size,
+                              uint32_t aux_count, uint32_t aux_record_size)
+{
+    skp_payload_header ph;
+
+    w->b = &s->payload;
+    w->count = count;
+    w->record_size = record_size;
+    w->aux_count = aux_count;
+    w->aux_record_size = aux_record_size;
+    s->item_count = count;
+    s->aux_count = aux_count;
+    ph.count = count;
+    ph.record_size = record_size;
+    ph.aux_count = aux_count;
+    ph.aux_record_size = aux_record_size;
+    tpb_buf_put(w->b, &ph, sizeof ph);
+    tpb_buf_zeros(w->b, (size_t)count * record_size + (size_t)aux_count * aux_record_size);
+    tpb_buf_align(w->b);
+}
+
+static uint32_t tpb_blob(tpb_payload *w, const void *data, size_t size)
+{
+    const size_t at = tpb_buf_align(w->b);
+
+    tpb_buf_put(w->b, data, size);
+    tpb_buf_align(w->b);
+    return (uint32_t)at;
+}
+
+/* Writes a record and fills the bytes past the known struct with a pattern
+ * that a reader must ignore. */
+static void tpb_put_at(tpb_payload *w, size_t at, const void *rec, size_t rec_size, size_t stride)
+{
+    memcpy(w->b->data + at, rec, rec_size);
+    memset(w->b->data + at + rec_size, 0xAB, stride - rec_size);
+}
+
+static void tpb_record(tpb_payload *w, uint32_t i, const void *rec, size_t rec_size)
+{
+    tpb_put_at(w, 16 + (size_t)i * w->record_size, rec, rec_size, w->record_size);
+}
+
+static void tpb_aux_record(tpb_payload *w, uint32_t i, const void *rec, size_t rec_size)
+{
+    tpb_put_at(w, 16 + (size_t)w->count * w->record_size + (size_t)i * w->aux_record_size, rec,
+               rec_size, w->aux_record_size);
+}
+
+static uint32_t tpb_string(tpb_buf *strs, const char *s)
+{
+    const uint32_t at = (uint32_t)strs->size;
+
+    tpb_buf_put(strs, s, strlen(s) + 1);
+    return at;
+}
+
+void tpb_make_sample(tpb_pack *p, const tpb_options *opt)
+{
+    const uint32_t enc = opt && opt->encoding ? opt->encoding : SKP_ENCODING_RAW;
+    const uint32_t extra = opt ? opt->extra_record_bytes : 0;
+    tpb_section *strs_sec, *s;
+    tpb_buf *strs;
+    tpb_payload w;
+    uint32_t i;
+    float model[TPB_JOINT_COUNT][16];
+
+    memset(p, 0, sizeof *p);
+    p->version_major = SKP_VERSION_MAJOR;
+    p->version_minor = SKP_VERSION_MINOR;
+
+    strs_sec = tpb_add(p, SKP_TAG_STRINGS, enc);
+    strs = &strs_sec->payload;
+    tpb_buf_zeros(strs, 1);
+
+    {
+        skp_meta m[2];
+        s = tpb_add(p, SKP_TAG_META, enc);
+        tpb_payload_begin(&w, s, 2, sizeof(skp_meta) + extra, 0, 0);
+        m[0].key = tpb_string(strs, "converter");
+        m[0].value = tpb_string(strs, "test_pack_builder");
+        m[1].key = tpb_string(strs, "source");
+        m[1].value = tpb_string(strs, "builder.x");
+        tpb_record(&w, 0, &m[0], sizeof m[0]);
+        tpb_record(&w, 1, &m[1], sizeof m[1]);
+    }
+
+    s = tpb_add(p, SKP_TAG_SKELETON, enc);
+    tpb_payload_begin(&w, s, TPB_JOINT_COUNT, sizeof(skp_joint) + extra, 0, 0);
+    for (i = 0; i < TPB_JOINT_COUNT; ++i) {
+        skp_joint j;
+        float local[16];
+
+        memset(&j, 0, sizeof j);
+        j.name = tpb_string(strs, tpb_joint_names[i]);
+        j.parent = tpb_joint_parents[i];
+        memcpy(j.translation, tpb_joint_t[i], sizeof j.translation);
+        memcpy(j.rotation, tpb_joint_r[i], sizeof j.rotation);
+        memcpy(j.scale, tpb_joint_s[i], sizeof j.scale);
+        skr_mat4_from_trs(local, j.translation, j.rotation, j.scale);
+        if (j.parent < 0)
+            memcpy(model[i], local, sizeof local);
+        else
+            skr_mat4_mul(model[i], model[j.parent], local);
+        if (!skr_mat4_invert(j.inverse_bind, model[i]))
+            tpb_die("singular bind matrix");
+        /* The format wants the bottom row exactly 0 0 0 1. */
+        j.inverse_bind[3] = j.inverse_bind[7] = j.inverse_bind[11] = 0.0f;
+        j.inverse_bind[15] = 1.0f;
+        tpb_record(&w, i, &j, sizeof j);
+    }
+
+    {
+        skp_mesh m;
+        s = tpb_add(p, SKP_TAG_MESHES, enc);
+        tpb_payload_begin(&w, s, 1, sizeof(skp_mesh) + extra, 0, 0);
+        memset(&m, 0, sizeof m);
+        m.name = tpb_string(strs, tpb_mesh_name);
+        m.material = 0;
+        m.vertex_count = TPB_VERTEX_COUNT;
+        m.index_count = TPB_INDEX_COUNT;
+        m.flags = SKP_MESH_HAS_UVS;
+        m.positions = tpb_blob(&w, tpb_positions, sizeof tpb_positions);
+        m.normals = tpb_blob(&w, tpb_normals, sizeof tpb_normals);
+        m.uvs = tpb_blob(&w, tpb_uvs, sizeof tpb_uvs);
+        m.joints = tpb_blob(&w, tpb_joints, sizeof tpb_joints);
+        m.weights = tpb_blob(&w, tpb_weights, sizeof tpb_weights);
+        m.indices = tpb_blob(&w, tpb_indices, sizeof tpb_indices);
+        m.bounds_min[0] = 0;
+        m.bounds_min[1] = 0;
+        m.bounds_min[2] = 0;
+        m.bounds_max[0] = 1;
+        m.bounds_max[1] = 2;
+        m.bounds_max[2] = 0;
+        tpb_record(&w, 0, &m, sizeof m);
+    }
+
+    {
+        skp_material m;
+        s = tpb_add(p, SKP_TAG_MATERIALS, enc);
+        tpb_payload_begin(&w, s, 1, sizeof(skp_material) + extra, 0, 0);
+        memset(&m, 0, sizeof m);
+        m.name = tpb_string(strs, tpb_material_name);
+        m.texture = 0;
+        memcpy(m.diffuse, tpb_diffuse, sizeof m.diffuse);
+        tpb_record(&w, 0, &m, sizeof m);
+    }
+
+    {
+        skp_texture t;
+        s = tpb_add(p, SKP_TAG_TEXTURES, enc);
+        tpb_payload_begin(&w, s, 1, sizeof(skp_texture) + extra, 0, 0);
+        memset(&t, 0, sizeof t);
+        t.name = tpb_string(strs, tpb_texture_name);
+        t.format = SKP_IMAGE_PNG;
+        t.width = 2;
+        t.height = 2;
+        t.channels = 4;
+        t.size = TPB_TEXTURE_BYTES;
+        t.data = tpb_blob(&w, tpb_texture_bytes, sizeof tpb_texture_bytes);
+        tpb_record(&w, 0, &t, sizeof t);
+    }
+
+    {
+        skp_clip c[2];
+        skp_track t[TPB_WALK_TRACKS + 1];
+        s = tpb_add(p, SKP_TAG_CLIPS, enc);
+        tpb_payload_begin(&w, s, 2, sizeof(skp_clip) + extra, TPB_WALK_TRACKS + 1,
+                          sizeof(skp_track) + extra);
+        memset(c, 0, sizeof c);
+        memset(t, 0, sizeof t);
+        c[0].name = tpb_string(strs, "walk");
+        c[0].duration = 1.0f;
+        c[0].sample_rate = 4.0f;
+        c[0].frame_count = TPB_WALK_FRAMES;
+        c[0].first_track = 0;
+        c[0].track_count = TPB_WALK_TRACKS;
+        c[0].root_joint = 0;
+        c[0].flags = SKP_CLIP_LOOP;
+        c[1].name = tpb_string(strs, "idle");
+        c[1].duration = 0.0f;
+        c[1].sample_rate = 30.0f;
+        c[1].frame_count = 1;
+        c[1].first_track = TPB_WALK_TRACKS;
+        c[1].track_count = 1;
+        c[1].root_joint = SKP_NONE;
+        t[0].joint = 0;
+        t[0].kind = SKP_TRACK_TRANSLATION;
+        t[0].encoding = SKP_TRACK_UNIFORM;
+        t[0].data = tpb_blob(&w, tpb_walk_root_t, sizeof tpb_walk_root_t);
+        t[1].joint = 1;
+        t[1].kind = SKP_TRACK_ROTATION;
+        t[1].encoding = SKP_TRACK_UNIFORM;
+        t[1].data = tpb_blob(&w, tpb_walk_spine_r, sizeof tpb_walk_spine_r);
+        t[2].joint = 1;
+        t[2].kind = SKP_TRACK_SCALE;
+        t[2].encoding = SKP_TRACK_CONSTANT;
+        t[2].data = tpb_blob(&w, tpb_walk_spine_s, sizeof tpb_walk_spine_s);
+        t[3].joint = 2;
+        t[3].kind = SKP_TRACK_ROTATION;
+        t[3].encoding = SKP_TRACK_CONSTANT;
+        t[3].data = tpb_blob(&w, tpb_walk_head_r, sizeof tpb_walk_head_r);
+        t[4].joint = 2;
+        t[4].kind = SKP_TRACK_TRANSLATION;
+        t[4].encoding = SKP_TRACK_CONSTANT;
+        t[4].data = tpb_blob(&w, tpb_idle_head_t, sizeof tpb_idle_head_t);
+        tpb_record(&w, 0, &c[0], sizeof c[0]);
+        tpb_record(&w, 1, &c[1], sizeof c[1]);
+        for (i = 0; i < TPB_WALK_TRACKS + 1; ++i)
+            tpb_aux_record(&w, i, &t[i], sizeof t[i]);
+    }
+    (void)strs_sec;
+}

@@ -1,0 +1,116 @@
+/*
+ * test_pack_builder.h - a small, test-only pack writer.
+ *
+ * Tests build packs in memory, break them in precise ways and feed them to
+ * the reader. Payloads are kept raw in the builder; tpb_assemble() lays the
+ * file out, compresses zstd sections and fills in every checksum, so a test
+ * that edits a payload gets a file whose checksums still pass and that only
+ * the semantic checks can reject. tpb_entry_set() rewrites a table entry of
+ * an assembled file and recomputes the table checksum.
+ *
+ * This is deliberately independent of the converter's writer: the reader
+ * is tested against the spec, not against another implementation of it.
+ */
+#ifndef TEST_PACK_BUILDER_H
+#define TEST_PACK_BUILDER_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "skr.h"
+
+typedef struct tpb_buf {
+    uint8_t *data;
+    size_t size, cap;
+} tpb_buf;
+
+void tpb_buf_put(tpb_buf *b, const void *data, size_t size);
+void tpb_buf_zeros(tpb_buf *b, size_t size);
+/* Zero-pads to a multiple of 16 and returns the new size. */
+size_t tpb_buf_align(tpb_buf *b);
+void tpb_buf_free(tpb_buf *b);
+
+#define TPB_MAX_SECTIONS 16
+
+typedef struct tpb_section {
+    uint32_t tag;
+    uint32_t encoding;   /* SKP_ENCODING_RAW or _ZSTD (others stored raw) */
+    uint32_t item_count; /* written to the table as is */
+    uint32_t aux_count;
+    tpb_buf payload; /* decoded bytes */
+} tpb_section;
+
+typedef struct tpb_pack {
+    uint16_t version_major, version_minor;
+    uint32_t section_count;
+    tpb_section sections[TPB_MAX_SECTIONS];
+} tpb_pack;
+
+tpb_section *tpb_add(tpb_pack *p, uint32_t tag, uint32_t encoding);
+tpb_section *tpb_find(tpb_pack *p, uint32_t tag);
+void tpb_remove(tpb_pack *p, uint32_t tag);
+/* Deep copy; free both with tpb_pack_free(). */
+void tpb_pack_copy(tpb_pack *dst, const tpb_pack *src);
+void tpb_pack_free(tpb_pack *p);
+/* Pointer to byte offset of the section's raw payload (aborts if absent
+ * or out of range, so a broken test cannot pass by accident). */
+void *tpb_at(tpb_pack *p, uint32_t tag, size_t offset);
+
+/* The whole file in one malloc of exactly *size bytes. */
+uint8_t *tpb_assemble(const tpb_pack *p, size_t *size);
+
+/* Section table editing on an assembled file. */
+skp_section_entry tpb_entry_get(const uint8_t *file, uint32_t index);
+void tpb_entry_set(uint8_t *file, uint32_t index, const skp_section_entry *e);
+void tpb_fix_table_checksum(uint8_t *file);
+
+/* ---- the sample character ----------------------------------------------
+ * Three joints root <- spine <- head, one quad mesh, one material, one
+ * texture blob, two clips ("walk": looping, 5 samples at 4 Hz, uniform and
+ * constant tracks; "idle": one sample, no loop) and two meta pairs. */
+
+typedef struct tpb_options {
+    uint32_t encoding;           /* 0: RAW */
+    uint32_t extra_record_bytes; /* appended to every record, as a newer minor might */
+} tpb_options;
+
+void tpb_make_sample(tpb_pack *p, const tpb_options *opt);
+
+#define TPB_JOINT_COUNT 3
+#define TPB_VERTEX_COUNT 4
+#define TPB_INDEX_COUNT 6
+#define TPB_TEXTURE_BYTES 37
+#define TPB_WALK_FRAMES 5
+#define TPB_WALK_TRACKS 4
+
+extern const char *const tpb_joint_names[TPB_JOINT_COUNT];
+extern const int32_t tpb_joint_parents[TPB_JOINT_COUNT];
+extern const float tpb_joint_t[TPB_JOINT_COUNT][3];
+extern const float tpb_joint_r[TPB_JOINT_COUNT][4];
+extern const float tpb_joint_s[TPB_JOINT_COUNT][3];
+
+extern const char *const tpb_mesh_name;
+extern const float tpb_positions[TPB_VERTEX_COUNT][3];
+extern const float tpb_normals[TPB_VERTEX_COUNT][3];
+extern const float tpb_uvs[TPB_VERTEX_COUNT][2];
+extern const uint16_t tpb_joints[TPB_VERTEX_COUNT][4];
+extern const float tpb_weights[TPB_VERTEX_COUNT][4];
+extern const uint32_t tpb_indices[TPB_INDEX_COUNT];
+
+extern const char *const tpb_material_name;
+extern const float tpb_diffuse[4];
+extern const char *const tpb_texture_name;
+extern const uint8_t tpb_texture_bytes[TPB_TEXTURE_BYTES];
+
+/* walk: tracks (0,T,uniform) (1,R,uniform) (1,S,constant) (2,R,constant).
+ * Spine rotations turn about Z by 0, 30, 60, 90, 120 degrees; sample 2 is
+ * stored negated, so only shortest-arc interpolation gets 45 degrees
+ * halfway between samples 1 and 2. */
+extern const float tpb_walk_root_t[TPB_WALK_FRAMES][3];
+extern const float tpb_walk_spine_r[TPB_WALK_FRAMES][4];
+extern const float tpb_walk_spine_s[3];
+extern const float tpb_walk_head_r[4];
+/* idle: one track (2,T,constant). */
+extern const float tpb_idle_head_t[3];
+
+#endif /* TEST_PACK_BUILDER_H */

@@ -1,0 +1,279 @@
+/*
+ * test_player_common.h - helpers for the player tests: run the player (and
+ * skelconv to bake packs), load its PNGs, compare images, and check that
+ * rendered colours come from a pack's textures. Header-only (static
+ * functions) like test_spawn.h, which it builds on.
+ */
+#ifndef TEST_PLAYER_COMMON_H
+#define TEST_PLAYER_COMMON_H
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <stb/stb_image.h>
+
+#include "skr.h"
+#include "test_spawn.h"
+
+static int tp_failures = 0;
+
+#define TP_CHECK(cond, ...)                 \
+    do {                                    \
+        if (cond) {                         \
+            printf("ok: ");                 \
+        } else {                            \
+            printf("FAIL: ");               \
+            ++tp_failures;                  \
+        }                                   \
+        printf(__VA_ARGS__);                \
+        printf("\n");                       \
+        fflush(stdout);                     \
+    } while (0)
+
+typedef struct tp_image {
+    int w, h;
+    unsigned char *rgb; /* NULL when loading failed */
+} tp_image;
+
+static inline tp_image tp_load(const char *path)
+{
+    tp_image im = {0, 0, NULL};
+    int n = 0;
+    im.rgb = stbi_load(path, &im.w, &im.h, &n, 3);
+    return im;
+}
+
+static inline void tp_free(tp_image *im)
+{
+    stbi_image_free(im->rgb);
+    im->rgb = NULL;
+}
+
+static inline int tp_pixel_diff(const tp_image *a, const tp_image *b, size_t i)
+{
+    int d = 0;
+    for (int c = 0; c < 3; ++c) {
+        const int e = abs((int)a->rgb[3 * i + c] - (int)b->rgb[3 * i + c]);
+        if (e > d)
+            d = e;
+    }
+    return d;
+}
+
+/* Mask (1 byte per pixel) of pixels whose largest channel difference is
+ * above threshold; returns the count. Images must have the same size. */
+static inline size_t tp_diff_mask(const tp_image *a, const tp_image *b, int threshold,
+                                  unsigned char *mask)
+{
+    size_t count = 0;
+    const size_t n = (size_t)a->w * a->h;
+    for (size_t i = 0; i < n; ++i) {
+        const int on = tp_pixel_diff(a, b, i) > threshold;
+        if (mask)
+            mask[i] = (unsigned char)on;
+        count += (size_t)on;
+    }
+    return count;
+}
+
+static inline int tp_same_size(const tp_image *a, const tp_image *b)
+{
+    return a->rgb && b->rgb && a->w == b->w && a->h == b->h;
+}
+
+/* ---- running programs ----------------------------------------------------- */
+
+typedef struct tp_context {
+    const char *player;
+    const char *skelconv; /* NULL when the converter is not built */
+    const char *work;     /* scratch directory for packs and images */
+} tp_context;
+
+/* Run a NULL-terminated argument list; with loud, a non-zero exit prints
+ * the command and its stderr so a failure explains itself. */
+static inline spawn_result tp_run_ex(const char *const *args, int loud)
+{
+    char *argv[64];
+    size_t n = 0;
+    for (; args[n] && n + 1 < 64; ++n)
+        argv[n] = (char *)(uintptr_t)args[n];
+    argv[n] = NULL;
+    spawn_result r = spawn_run(argv);
+    if (loud && r.status != 0) {
+        printf("  command:");
+        for (size_t i = 0; i < n; ++i)
+            printf(" %s", args[i]);
+        printf("\n  exit %d, stderr: %s\n", r.status, r.err);
+    }
+    return r;
+}
+
+static inline spawn_result tp_run(const char *const *args)
+{
+    return tp_run_ex(args, 1);
+}
+
+/* mkdir -p */
+static inline void tp_mkdirs(const char *path)
+{
+    char buf[4096];
+    snprintf(buf, sizeof(buf), "%s", path);
+    for (char *p = buf + 1; *p; ++p)
+        if (*p == '/') {
+            *p = '\0';
+            mkdir(buf, 0755);
+            *p = '/';
+        }
+    mkdir(buf, 0755);
+}
+
+/* The player on pack with "--screenshot out" and the extra args (a
+ * NULL-terminated list, may be NULL). Returns the exit status; *result keeps
+ * the streams when given (free it), else they are freed. */
+static inline int tp_shot(const tp_context *ctx, const char *pack, const char *out,
+                          const char *const *extra, spawn_result *result)
+{
+    const char *args[64] = {ctx->player, pack, "--screenshot", out};
+    size_t n = 4;
+    for (size_t i = 0; extra && extra[i] && n + 1 < 64; ++i)
+        args[n++] = extra[i];
+    args[n] = NULL;
+    spawn_result r = tp_run(args);
+    const int status = r.status;
+    if (result)
+        *result = r;
+    else
+        spawn_result_free(&r);
+    return status;
+}
+
+/* Bake source into pack with skelconv; 0 on success. */
+static inline int tp_bake(const tp_context *ctx, const char *source, const char *pack)
+{
+    const char *args[] = {ctx->skelconv, source, "-o", pack, "-q", NULL};
+    spawn_result r = tp_run(args);
+    const int status = r.status;
+    spawn_result_free(&r);
+    return status;
+}
+
+static inline char *tp_path(const char *dir, const char *name)
+{
+    const size_t n = strlen(dir) + strlen(name) + 2;
+    char *p = malloc(n);
+    if (!p) {
+        fprintf(stderr, "out of memory\n");
+        exit(1);
+    }
+    snprintf(p, n, "%s/%s", dir, name);
+    return p;
+}
+
+/* ---- texture colours ------------------------------------------------------ */
+
+/* Chromaticity bins: (r, g) / (r + g + b) quantised to TP_BINS steps. Light
+ * intensity scales r, g, b alike, so a lit texel keeps its bin. */
+#define TP_BINS 48
+
+static inline int tp_chroma_bin(const unsigned char *p, int *out)
+{
+    const int sum = p[0] + p[1] + p[2];
+    if (sum < 60)
+        return 0; /* too dark for a stable ratio */
+    const int r = p[0] * TP_BINS / sum, g = p[1] * TP_BINS / sum;
+    *out = r * (TP_BINS + 1) + g;
+    return 1;
+}
+
+typedef struct tp_palette {
+    unsigned char used[(TP_BINS + 1) * (TP_BINS + 1)];
+    size_t texels;
+} tp_palette;
+
+/* Mark every bin the pack's decodable textures use, and its neighbours
+ * (filtering mixes adjacent texels; quantisation splits close colours). */
+static inline void tp_palette_add_textures(tp_palette *pal, const skr_pack *pack)
+{
+    for (uint32_t t = 0; t < pack->texture_count; ++t) {
+        int w = 0, h = 0, n = 0;
+        unsigned char *px = stbi_load_from_memory(pack->textures[t].data,
+                                                  (int)pack->textures[t].size, &w, &h, &n, 3);
+        if (!px)
+            continue;
+        for (size_t i = 0; i < (size_t)w * h; ++i) {
+            int bin;
+            if (!tp_chroma_bin(px + 3 * i, &bin))
+                continue;
+            const int r = bin / (TP_BINS + 1), g = bin % (TP_BINS + 1);
+            for (int dr = -1; dr <= 1; ++dr)
+                for (int dg = -1; dg <= 1; ++dg) {
+                    const int rr = r + dr, gg = g + dg;
+                    if (rr >= 0 && gg >= 0 && rr <= TP_BINS && gg <= TP_BINS)
+                        pal->used[rr * (TP_BINS + 1) + gg] = 1;
+                }
+            ++pal->texels;
+        }
+        stbi_image_free(px);
+    }
+}
+
+/* Share of masked pixels (bright enough to judge) whose colour lies in the
+ * palette; *judged receives how many were judged and *distinct how many
+ * different bins they span. */
+static inline double tp_palette_share(const tp_palette *pal, const tp_image *im,
+                                      const unsigned char *mask, size_t *judged,
+                                      size_t *distinct)
+{
+    static unsigned char seen[(TP_BINS + 1) * (TP_BINS + 1)];
+    memset(seen, 0, sizeof(seen));
+    size_t in = 0, all = 0, kinds = 0;
+    for (size_t i = 0; i < (size_t)im->w * im->h; ++i) {
+        int bin;
+        if (!mask[i] || !tp_chroma_bin(im->rgb + 3 * i, &bin))
+            continue;
+        ++all;
+        in += pal->used[bin];
+        if (!seen[bin]) {
+            seen[bin] = 1;
+            ++kinds;
+        }
+    }
+    *judged = all;
+    *distinct = kinds;
+    return all ? (double)in / (double)all : 0.0;
+}
+
+/* The mask eroded by one pixel, so that edge pixels (antialiasing mixes
+ * them with the floor) are left out of colour checks. */
+static inline void tp_erode(const unsigned char *mask, unsigned char *out, int w, int h)
+{
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            int all = 1;
+            for (int dy = -1; dy <= 1 && all; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const int xx = x + dx, yy = y + dy;
+                    if (xx < 0 || yy < 0 || xx >= w || yy >= h || !mask[yy * w + xx]) {
+                        all = 0;
+                        break;
+                    }
+                }
+            out[y * w + x] = (unsigned char)all;
+        }
+}
+
+/* Skip unless the tests can reach an X display. */
+static inline void tp_require_display(void)
+{
+    const char *d = getenv("DISPLAY");
+    if (!d || !*d) {
+        printf("SKIP: no X display (install xvfb so ctest runs this under xvfb-run)\n");
+        exit(77);
+    }
+}
+
+#endif /* TEST_PLAYER_COMMON_H */

@@ -1,0 +1,580 @@
+/* test_skin.c - skr_palette_job and skr_skin_job against a plain reference:
+ * a full 4x4 blend per vertex and an explicit inverse-transpose, in double. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "skr_pose.h"
+
+static int failures;
+
+#define CHECK(cond, ...)                                   \
+    do {                                                   \
+        if (!(cond)) {                                     \
+            printf("FAIL %s:%d: ", __FILE__, __LINE__);   \
+            printf(__VA_ARGS__);                           \
+            printf("\n");                                  \
+            ++failures;                                    \
+        }                                                  \
+    } while (0)
+
+static uint32_t rng_state = 0x12345678u;
+
+static float frand(float lo, float hi)
+{
+    rng_state ^= rng_state << 13;
+    rng_state ^= rng_state >> 17;
+    rng_state ^= rng_state << 5;
+    return lo + (hi - lo) * (float)(rng_state >> 8) / 16777216.0f;
+}
+
+/* ---- reference ---------------------------------------------------------- */
+
+/* 4x4 inverse by cofactor expansion, column-major, double. Returns 0 when
+ * singular. */
+static int ref_invert(double out[16], const double m[16])
+{
+    double inv[16];
+    inv[0] = m[5] * m[10] * m[15] - m[5] * m[11] * m[14] - m[9] * m[6] * m[15] +
+             m[9] * m[7] * m[14] + m[13] * m[6] * m[11] - m[13] * m[7] * m[10];
+    inv[4] = -m[4] * m[10] * m[15] + m[4] * m[11] * m[14] + m[8] * m[6] * m[15] -
+             m[8] * m[7] * m[14] - m[12] * m[6] * m[11] + m[12] * m[7] * m[10];
+    inv[8] = m[4] * m[9] * m[15] - m[4] * m[11] * m[13] - m[8] * m[5] * m[15] +
+             m[8] * m[7] * m[13] + m[12] * m[5] * m[11] - m[12] * m[7] * m[9];
+    inv[12] = -m[4] * m[9] * m[14] + m[4] * m[10] * m[13] + m[8] * m[5] * m[14] -
+              m[8] * m[6] * m[13] - m[12] * m[5] * m[10] + m[12] * m[6] * m[9];
+    inv[1] = -m[1] * m[10] * m[15] + m[1] * m[11] * m[14] + m[9] * m[2] * m[15] -
+             m[9] * m[3] * m[14] - m[13] * m[2] * m[11] + m[13] * m[3] * m[10];
+    inv[5] = m[0] * m[10] * m[15] - m[0] * m[11] * m[14] - m[8] * m[2] * m[15] +
+             m[8] * m[3] * m[14] + m[12] * m[2] * m[11] - m[12] * m[3] * m[10];
+    inv[9] = -m[0] * m[9] * m[15] + m[0] * m[11] * m[13] + m[8] * m[1] * m[15] -
+             m[8] * m[3] * m[13] - m[12] * m[1] * m[11] + m[12] * m[3] * m[9];
+    inv[13] = m[0] * m[9] * m[14] - m[0] * m[10] * m[13] - m[8] * m[1] * m[14] +
+              m[8] * m[2] * m[13] + m[12] * m[1] * m[10] - m[12] * m[2] * m[9];
+    inv[2] = m[1] * m[6] * m[15] - m[1] * m[7] * m[14] - m[5] * m[2] * m[15] +
+             m[5] * m[3] * m[14] + m[13] * m[2] * m[7] - m[13] * m[3] * m[6];
+    inv[6] = -m[0] * m[6] * m[15] + m[0] * m[7] * m[14] + m[4] * m[2] * m[15] -
+             m[4] * m[3] * m[14] - m[12] * m[2] * m[7] + m[12] * m[3] * m[6];
+    inv[10] = m[0] * m[5] * m[15] - m[0] * m[7] * m[13] - m[4] * m[1] * m[15] +
+              m[4] * m[3] * m[13] + m[12] * m[1] * m[7] - m[12] * m[3] * m[5];
+    inv[14] = -m[0] * m[5] * m[14] + m[0] * m[6] * m[13] + m[4] * m[1] * m[14] -
+              m[4] * m[2] * m[13] - m[12] * m[1] * m[6] + m[12] * m[2] * m[5];
+    inv[3] = -m[1] * m[6] * m[11] + m[1] * m[7] * m[10] + m[5] * m[2] * m[11] -
+             m[5] * m[3] * m[10] - m[9] * m[2] * m[7] + m[9] * m[3] * m[6];
+    inv[7] = m[0] * m[6] * m[11] - m[0] * m[7] * m[10] - m[4] * m[2] * m[11] +
+             m[4] * m[3] * m[10] + m[8] * m[2] * m[7] - m[8] * m[3] * m[6];
+    inv[11] = -m[0] * m[5] * m[11] + m[0] * m[7] * m[9] + m[4] * m[1] * m[11] -
+              m[4] * m[3] * m[9] - m[8] * m[1] * m[7] + m[8] * m[3] * m[5];
+    inv[15] = m[0] * m[5] * m[10] - m[0] * m[6] * m[9] - m[4] * m[1] * m[10] +
+              m[4] * m[2] * m[9] + m[8] * m[1] * m[6] - m[8] * m[2] * m[5];
+    double det = m[0] * inv[0] + m[1] * inv[4] + m[2] * inv[8] + m[3] * inv[12];
+    if (fabs(det) < 1e-12)
+        return 0;
+    for (int i = 0; i < 16; ++i)
+        out[i] = inv[i] / det;
+    return 1;
+}
+
+/* Skin one vertex the obvious way. Returns 0 if the matrix is singular. */
+static int ref_skin(const float *palette, const uint16_t j[4], const float w[4],
+                    const float p[3], const float n[3], double op[3], double on[3])
+{
+    double m[16] = {0};
+    for (int k = 0; k < 4; ++k)
+        for (int e = 0; e < 16; ++e)
+            m[e] += (double)w[k] * palette[16 * j[k] + e];
+    for (int r = 0; r < 3; ++r)
+        op[r] = m[r] * p[0] + m[4 + r] * p[1] + m[8 + r] * p[2] + m[12 + r];
+    double inv[16];
+    if (!ref_invert(inv, m))
+        return 0;
+    /* inverse-transpose: (inv^T)[row r][col c] = inv[row c][col r] = inv[r * 4 + c] */
+    double len = 0;
+    for (int r = 0; r < 3; ++r) {
+        on[r] = inv[r * 4 + 0] * n[0] + inv[r * 4 + 1] * n[1] + inv[r * 4 + 2] * n[2];
+        len += on[r] * on[r];
+    }
+    len = sqrt(len);
+    for (int r = 0; r < 3; ++r)
+        on[r] /= len;
+    return 1;
+}
+
+/* ---- random data -------------------------------------------------------- */
+
+#define JOINTS 8
+#define MIRRORED_FIRST 6 /* joints 6 and 7 mirror (negative x scale) */
+
+static void quat_to_mat3(double m[9], const double q[4])
+{
+    double x = q[0], y = q[1], z = q[2], w = q[3];
+    m[0] = 1 - 2 * (y * y + z * z); m[1] = 2 * (x * y + z * w); m[2] = 2 * (x * z - y * w);
+    m[3] = 2 * (x * y - z * w); m[4] = 1 - 2 * (x * x + z * z); m[5] = 2 * (y * z + x * w);
+    m[6] = 2 * (x * z + y * w); m[7] = 2 * (y * z - x * w); m[8] = 1 - 2 * (x * x + y * y);
+}
+
+/* Rotations within about 50 degrees of each other (neighbouring bones), so
+ * blended matrices stay well conditioned; non-uniform scale; translation. */
+static void make_palette(float palette[16 * JOINTS])
+{
+    for (int j = 0; j < JOINTS; ++j) {
+        double axis[3] = {frand(-1, 1), frand(-1, 1), frand(-1, 1)};
+        double al = sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]) + 1e-9;
+        double angle = frand(-0.45f, 0.45f);
+        double q[4] = {axis[0] / al * sin(angle), axis[1] / al * sin(angle),
+                       axis[2] / al * sin(angle), cos(angle)};
+        double r[9];
+        quat_to_mat3(r, q);
+        double s[3] = {frand(0.6f, 1.6f), frand(0.6f, 1.6f), frand(0.6f, 1.6f)};
+        if (j >= MIRRORED_FIRST)
+            s[0] = -s[0];
+        float *m = palette + 16 * j;
+        for (int c = 0; c < 3; ++c) {
+            for (int row = 0; row < 3; ++row)
+                m[c * 4 + row] = (float)(r[c * 3 + row] * s[c]);
+            m[c * 4 + 3] = 0.0f;
+        }
+        m[12] = frand(-2, 2);
+        m[13] = frand(-2, 2);
+        m[14] = frand(-2, 2);
+        m[15] = 1.0f;
+    }
+}
+
+typedef struct vertex_in {
+    float p[3], n[3];
+} vertex_in;
+
+static void make_vertex(float p[3], float n[3], uint16_t j[4], float w[4])
+{
+    for (int k = 0; k < 3; ++k)
+        p[k] = frand(-3, 3);
+    double nl = 0;
+    for (int k = 0; k < 3; ++k) {
+        n[k] = frand(-1, 1);
+        nl += n[k] * n[k];
+    }
+    nl = sqrt(nl) + 1e-9;
+    for (int k = 0; k < 3; ++k)
+        n[k] = (float)(n[k] / nl);
+    int mirrored = frand(0, 1) < 0.2f;
+    float sum = 0;
+    for (int k = 0; k < 4; ++k) {
+        j[k] = mirrored ? (uint16_t)(MIRRORED_FIRST + (int)frand(0, 1.999f))
+                        : (uint16_t)frand(0, MIRRORED_FIRST - 0.001f);
+        w[k] = frand(0, 1);
+        if (k >= 2 && frand(0, 1) < 0.3f)
+            w[k] = 0.0f; /* some vertices with fewer influences */
+        sum += w[k];
+    }
+    for (int k = 0; k < 4; ++k)
+        w[k] /= sum;
+}
+
+/* ---- tests -------------------------------------------------------------- */
+
+/* Layout of one test run: byte strides of each stream, 0 for packed. */
+typedef struct layout {
+    const char *name;
+    size_t in_pos, in_nrm, joints, weights, out_pos, out_nrm;
+    int interleaved_in, interleaved_out;
+    int normals;
+} layout;
+
+/* Interleaved vertex as a renderer might hold it: the skin job must leave
+ * the other fields alone. */
+typedef struct interleaved {
+    float pos[3];
+    float nrm[3];
+    float uv[2];
+    uint16_t joints[4];
+    float weights[4];
+} interleaved;
+
+typedef struct interleaved_out {
+    float pos[3];
+    uint32_t guard0;
+    float nrm[3];
+    uint32_t guard1;
+} interleaved_out;
+
+#define GUARD 0xA5A5A5A5u
+
+static double max_pos_err, max_nrm_err;
+
+static void run_layout(const layout *lay, const float *palette, uint32_t n)
+{
+    size_t in_pos = lay->in_pos ? lay->in_pos : 12, in_nrm = lay->in_nrm ? lay->in_nrm : 12;
+    size_t js = lay->joints ? lay->joints : 8, ws = lay->weights ? lay->weights : 16;
+    size_t out_pos = lay->out_pos ? lay->out_pos : 12, out_nrm = lay->out_nrm ? lay->out_nrm : 12;
+
+    /* streams in separate buffers (or one interleaved buffer), filled with
+     * guard bytes so padding that the job must not touch can be checked */
+    unsigned char *ip, *inr, *jb, *wb, *op, *onr;
+    unsigned char *in_block = NULL, *out_block = NULL;
+    if (lay->interleaved_in) {
+        in_block = malloc(sizeof(interleaved) * n);
+        interleaved *v = (interleaved *)(void *)in_block;
+        ip = (unsigned char *)v->pos;
+        inr = (unsigned char *)v->nrm;
+        jb = (unsigned char *)v->joints;
+        wb = (unsigned char *)v->weights;
+        in_pos = in_nrm = js = ws = sizeof(interleaved);
+    } else {
+        ip = calloc(n, in_pos);
+        inr = calloc(n, in_nrm);
+        jb = calloc(n, js);
+        wb = calloc(n, ws);
+    }
+    if (lay->interleaved_out) {
+        out_block = malloc(sizeof(interleaved_out) * n);
+        memset(out_block, 0xA5, sizeof(interleaved_out) * n);
+        interleaved_out *v = (interleaved_out *)(void *)out_block;
+        op = (unsigned char *)v->pos;
+        onr = (unsigned char *)v->nrm;
+        out_pos = out_nrm = sizeof(interleaved_out);
+    } else {
+        /* exact sizes: the last element ends the buffer, so ASan sees any
+         * access past it */
+        size_t op_size = out_pos * (n - 1) + 12, on_size = out_nrm * (n - 1) + 12;
+        op = malloc(op_size);
+        onr = malloc(on_size);
+        memset(op, 0xA5, op_size);
+        memset(onr, 0xA5, on_size);
+    }
+
+    for (uint32_t i = 0; i < n; ++i) {
+        float p[3], nn[3], w[4];
+        uint16_t j[4];
+        make_vertex(p, nn, j, w);
+        memcpy(ip + i * in_pos, p, 12);
+        memcpy(inr + i * in_nrm, nn, 12);
+        memcpy(jb + i * js, j, 8);
+        memcpy(wb + i * ws, w, 16);
+    }
+    if (lay->interleaved_in)
+        for (uint32_t i = 0; i < n; ++i) {
+            interleaved *v = (interleaved *)(void *)in_block + i;
+            v->uv[0] = 0.25f;
+            v->uv[1] = 0.75f;
+        }
+
+    skr_skin_job job = {0};
+    job.vertex_count = n;
+    job.palette = palette;
+    job.palette_count = JOINTS;
+    job.joints = (const uint16_t *)(const void *)jb;
+    job.joints_stride = lay->interleaved_in ? js : lay->joints;
+    job.weights = (const float *)(const void *)wb;
+    job.weights_stride = lay->interleaved_in ? ws : lay->weights;
+    job.in_positions = (const float *)(const void *)ip;
+    job.in_positions_stride = lay->interleaved_in ? in_pos : lay->in_pos;
+    job.out_positions = (float *)(void *)op;
+    job.out_positions_stride = lay->interleaved_out ? out_pos : lay->out_pos;
+    if (lay->normals) {
+        job.in_normals = (const float *)(const void *)inr;
+        job.in_normals_stride = lay->interleaved_in ? in_nrm : lay->in_nrm;
+        job.out_normals = (float *)(void *)onr;
+        job.out_normals_stride = lay->interleaved_out ? out_nrm : lay->out_nrm;
+    }
+    skr_result r = skr_skin_job_run(&job);
+    CHECK(r == SKR_OK, "%s n=%u: run returned %d", lay->name, n, (int)r);
+
+    int bad = 0, guards_ok = 1;
+    for (uint32_t i = 0; i < n && r == SKR_OK; ++i) {
+        float p[3], nn[3], w[4];
+        uint16_t j[4];
+        memcpy(p, ip + i * in_pos, 12);
+        memcpy(nn, inr + i * in_nrm, 12);
+        memcpy(j, jb + i * js, 8);
+        memcpy(w, wb + i * ws, 16);
+        double rp[3], rn[3];
+        int ok = ref_skin(palette, j, w, p, nn, rp, rn);
+        CHECK(ok, "%s: reference matrix singular at vertex %u", lay->name, i);
+        float gp[3], gn[3];
+        memcpy(gp, op + i * out_pos, 12);
+        for (int k = 0; k < 3; ++k) {
+            double e = fabs(gp[k] - rp[k]) / (1.0 + fabs(rp[k]));
+            if (e > max_pos_err)
+                max_pos_err = e;
+            if (!(e < 1e-5) && bad++ < 5)
+                CHECK(0, "%s n=%u vertex %u position[%d] %.7g, reference %.7g", lay->name, n, i, k, gp[k], rp[k]);
+        }
+        if (lay->normals) {
+            memcpy(gn, onr + i * out_nrm, 12);
+            for (int k = 0; k < 3; ++k) {
+                double e = fabs(gn[k] - rn[k]);
+                if (e > max_nrm_err)
+                    max_nrm_err = e;
+                if (!(e < 1e-4) && bad++ < 5)
+                    CHECK(0, "%s n=%u vertex %u normal[%d] %.7g, reference %.7g", lay->name, n, i, k, gn[k], rn[k]);
+            }
+        }
+        if (lay->interleaved_out) {
+            const interleaved_out *v = (const interleaved_out *)(const void *)out_block + i;
+            if (v->guard0 != GUARD || v->guard1 != GUARD)
+                guards_ok = 0;
+            if (!lay->normals && (memcmp(v->nrm, "\xA5\xA5\xA5\xA5", 4) != 0))
+                guards_ok = 0;
+        } else if (i + 1 < n) {
+            /* padding between strided elements stays untouched */
+            for (size_t b = 12; b < out_pos; ++b)
+                if (op[i * out_pos + b] != 0xA5)
+                    guards_ok = 0;
+            for (size_t b = 12; lay->normals && b < out_nrm; ++b)
+                if (onr[i * out_nrm + b] != 0xA5)
+                    guards_ok = 0;
+        }
+        if (lay->interleaved_in) {
+            const interleaved *v = (const interleaved *)(const void *)in_block + i;
+            if (v->uv[0] != 0.25f || v->uv[1] != 0.75f)
+                guards_ok = 0;
+        }
+    }
+    CHECK(guards_ok, "%s n=%u: bytes outside the output elements were written", lay->name, n);
+
+    if (lay->interleaved_in) {
+        free(in_block);
+    } else {
+        free(ip);
+        free(inr);
+        free(jb);
+        free(wb);
+    }
+    if (lay->interleaved_out) {
+        free(out_block);
+    } else {
+        free(op);
+        free(onr);
+    }
+}
+
+static void test_random_layouts(void)
+{
+    float palette[16 * JOINTS];
+    make_palette(palette);
+    static const layout layouts[] = {
+        {"packed", 0, 0, 0, 0, 0, 0, 0, 0, 1},
+        {"packed explicit strides", 12, 12, 8, 16, 12, 12, 0, 0, 1},
+        {"positions only", 0, 0, 0, 0, 0, 0, 0, 0, 0},
+        {"padded strides", 20, 16, 12, 24, 16, 28, 0, 0, 1},
+        {"interleaved in, packed out", 0, 0, 0, 0, 0, 0, 1, 0, 1},
+        {"packed in, interleaved out", 0, 0, 0, 0, 0, 0, 0, 1, 1},
+        {"interleaved in and out", 0, 0, 0, 0, 0, 0, 1, 1, 1},
+        {"interleaved, positions only", 0, 0, 0, 0, 0, 0, 1, 1, 0},
+    };
+    /* counts around the 8-vertex batches of the vector path */
+    static const uint32_t counts[] = {1, 2, 7, 8, 9, 15, 16, 17, 33, 1000, 4099};
+    int runs = 0;
+    for (size_t l = 0; l < sizeof(layouts) / sizeof(layouts[0]); ++l)
+        for (size_t c = 0; c < sizeof(counts) / sizeof(counts[0]); ++c) {
+            run_layout(&layouts[l], palette, counts[c]);
+            ++runs;
+        }
+    printf("random skinning vs 4x4 reference with explicit inverse-transpose: %d runs "
+           "(%zu layouts x %zu vertex counts), max position error %.2g (relative), "
+           "max normal error %.2g\n",
+           runs, sizeof(layouts) / sizeof(layouts[0]), sizeof(counts) / sizeof(counts[0]),
+           max_pos_err, max_nrm_err);
+}
+
+static void test_one_joint_identity(void)
+{
+    float palette[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+    enum { N = 37 };
+    float pos[N * 3], nrm[N * 3], w[N * 4], op[N * 3], on[N * 3];
+    uint16_t j[N * 4] = {0};
+    for (int i = 0; i < N; ++i) {
+        for (int k = 0; k < 3; ++k)
+            pos[i * 3 + k] = frand(-10, 10);
+        nrm[i * 3 + 0] = 0.0f;
+        nrm[i * 3 + 1] = (i % 2) ? 1.0f : -1.0f;
+        nrm[i * 3 + 2] = 0.0f;
+        w[i * 4 + 0] = 1.0f;
+        w[i * 4 + 1] = w[i * 4 + 2] = w[i * 4 + 3] = 0.0f;
+    }
+    skr_skin_job job = {0};
+    job.vertex_count = N;
+    job.palette = palette;
+    job.palette_count = 1;
+    job.joints = j;
+    job.weights = w;
+    job.in_positions = pos;
+    job.in_normals = nrm;
+    job.out_positions = op;
+    job.out_normals = on;
+    CHECK(skr_skin_job_run(&job) == SKR_OK, "one joint identity: run failed");
+    CHECK(memcmp(op, pos, sizeof(pos)) == 0, "one joint identity: positions changed");
+    /* normals are renormalised, which may cost an ulp */
+    double err = 0;
+    for (int i = 0; i < N * 3; ++i)
+        err = fmax(err, fabs(on[i] - nrm[i]));
+    CHECK(err <= 2.5e-7, "one joint identity: normals changed by %g", err);
+    printf("one joint, identity palette: %d positions copied exactly, normals within %.2g\n", N, err);
+}
+
+static void test_degenerate_normal(void)
+{
+    /* scale 0 on every axis: position collapses to the translation, the
+     * normal has no direction and must come out as zero, not NaN */
+    float palette[16] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 2, 3, 1};
+    enum { N = 12 };
+    float pos[N * 3], nrm[N * 3], w[N * 4], op[N * 3], on[N * 3];
+    uint16_t j[N * 4] = {0};
+    for (int i = 0; i < N; ++i) {
+        pos[i * 3] = pos[i * 3 + 1] = pos[i * 3 + 2] = (float)i;
+        nrm[i * 3] = 1.0f;
+        nrm[i * 3 + 1] = nrm[i * 3 + 2] = 0.0f;
+        w[i * 4] = 1.0f;
+        w[i * 4 + 1] = w[i * 4 + 2] = w[i * 4 + 3] = 0.0f;
+    }
+    skr_skin_job job = {0};
+    job.vertex_count = N;
+    job.palette = palette;
+    job.palette_count = 1;
+    job.joints = j;
+    job.weights = w;
+    job.in_positions = pos;
+    job.in_normals = nrm;
+    job.out_positions = op;
+    job.out_normals = on;
+    CHECK(skr_skin_job_run(&job) == SKR_OK, "zero scale: run failed");
+    int ok = 1;
+    for (int i = 0; i < N; ++i)
+        for (int k = 0; k < 3; ++k)
+            if (op[i * 3 + k] != (float)(k + 1) || on[i * 3 + k] != 0.0f)
+                ok = 0;
+    CHECK(ok, "zero scale: expected positions (1,2,3) and zero normals");
+    printf("zero-scale palette: positions at the translation, normals zero (no NaN)\n");
+}
+
+static void test_palette_job(void)
+{
+    skr_joint joints[2];
+    memset(joints, 0, sizeof(joints));
+    float model[32];
+    for (int i = 0; i < 16; ++i) {
+        joints[0].inverse_bind[i] = frand(-1, 1);
+        joints[1].inverse_bind[i] = frand(-1, 1);
+        model[i] = frand(-1, 1);
+        model[16 + i] = frand(-1, 1);
+    }
+    skr_pack pack;
+    memset(&pack, 0, sizeof(pack));
+    pack.joint_count = 2;
+    pack.joints = joints;
+    float out[32];
+    skr_palette_job job = {&pack, model, 2, out, 2};
+    CHECK(skr_palette_job_run(&job) == SKR_OK, "palette job failed");
+    double err = 0;
+    for (int j = 0; j < 2; ++j)
+        for (int c = 0; c < 4; ++c)
+            for (int r = 0; r < 4; ++r) {
+                double v = 0;
+                for (int k = 0; k < 4; ++k)
+                    v += (double)model[16 * j + k * 4 + r] * joints[j].inverse_bind[c * 4 + k];
+                err = fmax(err, fabs(v - out[16 * j + c * 4 + r]));
+            }
+    CHECK(err < 1e-5, "palette = model * inverse_bind: error %g", err);
+
+    skr_palette_job bad = job;
+    bad.pack = NULL;
+    CHECK(skr_palette_job_validate(&bad) == SKR_ERR_INVALID_ARGUMENT, "palette: NULL pack accepted");
+    bad = job;
+    bad.model = NULL;
+    CHECK(skr_palette_job_validate(&bad) == SKR_ERR_INVALID_ARGUMENT, "palette: NULL model accepted");
+    bad = job;
+    bad.output = NULL;
+    CHECK(skr_palette_job_validate(&bad) == SKR_ERR_INVALID_ARGUMENT, "palette: NULL output accepted");
+    bad = job;
+    bad.model_count = 1;
+    CHECK(skr_palette_job_validate(&bad) == SKR_ERR_INVALID_ARGUMENT, "palette: short model accepted");
+    bad = job;
+    bad.output_count = 1;
+    CHECK(skr_palette_job_validate(&bad) == SKR_ERR_INVALID_ARGUMENT, "palette: short output accepted");
+    CHECK(skr_palette_job_validate(NULL) == SKR_ERR_INVALID_ARGUMENT, "palette: NULL job accepted");
+    printf("palette job: model * inverse_bind for 2 joints (error %.2g); 6 invalid inputs rejected\n", err);
+}
+
+static void test_validation(void)
+{
+    float palette[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+    float pos[6] = {1, 2, 3, 4, 5, 6}, nrm[6] = {0, 0, 1, 0, 0, 1};
+    float w[8] = {1, 0, 0, 0, 1, 0, 0, 0};
+    uint16_t j[8] = {0};
+    float op[6] = {9, 9, 9, 9, 9, 9}, on[6] = {9, 9, 9, 9, 9, 9};
+    skr_skin_job good = {0};
+    good.vertex_count = 2;
+    good.palette = palette;
+    good.palette_count = 1;
+    good.joints = j;
+    good.weights = w;
+    good.in_positions = pos;
+    good.in_normals = nrm;
+    good.out_positions = op;
+    good.out_normals = on;
+    CHECK(skr_skin_job_validate(&good) == SKR_OK, "valid job rejected");
+
+    int cases = 0;
+#define REJECT(what, edit)                                                               \
+    do {                                                                                 \
+        skr_skin_job bad = good;                                                         \
+        edit;                                                                            \
+        CHECK(skr_skin_job_validate(&bad) == SKR_ERR_INVALID_ARGUMENT, "%s accepted", what); \
+        CHECK(skr_skin_job_run(&bad) == SKR_ERR_INVALID_ARGUMENT, "%s: run accepted", what); \
+        ++cases;                                                                         \
+    } while (0)
+    REJECT("NULL palette", bad.palette = NULL);
+    REJECT("palette_count 0", bad.palette_count = 0);
+    REJECT("NULL joints", bad.joints = NULL);
+    REJECT("NULL weights", bad.weights = NULL);
+    REJECT("NULL in_positions", bad.in_positions = NULL);
+    REJECT("NULL out_positions", bad.out_positions = NULL);
+    REJECT("in_normals without out_normals", bad.out_normals = NULL);
+    REJECT("out_normals without in_normals", bad.in_normals = NULL);
+    REJECT("joints stride 6", bad.joints_stride = 6);
+    REJECT("joints stride 9", bad.joints_stride = 9);
+    REJECT("weights stride 12", bad.weights_stride = 12);
+    REJECT("weights stride 18", bad.weights_stride = 18);
+    REJECT("in_positions stride 8", bad.in_positions_stride = 8);
+    REJECT("in_positions stride 13", bad.in_positions_stride = 13);
+    REJECT("in_normals stride 4", bad.in_normals_stride = 4);
+    REJECT("out_positions stride 11", bad.out_positions_stride = 11);
+    REJECT("out_normals stride 10", bad.out_normals_stride = 10);
+    REJECT("misaligned palette", bad.palette = (const float *)(const void *)((const char *)palette + 1));
+    REJECT("misaligned joints", bad.joints = (const uint16_t *)(const void *)((const char *)j + 1));
+    REJECT("misaligned weights", bad.weights = (const float *)(const void *)((const char *)w + 2));
+    REJECT("misaligned in_positions", bad.in_positions = (const float *)(const void *)((const char *)pos + 1));
+    REJECT("misaligned in_normals", bad.in_normals = (const float *)(const void *)((const char *)nrm + 3));
+    REJECT("misaligned out_positions", bad.out_positions = (float *)(void *)((char *)op + 2));
+    REJECT("misaligned out_normals", bad.out_normals = (float *)(void *)((char *)on + 1));
+#undef REJECT
+    CHECK(skr_skin_job_validate(NULL) == SKR_ERR_INVALID_ARGUMENT, "NULL job accepted");
+    CHECK(skr_skin_job_run(NULL) == SKR_ERR_INVALID_ARGUMENT, "NULL job run accepted");
+    int untouched = 1;
+    for (int i = 0; i < 6; ++i)
+        if (op[i] != 9 || on[i] != 9)
+            untouched = 0;
+    CHECK(untouched, "a rejected job wrote its outputs");
+    printf("skin validation: %d invalid jobs rejected by validate and run, outputs untouched\n",
+           cases + 1);
+
+    good.vertex_count = 0;
+    CHECK(skr_skin_job_run(&good) == SKR_OK, "zero vertices rejected");
+}
+
+int main(void)
+{
+    test_random_layouts();
+    test_one_joint_identity();
+    test_degenerate_normal();
+    test_palette_job();
+    test_validation();
+    if (failures) {
+        printf("test_skin: %d failure(s)\n", failures);
+        return 1;
+    }
+    printf("test_skin: all passed\n");
+    return 0;
+}

@@ -1,0 +1,105 @@
+/*
+ * skc_log.h - diagnostics for the converter.
+ *
+ * Every stage reports through a skc_logger: a callback with a level, a
+ * stable numeric id (tests check the id, not the text), the file the
+ * problem is in, and a message naming the exact field at fault. The CLI's
+ * callback prints "skelconv: error: FILE: message".
+ */
+#ifndef SKC_LOG_H
+#define SKC_LOG_H
+
+#include <stdarg.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum skc_level {
+    SKC_LEVEL_INVALID = 0,
+    SKC_LEVEL_ERROR = 1,
+    SKC_LEVEL_WARNING = 2,
+    SKC_LEVEL_INFO = 3
+} skc_level;
+
+/* Stable message ids. Numbers never change once released; add at the end
+ * of a group. */
+typedef enum skc_msg {
+    SKC_MSG_NONE = 0,
+    /* 100: files and input */
+    SKC_MSG_FILE_NOT_FOUND = 100,
+    SKC_MSG_FILE_UNREADABLE = 101,
+    SKC_MSG_FILE_UNSUPPORTED = 102,  /* assimp could not import it */
+    SKC_MSG_FILE_EMPTY = 103,        /* nothing to convert: no mesh, no motion */
+    SKC_MSG_IS_DIRECTORY = 104,
+    /* 200: skeleton */
+    SKC_MSG_BONE_WITHOUT_NODE = 200, /* an aiBone names a node that is missing */
+    SKC_MSG_DUPLICATE_NODE = 201,    /* two nodes share a name; one was renamed */
+    SKC_MSG_TOO_MANY_JOINTS = 202,
+    SKC_MSG_CHANNEL_WITHOUT_NODE = 203,
+    /* 300: meshes */
+    SKC_MSG_WEIGHTS_DROPPED = 300,   /* a vertex had more than 4 influences */
+    SKC_MSG_WEIGHTS_ZERO = 301,      /* a vertex had no usable weight; bound to its node */
+    SKC_MSG_RIGID_MESH = 302,        /* a mesh without bones was bound to its node */
+    SKC_MSG_NORMALS_GENERATED = 303,
+    SKC_MSG_TOO_MANY_VERTICES = 304,
+    SKC_MSG_MESH_EMPTY = 305,        /* a mesh with no triangles was dropped */
+    SKC_MSG_BAD_NUMBER = 306,        /* NaN or infinite value in the source */
+    /* 400: materials and textures */
+    SKC_MSG_TEXTURE_MISSING = 400,
+    SKC_MSG_TEXTURE_UNDECODABLE = 401,
+    SKC_MSG_TEXTURE_TOO_LARGE = 402,
+    /* 500: animation */
+    SKC_MSG_NO_TICKS_PER_SECOND = 500,
+    SKC_MSG_KEYS_UNSORTED = 501,
+    SKC_MSG_TOO_MANY_FRAMES = 502,
+    SKC_MSG_BAD_RATE = 503,
+    SKC_MSG_DUPLICATE_CLIP = 504,
+    /* 600: output */
+    SKC_MSG_WRITE_FAILED = 600,
+    SKC_MSG_LIMIT_EXCEEDED = 601,
+    SKC_MSG_SELF_CHECK_FAILED = 602, /* the written pack did not read back */
+    SKC_MSG_OUT_OF_MEMORY = 603,
+    /* 700: packs given to --dump */
+    SKC_MSG_PACK_INVALID = 700,
+    SKC_MSG_CLIP_NOT_FOUND = 701,
+    /* 800: command line */
+    SKC_MSG_USAGE = 800,
+    /* 900: retarget maps (skc_map.c, skc_retarget.c) */
+    SKC_MSG_MAP_SYNTAX = 900,        /* not JSON; the message gives line and column */
+    SKC_MSG_MAP_TYPE = 901,          /* a key holds the wrong kind of value */
+    SKC_MSG_MAP_UNKNOWN_KEY = 902,   /* a key the schema does not have (a typo?) */
+    SKC_MSG_MAP_UNKNOWN_BONE = 903,  /* a bone the named side's skeleton lacks */
+    SKC_MSG_MAP_DUPLICATE_BONE = 904,/* a target or source bone mapped twice */
+    SKC_MSG_MAP_UNUSED_BONE = 905,   /* animated source bones nothing uses (warning) */
+    SKC_MSG_MAP_UNKNOWN_CLIP = 906,  /* a source anim or base clip that does not exist */
+    SKC_MSG_ANIM_UNMATCHED_CHANNEL = 907, /* a source channel with no target joint (warning) */
+    SKC_MSG_MAP_BAD_VALUE = 908,     /* right type, value out of range */
+    SKC_MSG_MAP_NO_MATCH = 909,      /* nothing in the motion drives the target */
+    SKC_MSG_MAP_DUPLICATE_KEY = 910  /* a JSON object gives the same key twice */
+} skc_msg;
+
+typedef void (*skc_log_fn)(void *user, skc_level level, skc_msg id,
+                           const char *file, const char *message);
+
+typedef struct skc_logger {
+    skc_log_fn fn;        /* NULL: messages are only counted */
+    void *user;
+    int error_count;      /* incremented by skc_log */
+    int warning_count;
+    int strict;           /* warnings count as errors (--strict) */
+} skc_logger;
+
+/* Format and deliver a message. With strict set, a warning is delivered as
+ * an error. log may be NULL. */
+#if defined(__GNUC__)
+__attribute__((format(printf, 5, 6)))
+#endif
+void skc_log(skc_logger *log, skc_level level, skc_msg id, const char *file,
+             const char *fmt, ...);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SKC_LOG_H */

@@ -1,0 +1,90 @@
+/*
+ * skc_pipeline.h - the converter's stages, each a function over skc_model.
+ *
+ *   skc_import_file   source file -> model (assimp; skc_import.c)
+ *   skc_process       influences -> 4 weights, rigid binding, cleanup (skc_process.c)
+ *   skc_resample      anims -> uniformly sampled clips (skc_resample.c)
+ *   skc_write_pack    model -> pack file, via a temporary name (skc_write.c)
+ *
+ * Each returns 0 on success and -1 on failure, after reporting the reason
+ * through log. Descs follow the zero-is-default rule; each comment says what
+ * a zero becomes.
+ */
+#ifndef SKC_PIPELINE_H
+#define SKC_PIPELINE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "skc_log.h"
+#include "skc_model.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define SKC_VERSION "0.1.0"
+
+/* Ticks per second used when a file gives none (dwarf.x); see formats/pack.md.
+ * 20: the course program that came with dwarf.x advanced one tick per 50 ms
+ * timer step, and Irrlicht's demo plays the same model at 20 frames per
+ * second; its 55 ticks then last 2.75 s. */
+#define SKC_DEFAULT_TICKS_PER_SECOND 20.0
+
+typedef struct skc_import_desc {
+    double ticks_per_second; /* 0: the file's, or SKC_DEFAULT_TICKS_PER_SECOND if it has none */
+} skc_import_desc;
+
+int skc_import_file(const char *path, const skc_import_desc *desc,
+                    skc_model *out, skc_logger *log);
+
+typedef struct skc_process_desc {
+    int reserved;            /* no settings yet */
+} skc_process_desc;
+
+int skc_process(skc_model *model, const skc_process_desc *desc,
+                const char *file, skc_logger *log);
+
+typedef struct skc_resample_desc {
+    double rate;             /* 0: keep the source's accuracy (see formats/pack.md) */
+} skc_resample_desc;
+
+int skc_resample(skc_model *model, const skc_resample_desc *desc,
+                 const char *file, skc_logger *log);
+
+/* Bounds of the default rate and of desc->rate, in Hz. */
+#define SKC_MIN_DEFAULT_RATE 30.0
+#define SKC_MAX_DEFAULT_RATE 240.0
+#define SKC_MAX_RATE 1000.0
+
+/* The rate skc_resample uses for anim when desc->rate is 0: 1 / the median
+ * gap between consecutive keys (of one channel and kind), snapped
+ * to a common rate (10, 12, 15, 20, 24, 25, 30, 48, 50, 60, 72, 90, 96, 100,
+ * 120, 144, 180, 200, 240) when within 1% of it; below
+ * SKC_MIN_DEFAULT_RATE a snapped rate is multiplied by the smallest whole
+ * number that reaches it (so evenly spaced keys stay on samples: 15 -> 30,
+ * 20 -> 40, 24 -> 48) and any other becomes SKC_MIN_DEFAULT_RATE; above
+ * SKC_MAX_DEFAULT_RATE it is clamped; with no two keys anywhere it is
+ * SKC_MIN_DEFAULT_RATE. The gaps of all channels and kinds are pooled into
+ * one median. */
+double skc_resample_default_rate(const skc_anim *anim);
+
+/* The value of a channel at time t (seconds): the key pair with
+ * keys[i-1].time < t <= keys[i].time, lerped; before the first key the first
+ * value, after the last the last; count 1 is constant. count must be >= 1. */
+void skc_sample_key3(const skc_key3 *keys, size_t count, double t, float out[3]);
+/* As skc_sample_key3 for rotations: slerp along the shortest arc. */
+void skc_sample_key4(const skc_key4 *keys, size_t count, double t, float out[4]);
+
+/* The pack bytes for model, in memory (*out from malloc). */
+int skc_write_pack_memory(const skc_model *model, uint8_t **out, size_t *size,
+                          skc_logger *log);
+/* Write to path through "path.tmp-XXXXXX" and rename; on failure nothing is
+ * left behind and an existing file at path is untouched. */
+int skc_write_pack(const skc_model *model, const char *path, skc_logger *log);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SKC_PIPELINE_H */

@@ -1,0 +1,528 @@
+/*
+ * skelconv_main.c - the command line: bake a character into a pack, or
+ * dump a pack.
+ *
+ * Messages follow compilers: "skelconv: error: FILE: what is wrong" on
+ * stderr. Exit status 0 is success, 1 a failed bake or dump, 2 bad usage.
+ *
+ * Options are described by one table (cli_options[]) and parsed into one
+ * struct (skc_cli); a new option is one table row, one field and one use.
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include <assert.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "skc_dump.h"
+#include "skc_pipeline.h"
+#include "skelpack.h"
+
+enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2 };
+
+#define RATE_MAX 1000.0
+#define TICKS_MAX 1.0e6
+
+typedef enum skc_mode {
+    SKC_MODE_BAKE = 0,
+    SKC_MODE_DUMP = 1,
+    SKC_MODE_HELP = 2,
+    SKC_MODE_VERSION = 3
+} skc_mode;
+
+/* Everything the command line said. Pointers point into argv. */
+typedef struct skc_cli {
+    skc_mode mode;
+    const char *input;
+    const char *output;
+    double rate;              /* 0: not given */
+    const char *rate_text;
+    double ticks_per_second;  /* 0: not given */
+    const char *ticks_text;
+    int strict;
+    int quiet;
+    int verbose;
+    const char *dump;         /* pack to dump */
+    int json;
+    const char *pose;         /* CLIP@SECONDS as given */
+    /* Planned: --anim FILE (repeatable) as an array of paths and a count,
+     * --map MAP.json as one path; both feed the bake after import. */
+} skc_cli;
+
+/* ---- messages ------------------------------------------------------------ */
+
+static void print_message(const char *level, const char *file, const char *message)
+{
+    if (file && *file) {
+        fprintf(stderr, "skelconv: %s: %s: %s\n", level, file, message);
+    } else {
+        fprintf(stderr, "skelconv: %s: %s\n", level, message);
+    }
+}
+
+typedef struct skc_cli_log {
+    int quiet;
+    int verbose;
+} skc_cli_log;
+
+static void cli_log_fn(void *user, skc_level level, skc_msg id, const char *file,
+                       const char *message)
+{
+    const skc_cli_log *cfg = user;
+    const char *name = level == SKC_LEVEL_ERROR     ? "error"
+                       : level == SKC_LEVEL_WARNING ? "warning"
+                                                    : "note";
+    if ((level == SKC_LEVEL_WARNING && cfg->quiet) ||
+        (level == SKC_LEVEL_INFO && !cfg->verbose)) {
+        return;
+    }
+    if (cfg->verbose) {
+        char tagged[1200];
+        snprintf(tagged, sizeof(tagged), "%s [%d]", message, (int)id);
+        print_message(name, file, tagged);
+    } else {
+        print_message(name, file, message);
+    }
+}
+
+#if defined(__GNUC__)
+__attribute__((format(printf, 1, 2)))
+#endif
+static int usage_error(const char *fmt, ...)
+{
+    char message[512];
+    va_list args;
+    va_start(args, fmt);
+    vsnprintf(message, sizeof(message), fmt, args);
+    va_end(args);
+    print_message("error", NULL, message);
+    fprintf(stderr, "Try 'skelconv --help' for more information.\n");
+    return EXIT_USAGE;
+}
+
+static void print_usage(FILE *out)
+{
+    fprintf(out, 
+        "usage: skelconv INPUT -o OUTPUT.pack [options]\n"
+        "       skelconv --dump PACK [--json] [--pose CLIP@SECONDS]\n"
+        "       skelconv --help | --version\n"
+        "\n"
+        "Convert a rigged, skinned, animated character (.x, .fbx, .bvh or\n"
+        "anything else assimp reads) into a skelconv pack, or describe a pack.\n"
+        "\n"
+        "Bake options:\n"
+        "  -o, --output FILE          write the pack to FILE (required); the file\n"
+        "                             is replaced only once the bake succeeded\n"
+        "      --rate HZ              resample every clip at HZ samples per second,\n"
+        "                             0 < HZ <= 1000 (default: keep the source's\n"
+        "                             key timing accuracy)\n"
+        "      --ticks-per-second N   read animation key times at N ticks per\n"
+        "                             second, 0 < N <= 1000000 (default: the\n"
+        "                             file's, or %g when it gives none)\n"
+        "      --strict               treat warnings as errors\n"
+        "  -q, --quiet                print errors only, no summary\n"
+        "  -v, --verbose              also print notes, and message ids\n"
+        "\n"
+        "Dump options:\n"
+        "      --dump PACK            describe PACK: format version, sections,\n"
+        "                             skeleton tree, meshes, materials, textures,\n"
+        "                             clips and meta\n"
+        "      --json                 print the description as one JSON document\n"
+        "      --pose CLIP@SECONDS    print the model-space pose of CLIP at SECONDS\n"
+        "                             as JSON (joint positions and rotations)\n"
+        "\n"
+        "  -h, --help                 show this help and exit\n"
+        "      --version              show the version and exit\n"
+        "\n"
+        "Exit status: 0 success, 1 the bake or dump failed, 2 bad usage.\n",
+        SKC_DEFAULT_TICKS_PER_SECOND);
+}
+
+/* ---- parsing --------------------------------------------------------------- */
+
+/* A whole-string, finite number in (min, max]. */
+static int parse_number(const char *text, double min, double max, double *out)
+{
+    if (!text || !*text) {
+        return -1;
+    }
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(text, &end);
+    if (end == text || *end != '\0' || errno == ERANGE || !isfinite(v) ||
+        !(v > min) || v > max) {
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+typedef int (*cli_handler)(skc_cli *cli, const char *flag, const char *value);
+
+typedef struct cli_option {
+    const char *long_name;
+    const char *short_name; /* NULL if none */
+    int takes_value;
+    cli_handler handler;
+} cli_option;
+
+static int opt_output(skc_cli *cli, const char *flag, const char *value)
+{
+    if (cli->output) {
+        return usage_error("%s given twice", flag);
+    }
+    cli->output = value;
+    return EXIT_OK;
+}
+
+static int opt_rate(skc_cli *cli, const char *flag, const char *value)
+{
+    if (parse_number(value, 0.0, RATE_MAX, &cli->rate) != 0) {
+        return usage_error("%s: '%s' is not a number of samples per second in "
+                           "(0, %g]", flag, value, RATE_MAX);
+    }
+    cli->rate_text = value;
+    return EXIT_OK;
+}
+
+static int opt_ticks(skc_cli *cli, const char *flag, const char *value)
+{
+    if (parse_number(value, 0.0, TICKS_MAX, &cli->ticks_per_second) != 0) {
+        return usage_error("%s: '%s' is not a number of ticks per second in "
+                           "(0, %g]", flag, value, TICKS_MAX);
+    }
+    cli->ticks_text = value;
+    return EXIT_OK;
+}
+
+static int opt_strict(skc_cli *cli, const char *flag, const char *value)
+{
+    (void)flag;
+    (void)value;
+    cli->strict = 1;
+    return EXIT_OK;
+}
+
+static int opt_quiet(skc_cli *cli, const char *flag, const char *value)
+{
+    (void)flag;
+    (void)value;
+    cli->quiet = 1;
+    return EXIT_OK;
+}
+
+static int opt_verbose(skc_cli *cli, const char *flag, const char *value)
+{
+    (void)flag;
+    (void)value;
+    cli->verbose = 1;
+    return EXIT_OK;
+}
+
+static int opt_dump(skc_cli *cli, const char *flag, const char *value)
+{
+    if (cli->dump) {
+        return usage_error("%s given twice", flag);
+    }
+    cli->dump = value;
+    return EXIT_OK;
+}
+
+static int opt_json(skc_cli *cli, const char *flag, const char *value)
+{
+    (void)flag;
+    (void)value;
+    cli->json = 1;
+    return EXIT_OK;
+}
+
+static int opt_pose(skc_cli *cli, const char *flag, const char *value)
+{
+    if (cli->pose) {
+        return usage_error("%s given twice", flag);
+    }
+    cli->pose = value;
+    return EXIT_OK;
+}
+
+static int opt_help(skc_cli *cli, const char *flag, const char *value)
+{
+    (void)flag;
+    (void)value;
+    cli->mode = SKC_MODE_HELP;
+    return EXIT_OK;
+}
+
+static int opt_version(skc_cli *cli, const char *flag, const char *value)
+{
+    (void)flag;
+    (void)value;
+    if (cli->mode != SKC_MODE_HELP) {
+        cli->mode = SKC_MODE_VERSION;
+    }
+    return EXIT_OK;
+}
+
+static const cli_option cli_options[] = {
+    {"--output", "-o", 1, opt_output},
+    {"--rate", NULL, 1, opt_rate},
+    {"--ticks-per-second", NULL, 1, opt_ticks},
+    {"--strict", NULL, 0, opt_strict},
+    {"--quiet", "-q", 0, opt_quiet},
+    {"--verbose", "-v", 0, opt_verbose},
+    {"--dump", NULL, 1, opt_dump},
+    {"--json", NULL, 0, opt_json},
+    {"--pose", NULL, 1, opt_pose},
+    {"--help", "-h", 0, opt_help},
+    {"--version", NULL, 0, opt_version},
+};
+
+/* Fill cli from argv; returns EXIT_OK or EXIT_USAGE (already reported). */
+static int parse_args(int argc, char **argv, skc_cli *cli)
+{
+    memset(cli, 0, sizeof(*cli));
+    int options_done = 0;
+    for (int i = 1; i < argc; ++i) {
+        const char *arg = argv[i];
+        if (options_done || arg[0] != '-' || arg[1] == '\0') {
+            if (cli->input) {
+                return usage_error("more than one input file ('%s' and '%s')",
+                                   cli->input, arg);
+            }
+            cli->input = arg;
+            continue;
+        }
+        if (strcmp(arg, "--") == 0) {
+            options_done = 1;
+            continue;
+        }
+        /* --name=value is accepted for long options. */
+        const char *eq = strncmp(arg, "--", 2) == 0 ? strchr(arg, '=') : NULL;
+        size_t name_len = eq ? (size_t)(eq - arg) : strlen(arg);
+        const cli_option *opt = NULL;
+        for (size_t k = 0; k < sizeof(cli_options) / sizeof(cli_options[0]); ++k) {
+            const cli_option *o = &cli_options[k];
+            if ((strlen(o->long_name) == name_len &&
+                 strncmp(o->long_name, arg, name_len) == 0) ||
+                (!eq && o->short_name && strcmp(o->short_name, arg) == 0)) {
+                opt = o;
+                break;
+            }
+        }
+        if (!opt) {
+            return usage_error("unknown option '%.*s'", (int)name_len, arg);
+        }
+        const char *value = NULL;
+        if (opt->takes_value) {
+            if (eq) {
+                value = eq + 1;
+            } else if (i + 1 < argc) {
+                value = argv[++i];
+            } else {
+                return usage_error("%s needs an argument", opt->long_name);
+            }
+        } else if (eq) {
+            return usage_error("%s takes no argument", opt->long_name);
+        }
+        int rc = opt->handler(cli, opt->long_name, value);
+        if (rc != EXIT_OK) {
+            return rc;
+        }
+    }
+
+    if (cli->mode == SKC_MODE_HELP || cli->mode == SKC_MODE_VERSION) {
+        return EXIT_OK;
+    }
+    if (cli->dump) {
+        cli->mode = SKC_MODE_DUMP;
+        if (cli->input) {
+            return usage_error("--dump takes one pack; '%s' is extra", cli->input);
+        }
+        if (cli->output || cli->rate_text || cli->ticks_text || cli->strict) {
+            return usage_error("--dump cannot be combined with bake options "
+                               "(-o, --rate, --ticks-per-second, --strict)");
+        }
+        return EXIT_OK;
+    }
+    if (cli->json || cli->pose) {
+        return usage_error("%s needs --dump PACK", cli->json ? "--json" : "--pose");
+    }
+    if (!cli->input) {
+        return usage_error("no input file");
+    }
+    if (!cli->output) {
+        return usage_error("no output file; use -o OUTPUT.pack");
+    }
+    if (!*cli->output) {
+        return usage_error("-o: the output path is empty");
+    }
+    return EXIT_OK;
+}
+
+/* ---- bake ------------------------------------------------------------------- */
+
+static const char *base_name(const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    return slash ? slash + 1 : path;
+}
+
+/* The shortest text that reads back as v, for meta options ("rate=30"). */
+static void format_number(char *out, size_t size, double v)
+{
+    for (int digits = 1; digits <= 17; ++digits) {
+        snprintf(out, size, "%.*g", digits, v);
+        if (strtod(out, NULL) == v) {
+            return;
+        }
+    }
+}
+
+static int add_option_meta(skc_model *model, const char *name, double v)
+{
+    char number[40];
+    char text[80];
+    format_number(number, sizeof(number), v);
+    snprintf(text, sizeof(text), "%s=%s", name, number);
+    return skc_model_add_meta(model, "option", text);
+}
+
+/* Writing the pack over its own source would destroy the input. */
+static int same_file(const char *a, const char *b)
+{
+    struct stat sa, sb;
+    return stat(a, &sa) == 0 && stat(b, &sb) == 0 && sa.st_dev == sb.st_dev &&
+           sa.st_ino == sb.st_ino;
+}
+
+static int bake(const skc_cli *cli, skc_logger *log)
+{
+    assert(cli->input && cli->output); /* parse_args guarantees both */
+    const char *in = cli->input;
+    if (same_file(in, cli->output)) {
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_USAGE, cli->output,
+                "is the input file; refusing to overwrite it");
+        return EXIT_FAIL;
+    }
+
+    skc_model model;
+    memset(&model, 0, sizeof(model));
+    int rc = EXIT_FAIL;
+
+    skc_import_desc import_desc;
+    memset(&import_desc, 0, sizeof(import_desc));
+    import_desc.ticks_per_second = cli->ticks_per_second;
+    if (skc_import_file(in, &import_desc, &model, log) != 0 || log->error_count) {
+        goto done;
+    }
+
+    skc_process_desc process_desc;
+    memset(&process_desc, 0, sizeof(process_desc));
+    if (skc_process(&model, &process_desc, in, log) != 0 || log->error_count) {
+        goto done;
+    }
+
+    skc_resample_desc resample_desc;
+    memset(&resample_desc, 0, sizeof(resample_desc));
+    resample_desc.rate = cli->rate;
+    if (skc_resample(&model, &resample_desc, in, log) != 0 || log->error_count) {
+        goto done;
+    }
+
+    /* Only options that change the output are recorded (formats/pack.md). */
+    int meta_rc = skc_model_add_meta(&model, "converter", "skelconv " SKC_VERSION);
+    meta_rc |= skc_model_add_meta(&model, "source", base_name(in));
+    if (cli->rate_text) {
+        meta_rc |= add_option_meta(&model, "rate", cli->rate);
+    }
+    if (cli->ticks_text) {
+        meta_rc |= add_option_meta(&model, "ticks-per-second", cli->ticks_per_second);
+    }
+    if (meta_rc != 0) {
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, in, "out of memory");
+        goto done;
+    }
+
+    if (skc_write_pack(&model, cli->output, log) != 0 || log->error_count) {
+        goto done;
+    }
+
+    if (!cli->quiet) {
+        struct stat st;
+        long long bytes = stat(cli->output, &st) == 0 ? (long long)st.st_size : -1;
+        printf("skelconv: wrote %s: %zu joints, %zu meshes, %zu textures, "
+               "%zu clips, %lld bytes\n", cli->output, model.joint_count,
+               model.mesh_count, model.texture_count, model.clip_count, bytes);
+    }
+    rc = EXIT_OK;
+
+done:
+    skc_model_free(&model);
+    return rc;
+}
+
+/* ---- dump ------------------------------------------------------------------- */
+
+static int dump(const skc_cli *cli, skc_logger *log)
+{
+    if (!cli->pose) {
+        return skc_dump_pack(cli->dump, stdout, cli->json, log) == 0 ? EXIT_OK
+                                                                    : EXIT_FAIL;
+    }
+    /* The last '@' splits, so clip names may contain '@'. */
+    const char *at = strrchr(cli->pose, '@');
+    double seconds = 0.0;
+    if (!at || at == cli->pose) {
+        return usage_error("--pose: '%s' is not CLIP@SECONDS", cli->pose);
+    }
+    if (parse_number(at + 1, -1.0e9, 1.0e9, &seconds) != 0) {
+        return usage_error("--pose: '%s' is not a number of seconds", at + 1);
+    }
+    size_t name_len = (size_t)(at - cli->pose);
+    char *clip = malloc(name_len + 1);
+    if (!clip) {
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, cli->dump, "out of memory");
+        return EXIT_FAIL;
+    }
+    memcpy(clip, cli->pose, name_len);
+    clip[name_len] = '\0';
+    int rc = skc_dump_pose(cli->dump, clip, seconds, stdout, log);
+    free(clip);
+    return rc == 0 ? EXIT_OK : EXIT_FAIL;
+}
+
+int main(int argc, char **argv)
+{
+    skc_cli cli;
+    int rc = parse_args(argc, argv, &cli);
+    if (rc != EXIT_OK) {
+        return rc;
+    }
+    if (cli.mode == SKC_MODE_HELP) {
+        print_usage(stdout);
+        return EXIT_OK;
+    }
+    if (cli.mode == SKC_MODE_VERSION) {
+        printf("skelconv %s (pack format %d.%d)\n", SKC_VERSION, SKP_VERSION_MAJOR,
+               SKP_VERSION_MINOR);
+        return EXIT_OK;
+    }
+
+    skc_cli_log log_cfg = {cli.quiet, cli.verbose};
+    skc_logger log;
+    memset(&log, 0, sizeof(log));
+    log.fn = cli_log_fn;
+    log.user = &log_cfg;
+    log.strict = cli.strict;
+
+    rc = cli.mode == SKC_MODE_DUMP ? dump(&cli, &log) : bake(&cli, &log);
+    if (fflush(stdout) != 0 && rc == EXIT_OK) {
+        print_message("error", NULL, "cannot write to standard output");
+        rc = EXIT_FAIL;
+    }
+    return rc;
+}
