@@ -160,7 +160,7 @@ typedef struct skp_mesh {
     uint32_t normals;        /* blob: float[3] per vertex, unit length */
     uint32_t uvs;            /* blob: float[2] per vertex, origin top-left (v down) */
     uint32_t joints;         /* blob: uint16[4] per vertex, indices into SKEL */
-    uint32_t weights;        /* blob: float[4] per vertex, >= 0, sum to 1 (1e-5) */
+    uint32_t weights;        /* blob: float[4] per vertex, >= 0, sum to 1 (1e-3) */
     uint32_t indices;        /* blob: uint32 per index, each < vertex_count */
     uint32_t reserved;       /* 0 */
     float bounds_min[3];     /* of positions */

@@ -74,5 +74,44 @@ endif()
 if(SKELCONV_BUILD_PLAYER AND TARGET player)
   # ---- player tests (headless, under Xvfb) ----
   # BEGIN player tests
+  # The player tests spawn the player (and skelconv, to bake the sample) and
+  # compare its screenshots. They run under xvfb-run with Mesa's software
+  # renderer; without xvfb-run they SKIP unless a display is already set.
+  find_program(SKELCONV_XVFB_RUN xvfb-run)
+  if(NOT TARGET PkgConfig::STB)
+    pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+  endif()
+  if(SKELCONV_XVFB_RUN)
+    set(player_display ${SKELCONV_XVFB_RUN} -a -s "-screen 0 1280x1024x24")
+  else()
+    set(player_display "")
+  endif()
+  if(TARGET skelconv)
+    set(player_skelconv $<TARGET_FILE:skelconv>)
+  else()
+    set(player_skelconv ${CMAKE_BINARY_DIR}/skelconv-not-built)
+  endif()
+  set(player_work ${CMAKE_BINARY_DIR}/player-tests)
+  set(player_sample ${CMAKE_SOURCE_DIR}/assets/sample)
+  foreach(player_test test_player test_player_seed test_player_cli)
+    add_executable(${player_test} ${player_test}.c)
+    target_link_libraries(${player_test} PRIVATE skr PkgConfig::STB m)
+    target_compile_definitions(${player_test} PRIVATE _POSIX_C_SOURCE=200809L)
+    skelconv_warnings(${player_test})
+    add_dependencies(${player_test} player)
+    if(TARGET skelconv)
+      add_dependencies(${player_test} skelconv)
+    endif()
+  endforeach()
+  add_test(NAME test_player COMMAND ${player_display} $<TARGET_FILE:test_player>
+           $<TARGET_FILE:player> ${player_skelconv} ${player_work}/sample
+           ${player_sample}/sample.x ${player_sample}/sample_walk.bvh)
+  add_test(NAME test_player_seed COMMAND ${player_display} $<TARGET_FILE:test_player_seed>
+           $<TARGET_FILE:player> ${player_skelconv} ${player_work}/seed)
+  add_test(NAME test_player_cli COMMAND $<TARGET_FILE:test_player_cli>
+           $<TARGET_FILE:player> ${player_work}/cli ${player_skelconv} ${player_sample}/sample.x)
+  set_tests_properties(test_player test_player_seed test_player_cli PROPERTIES
+    ENVIRONMENT "SKELCONV_SOURCE_DIR=${CMAKE_SOURCE_DIR};SKELCONV_SEED_DIR=${SKELCONV_SEED_DIR};LIBGL_ALWAYS_SOFTWARE=1"
+    SKIP_RETURN_CODE 77)
   # END player tests
 endif()

@@ -31,15 +31,15 @@ static int checks = 0;
 static const char *exe;
 static char dir[] = "/tmp/skc-test-cli-XXXXXX";
 
-#define CHECK(cond, ...)                                                     \
-    do {                                                                     \
-        ++checks;                                                            \
-        if (!(cond)) {                                                       \
-            ++failures;                                                      \
-            printf("FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond);           \
-            printf(__VA_ARGS__);                                             \
-            printf("\n");                                                    \
-        }                                                                    \
+#define CHECK(cond, ...)                                                                           \
+    do {                                                                                           \
+        ++checks;                                                                                  \
+        if (!(cond)) {                                                                             \
+            ++failures;                                                                            \
+            printf("FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond);                                 \
+            printf(__VA_ARGS__);                                                                   \
+            printf("\n");                                                                          \
+        }                                                                                          \
     } while (0)
 
 /* Run skelconv with the NULL-terminated arguments. */
@@ -86,13 +86,13 @@ static void expect_error(const char *what, spawn_result *r, int status, const ch
     } else {
         snprintf(prefix, sizeof(prefix), "skelconv: error: ");
     }
-    CHECK(r->status == status, "%s: exit %d, expected %d (stderr: %s)", what, r->status,
-          status, r->err);
-    CHECK(strncmp(r->err, prefix, strlen(prefix)) == 0, "%s: stderr '%s' should start '%s'",
-          what, r->err, prefix);
+    CHECK(r->status == status, "%s: exit %d, expected %d (stderr: %s)", what, r->status, status,
+          r->err);
+    CHECK(strncmp(r->err, prefix, strlen(prefix)) == 0, "%s: stderr '%s' should start '%s'", what,
+          r->err, prefix);
     if (needle) {
-        CHECK(strstr(r->err, needle) != NULL, "%s: stderr '%s' should mention '%s'", what,
-              r->err, needle);
+        CHECK(strstr(r->err, needle) != NULL, "%s: stderr '%s' should mention '%s'", what, r->err,
+              needle);
     }
     if (status == 2) {
         CHECK(strstr(r->err, "--help") != NULL, "%s: usage errors point to --help", what);
@@ -166,8 +166,8 @@ static void test_usage(void)
     expect_error("two inputs", &r, 2, NULL, "more than one input");
     spawn_result_free(&r);
 
-    static const char *const bad_rates[] = {"abc", "0", "-30", "nan", "inf", "30x", "", "1e400",
-                                            "5000"};
+    static const char *const bad_rates[] = {"abc", "0", "-30",   "nan", "inf",
+                                            "30x", "",  "1e400", "5000"};
     for (size_t i = 0; i < sizeof(bad_rates) / sizeof(bad_rates[0]); ++i) {
         char what[64];
         snprintf(what, sizeof(what), "--rate '%s'", bad_rates[i]);
@@ -201,10 +201,10 @@ static void test_help_version(void)
 {
     spawn_result r = run("--help", NULL);
     CHECK(r.status == 0, "--help exit %d", r.status);
-    static const char *const flags[] = {"-o, --output", "--rate", "--ticks-per-second",
-                                        "--strict", "--quiet", "--verbose", "--dump",
-                                        "--json", "--pose", "--help", "--version",
-                                        "usage: skelconv"};
+    static const char *const flags[] = {"-o, --output", "--rate",    "--ticks-per-second",
+                                        "--strict",     "--quiet",   "--verbose",
+                                        "--dump",       "--json",    "--pose",
+                                        "--help",       "--version", "usage: skelconv"};
     for (size_t i = 0; i < sizeof(flags) / sizeof(flags[0]); ++i) {
         CHECK(strstr(r.out, flags[i]) != NULL, "--help mentions %s", flags[i]);
     }
@@ -283,8 +283,7 @@ static void test_bad_inputs(void)
     expect_error("output is the input", &r, 1, in, "input");
     spawn_result_free(&r);
     text = spawn_slurp(in, &size);
-    CHECK(text && size == strlen(tiny_bvh) && memcmp(text, tiny_bvh, size) == 0,
-          "input untouched");
+    CHECK(text && size == strlen(tiny_bvh) && memcmp(text, tiny_bvh, size) == 0, "input untouched");
     free(text);
 }
 
@@ -314,13 +313,13 @@ static void check_dumps(const char *what, const char *pack_path)
     snprintf(line, sizeof(line), "clips: %u\n", pack->clip_count);
     CHECK(strstr(r.out, line) != NULL, "%s: text dump has '%s'", what, line);
     CHECK(strstr(r.out, "format: 1.0") != NULL && strstr(r.out, "SKEL") != NULL &&
-          strstr(r.out, "STRS") != NULL, "%s: text dump has format and sections", what);
+              strstr(r.out, "STRS") != NULL,
+          "%s: text dump has format and sections", what);
     for (uint32_t i = 0; i < pack->joint_count; ++i) {
         snprintf(line, sizeof(line), "%s [%u]\n", pack->joints[i].name, i);
         CHECK(strstr(r.out, line) != NULL, "%s: tree lists '%s'", what, line);
     }
-    CHECK(strstr(r.out, "converter = skelconv " SKC_VERSION) != NULL, "%s: meta converter",
-          what);
+    CHECK(strstr(r.out, "converter = skelconv " SKC_VERSION) != NULL, "%s: meta converter", what);
     spawn_result_free(&r);
 
     r = run("--dump", pack_path, "--json", NULL);
@@ -330,21 +329,21 @@ static void check_dumps(const char *what, const char *pack_path)
         cJSON *joints = cJSON_GetObjectItemCaseSensitive(doc, "joints");
         cJSON *clips = cJSON_GetObjectItemCaseSensitive(doc, "clips");
         cJSON *sections = cJSON_GetObjectItemCaseSensitive(doc, "sections");
-        CHECK(cJSON_GetArraySize(joints) == (int)pack->joint_count, "%s: JSON joint count %d",
-              what, cJSON_GetArraySize(joints));
+        CHECK(cJSON_GetArraySize(joints) == (int)pack->joint_count, "%s: JSON joint count %d", what,
+              cJSON_GetArraySize(joints));
         CHECK(cJSON_GetArraySize(clips) == (int)pack->clip_count, "%s: JSON clip count", what);
-        CHECK(cJSON_GetArraySize(sections) == (int)pack->section_count, "%s: JSON sections",
-              what);
+        CHECK(cJSON_GetArraySize(sections) == (int)pack->section_count, "%s: JSON sections", what);
         for (uint32_t i = 0; i < pack->clip_count; ++i) {
-            cJSON *name = cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(clips, (int)i),
-                                                           "name");
+            cJSON *name =
+                cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(clips, (int)i), "name");
             CHECK(cJSON_IsString(name) && strcmp(name->valuestring, pack->clips[i].name) == 0,
                   "%s: JSON clip %u name", what, i);
         }
         int found_source = 0;
         cJSON *meta = cJSON_GetObjectItemCaseSensitive(doc, "meta");
         cJSON *item;
-        cJSON_ArrayForEach(item, meta) {
+        cJSON_ArrayForEach(item, meta)
+        {
             cJSON *k = cJSON_GetObjectItemCaseSensitive(item, "key");
             found_source |= cJSON_IsString(k) && strcmp(k->valuestring, "source") == 0;
         }
@@ -370,7 +369,8 @@ static void check_dumps(const char *what, const char *pack_path)
             int finite = 1, unit = 1, named = 1;
             int i = 0;
             cJSON *j;
-            cJSON_ArrayForEach(j, joints) {
+            cJSON_ArrayForEach(j, joints)
+            {
                 cJSON *pos = cJSON_GetObjectItemCaseSensitive(j, "position");
                 cJSON *rot = cJSON_GetObjectItemCaseSensitive(j, "rotation");
                 cJSON *name = cJSON_GetObjectItemCaseSensitive(j, "name");
@@ -428,8 +428,8 @@ static void check_damaged(const char *pack_path)
     }
     struct {
         const char *what;
-        size_t keep;   /* bytes to keep */
-        size_t flip;   /* byte to flip, or SIZE_MAX */
+        size_t keep; /* bytes to keep */
+        size_t flip; /* byte to flip, or SIZE_MAX */
     } cases[] = {
         {"truncated pack", size / 2, SIZE_MAX},
         {"header only", 32, SIZE_MAX},
@@ -525,14 +525,16 @@ static void check_unknown_section(const char *pack_path)
     const char *line = strstr(r.out, "XTRA");
     char *nl = line ? strchr(line, '\n') : NULL;
     CHECK(line && nl && strstr(line, "(unknown, skipped)") != NULL &&
-          strstr(line, "(unknown, skipped)") < nl, "the XTRA line is marked unknown: %s", r.out);
+              strstr(line, "(unknown, skipped)") < nl,
+          "the XTRA line is marked unknown: %s", r.out);
     spawn_result_free(&r);
     r = run("--dump", extended, "--json", NULL);
     cJSON *doc = cJSON_Parse(r.out);
     int marked = 0;
     cJSON *sec;
     cJSON *sections = cJSON_GetObjectItemCaseSensitive(doc, "sections");
-    cJSON_ArrayForEach(sec, sections) {
+    cJSON_ArrayForEach(sec, sections)
+    {
         cJSON *tag = cJSON_GetObjectItemCaseSensitive(sec, "tag");
         if (cJSON_IsString(tag) && strcmp(tag->valuestring, "XTRA") == 0) {
             marked = cJSON_IsFalse(cJSON_GetObjectItemCaseSensitive(sec, "known"));
@@ -552,7 +554,7 @@ static void test_bake(const char *what, const char *input)
     spawn_result r = run(input, "-o", out, NULL);
     CHECK(r.status == 0, "%s: bake exit %d: %s", what, r.status, r.err);
     CHECK(strncmp(r.out, "skelconv: wrote ", 16) == 0 && strstr(r.out, " joints, ") &&
-          strstr(r.out, " clips, ") && strstr(r.out, " bytes\n"),
+              strstr(r.out, " clips, ") && strstr(r.out, " bytes\n"),
           "%s: one-line summary, got '%s'", what, r.out);
     CHECK(spawn_count_entries(dir, ".tmp-") == 0, "%s: no temporary file", what);
     printf("%s: %s", what, r.out);
@@ -580,8 +582,8 @@ static void test_bake(const char *what, const char *input)
     if (skr_pack_load_file(rated, NULL, &p) == SKR_OK) {
         int has_option = 0;
         for (uint32_t i = 0; i < p->meta_count; ++i) {
-            has_option |= strcmp(p->meta[i].key, "option") == 0 &&
-                          strcmp(p->meta[i].value, "rate=24") == 0;
+            has_option |=
+                strcmp(p->meta[i].key, "option") == 0 && strcmp(p->meta[i].value, "rate=24") == 0;
         }
         CHECK(has_option, "%s: meta records option rate=24", what);
         /* The resampler rounds the frame count up so the last frame lands on

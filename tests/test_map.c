@@ -561,6 +561,9 @@ static void test_validate(void)
                           "{\"bones\": {\"hip\": \"Hips\"}, \"clips\": [{\"name\": \"idle\"}]}",
                           &target, &source, SKC_MSG_DUPLICATE_CLIP,
                           "clips[0].name: the target already has a clip \"idle\"");
+    expect_validate_error("no clips, and the source anim's name is taken",
+                          "{\"auto_match\": true}", &target, &target, SKC_MSG_DUPLICATE_CLIP,
+                          "the target already has a clip \"idle\" (name the output");
     expect_validate_error("one name produced twice",
                           "{\"bones\": {\"hip\": \"Hips\"}, \"clips\": [{\"name\": \"a\", "
                           "\"anim\": 0}, {\"name\": \"a\", \"anim\": 1}]}",

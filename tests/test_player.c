@@ -82,6 +82,81 @@ static float pack_height(const skr_pack *pack)
     return hi - lo;
 }
 
+/* Travel over exactly one cycle: the pose repeats, so the root joint's
+ * world displacement is the character's own movement: the clip's root
+ * motion (runtime API) when it travels, else --speed 0.9 m/s against the
+ * player's assumed 1.8 m height. height 0 (motion-only packs, whose height
+ * the player takes from joints) checks travelling clips only. */
+static void check_travel(const tp_context *ctx, const skr_pack *pack, const char *pack_path,
+                         float height)
+{
+    const float up_y[3] = {0, 1, 0}, up_z[3] = {0, 0, 1};
+    const float *up = pack_z_up(pack) ? up_z : up_y;
+    skr_transform *bind = calloc(pack->joint_count, sizeof(skr_transform));
+    float *bind_model = calloc((size_t)pack->joint_count * 16, sizeof(float));
+    skr_pack_bind_pose(pack, bind, pack->joint_count);
+    const skr_model_job bj = {.pack = pack, .local = bind, .local_count = pack->joint_count,
+                              .output = bind_model, .output_count = pack->joint_count};
+    skr_model_job_run(&bj);
+    for (uint32_t c = 0; c < pack->clip_count && c < 4; ++c) {
+        const skr_clip *cl = &pack->clips[c];
+        if (cl->root_joint == SKP_NONE || !(cl->duration > 0.0f))
+            continue;
+        /* Root motion lives in the root's parent space; the bind pose of
+         * the parent takes it to model space. */
+        float d[3], m[3];
+        if (skr_root_motion_delta(pack, cl, 0.0f, cl->duration, SKR_WRAP_LOOP, d) != SKR_OK)
+            continue;
+        const int32_t parent = pack->joints[cl->root_joint].parent;
+        if (parent >= 0) {
+            const float *pm = bind_model + 16 * (size_t)parent;
+            for (int i = 0; i < 3; ++i)
+                m[i] = pm[i] * d[0] + pm[4 + i] * d[1] + pm[8 + i] * d[2];
+        } else {
+            memcpy(m, d, sizeof(m));
+        }
+        const float along = m[0] * up[0] + m[1] * up[1] + m[2] * up[2];
+        for (int i = 0; i < 3; ++i)
+            m[i] -= along * up[i];
+        const double travel = sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
+        const int travels = height > 0.0f ? travel > 0.1 * height : travel > 0.0;
+        if (!travels && height <= 0.0f)
+            continue;
+        /* In place: --speed 0.9 m/s against the assumed 1.8 m height. */
+        const double expect = travels ? travel : 0.5 * height * cl->duration;
+        char index[16], dur[32];
+        snprintf(index, sizeof(index), "%u", c);
+        snprintf(dur, sizeof(dur), "%.6f", cl->duration);
+        const char *a0[] = {"--clip", index, "--time", "0", "--speed", "0.9", "--print-joints",
+                            NULL};
+        const char *a1[] = {"--clip", index, "--time", dur, "--speed", "0.9", "--print-joints",
+                            NULL};
+        spawn_result r0, r1;
+        char *shot = tp_path(ctx->work, "travel.png");
+        const int s0 = tp_shot(ctx, pack_path, shot, a0, &r0);
+        const int s1 = tp_shot(ctx, pack_path, shot, a1, &r1);
+        joint_line *j0 = calloc(pack->joint_count, sizeof(joint_line));
+        joint_line *j1 = calloc(pack->joint_count, sizeof(joint_line));
+        parse_joints(r0.out, j0, pack->joint_count);
+        parse_joints(r1.out, j1, pack->joint_count);
+        const uint32_t root = cl->root_joint;
+        const double dx = j1[root].world[0] - j0[root].world[0];
+        const double dz = j1[root].world[2] - j0[root].world[2];
+        const double moved = sqrt(dx * dx + dz * dz);
+        TP_CHECK(s0 == 0 && s1 == 0 && j0[root].valid && j1[root].valid &&
+                     (fabs(moved - expect) < 0.02 * expect + 1e-4),
+                 "clip %u '%s' (%s) moves the character %.4g over one cycle; expected %.4g",
+                 c, cl->name, travels ? "root motion" : "in place, --speed 0.9", moved, expect);
+        free(j0);
+        free(j1);
+        free(shot);
+        spawn_result_free(&r0);
+        spawn_result_free(&r1);
+    }
+    free(bind);
+    free(bind_model);
+}
+
 static void check_character(const tp_context *ctx, const char *pack_path)
 {
     skr_pack *pack = NULL;
@@ -171,10 +246,16 @@ static void check_character(const tp_context *ctx, const char *pack_path)
             tp_palette_add_textures(&pal, pack);
             size_t judged = 0, distinct = 0;
             const double in = tp_palette_share(&pal, &ns, core, &judged, &distinct);
-            TP_CHECK(judged > 300 && in > 0.85 && distinct >= 4,
-                     "%.1f%% of %zu character pixels have texture colours, %zu distinct "
-                     "(want > 85%%, >= 4)",
-                     100.0 * in, judged, distinct);
+            const double fill = tp_palette_fill(&pal);
+            TP_CHECK(judged > 300 && in > 0.9 && distinct >= 4 && fill < 0.5,
+                     "%.1f%% of %zu character pixels have colours of the texture (which "
+                     "spans %.0f%% of all hues), %zu distinct (want > 90%%, >= 4)",
+                     100.0 * in, judged, 100.0 * fill, distinct);
+            size_t main_count = 0, shown = 0;
+            tp_main_colours(pack, &ns, core, &main_count, &shown);
+            TP_CHECK(main_count >= 2 && shown + 1 >= main_count,
+                     "%zu of the texture's %zu main colours show on the character", shown,
+                     main_count);
         } else {
             printf("note: sample has no textured material; texture colours not checked\n");
         }
@@ -286,72 +367,7 @@ static void check_character(const tp_context *ctx, const char *pack_path)
     tp_free(&wf);
     spawn_result_free(&joints_out);
 
-    /* Travel over exactly one cycle: the pose repeats, so the root joint's
-     * world displacement is the character's own movement. */
-    const float up_y[3] = {0, 1, 0}, up_z[3] = {0, 0, 1};
-    const float *up = pack_z_up(pack) ? up_z : up_y;
-    skr_transform *bind = calloc(pack->joint_count, sizeof(skr_transform));
-    float *bind_model = calloc((size_t)pack->joint_count * 16, sizeof(float));
-    skr_pack_bind_pose(pack, bind, pack->joint_count);
-    const skr_model_job bj = {.pack = pack, .local = bind, .local_count = pack->joint_count,
-                              .output = bind_model, .output_count = pack->joint_count};
-    skr_model_job_run(&bj);
-    for (uint32_t c = 0; c < pack->clip_count && c < 4; ++c) {
-        const skr_clip *cl = &pack->clips[c];
-        if (cl->root_joint == SKP_NONE || !(cl->duration > 0.0f))
-            continue;
-        /* Root motion lives in the root's parent space; the bind pose of
-         * the parent takes it to model space. */
-        float d[3], m[3];
-        if (skr_root_motion_delta(pack, cl, 0.0f, cl->duration, SKR_WRAP_LOOP, d) != SKR_OK)
-            continue;
-        const int32_t parent = pack->joints[cl->root_joint].parent;
-        if (parent >= 0) {
-            const float *pm = bind_model + 16 * (size_t)parent;
-            for (int i = 0; i < 3; ++i)
-                m[i] = pm[i] * d[0] + pm[4 + i] * d[1] + pm[8 + i] * d[2];
-        } else {
-            memcpy(m, d, sizeof(m));
-        }
-        const float along = m[0] * up[0] + m[1] * up[1] + m[2] * up[2];
-        for (int i = 0; i < 3; ++i)
-            m[i] -= along * up[i];
-        const double travel = sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
-        const int travels = travel > 0.1 * height;
-        /* In place: --speed 0.9 m/s against the assumed 1.8 m height. */
-        const double expect = travels ? travel : 0.5 * height * cl->duration;
-        char index[16], dur[32];
-        snprintf(index, sizeof(index), "%u", c);
-        snprintf(dur, sizeof(dur), "%.6f", cl->duration);
-        const char *a0[] = {"--clip", index, "--time", "0", "--speed", "0.9", "--print-joints",
-                            NULL};
-        const char *a1[] = {"--clip", index, "--time", dur, "--speed", "0.9", "--print-joints",
-                            NULL};
-        spawn_result r0, r1;
-        char *shot = tp_path(ctx->work, "travel.png");
-        const int s0 = tp_shot(ctx, pack_path, shot, a0, &r0);
-        const int s1 = tp_shot(ctx, pack_path, shot, a1, &r1);
-        joint_line *j0 = calloc(pack->joint_count, sizeof(joint_line));
-        joint_line *j1 = calloc(pack->joint_count, sizeof(joint_line));
-        parse_joints(r0.out, j0, pack->joint_count);
-        parse_joints(r1.out, j1, pack->joint_count);
-        const uint32_t root = cl->root_joint;
-        const double dx = j1[root].world[0] - j0[root].world[0];
-        const double dz = j1[root].world[2] - j0[root].world[2];
-        const double moved = sqrt(dx * dx + dz * dz);
-        const double floor_span = 8.0 * height; /* wraps beyond this */
-        TP_CHECK(s0 == 0 && s1 == 0 && j0[root].valid && j1[root].valid &&
-                     (expect > 0.45 * floor_span || fabs(moved - expect) < 0.02 * expect + 1e-3 * height),
-                 "clip %u '%s' (%s) moves the character %.4g over one cycle; expected %.4g",
-                 c, cl->name, travels ? "root motion" : "in place, --speed 0.9", moved, expect);
-        free(j0);
-        free(j1);
-        free(shot);
-        spawn_result_free(&r0);
-        spawn_result_free(&r1);
-    }
-    free(bind);
-    free(bind_model);
+    check_travel(ctx, pack, pack_path, height);
 
     /* Contact sheet: a 2x2 grid of 160x120 cells that are not all alike. */
     char *sheet = tp_path(ctx->work, "sheet.png");
@@ -418,6 +434,8 @@ static void check_motion_only(const tp_context *ctx, const char *pack_path)
     }
     tp_free(&a);
     tp_free(&b);
+    if (pack)
+        check_travel(ctx, pack, pack_path, 0.0f);
     free(bones);
     free(empty);
     skr_pack_free(pack);

@@ -194,8 +194,25 @@ typedef struct tp_palette {
     size_t texels;
 } tp_palette;
 
-/* Mark every bin the pack's decodable textures use, and its neighbours
- * (filtering mixes adjacent texels; quantisation splits close colours). */
+static inline void tp_palette_mark(tp_palette *pal, const unsigned char *p)
+{
+    int bin;
+    if (!tp_chroma_bin(p, &bin))
+        return;
+    const int r = bin / (TP_BINS + 1), g = bin % (TP_BINS + 1);
+    for (int dr = -1; dr <= 1; ++dr)
+        for (int dg = -1; dg <= 1; ++dg) {
+            const int rr = r + dr, gg = g + dg;
+            if (rr >= 0 && gg >= 0 && rr <= TP_BINS && gg <= TP_BINS)
+                pal->used[rr * (TP_BINS + 1) + gg] = 1;
+        }
+    ++pal->texels;
+}
+
+/* Mark every colour the pack's decodable textures can show: each texel,
+ * the blends bilinear filtering makes between neighbours, and the same for
+ * every mipmap level (box-filtered halves, as glGenerateMipmap makes them).
+ * Each bin also marks its neighbours, for rounding. */
 static inline void tp_palette_add_textures(tp_palette *pal, const skr_pack *pack)
 {
     for (uint32_t t = 0; t < pack->texture_count; ++t) {
@@ -204,21 +221,69 @@ static inline void tp_palette_add_textures(tp_palette *pal, const skr_pack *pack
                                                   (int)pack->textures[t].size, &w, &h, &n, 3);
         if (!px)
             continue;
-        for (size_t i = 0; i < (size_t)w * h; ++i) {
-            int bin;
-            if (!tp_chroma_bin(px + 3 * i, &bin))
-                continue;
-            const int r = bin / (TP_BINS + 1), g = bin % (TP_BINS + 1);
-            for (int dr = -1; dr <= 1; ++dr)
-                for (int dg = -1; dg <= 1; ++dg) {
-                    const int rr = r + dr, gg = g + dg;
-                    if (rr >= 0 && gg >= 0 && rr <= TP_BINS && gg <= TP_BINS)
-                        pal->used[rr * (TP_BINS + 1) + gg] = 1;
-                }
-            ++pal->texels;
-        }
+        unsigned char *level = malloc((size_t)w * h * 3);
+        memcpy(level, px, (size_t)w * h * 3);
         stbi_image_free(px);
+        for (;;) {
+            for (int y = 0; y < h; ++y)
+                for (int x = 0; x < w; ++x) {
+                    const unsigned char *a = level + 3 * ((size_t)y * w + x);
+                    const unsigned char *b = level + 3 * ((size_t)y * w + (x + 1) % w);
+                    const unsigned char *c = level + 3 * ((size_t)((y + 1) % h) * w + x);
+                    const unsigned char *d = level + 3 * ((size_t)((y + 1) % h) * w + (x + 1) % w);
+                    unsigned char m[3];
+                    tp_palette_mark(pal, a);
+                    for (int k = 1; k < 4; ++k) {
+                        /* a blended with its right, lower and diagonal
+                         * neighbours at 1/4, 1/2, 3/4 */
+                        for (int i = 0; i < 3; ++i)
+                            m[i] = (unsigned char)((a[i] * (4 - k) + b[i] * k) / 4);
+                        tp_palette_mark(pal, m);
+                        for (int i = 0; i < 3; ++i)
+                            m[i] = (unsigned char)((a[i] * (4 - k) + c[i] * k) / 4);
+                        tp_palette_mark(pal, m);
+                        for (int i = 0; i < 3; ++i)
+                            m[i] = (unsigned char)((a[i] * (4 - k) + d[i] * k) / 4);
+                        tp_palette_mark(pal, m);
+                    }
+                    for (int i = 0; i < 3; ++i)
+                        m[i] = (unsigned char)((a[i] + b[i] + c[i] + d[i]) / 4);
+                    tp_palette_mark(pal, m);
+                }
+            if (w == 1 && h == 1)
+                break;
+            const int nw = w > 1 ? w / 2 : 1, nh = h > 1 ? h / 2 : 1;
+            unsigned char *next = malloc((size_t)nw * nh * 3);
+            for (int y = 0; y < nh; ++y)
+                for (int x = 0; x < nw; ++x)
+                    for (int i = 0; i < 3; ++i) {
+                        const int x0 = 2 * x < w ? 2 * x : w - 1, x1 = 2 * x + 1 < w ? 2 * x + 1 : x0;
+                        const int y0 = 2 * y < h ? 2 * y : h - 1, y1 = 2 * y + 1 < h ? 2 * y + 1 : y0;
+                        next[3 * ((size_t)y * nw + x) + i] = (unsigned char)(
+                            (level[3 * ((size_t)y0 * w + x0) + i] + level[3 * ((size_t)y0 * w + x1) + i] +
+                             level[3 * ((size_t)y1 * w + x0) + i] + level[3 * ((size_t)y1 * w + x1) + i]) /
+                            4);
+                    }
+            free(level);
+            level = next;
+            w = nw;
+            h = nh;
+        }
+        free(level);
     }
+}
+
+/* Share of bins in the palette: a palette that covers nearly every colour
+ * would prove nothing. */
+static inline double tp_palette_fill(const tp_palette *pal)
+{
+    size_t used = 0, all = 0;
+    for (int r = 0; r <= TP_BINS; ++r)
+        for (int g = 0; g + r <= TP_BINS; ++g) {
+            ++all;
+            used += pal->used[r * (TP_BINS + 1) + g];
+        }
+    return (double)used / (double)all;
 }
 
 /* Share of masked pixels (bright enough to judge) whose colour lies in the
@@ -245,6 +310,60 @@ static inline double tp_palette_share(const tp_palette *pal, const tp_image *im,
     *judged = all;
     *distinct = kinds;
     return all ? (double)in / (double)all : 0.0;
+}
+
+/* The texture's main colours (chroma bins holding at least 4% of a
+ * texture's texels) and how many of them appear on at least 0.3% of the
+ * masked pixels: a flat-coloured, untextured character shows one at most. */
+static inline void tp_main_colours(const skr_pack *pack, const tp_image *im,
+                                   const unsigned char *mask, size_t *main_count,
+                                   size_t *shown)
+{
+    enum { nb = (TP_BINS + 1) * (TP_BINS + 1) };
+    static size_t tex_hist[nb], img_hist[nb];
+    static unsigned char is_main[nb];
+    memset(is_main, 0, sizeof(is_main));
+    memset(img_hist, 0, sizeof(img_hist));
+    for (uint32_t t = 0; t < pack->texture_count; ++t) {
+        int w = 0, h = 0, n = 0;
+        unsigned char *px = stbi_load_from_memory(pack->textures[t].data,
+                                                  (int)pack->textures[t].size, &w, &h, &n, 3);
+        if (!px)
+            continue;
+        memset(tex_hist, 0, sizeof(tex_hist));
+        for (size_t i = 0; i < (size_t)w * h; ++i) {
+            int bin;
+            if (tp_chroma_bin(px + 3 * i, &bin))
+                ++tex_hist[bin];
+        }
+        for (int b = 0; b < nb; ++b)
+            if (tex_hist[b] * 25 >= (size_t)w * h)
+                is_main[b] = 1;
+        stbi_image_free(px);
+    }
+    size_t judged = 0;
+    for (size_t i = 0; i < (size_t)im->w * im->h; ++i) {
+        int bin;
+        if (mask[i] && tp_chroma_bin(im->rgb + 3 * i, &bin)) {
+            ++img_hist[bin];
+            ++judged;
+        }
+    }
+    *main_count = *shown = 0;
+    for (int b = 0; b < nb; ++b) {
+        if (!is_main[b])
+            continue;
+        ++*main_count;
+        const int r = b / (TP_BINS + 1), g = b % (TP_BINS + 1);
+        size_t near = 0;
+        for (int dr = -1; dr <= 1; ++dr)
+            for (int dg = -1; dg <= 1; ++dg) {
+                const int rr = r + dr, gg = g + dg;
+                if (rr >= 0 && gg >= 0 && rr <= TP_BINS && gg <= TP_BINS)
+                    near += img_hist[rr * (TP_BINS + 1) + gg];
+            }
+        *shown += near * 1000 >= judged * 3 && judged > 0;
+    }
 }
 
 /* The mask eroded by one pixel, so that edge pixels (antialiasing mixes

@@ -77,6 +77,11 @@ static void check_seed(const tp_context *ctx, const char *seed_dir, const seed_c
                      "%s: %.1f%% of %zu character pixels have texture colours, "
                      "%zu distinct (want > 85%%, >= 8)",
                      c->name, 100.0 * in, judged, distinct);
+            size_t main_count = 0, shown = 0;
+            tp_main_colours(pack, &ns, core, &main_count, &shown);
+            TP_CHECK(main_count >= 1 && shown * 2 >= main_count,
+                     "%s: %zu of the textures' %zu main colours show on the character",
+                     c->name, shown, main_count);
         }
         if (c->grey) {
             size_t grey = 0, judged = 0;
@@ -109,6 +114,15 @@ static void check_seed(const tp_context *ctx, const char *seed_dir, const seed_c
         free(core);
     } else {
         TP_CHECK(0, "%s: the three images load with the same size", c->name);
+    }
+    if (pack->clip_count > 1) {
+        /* Smoke mode crossfades to the next clip every 30 frames. */
+        const char *smoke[] = {ctx->player, pack_path, "--frames", "100", NULL};
+        spawn_result sr = tp_run(smoke);
+        TP_CHECK(sr.status == 0 && sr.err[0] == '\0' && strstr(sr.out, "100 frames drawn"),
+                 "%s: smoke mode plays 100 frames through %u clips with crossfades", c->name,
+                 pack->clip_count < 4 ? pack->clip_count : 4);
+        spawn_result_free(&sr);
     }
     tp_free(&im);
     tp_free(&em);

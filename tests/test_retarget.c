@@ -1023,6 +1023,33 @@ static void test_sample_assets(void)
             CHECK(pairs > 0 && worst < 1.0,
                   "every aimed bone points where the BVH's does (%d checks, worst %.4f deg)",
                   pairs, worst);
+            /* The walk's root motion, scaled by hip height (90 cm of leg in
+             * the BVH, 0.90 m in sample.x), and feet that reach the floor. */
+            int pelvis = skc_model_find_joint(&tgt, "pelvis");
+            int foot_l = skc_model_find_joint(&tgt, "foot_l");
+            int foot_r = skc_model_find_joint(&tgt, "foot_r");
+            double zmin = 1e9, zmax = -1e9, ymin = 1e9, ymax = -1e9, fmin = 1e9;
+            if (pelvis >= 0 && foot_l >= 0 && foot_r >= 0) {
+                for (int i = 0; i <= 64; ++i) {
+                    globals_at(&tgt, out, out->duration * i / 64.0, gt);
+                    if (gt[pelvis][14] < zmin) zmin = gt[pelvis][14];
+                    if (gt[pelvis][14] > zmax) zmax = gt[pelvis][14];
+                    if (gt[pelvis][13] < ymin) ymin = gt[pelvis][13];
+                    if (gt[pelvis][13] > ymax) ymax = gt[pelvis][13];
+                    if (gt[foot_l][13] < fmin) fmin = gt[foot_l][13];
+                    if (gt[foot_r][13] < fmin) fmin = gt[foot_r][13];
+                }
+            }
+            double speed = (zmax - zmin) / out->duration;
+            CHECK(fabs(speed - 1.30 * 0.90 / 0.92) < 0.05,
+                  "pelvis travels along +z at %.3f m/s (130 cm/s scaled by 0.90 m / 92 cm)", speed);
+            CHECK(ymin > 0.85 && ymax < 1.0 && fmin > 0.07 && fmin < 0.09,
+                  "pelvis height %.3f .. %.3f m (knees bent, standing 0.98); the ankles come "
+                  "down to %.3f m, their rest height 0.08",
+                  ymin, ymax, fmin);
+            CHECK(res.clip_count == 1 && res.clips[0].root_joint == (uint32_t)pelvis &&
+                      res.clips[0].loop == 1,
+                  "clip walk: root joint pelvis, loops");
             free(gs);
             free(gt);
         }
@@ -1031,6 +1058,123 @@ static void test_sample_assets(void)
         CHECK(0, "the map validates against the sample files");
     }
     skc_map_free(map);
+    skc_model_free(&tgt);
+    skc_model_free(&src);
+}
+
+/* The seed dwarf (never committed) walks with avatar_walk.bvh's legs while
+ * its own AnimationSet0 keeps driving head and arms; the BVH walks in place,
+ * so the clip gets a speed. The BVH's lThigh is on +x, which on the dwarf
+ * is rhip's side: sides are mapped by where they are, not by their names. */
+static const char *dwarf_map =
+    "{\"root\": \"middle\", \"bones\": {\"middle\": \"hip\","
+    " \"spine2\": {\"source\": \"abdomen\", \"rest\": \"delta\"},"
+    " \"Joint75\": {\"source\": \"chest\", \"rest\": \"delta\"},"
+    " \"rhip\": \"lThigh\", \"rknee\": \"lShin\", \"rankle\": \"lFoot\","
+    " \"lhip\": \"rThigh\", \"lknee\": \"rShin\", \"lankle\": \"rFoot\"},"
+    " \"clips\": [{\"name\": \"walk\", \"base\": \"AnimationSet0\", \"speed\": 20}]}";
+
+static void test_seed_dwarf(void)
+{
+    printf("-- seed assets: avatar_walk.bvh onto dwarf.x with AnimationSet0 as base\n");
+    const char *seed = env_dir("SKELCONV_SEED_DIR");
+    char model_path[1024], anim_path[1024];
+    snprintf(model_path, sizeof(model_path), "%s/dwarf/dwarf.x", seed ? seed : "");
+    snprintf(anim_path, sizeof(anim_path), "%s/dwarf/avatar_walk.bvh", seed ? seed : "");
+    if (!seed || !file_exists(model_path) || !file_exists(anim_path)) {
+        printf("SKIP: (this part only) SKELCONV_SEED_DIR has no dwarf/\n");
+        return;
+    }
+    skc_model tgt, src;
+    memset(&tgt, 0, sizeof(tgt));
+    memset(&src, 0, sizeof(src));
+    reset_log();
+    cap.quiet = 1;
+    int rc = skc_import_file(model_path, NULL, &tgt, &logger);
+    rc |= skc_import_file(anim_path, NULL, &src, &logger);
+    CHECK(rc == 0 && tgt.anim_count == 1 && src.anim_count == 1, "both seed files import");
+    if (rc != 0) {
+        skc_model_free(&tgt);
+        skc_model_free(&src);
+        return;
+    }
+    cap.quiet = 0;
+    skc_retarget_result res = {0};
+    const skc_anim *out = run_map(dwarf_map, &tgt, &src, "walk", &res);
+    CHECK(out != NULL, "the map validates and applies");
+    if (out) {
+        const skc_anim *sa = &src.anims[0];
+        const skc_anim *base = &tgt.anims[0];
+        int hipL = skc_model_find_joint(&tgt, "lhip"), kneeL = skc_model_find_joint(&tgt, "lknee");
+        int ankL = skc_model_find_joint(&tgt, "lankle"), hipR = skc_model_find_joint(&tgt, "rhip");
+        int kneeR = skc_model_find_joint(&tgt, "rknee"), ankR = skc_model_find_joint(&tgt, "rankle");
+        int sThL = skc_model_find_joint(&src, "lThigh"), sShL = skc_model_find_joint(&src, "lShin");
+        int sFtL = skc_model_find_joint(&src, "lFoot"), sThR = skc_model_find_joint(&src, "rThigh");
+        int sShR = skc_model_find_joint(&src, "rShin"), sFtR = skc_model_find_joint(&src, "rFoot");
+        int head = skc_model_find_joint(&tgt, "head");
+        int middle = skc_model_find_joint(&tgt, "middle");
+        float (*gs)[16] = malloc(src.joint_count * sizeof(*gs));
+        float (*gt)[16] = malloc(tgt.joint_count * sizeof(*gt));
+        double worst = 0, worst_head = 0;
+        for (int i = 0; i <= 8; ++i) {
+            double t = out->duration * i / 8.0;
+            globals_at(&src, sa, t, gs);
+            globals_at(&tgt, out, t, gt);
+            const int pairs[4][4] = {{hipR, kneeR, sThL, sShL}, {kneeR, ankR, sShL, sFtL},
+                                     {hipL, kneeL, sThR, sShR}, {kneeL, ankL, sShR, sFtR}};
+            for (int k = 0; k < 4; ++k) {
+                double d = segment_angle((const float (*)[16])gt, pairs[k][0], pairs[k][1],
+                                         (const float (*)[16])gs, pairs[k][2], pairs[k][3], NULL);
+                if (d > worst) worst = d;
+            }
+            float t1[3], r1[4], s1[3], t2[3], r2[4], s2[3];
+            local_at(&tgt, out, (size_t)head, t, t1, r1, s1);
+            local_at(&tgt, base, (size_t)head, fmod(t, base->duration), t2, r2, s2);
+            double d = skr_quat_angle(r1, r2) * 180.0 / PI;
+            if (d > worst_head) worst_head = d;
+        }
+        CHECK(worst < 1.0, "both thighs and shins point where the BVH's do (worst %.4f deg)",
+              worst);
+        /* Exactly at the output's keys (the source's times); between them
+         * the base clip was sampled at the source's rate. */
+        double worst_key = 0;
+        const skc_channel *hc = find_channel(out, head);
+        for (size_t i = 0; hc && i < hc->rotation_count; ++i) {
+            float r2[4], t2[3], s2[3];
+            double t = hc->rotation[i].time;
+            local_at(&tgt, base, (size_t)head, fmod(t, base->duration), t2, r2, s2);
+            double d = skr_quat_angle(hc->rotation[i].value, r2) * 180.0 / PI;
+            if (d > worst_key) worst_key = d;
+        }
+        CHECK(hc && worst_key < 0.01 && worst_head < 1.0,
+              "the head keeps AnimationSet0's motion: %.5f deg at the %zu keys, %.3f between",
+              worst_key, hc ? hc->rotation_count : 0, worst_head);
+        globals_at(&tgt, out, 0.0, gt);
+        float z0 = gt[middle][14];
+        globals_at(&tgt, out, out->duration, gt);
+        float z1 = gt[middle][14], y1 = gt[middle][13];
+        CHECK(fabs((z1 - z0) - 20.0 * out->duration) < 0.5 && y1 > 20.0f && y1 < 40.0f,
+              "the in-place walk travels 20 units/s along +z (%.2f over %.3f s), hips at "
+              "a dwarf's height (%.2f)",
+              z1 - z0, out->duration, y1);
+        free(gs);
+        free(gt);
+
+        /* Through the resampler: the clip gets its loop flag and root joint. */
+        cap.quiet = 1;
+        rc = skc_resample(&tgt, NULL, model_path, &logger);
+        rc |= skc_retarget_apply(&tgt, &res, model_path, &logger);
+        const skc_clip *walk = NULL;
+        for (size_t c = 0; c < tgt.clip_count; ++c) {
+            if (strcmp(tgt.clips[c].name, "walk") == 0) {
+                walk = &tgt.clips[c];
+            }
+        }
+        CHECK(rc == 0 && walk && walk->root_joint == (uint32_t)middle &&
+                  (walk->flags & SKP_CLIP_LOOP) && tgt.clip_count == 2,
+              "resampled: clip walk loops, root joint middle, next to AnimationSet0");
+    }
+    skc_retarget_result_free(&res);
     skc_model_free(&tgt);
     skc_model_free(&src);
 }
@@ -1047,6 +1191,7 @@ int main(void)
     test_by_name();
     test_misuse();
     test_sample_assets();
+    test_seed_dwarf();
     if (failures) {
         printf("test_retarget: %d check(s) FAILED\n", failures);
         return 1;

@@ -23,14 +23,14 @@
 
 static int failures = 0;
 
-#define CHECK(cond, ...)                                                     \
-    do {                                                                     \
-        if (!(cond)) {                                                       \
-            ++failures;                                                      \
-            printf("FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond);           \
-            printf(__VA_ARGS__);                                             \
-            printf("\n");                                                    \
-        }                                                                    \
+#define CHECK(cond, ...)                                                                           \
+    do {                                                                                           \
+        if (!(cond)) {                                                                             \
+            ++failures;                                                                            \
+            printf("FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond);                                 \
+            printf(__VA_ARGS__);                                                                   \
+            printf("\n");                                                                          \
+        }                                                                                          \
     } while (0)
 
 static void print_log(void *user, skc_level level, skc_msg id, const char *file,
@@ -55,8 +55,7 @@ static int bake(const char *path, skc_model *model, uint8_t **bytes, size_t *siz
     memset(&pd, 0, sizeof(pd));
     skc_resample_desc rd;
     memset(&rd, 0, sizeof(rd));
-    if (skc_import_file(path, &id, model, &log) != 0 ||
-        skc_process(model, &pd, path, &log) != 0 ||
+    if (skc_import_file(path, &id, model, &log) != 0 || skc_process(model, &pd, path, &log) != 0 ||
         skc_resample(model, &rd, path, &log) != 0 ||
         skc_model_add_meta(model, "source", path) != 0 ||
         skc_write_pack_memory(model, bytes, size, &log) != 0) {
@@ -80,7 +79,8 @@ static void compare(const char *name, const skc_model *m, const skr_pack *p)
         CHECK(strcmp(a->name, b->name) == 0, "%s: joint %u name", name, i);
         CHECK(a->parent == b->parent, "%s: joint %u parent", name, i);
         CHECK(same(a->translation, b->translation, 12) && same(a->rotation, b->rotation, 16) &&
-              same(a->scale, b->scale, 12), "%s: joint %u '%s' bind TRS", name, i, b->name);
+                  same(a->scale, b->scale, 12),
+              "%s: joint %u '%s' bind TRS", name, i, b->name);
         /* Rows 0-2 as written; row 3 is pinned to 0 0 0 1 by the format. */
         int ib_ok = 1;
         for (int c = 0; c < 4; ++c) {
@@ -97,7 +97,8 @@ static void compare(const char *name, const skc_model *m, const skr_pack *p)
         size_t n = b->vertex_count;
         CHECK(strcmp(a->name, b->name ? b->name : "") == 0, "%s: mesh %u name", name, i);
         CHECK(a->material == b->material && a->vertex_count == b->vertex_count &&
-              a->index_count == b->index_count, "%s: mesh %u header", name, i);
+                  a->index_count == b->index_count,
+              "%s: mesh %u header", name, i);
         if (a->vertex_count != b->vertex_count || a->index_count != b->index_count) {
             continue;
         }
@@ -111,48 +112,51 @@ static void compare(const char *name, const skc_model *m, const skr_pack *p)
         }
         CHECK(same(a->joints, b->joints, n * 8), "%s: mesh %u joints", name, i);
         CHECK(same(a->weights, b->weights, n * 16), "%s: mesh %u weights", name, i);
-        CHECK(same(a->indices, b->indices, (size_t)b->index_count * 4), "%s: mesh %u indices",
-              name, i);
+        CHECK(same(a->indices, b->indices, (size_t)b->index_count * 4), "%s: mesh %u indices", name,
+              i);
     }
     CHECK(p->material_count == m->material_count, "%s: materials", name);
     for (uint32_t i = 0; i < p->material_count && i < m->material_count; ++i) {
         const skr_material *a = &p->materials[i];
         const skc_material *b = &m->materials[i];
         CHECK(strcmp(a->name, b->name ? b->name : "") == 0 && a->texture == b->texture &&
-              same(a->diffuse, b->diffuse, 16), "%s: material %u", name, i);
+                  same(a->diffuse, b->diffuse, 16),
+              "%s: material %u", name, i);
     }
     CHECK(p->texture_count == m->texture_count, "%s: textures", name);
     for (uint32_t i = 0; i < p->texture_count && i < m->texture_count; ++i) {
         const skr_texture *a = &p->textures[i];
         const skc_texture *b = &m->textures[i];
         CHECK(strcmp(a->name, b->name ? b->name : "") == 0 && a->format == b->format &&
-              a->width == b->width && a->height == b->height && a->channels == b->channels,
+                  a->width == b->width && a->height == b->height && a->channels == b->channels,
               "%s: texture %u header", name, i);
-        CHECK(a->size == b->size && same(a->data, b->data, b->size), "%s: texture %u bytes",
-              name, i);
+        CHECK(a->size == b->size && same(a->data, b->data, b->size), "%s: texture %u bytes", name,
+              i);
     }
     CHECK(p->clip_count == m->clip_count, "%s: clips", name);
     for (uint32_t i = 0; i < p->clip_count && i < m->clip_count; ++i) {
         const skr_clip *a = &p->clips[i];
         const skc_clip *b = &m->clips[i];
         CHECK(strcmp(a->name, b->name) == 0 && a->duration == b->duration &&
-              a->sample_rate == b->sample_rate && a->frame_count == b->frame_count &&
-              a->flags == b->flags && a->root_joint == b->root_joint &&
-              a->track_count == b->track_count, "%s: clip %u '%s' header", name, i, b->name);
+                  a->sample_rate == b->sample_rate && a->frame_count == b->frame_count &&
+                  a->flags == b->flags && a->root_joint == b->root_joint &&
+                  a->track_count == b->track_count,
+              "%s: clip %u '%s' header", name, i, b->name);
         for (uint32_t t = 0; t < a->track_count && t < b->track_count; ++t) {
             const skr_track *x = &a->tracks[t];
             const skc_track *y = &b->tracks[t];
             size_t width = y->kind == SKP_TRACK_ROTATION ? 4 : 3;
             size_t count = y->encoding == SKP_TRACK_UNIFORM ? b->frame_count : 1;
             CHECK(x->joint == y->joint && x->kind == y->kind && x->encoding == y->encoding &&
-                  same(x->values, y->values, width * count * 4),
+                      same(x->values, y->values, width * count * 4),
                   "%s: clip %u track %u samples", name, i, t);
         }
     }
     CHECK(p->meta_count == m->meta_count, "%s: meta", name);
     for (uint32_t i = 0; i < p->meta_count && i < m->meta_count; ++i) {
         CHECK(strcmp(p->meta[i].key, m->meta[i].key) == 0 &&
-              strcmp(p->meta[i].value, m->meta[i].value) == 0, "%s: meta %u", name, i);
+                  strcmp(p->meta[i].value, m->meta[i].value) == 0,
+              "%s: meta %u", name, i);
     }
 }
 
@@ -184,8 +188,9 @@ static void round_trip(const char *path)
         CHECK(0, "%s: second bake failed", path);
     }
     printf("%s %s: %zu joints, %zu meshes, %zu textures, %zu clips, %zu bytes; fields "
-           "equal, re-bake identical\n", failures == before ? "ok  " : "FAIL", path,
-           model.joint_count, model.mesh_count, model.texture_count, model.clip_count, size);
+           "equal, re-bake identical\n",
+           failures == before ? "ok  " : "FAIL", path, model.joint_count, model.mesh_count,
+           model.texture_count, model.clip_count, size);
     free(bytes);
     free(bytes2);
     skc_model_free(&model);

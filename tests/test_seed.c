@@ -24,23 +24,23 @@ static int failures = 0;
 static const char *exe;
 static char dir[] = "/tmp/skc-test-seed-XXXXXX";
 
-#define CHECK(cond, ...)                                                     \
-    do {                                                                     \
-        if (!(cond)) {                                                       \
-            ++failures;                                                      \
-            printf("FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond);           \
-            printf(__VA_ARGS__);                                             \
-            printf("\n");                                                    \
-        }                                                                    \
+#define CHECK(cond, ...)                                                                           \
+    do {                                                                                           \
+        if (!(cond)) {                                                                             \
+            ++failures;                                                                            \
+            printf("FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond);                                 \
+            printf(__VA_ARGS__);                                                                   \
+            printf("\n");                                                                          \
+        }                                                                                          \
     } while (0)
 
 enum { CLIPS_SOME = -1, CLIPS_ANY = -2 };
 
 typedef struct seed {
-    const char *file;          /* relative to the seed dir */
-    int clips;                 /* expected clip count, CLIPS_SOME or CLIPS_ANY */
-    int meshes;                /* 1: at least one mesh; 0: none (motion only) */
-    const char *textures[4];   /* image files embedded, next to the model */
+    const char *file;        /* relative to the seed dir */
+    int clips;               /* expected clip count, CLIPS_SOME or CLIPS_ANY */
+    int meshes;              /* 1: at least one mesh; 0: none (motion only) */
+    const char *textures[4]; /* image files embedded, next to the model */
 } seed;
 
 static const seed seeds[] = {
@@ -54,7 +54,7 @@ static const seed seeds[] = {
 static spawn_result run3(const char *a, const char *b, const char *c, const char *d)
 {
     char *argv[] = {(char *)(uintptr_t)exe, (char *)(uintptr_t)a, (char *)(uintptr_t)b,
-                    (char *)(uintptr_t)c, (char *)(uintptr_t)d, NULL};
+                    (char *)(uintptr_t)c,   (char *)(uintptr_t)d, NULL};
     return spawn_run(argv);
 }
 
@@ -68,7 +68,8 @@ static const char *base_name(const char *p)
 static cJSON *find_texture(cJSON *textures, const char *file)
 {
     cJSON *t;
-    cJSON_ArrayForEach(t, textures) {
+    cJSON_ArrayForEach(t, textures)
+    {
         cJSON *name = cJSON_GetObjectItemCaseSensitive(t, "name");
         if (cJSON_IsString(name) && strcmp(base_name(name->valuestring), file) == 0) {
             return t;
@@ -112,8 +113,7 @@ static void check_seed(const char *seed_dir, const seed *s)
         if (s->meshes) {
             CHECK(meshes >= 1, "%s: has a mesh", s->file);
         } else {
-            CHECK(meshes == 0 && textures == 0, "%s: motion only, got %d meshes", s->file,
-                  meshes);
+            CHECK(meshes == 0 && textures == 0, "%s: motion only, got %d meshes", s->file, meshes);
         }
         int expected_textures = 0;
         cJSON *tex = cJSON_GetObjectItemCaseSensitive(doc, "textures");
@@ -121,8 +121,7 @@ static void check_seed(const char *seed_dir, const seed *s)
             char image[4096];
             snprintf(image, sizeof(image), "%s/%s", seed_dir, s->file);
             char *slash = strrchr(image, '/');
-            snprintf(slash + 1, sizeof(image) - (size_t)(slash + 1 - image), "%s",
-                     s->textures[i]);
+            snprintf(slash + 1, sizeof(image) - (size_t)(slash + 1 - image), "%s", s->textures[i]);
             struct stat st;
             cJSON *t = find_texture(tex, s->textures[i]);
             CHECK(t != NULL, "%s: texture %s embedded", s->file, s->textures[i]);
@@ -148,8 +147,8 @@ static void check_seed(const char *seed_dir, const seed *s)
         snprintf(strict_out, sizeof(strict_out), "%s/strict.pack", dir);
         spawn_result strict = run3(input, "-o", strict_out, "--strict");
         CHECK(strict.status == 1 && strstr(strict.err, "skelconv: error: ") &&
-              !spawn_exists(strict_out), "%s: --strict fails on a warning (exit %d)", s->file,
-              strict.status);
+                  !spawn_exists(strict_out),
+              "%s: --strict fails on a warning (exit %d)", s->file, strict.status);
         spawn_result_free(&strict);
         printf("     %s: --strict turns its warning into a failure\n", s->file);
     }

@@ -20,9 +20,9 @@
 extern char **environ;
 
 typedef struct spawn_result {
-    int status;  /* exit code, or -1 if it did not exit normally */
-    char *out;   /* captured stdout, NUL-terminated */
-    char *err;   /* captured stderr */
+    int status; /* exit code, or -1 if it did not exit normally */
+    char *out;  /* captured stdout, NUL-terminated */
+    char *err;  /* captured stderr */
 } spawn_result;
 
 static inline char *spawn_slurp(const char *path, size_t *size)

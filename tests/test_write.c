@@ -31,15 +31,15 @@
 static int failures = 0;
 static int checks = 0;
 
-#define CHECK(cond, ...)                                                     \
-    do {                                                                     \
-        ++checks;                                                            \
-        if (!(cond)) {                                                       \
-            ++failures;                                                      \
-            printf("FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond);           \
-            printf(__VA_ARGS__);                                             \
-            printf("\n");                                                    \
-        }                                                                    \
+#define CHECK(cond, ...)                                                                           \
+    do {                                                                                           \
+        ++checks;                                                                                  \
+        if (!(cond)) {                                                                             \
+            ++failures;                                                                            \
+            printf("FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond);                                 \
+            printf(__VA_ARGS__);                                                                   \
+            printf("\n");                                                                          \
+        }                                                                                          \
     } while (0)
 
 /* ---- a logger that remembers the last message ---------------------------- */
@@ -49,8 +49,8 @@ typedef struct capture {
     skc_level last_level;
     char last_file[512];
     char last_message[1024];
-    char all[8192];     /* every message, one per line */
-    int all_same_id;    /* 1 while every message had last_id's id */
+    char all[8192];  /* every message, one per line */
+    int all_same_id; /* 1 while every message had last_id's id */
     int count;
 } capture;
 
@@ -118,8 +118,8 @@ static void make_png(skc_texture *t)
     t->channels = C;
 }
 
-static void set_joint(skc_joint *j, const char *name, int32_t parent, float tx,
-                      float ty, float angle)
+static void set_joint(skc_joint *j, const char *name, int32_t parent, float tx, float ty,
+                      float angle)
 {
     j->name = skc_strdup(name);
     j->parent = parent;
@@ -168,10 +168,9 @@ static void make_model(skc_model *m)
     static const float normals[] = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 1, 0};
     static const float uvs[] = {0, 1, 1, 1, 1, 0, 0, 0, 0.5f, 0.5f};
     static const uint32_t indices[] = {0, 1, 2, 0, 2, 3, 3, 2, 4};
-    static const uint16_t joints[] = {0, 0, 0, 0, 0, 1, 0, 0, 1, 2, 0, 0,
-                                      1, 2, 0, 0, 2, 1, 0, 0};
-    static const float weights[] = {1, 0, 0, 0, 0.75f, 0.25f, 0, 0, 0.5f, 0.5f, 0, 0,
-                                    0.25f, 0.75f, 0, 0, 0.5f, 0.25f, 0.25f, 0};
+    static const uint16_t joints[] = {0, 0, 0, 0, 0, 1, 0, 0, 1, 2, 0, 0, 1, 2, 0, 0, 2, 1, 0, 0};
+    static const float weights[] = {1, 0, 0,     0,     0.75f, 0.25f, 0,    0,     0.5f,  0.5f,
+                                    0, 0, 0.25f, 0.75f, 0,     0,     0.5f, 0.25f, 0.25f, 0};
     m->mesh_count = 1;
     m->meshes = calloc(1, sizeof(skc_mesh));
     skc_mesh *me = &m->meshes[0];
@@ -251,8 +250,7 @@ static void make_model(skc_model *m)
     idle->tracks[1].joint = 1;
     idle->tracks[1].kind = SKP_TRACK_ROTATION;
     idle->tracks[1].encoding = SKP_TRACK_CONSTANT;
-    idle->tracks[1].values = dup_mem((const float[]){0.0f, 0.0f, 0.0f, 1.0f},
-                                     4 * sizeof(float));
+    idle->tracks[1].values = dup_mem((const float[]){0.0f, 0.0f, 0.0f, 1.0f}, 4 * sizeof(float));
 
     skc_model_add_meta(m, "converter", "skelconv " SKC_VERSION);
     skc_model_add_meta(m, "source", "synthetic");
@@ -327,9 +325,9 @@ static void compare_pack(const skc_model *m, const skr_pack *p)
         const skc_texture *b = &m->textures[i];
         CHECK(strcmp(a->name, b->name) == 0, "texture %u name", i);
         CHECK(a->format == b->format && a->width == b->width && a->height == b->height &&
-              a->channels == b->channels, "texture %u format/size", i);
-        CHECK(a->size == b->size && memcmp(a->data, b->data, b->size) == 0,
-              "texture %u bytes", i);
+                  a->channels == b->channels,
+              "texture %u format/size", i);
+        CHECK(a->size == b->size && memcmp(a->data, b->data, b->size) == 0, "texture %u bytes", i);
         CHECK(((uintptr_t)a->data & 15u) == 0, "texture %u blob aligned", i);
     }
     CHECK(p->clip_count == m->clip_count, "clip_count %u", p->clip_count);
@@ -338,8 +336,9 @@ static void compare_pack(const skc_model *m, const skr_pack *p)
         const skc_clip *b = &m->clips[i];
         CHECK(strcmp(a->name, b->name) == 0, "clip %u name", i);
         CHECK(a->duration == b->duration && a->sample_rate == b->sample_rate &&
-              a->frame_count == b->frame_count && a->flags == b->flags &&
-              a->root_joint == b->root_joint, "clip %u header", i);
+                  a->frame_count == b->frame_count && a->flags == b->flags &&
+                  a->root_joint == b->root_joint,
+              "clip %u header", i);
         CHECK(a->track_count == b->track_count, "clip %u track_count", i);
         for (uint32_t t = 0; t < a->track_count && t < b->track_count; ++t) {
             const skr_track *x = &a->tracks[t];
@@ -348,37 +347,39 @@ static void compare_pack(const skc_model *m, const skr_pack *p)
                   "clip %u track %u header", i, t);
             size_t width = y->kind == SKP_TRACK_ROTATION ? 4 : 3;
             size_t count = y->encoding == SKP_TRACK_UNIFORM ? b->frame_count : 1;
-            CHECK(same_floats(x->values, y->values, width * count), "clip %u track %u values", i, t);
+            CHECK(same_floats(x->values, y->values, width * count), "clip %u track %u values", i,
+                  t);
         }
     }
     CHECK(p->meta_count == m->meta_count, "meta_count %u", p->meta_count);
     for (uint32_t i = 0; i < p->meta_count && i < m->meta_count; ++i) {
         CHECK(strcmp(p->meta[i].key, m->meta[i].key) == 0 &&
-              strcmp(p->meta[i].value, m->meta[i].value) == 0, "meta %u", i);
+                  strcmp(p->meta[i].value, m->meta[i].value) == 0,
+              "meta %u", i);
     }
 }
 
 static void check_sections(const skr_pack *p, const uint32_t *tags, uint32_t count,
                            const char *what)
 {
-    CHECK(p->section_count == count, "%s: %u sections, expected %u", what,
-          p->section_count, count);
+    CHECK(p->section_count == count, "%s: %u sections, expected %u", what, p->section_count, count);
     for (uint32_t i = 0; i < p->section_count && i < count; ++i) {
         char got[5], want[5];
         skr_tag_str(p->sections[i].tag, got);
         skr_tag_str(tags[i], want);
-        CHECK(p->sections[i].tag == tags[i], "%s: section %u is %s, expected %s", what,
-              i, got, want);
-        CHECK(p->sections[i].offset % SKP_ALIGN == 0, "%s: section %s offset %llu aligned",
-              what, got, (unsigned long long)p->sections[i].offset);
+        CHECK(p->sections[i].tag == tags[i], "%s: section %u is %s, expected %s", what, i, got,
+              want);
+        CHECK(p->sections[i].offset % SKP_ALIGN == 0, "%s: section %s offset %llu aligned", what,
+              got, (unsigned long long)p->sections[i].offset);
         CHECK(p->sections[i].encoding == SKP_ENCODING_RAW ||
-              p->sections[i].encoding == SKP_ENCODING_ZSTD, "%s: section %s encoding", what, got);
+                  p->sections[i].encoding == SKP_ENCODING_ZSTD,
+              "%s: section %s encoding", what, got);
         if (p->sections[i].encoding == SKP_ENCODING_ZSTD) {
             CHECK(p->sections[i].stored_size < p->sections[i].raw_size,
                   "%s: section %s is compressed only when that makes it smaller", what, got);
         } else {
-            CHECK(p->sections[i].stored_size == p->sections[i].raw_size,
-                  "%s: raw section %s sizes", what, got);
+            CHECK(p->sections[i].stored_size == p->sections[i].raw_size, "%s: raw section %s sizes",
+                  what, got);
         }
         CHECK(p->sections[i].known == 1, "%s: section %s known", what, got);
     }
@@ -405,8 +406,8 @@ static void test_round_trip(void)
         CHECK(res == SKR_OK, "load: %s", skr_result_str(res));
         if (res == SKR_OK) {
             compare_pack(&m, p);
-            const uint32_t tags[] = {SKP_TAG_STRINGS, SKP_TAG_META, SKP_TAG_SKELETON,
-                                     SKP_TAG_MESHES, SKP_TAG_MATERIALS, SKP_TAG_TEXTURES,
+            const uint32_t tags[] = {SKP_TAG_STRINGS, SKP_TAG_META,      SKP_TAG_SKELETON,
+                                     SKP_TAG_MESHES,  SKP_TAG_MATERIALS, SKP_TAG_TEXTURES,
                                      SKP_TAG_CLIPS};
             check_sections(p, tags, 7, "full model");
             CHECK(p->file_size == size, "file_size %llu", (unsigned long long)p->file_size);
@@ -460,12 +461,11 @@ static void test_motion_only(void)
     skc_logger log = make_logger(&cap);
     uint8_t *bytes = NULL;
     size_t size = 0;
-    CHECK(skc_write_pack_memory(&stripped, &bytes, &size, &log) == 0,
-          "motion-only write: %s", cap.last_message);
+    CHECK(skc_write_pack_memory(&stripped, &bytes, &size, &log) == 0, "motion-only write: %s",
+          cap.last_message);
     skr_pack *p = NULL;
     if (bytes && skr_pack_load_memory(bytes, size, NULL, &p) == SKR_OK) {
-        const uint32_t tags[] = {SKP_TAG_STRINGS, SKP_TAG_META, SKP_TAG_SKELETON,
-                                 SKP_TAG_CLIPS};
+        const uint32_t tags[] = {SKP_TAG_STRINGS, SKP_TAG_META, SKP_TAG_SKELETON, SKP_TAG_CLIPS};
         check_sections(p, tags, 4, "motion only");
         CHECK(p->mesh_count == 0 && p->clip_count == 2, "motion-only counts");
         skr_pack_free(p);
@@ -503,8 +503,7 @@ static void test_no_uvs(void)
     skc_logger log = make_logger(&cap);
     uint8_t *bytes = NULL;
     size_t size = 0;
-    CHECK(skc_write_pack_memory(&m, &bytes, &size, &log) == 0, "no-uv write: %s",
-          cap.last_message);
+    CHECK(skc_write_pack_memory(&m, &bytes, &size, &log) == 0, "no-uv write: %s", cap.last_message);
     skr_pack *p = NULL;
     if (bytes && skr_pack_load_memory(bytes, size, NULL, &p) == SKR_OK) {
         CHECK(p->meshes[0].flags == 0, "no HAS_UVS flag");
@@ -525,58 +524,136 @@ static void test_no_uvs(void)
 
 typedef void (*mutator)(skc_model *m);
 
-static void mut_no_joints(skc_model *m) { m->joint_count = 0; }
-static void mut_parent_forward(skc_model *m) { m->joints[1].parent = 2; }
-static void mut_parent_self(skc_model *m) { m->joints[2].parent = 2; }
+static void mut_no_joints(skc_model *m)
+{
+    m->joint_count = 0;
+}
+static void mut_parent_forward(skc_model *m)
+{
+    m->joints[1].parent = 2;
+}
+static void mut_parent_self(skc_model *m)
+{
+    m->joints[2].parent = 2;
+}
 static void mut_duplicate_joint(skc_model *m)
 {
     free(m->joints[2].name);
     m->joints[2].name = skc_strdup("spine");
 }
-static void mut_bad_rotation(skc_model *m) { m->joints[1].rotation[3] = 2.0f; }
-static void mut_nan_translation(skc_model *m) { m->joints[0].translation[1] = NAN; }
-static void mut_inverse_bind_row(skc_model *m) { m->joints[1].inverse_bind[7] = 0.5f; }
-static void mut_weight_sum(skc_model *m) { m->meshes[0].weights[4] = 0.25f; }
+static void mut_bad_rotation(skc_model *m)
+{
+    m->joints[1].rotation[3] = 2.0f;
+}
+static void mut_nan_translation(skc_model *m)
+{
+    m->joints[0].translation[1] = NAN;
+}
+static void mut_inverse_bind_row(skc_model *m)
+{
+    m->joints[1].inverse_bind[7] = 0.5f;
+}
+static void mut_weight_sum(skc_model *m)
+{
+    m->meshes[0].weights[4] = 0.25f;
+}
 static void mut_negative_weight(skc_model *m)
 {
     m->meshes[0].weights[8] = 1.5f;
     m->meshes[0].weights[9] = -0.5f;
 }
-static void mut_index_range(skc_model *m) { m->meshes[0].indices[4] = 5; }
-static void mut_index_count(skc_model *m) { m->meshes[0].index_count = 8; }
-static void mut_joint_range(skc_model *m) { m->meshes[0].joints[5] = 3; }
-static void mut_nan_position(skc_model *m) { m->meshes[0].positions[7] = INFINITY; }
+static void mut_index_range(skc_model *m)
+{
+    m->meshes[0].indices[4] = 5;
+}
+static void mut_index_count(skc_model *m)
+{
+    m->meshes[0].index_count = 8;
+}
+static void mut_joint_range(skc_model *m)
+{
+    m->meshes[0].joints[5] = 3;
+}
+static void mut_nan_position(skc_model *m)
+{
+    m->meshes[0].positions[7] = INFINITY;
+}
 static void mut_no_skin(skc_model *m)
 {
     free(m->meshes[0].weights);
     m->meshes[0].weights = NULL;
 }
-static void mut_mesh_material(skc_model *m) { m->meshes[0].material = 1; }
-static void mut_material_texture(skc_model *m) { m->materials[0].texture = 4; }
-static void mut_diffuse_range(skc_model *m) { m->materials[0].diffuse[1] = 1.5f; }
-static void mut_texture_size(skc_model *m) { m->textures[0].width = 9; }
-static void mut_texture_format(skc_model *m) { m->textures[0].format = 0; }
-static void mut_texture_bytes(skc_model *m) { m->textures[0].data[1] ^= 0xFF; }
+static void mut_mesh_material(skc_model *m)
+{
+    m->meshes[0].material = 1;
+}
+static void mut_material_texture(skc_model *m)
+{
+    m->materials[0].texture = 4;
+}
+static void mut_diffuse_range(skc_model *m)
+{
+    m->materials[0].diffuse[1] = 1.5f;
+}
+static void mut_texture_size(skc_model *m)
+{
+    m->textures[0].width = 9;
+}
+static void mut_texture_format(skc_model *m)
+{
+    m->textures[0].format = 0;
+}
+static void mut_texture_bytes(skc_model *m)
+{
+    m->textures[0].data[1] ^= 0xFF;
+}
 static void mut_clip_duplicate(skc_model *m)
 {
     free(m->clips[1].name);
     m->clips[1].name = skc_strdup("walk");
 }
-static void mut_clip_duration(skc_model *m) { m->clips[0].duration = 1.0f; }
-static void mut_clip_rate(skc_model *m) { m->clips[0].sample_rate = 0.0f; }
-static void mut_clip_frames(skc_model *m) { m->clips[1].frame_count = 0; }
-static void mut_clip_root(skc_model *m) { m->clips[0].root_joint = 7; }
+static void mut_clip_duration(skc_model *m)
+{
+    m->clips[0].duration = 1.0f;
+}
+static void mut_clip_rate(skc_model *m)
+{
+    m->clips[0].sample_rate = 0.0f;
+}
+static void mut_clip_frames(skc_model *m)
+{
+    m->clips[1].frame_count = 0;
+}
+static void mut_clip_root(skc_model *m)
+{
+    m->clips[0].root_joint = 7;
+}
 static void mut_track_order(skc_model *m)
 {
     skc_track t = m->clips[0].tracks[0];
     m->clips[0].tracks[0] = m->clips[0].tracks[1];
     m->clips[0].tracks[1] = t;
 }
-static void mut_track_repeat(skc_model *m) { m->clips[1].tracks[1].kind = SKP_TRACK_TRANSLATION; }
-static void mut_track_joint(skc_model *m) { m->clips[0].tracks[2].joint = 3; }
-static void mut_track_kind(skc_model *m) { m->clips[0].tracks[2].kind = 4; }
-static void mut_track_quat(skc_model *m) { m->clips[0].tracks[1].values[5 * 4 + 3] = 0.2f; }
-static void mut_track_nan(skc_model *m) { m->clips[0].tracks[0].values[9 * 3] = NAN; }
+static void mut_track_repeat(skc_model *m)
+{
+    m->clips[1].tracks[1].kind = SKP_TRACK_TRANSLATION;
+}
+static void mut_track_joint(skc_model *m)
+{
+    m->clips[0].tracks[2].joint = 3;
+}
+static void mut_track_kind(skc_model *m)
+{
+    m->clips[0].tracks[2].kind = 4;
+}
+static void mut_track_quat(skc_model *m)
+{
+    m->clips[0].tracks[1].values[5 * 4 + 3] = 0.2f;
+}
+static void mut_track_nan(skc_model *m)
+{
+    m->clips[0].tracks[0].values[9 * 3] = NAN;
+}
 static void mut_bad_utf8(skc_model *m)
 {
     free(m->meshes[0].name);
@@ -674,13 +751,12 @@ static void test_refusals(void)
         int rc = skc_write_pack_memory(&m, &bytes, &size, &log);
         CHECK(rc == -1, "%s: refused", r->what);
         CHECK(bytes == (uint8_t *)&cap && size == 12345, "%s: no output", r->what);
-        CHECK(cap.last_id == SKC_MSG_LIMIT_EXCEEDED, "%s: id %d, expected %d (%s)",
-              r->what, (int)cap.last_id, (int)SKC_MSG_LIMIT_EXCEEDED, cap.last_message);
-        CHECK(cap.last_level == SKC_LEVEL_ERROR && log.error_count >= 1, "%s: an error",
-              r->what);
+        CHECK(cap.last_id == SKC_MSG_LIMIT_EXCEEDED, "%s: id %d, expected %d (%s)", r->what,
+              (int)cap.last_id, (int)SKC_MSG_LIMIT_EXCEEDED, cap.last_message);
+        CHECK(cap.last_level == SKC_LEVEL_ERROR && log.error_count >= 1, "%s: an error", r->what);
         CHECK(cap.all_same_id, "%s: every message has the same id", r->what);
-        CHECK(strstr(cap.all, r->needle) != NULL,
-              "%s: messages '%s' should name '%s'", r->what, cap.all, r->needle);
+        CHECK(strstr(cap.all, r->needle) != NULL, "%s: messages '%s' should name '%s'", r->what,
+              cap.all, r->needle);
         if (rc == 0) {
             free(bytes);
         }
@@ -721,8 +797,8 @@ static void test_files(void)
           "file equals the memory bytes");
     free(file);
     struct stat st;
-    CHECK(stat(path, &st) == 0 && (st.st_mode & 0777) == 0644,
-          "mode %o honours umask 022", (unsigned)(st.st_mode & 0777));
+    CHECK(stat(path, &st) == 0 && (st.st_mode & 0777) == 0644, "mode %o honours umask 022",
+          (unsigned)(st.st_mode & 0777));
     CHECK(spawn_count_entries(dir, ".tmp-") == 0, "no temporary file left after success");
 
     /* Overwriting an existing pack works and replaces it. */
@@ -738,8 +814,7 @@ static void test_files(void)
     CHECK(skc_write_pack(&m, path, &log) == -1, "missing directory refused");
     CHECK(cap.last_id == SKC_MSG_WRITE_FAILED, "missing dir id %d", (int)cap.last_id);
     CHECK(strcmp(cap.last_file, path) == 0, "message names the path: '%s'", cap.last_file);
-    CHECK(strstr(cap.last_message, "No such file") != NULL, "reason given: %s",
-          cap.last_message);
+    CHECK(strstr(cap.last_message, "No such file") != NULL, "reason given: %s", cap.last_message);
     snprintf(path, sizeof(path), "%s/missing", dir);
     CHECK(!spawn_exists(path), "directory not created");
     printf("missing directory: %s: %s\n", cap.last_file, cap.last_message);
@@ -797,7 +872,7 @@ static void test_files(void)
         snprintf(path, sizeof(path), "%s/ro/out.pack", dir);
         CHECK(skc_write_pack(&m, path, &log) == -1, "read-only directory refused");
         CHECK(strcmp(cap.last_file, path) == 0 &&
-              strstr(cap.last_message, "Permission denied") != NULL,
+                  strstr(cap.last_message, "Permission denied") != NULL,
               "read-only message: %s", cap.last_message);
         snprintf(path, sizeof(path), "%s/ro", dir);
         CHECK(spawn_count_entries(path, "") == 0, "read-only dir left empty");
@@ -821,7 +896,8 @@ static void test_model_helpers(void)
     CHECK(skc_model_find_joint(&m, NULL) == -1, "find NULL");
     size_t before = m.meta_count;
     CHECK(skc_model_add_meta(&m, "k", "v") == 0 && m.meta_count == before + 1 &&
-          strcmp(m.meta[before].value, "v") == 0, "add meta");
+              strcmp(m.meta[before].value, "v") == 0,
+          "add meta");
     skc_model_free(&m);
     CHECK(m.joint_count == 0 && m.joints == NULL, "free empties the model");
     skc_model_free(&m);

@@ -2,10 +2,12 @@
 # at run time through glfwGetProcAddress (skv_gl.c), so only GLFW links to
 # libGL; <GL/glcorearb.h> provides the types.
 pkg_check_modules(GLFW3 REQUIRED IMPORTED_TARGET glfw3)
-pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+if(NOT TARGET PkgConfig::STB)
+  pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+endif()
 find_path(SKV_GLCOREARB_DIR GL/glcorearb.h REQUIRED)
 
-# Everything but main(), so tests can link the camera and scene code.
+# Everything but main(): camera, GL loader, renderer, scene, shaders.
 add_library(skv STATIC
   skv_camera.c
   skv_gl.c

@@ -85,7 +85,8 @@ static void skv_usage(FILE *f)
             "                          a grid, left to right, top to bottom\n"
             "  --frames N              cells of the contact sheet (default 9); without\n"
             "                          --screenshot/--contact-sheet: smoke mode, render N\n"
-            "                          frames at 30 frames per second offscreen and exit\n"
+            "                          frames at 30 frames per second offscreen, crossfading\n"
+            "                          to the next clip every second, and exit\n"
             "  --no-model              draw the floor only (a reference image)\n"
             "  --print-joints          with --screenshot: print every joint's world\n"
             "                          position and pixel position in the image\n"
@@ -243,11 +244,6 @@ static int skv_parse_args(int argc, char **argv, skv_options *o)
     return 0;
 }
 
-static void skv_section_name(uint32_t tag, char out[5])
-{
-    skr_tag_str(tag, out);
-}
-
 static skr_pack *skv_load_pack(const char *path)
 {
     skr_load_report report;
@@ -260,7 +256,7 @@ static skr_pack *skv_load_pack(const char *path)
     fprintf(stderr, "player: error: %s: %s", path, skr_result_str(r));
     if (report.section_tag) {
         char tag[5];
-        skv_section_name(report.section_tag, tag);
+        skr_tag_str(report.section_tag, tag);
         fprintf(stderr, " (section %s, offset %llu)", tag, (unsigned long long)report.offset);
     } else if (r != SKR_ERR_IO && r != SKR_ERR_OUT_OF_MEMORY) {
         fprintf(stderr, " (offset %llu)", (unsigned long long)report.offset);
@@ -518,6 +514,9 @@ static int skv_run_headless(skv_renderer *r, skv_scene *scene, const skv_gl *gl,
         const int frames = o->frames ? o->frames : 60;
         skv_scene_seek(scene, o->time);
         for (int f = 0; f < frames && !status; ++f) {
+            /* Every second, crossfade to the next clip, as the number keys do. */
+            if (f > 0 && f % 30 == 0 && scene->pack->clip_count > 1)
+                skv_scene_play(scene, scene->clip + 1, 1);
             status = skv_render_frame(r, scene, o, w, h, &cam) ? 1 : 0;
             skv_scene_advance(scene, 1.0 / 30.0);
         }

@@ -134,16 +134,18 @@ static void skv_guess_forward(skv_scene *scene)
     scene->forward[2] = len > 1e-6f ? sum[2] / len : 1.0f;
 }
 
+/* An up axis the pack states in its metadata ("up" or "up_axis": y or z),
+ * or 0. skelconv writes none today; packs keep the source's axes. */
 static int skv_meta_up(const skr_pack *pack)
 {
     for (uint32_t i = 0; i < pack->meta_count; ++i) {
         const char *k = pack->meta[i].key, *v = pack->meta[i].value;
         if (strcmp(k, "up_axis") != 0 && strcmp(k, "up") != 0)
             continue;
-        if (strchr("zZ", v[0]) || v[strlen(v) ? strlen(v) - 1 : 0] == 'Z')
-            return 2;
-        if (strchr("yY", v[0]) || v[strlen(v) ? strlen(v) - 1 : 0] == 'Y')
+        if (v[0] == 'y' || v[0] == 'Y')
             return 1;
+        if (v[0] == 'z' || v[0] == 'Z')
+            return 2;
     }
     return 0;
 }
@@ -370,9 +372,7 @@ void skv_scene_advance(skv_scene *scene, double dt)
 skr_result skv_scene_update(skv_scene *scene)
 {
     skr_result r = SKR_OK;
-    if (scene->joint_count == 0) {
-        skr_mat4_identity(scene->world);
-    } else {
+    if (scene->joint_count > 0) {
         if (scene->clip < 0)
             memcpy(scene->local, scene->bind, sizeof(skr_transform) * scene->joint_count);
         else

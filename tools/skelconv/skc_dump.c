@@ -28,8 +28,7 @@ static int load(const char *path, skr_pack **out, skc_logger *log)
         return -1;
     }
     if (S_ISDIR(st.st_mode)) {
-        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_IS_DIRECTORY, path,
-                "is a directory, not a pack");
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_IS_DIRECTORY, path, "is a directory, not a pack");
         return -1;
     }
     skr_load_report report;
@@ -48,22 +47,22 @@ static int load(const char *path, skr_pack **out, skc_logger *log)
         snprintf(where, sizeof(where), " (section %s, file offset %llu)", tag,
                  (unsigned long long)report.offset);
     } else if (res != SKR_ERR_IO && res != SKR_ERR_OUT_OF_MEMORY) {
-        snprintf(where, sizeof(where), " (file offset %llu)",
-                 (unsigned long long)report.offset);
+        snprintf(where, sizeof(where), " (file offset %llu)", (unsigned long long)report.offset);
     }
     if (res == SKR_ERR_VERSION_TOO_NEW || res == SKR_ERR_VERSION_TOO_OLD) {
         size_t n = strlen(where);
-        snprintf(where + n, sizeof(where) - n, "; file is format %u.%u, this "
-                 "reader is %u.%u", report.file_major, report.file_minor,
-                 SKP_VERSION_MAJOR, SKP_VERSION_MINOR);
+        snprintf(where + n, sizeof(where) - n,
+                 "; file is format %u.%u, this "
+                 "reader is %u.%u",
+                 report.file_major, report.file_minor, SKP_VERSION_MAJOR, SKP_VERSION_MINOR);
     }
     if (res == SKR_ERR_IO) {
         skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_FILE_UNREADABLE, path, "cannot read: %s",
                 skr_result_str(res));
     } else {
         skc_log(log, SKC_LEVEL_ERROR,
-                res == SKR_ERR_OUT_OF_MEMORY ? SKC_MSG_OUT_OF_MEMORY : SKC_MSG_PACK_INVALID,
-                path, "not a valid pack: %s%s", skr_result_str(res), where);
+                res == SKR_ERR_OUT_OF_MEMORY ? SKC_MSG_OUT_OF_MEMORY : SKC_MSG_PACK_INVALID, path,
+                "not a valid pack: %s%s", skr_result_str(res), where);
     }
     return -1;
 }
@@ -71,19 +70,26 @@ static int load(const char *path, skr_pack **out, skc_logger *log)
 static const char *encoding_name(uint32_t encoding)
 {
     switch (encoding) {
-    case SKP_ENCODING_RAW: return "raw";
-    case SKP_ENCODING_ZSTD: return "zstd";
-    default: return "unknown";
+    case SKP_ENCODING_RAW:
+        return "raw";
+    case SKP_ENCODING_ZSTD:
+        return "zstd";
+    default:
+        return "unknown";
     }
 }
 
 static const char *image_format_name(uint32_t format)
 {
     switch (format) {
-    case SKP_IMAGE_PNG: return "PNG";
-    case SKP_IMAGE_JPEG: return "JPEG";
-    case SKP_IMAGE_OTHER: return "other";
-    default: return "unknown";
+    case SKP_IMAGE_PNG:
+        return "PNG";
+    case SKP_IMAGE_JPEG:
+        return "JPEG";
+    case SKP_IMAGE_OTHER:
+        return "other";
+    default:
+        return "unknown";
     }
 }
 
@@ -209,8 +215,7 @@ static int dump_text(const char *path, const skr_pack *p, FILE *out)
     }
     while (top > 0) {
         int32_t j = stack[--top];
-        fprintf(out, "  %*s%s [%d]\n", (int)(2 * depth[j]), "", p->joints[j].name,
-                (int)j);
+        fprintf(out, "  %*s%s [%d]\n", (int)(2 * depth[j]), "", p->joints[j].name, (int)j);
         /* Push children last-first so the first child pops next. */
         size_t mark = top;
         for (int32_t c = tree.first_child[j]; c >= 0; c = tree.next_sibling[c]) {
@@ -230,29 +235,28 @@ static int dump_text(const char *path, const skr_pack *p, FILE *out)
     fprintf(out, "meshes: %u\n", p->mesh_count);
     for (uint32_t i = 0; i < p->mesh_count; ++i) {
         const skr_mesh *m = &p->meshes[i];
-        const char *mat = m->material < p->material_count
-                              ? p->materials[m->material].name : "(none)";
-        fprintf(out, "  %s: %u vertices, %u triangles, max %u influences, "
-                "material %s%s\n", m->name, m->vertex_count, m->index_count / 3,
-                max_influences(m), mat,
+        const char *mat =
+            m->material < p->material_count ? p->materials[m->material].name : "(none)";
+        fprintf(out,
+                "  %s: %u vertices, %u triangles, max %u influences, "
+                "material %s%s\n",
+                m->name, m->vertex_count, m->index_count / 3, max_influences(m), mat,
                 (m->flags & SKP_MESH_HAS_UVS) ? "" : ", no uvs");
     }
 
     fprintf(out, "materials: %u\n", p->material_count);
     for (uint32_t i = 0; i < p->material_count; ++i) {
         const skr_material *m = &p->materials[i];
-        const char *tex = m->texture < p->texture_count
-                              ? p->textures[m->texture].name : "(none)";
-        fprintf(out, "  %s: colour %.3f %.3f %.3f %.3f, texture %s\n", m->name,
-                m->diffuse[0], m->diffuse[1], m->diffuse[2], m->diffuse[3], tex);
+        const char *tex = m->texture < p->texture_count ? p->textures[m->texture].name : "(none)";
+        fprintf(out, "  %s: colour %.3f %.3f %.3f %.3f, texture %s\n", m->name, m->diffuse[0],
+                m->diffuse[1], m->diffuse[2], m->diffuse[3], tex);
     }
 
     fprintf(out, "textures: %u\n", p->texture_count);
     for (uint32_t i = 0; i < p->texture_count; ++i) {
         const skr_texture *t = &p->textures[i];
-        fprintf(out, "  %s: %s, %u bytes, %ux%ux%u\n", t->name,
-                image_format_name(t->format), t->size, t->width, t->height,
-                t->channels);
+        fprintf(out, "  %s: %s, %u bytes, %ux%ux%u\n", t->name, image_format_name(t->format),
+                t->size, t->width, t->height, t->channels);
     }
 
     fprintf(out, "clips: %u\n", p->clip_count);
@@ -260,9 +264,10 @@ static int dump_text(const char *path, const skr_pack *p, FILE *out)
         const skr_clip *c = &p->clips[i];
         clip_stats s = clip_stats_of(c);
         const char *root = joint_name(p, c->root_joint);
-        fprintf(out, "  %s: %g s, %g Hz, %u frames, %u animated, %u constant "
-                "tracks, %llu bytes of track data, root joint %s%s\n", c->name,
-                c->duration, c->sample_rate, c->frame_count, s.uniform, s.constant,
+        fprintf(out,
+                "  %s: %g s, %g Hz, %u frames, %u animated, %u constant "
+                "tracks, %llu bytes of track data, root joint %s%s\n",
+                c->name, c->duration, c->sample_rate, c->frame_count, s.uniform, s.constant,
                 (unsigned long long)s.bytes, root ? root : "(none)",
                 (c->flags & SKP_CLIP_LOOP) ? ", loops" : "");
     }
@@ -334,9 +339,9 @@ static cJSON *pack_to_json(const skr_pack *p)
         cJSON_AddStringToObject(o, "name", j->name);
         cJSON_AddNumberToObject(o, "index", i);
         cJSON_AddNumberToObject(o, "parent", j->parent);
-        cJSON_AddItemToObject(o, "parent_name",
-                              json_string_or_null(j->parent >= 0
-                                  ? p->joints[j->parent].name : NULL));
+        cJSON_AddItemToObject(
+            o, "parent_name",
+            json_string_or_null(j->parent >= 0 ? p->joints[j->parent].name : NULL));
         cJSON_AddItemToArray(joints, o);
     }
 
@@ -351,7 +356,8 @@ static cJSON *pack_to_json(const skr_pack *p)
         cJSON_AddBoolToObject(o, "has_uvs", (m->flags & SKP_MESH_HAS_UVS) != 0);
         cJSON_AddItemToObject(o, "material",
                               json_string_or_null(m->material < p->material_count
-                                  ? p->materials[m->material].name : NULL));
+                                                      ? p->materials[m->material].name
+                                                      : NULL));
         cJSON_AddItemToObject(o, "bounds_min", json_floats(m->bounds_min, 3));
         cJSON_AddItemToObject(o, "bounds_max", json_floats(m->bounds_max, 3));
         cJSON_AddItemToArray(meshes, o);
@@ -365,7 +371,8 @@ static cJSON *pack_to_json(const skr_pack *p)
         cJSON_AddItemToObject(o, "colour", json_floats(m->diffuse, 4));
         cJSON_AddItemToObject(o, "texture",
                               json_string_or_null(m->texture < p->texture_count
-                                  ? p->textures[m->texture].name : NULL));
+                                                      ? p->textures[m->texture].name
+                                                      : NULL));
         cJSON_AddItemToArray(materials, o);
     }
 
@@ -394,8 +401,7 @@ static cJSON *pack_to_json(const skr_pack *p)
         cJSON_AddNumberToObject(o, "animated_tracks", s.uniform);
         cJSON_AddNumberToObject(o, "constant_tracks", s.constant);
         cJSON_AddNumberToObject(o, "track_bytes", (double)s.bytes);
-        cJSON_AddItemToObject(o, "root_joint",
-                              json_string_or_null(joint_name(p, c->root_joint)));
+        cJSON_AddItemToObject(o, "root_joint", json_string_or_null(joint_name(p, c->root_joint)));
         cJSON_AddBoolToObject(o, "loop", (c->flags & SKP_CLIP_LOOP) != 0);
         cJSON_AddItemToArray(clips, o);
     }
@@ -441,8 +447,8 @@ int skc_dump_pack(const char *path, FILE *out, int json, skc_logger *log)
     return rc;
 }
 
-static void report_unknown_clip(const char *path, const skr_pack *p,
-                                const char *clip_name, skc_logger *log)
+static void report_unknown_clip(const char *path, const skr_pack *p, const char *clip_name,
+                                skc_logger *log)
 {
     size_t cap = 64;
     for (uint32_t i = 0; i < p->clip_count; ++i) {
@@ -450,15 +456,14 @@ static void report_unknown_clip(const char *path, const skr_pack *p,
     }
     char *list = malloc(cap);
     if (!list) {
-        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_CLIP_NOT_FOUND, path,
-                "no clip named '%s'", clip_name);
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_CLIP_NOT_FOUND, path, "no clip named '%s'",
+                clip_name);
         return;
     }
     size_t n = 0;
     list[0] = '\0';
     for (uint32_t i = 0; i < p->clip_count; ++i) {
-        n += (size_t)snprintf(list + n, cap - n, "%s'%s'", i ? ", " : "",
-                              p->clips[i].name);
+        n += (size_t)snprintf(list + n, cap - n, "%s'%s'", i ? ", " : "", p->clips[i].name);
     }
     if (p->clip_count == 0) {
         skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_CLIP_NOT_FOUND, path,
@@ -470,8 +475,8 @@ static void report_unknown_clip(const char *path, const skr_pack *p,
     free(list);
 }
 
-int skc_dump_pose(const char *path, const char *clip_name, double seconds,
-                  FILE *out, skc_logger *log)
+int skc_dump_pose(const char *path, const char *clip_name, double seconds, FILE *out,
+                  skc_logger *log)
 {
     if (!isfinite(seconds) || fabs(seconds) > 3.0e38) {
         skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_BAD_NUMBER, path,
@@ -516,8 +521,8 @@ int skc_dump_pose(const char *path, const char *clip_name, double seconds,
         res = skr_model_job_run(&mj);
     }
     if (res != SKR_OK) {
-        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_PACK_INVALID, path,
-                "cannot pose clip '%s': %s", clip_name, skr_result_str(res));
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_PACK_INVALID, path, "cannot pose clip '%s': %s",
+                clip_name, skr_result_str(res));
         goto done;
     }
 
@@ -533,8 +538,9 @@ int skc_dump_pose(const char *path, const char *clip_name, double seconds,
         cJSON_AddStringToObject(o, "name", j->name);
         cJSON_AddNumberToObject(o, "index", i);
         cJSON_AddNumberToObject(o, "parent", j->parent);
-        cJSON_AddItemToObject(o, "parent_name", json_string_or_null(
-                                  j->parent >= 0 ? pack->joints[j->parent].name : NULL));
+        cJSON_AddItemToObject(
+            o, "parent_name",
+            json_string_or_null(j->parent >= 0 ? pack->joints[j->parent].name : NULL));
         cJSON_AddItemToObject(o, "position", json_floats(t, 3));
         cJSON_AddItemToObject(o, "rotation", json_floats(r, 4));
         cJSON_AddItemToArray(joints, o);

@@ -35,8 +35,8 @@ int skc_dump_pack(const char *path, FILE *out, int json, skc_logger *log);
  * root), "parent_name" (or null), "position": [x, y, z], "rotation":
  * [x, y, z, w]}]}, positions and rotations in model space (from
  * skr_sample_job, skr_model_job and skr_mat4_to_trs). */
-int skc_dump_pose(const char *path, const char *clip_name, double seconds,
-                  FILE *out, skc_logger *log);
+int skc_dump_pose(const char *path, const char *clip_name, double seconds, FILE *out,
+                  skc_logger *log);
 
 #ifdef __cplusplus
 }

@@ -5,8 +5,7 @@
 
 #include <stdio.h>
 
-void skc_log(skc_logger *log, skc_level level, skc_msg id, const char *file,
-             const char *fmt, ...)
+void skc_log(skc_logger *log, skc_level level, skc_msg id, const char *file, const char *fmt, ...)
 {
     if (!log) {
         return;

@@ -172,16 +172,18 @@ static int get_vec3(map_parser *p, const cJSON *item, const char *path,
                   "expected an array of 3 numbers, got %s", json_kind(item));
         return -1;
     }
+    float got[3] = {0.0f, 0.0f, 0.0f};
     int i = 0;
-    for (const cJSON *e = item->child; e; e = e->next, ++i) {
+    for (const cJSON *e = item->child; e && i < 3; e = e->next, ++i) {
         char where[512];
         snprintf(where, sizeof(where), "%s[%d]", path, i);
         double v = 0.0;
         if (get_number(p, e, where, &v) != 0) {
             return -1;
         }
-        out[i] = (float)v;
+        got[i] = (float)v;
     }
+    memcpy(out, got, sizeof(got));
     return 0;
 }
 
@@ -273,7 +275,7 @@ static void parse_bone(map_parser *p, skc_map *map, const cJSON *item)
             }
         }
         if ((v = cJSON_GetObjectItemCaseSensitive(item, "offset")) != NULL) {
-            float deg[3];
+            float deg[3] = {0.0f, 0.0f, 0.0f};
             path_join(sub, sizeof(sub), where, "offset");
             if (get_vec3(p, v, sub, deg) == 0) {
                 bone.has_offset = 1;
@@ -416,7 +418,7 @@ static void parse_up(map_parser *p, skc_map *map, const cJSON *v)
 {
     static const char *const axes[] = {"x", "y", "z", "-x", "-y", "-z", NULL};
     if (cJSON_IsArray(v)) {
-        float u[3];
+        float u[3] = {0.0f, 0.0f, 0.0f};
         if (get_vec3(p, v, "up", u) != 0) {
             return;
         }
@@ -811,7 +813,7 @@ skc_map *skc_map_parse(const char *text, size_t size, const char *name,
         }
     }
     if ((v = cJSON_GetObjectItemCaseSensitive(root, "source_rotation")) != NULL) {
-        float deg[3];
+        float deg[3] = {0.0f, 0.0f, 0.0f};
         if (get_vec3(&p, v, "source_rotation", deg) == 0) {
             skc_map_euler_to_quat(map->source_rotation, deg);
         }
@@ -1330,8 +1332,10 @@ static int validate_clips(map_parser *p, skc_map *map, const skc_model *target,
         }
         snprintf(sub, sizeof(sub), "%s.name", where);
         if (find_anim(target, c->name) >= 0) {
-            map_error(p, SKC_MSG_DUPLICATE_CLIP, sub,
-                      "the target already has a clip \"%s\"", c->name);
+            map_error(p, SKC_MSG_DUPLICATE_CLIP, map->clips_implicit ? NULL : sub,
+                      "the target already has a clip \"%s\"%s", c->name,
+                      map->clips_implicit ? " (name the output: \"clips\": [{\"name\": ...}])"
+                                          : "");
         }
         for (size_t k = 0; k < i; ++k) {
             if (map->clips[k].name && strcmp(map->clips[k].name, c->name) == 0) {

@@ -26,9 +26,8 @@ extern "C" {
 #define SKC_VERSION "0.1.0"
 
 /* Ticks per second used when a file gives none (dwarf.x); see formats/pack.md.
- * 20: the course program that came with dwarf.x advanced one tick per 50 ms
- * timer step, and Irrlicht's demo plays the same model at 20 frames per
- * second; its 55 ticks then last 2.75 s. */
+ * 20: the course programs that played dwarf.x advance one tick per 50 ms
+ * timer step; its 55 ticks then last 2.75 s (tools/skelconv/README.md). */
 #define SKC_DEFAULT_TICKS_PER_SECOND 20.0
 
 typedef struct skc_import_desc {

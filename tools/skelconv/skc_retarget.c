@@ -887,6 +887,10 @@ int skc_retarget(skc_model *target, const skc_model *source, const skc_map *map,
         }
     }
 
+    if (map->clip_count == 0) {
+        return 0;
+    }
+
     clip_job job;
     memset(&job, 0, sizeof(job));
     job.target = target;

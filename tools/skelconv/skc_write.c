@@ -209,7 +209,8 @@ typedef struct skc_check {
 #if defined(__GNUC__)
 __attribute__((format(printf, 2, 3)))
 #endif
-static void refuse(skc_check *c, const char *fmt, ...)
+static void
+refuse(skc_check *c, const char *fmt, ...)
 {
     char message[768];
     va_list args;
@@ -248,8 +249,8 @@ static size_t first_non_finite(const float *v, size_t n)
 
 static int is_unit_quat(const float q[4])
 {
-    double len = sqrt((double)q[0] * q[0] + (double)q[1] * q[1] +
-                      (double)q[2] * q[2] + (double)q[3] * q[3]);
+    double len =
+        sqrt((double)q[0] * q[0] + (double)q[1] * q[1] + (double)q[2] * q[2] + (double)q[3] * q[3]);
     return isfinite(len) && fabs(len - 1.0) <= SKC_UNIT_QUAT_TOLERANCE;
 }
 
@@ -308,8 +309,7 @@ static void check_joints(skc_check *c, const skc_model *m)
         return;
     }
     if (m->joint_count > SKP_MAX_JOINTS) {
-        refuse(c, "%zu joints, more than the pack limit of %u", m->joint_count,
-               SKP_MAX_JOINTS);
+        refuse(c, "%zu joints, more than the pack limit of %u", m->joint_count, SKP_MAX_JOINTS);
         return;
     }
     for (size_t i = 0; i < m->joint_count; ++i) {
@@ -328,22 +328,23 @@ static void check_joints(skc_check *c, const skc_model *m)
             }
         }
         if (j->parent < -1 || j->parent >= (int32_t)i) {
-            refuse(c, "%s: parent %d must be -1 or an earlier joint (joints are "
-                      "in topological order)", what, (int)j->parent);
+            refuse(c,
+                   "%s: parent %d must be -1 or an earlier joint (joints are "
+                   "in topological order)",
+                   what, (int)j->parent);
         }
         if (!all_finite(j->translation, 3) || !all_finite(j->rotation, 4) ||
             !all_finite(j->scale, 3) || !all_finite(j->inverse_bind, 16)) {
             refuse(c, "%s: bind pose or inverse bind matrix is not finite", what);
         } else if (!is_unit_quat(j->rotation)) {
-            refuse(c, "%s: bind rotation (%g %g %g %g) is not a unit quaternion",
-                   what, j->rotation[0], j->rotation[1], j->rotation[2],
-                   j->rotation[3]);
+            refuse(c, "%s: bind rotation (%g %g %g %g) is not a unit quaternion", what,
+                   j->rotation[0], j->rotation[1], j->rotation[2], j->rotation[3]);
         }
         const float *ib = j->inverse_bind;
         if (fabsf(ib[3]) > 1e-4f || fabsf(ib[7]) > 1e-4f || fabsf(ib[11]) > 1e-4f ||
             fabsf(ib[15] - 1.0f) > 1e-4f) {
-            refuse(c, "%s: inverse bind matrix row 3 is (%g %g %g %g), not (0 0 0 1)",
-                   what, ib[3], ib[7], ib[11], ib[15]);
+            refuse(c, "%s: inverse bind matrix row 3 is (%g %g %g %g), not (0 0 0 1)", what, ib[3],
+                   ib[7], ib[11], ib[15]);
         }
     }
 }
@@ -351,8 +352,7 @@ static void check_joints(skc_check *c, const skc_model *m)
 static void check_meshes(skc_check *c, const skc_model *m)
 {
     if (m->mesh_count > SKP_MAX_MESHES) {
-        refuse(c, "%zu meshes, more than the pack limit of %u", m->mesh_count,
-               SKP_MAX_MESHES);
+        refuse(c, "%zu meshes, more than the pack limit of %u", m->mesh_count, SKP_MAX_MESHES);
         return;
     }
     for (size_t i = 0; i < m->mesh_count; ++i) {
@@ -361,19 +361,17 @@ static void check_meshes(skc_check *c, const skc_model *m)
         snprintf(what, sizeof(what), "mesh %zu '%s'", i, nm(me->name));
         check_string(c, what, me->name);
         if (me->vertex_count == 0 || me->vertex_count > SKP_MAX_VERTICES) {
-            refuse(c, "%s: %u vertices, must be 1 .. %u", what, me->vertex_count,
-                   SKP_MAX_VERTICES);
+            refuse(c, "%s: %u vertices, must be 1 .. %u", what, me->vertex_count, SKP_MAX_VERTICES);
             continue;
         }
-        if (me->index_count < 3 || me->index_count % 3 != 0 ||
-            me->index_count > SKP_MAX_INDICES) {
-            refuse(c, "%s: %u indices, must be a multiple of 3 in 3 .. %u", what,
-                   me->index_count, SKP_MAX_INDICES);
+        if (me->index_count < 3 || me->index_count % 3 != 0 || me->index_count > SKP_MAX_INDICES) {
+            refuse(c, "%s: %u indices, must be a multiple of 3 in 3 .. %u", what, me->index_count,
+                   SKP_MAX_INDICES);
             continue;
         }
         if (me->material != SKP_NONE && me->material >= m->material_count) {
-            refuse(c, "%s: material %u out of range (%zu materials)", what,
-                   me->material, m->material_count);
+            refuse(c, "%s: material %u out of range (%zu materials)", what, me->material,
+                   m->material_count);
         }
         if (!me->positions || !me->normals || !me->indices) {
             refuse(c, "%s: positions, normals or indices missing", what);
@@ -396,8 +394,8 @@ static void check_meshes(skc_check *c, const skc_model *m)
         }
         for (size_t k = 0; k < me->index_count; ++k) {
             if (me->indices[k] >= me->vertex_count) {
-                refuse(c, "%s: index %zu is %u, out of range (%u vertices)", what,
-                       k, me->indices[k], me->vertex_count);
+                refuse(c, "%s: index %zu is %u, out of range (%u vertices)", what, k,
+                       me->indices[k], me->vertex_count);
                 break;
             }
         }
@@ -408,14 +406,15 @@ static void check_meshes(skc_check *c, const skc_model *m)
             int bad_weight = 0;
             for (int k = 0; k < 4; ++k) {
                 if (vj[k] >= m->joint_count) {
-                    refuse(c, "%s: vertex %zu joint index %u out of range (%zu "
-                              "joints)", what, v, vj[k], m->joint_count);
+                    refuse(c,
+                           "%s: vertex %zu joint index %u out of range (%zu "
+                           "joints)",
+                           what, v, vj[k], m->joint_count);
                     bad_weight = 1;
                     break;
                 }
                 if (!isfinite(vw[k]) || vw[k] < 0.0f) {
-                    refuse(c, "%s: vertex %zu weight %d is %g, must be >= 0", what,
-                           v, k, vw[k]);
+                    refuse(c, "%s: vertex %zu weight %d is %g, must be >= 0", what, v, k, vw[k]);
                     bad_weight = 1;
                     break;
                 }
@@ -435,8 +434,8 @@ static void check_meshes(skc_check *c, const skc_model *m)
 static void check_materials(skc_check *c, const skc_model *m)
 {
     if (m->material_count > SKP_MAX_MATERIALS) {
-        refuse(c, "%zu materials, more than the pack limit of %u",
-               m->material_count, SKP_MAX_MATERIALS);
+        refuse(c, "%zu materials, more than the pack limit of %u", m->material_count,
+               SKP_MAX_MATERIALS);
         return;
     }
     for (size_t i = 0; i < m->material_count; ++i) {
@@ -445,13 +444,13 @@ static void check_materials(skc_check *c, const skc_model *m)
         snprintf(what, sizeof(what), "material %zu '%s'", i, nm(ma->name));
         check_string(c, what, ma->name);
         if (ma->texture != SKP_NONE && ma->texture >= m->texture_count) {
-            refuse(c, "%s: texture %u out of range (%zu textures)", what,
-                   ma->texture, m->texture_count);
+            refuse(c, "%s: texture %u out of range (%zu textures)", what, ma->texture,
+                   m->texture_count);
         }
         for (int k = 0; k < 4; ++k) {
             if (!(ma->diffuse[k] >= 0.0f && ma->diffuse[k] <= 1.0f)) {
-                refuse(c, "%s: diffuse component %d is %g, must be 0 .. 1", what,
-                       k, ma->diffuse[k]);
+                refuse(c, "%s: diffuse component %d is %g, must be 0 .. 1", what, k,
+                       ma->diffuse[k]);
                 break;
             }
         }
@@ -461,8 +460,8 @@ static void check_materials(skc_check *c, const skc_model *m)
 static void check_textures(skc_check *c, const skc_model *m)
 {
     if (m->texture_count > SKP_MAX_TEXTURES) {
-        refuse(c, "%zu textures, more than the pack limit of %u",
-               m->texture_count, SKP_MAX_TEXTURES);
+        refuse(c, "%zu textures, more than the pack limit of %u", m->texture_count,
+               SKP_MAX_TEXTURES);
         return;
     }
     for (size_t i = 0; i < m->texture_count; ++i) {
@@ -471,18 +470,16 @@ static void check_textures(skc_check *c, const skc_model *m)
         snprintf(what, sizeof(what), "texture %zu '%s'", i, nm(t->name));
         check_string(c, what, t->name);
         if (!t->data || t->size == 0 || t->size > SKP_MAX_TEXTURE_BYTES) {
-            refuse(c, "%s: %zu bytes, must be 1 .. %u", what, t->size,
-                   SKP_MAX_TEXTURE_BYTES);
+            refuse(c, "%s: %zu bytes, must be 1 .. %u", what, t->size, SKP_MAX_TEXTURE_BYTES);
             continue;
         }
         if (t->format < SKP_IMAGE_PNG || t->format > SKP_IMAGE_OTHER) {
-            refuse(c, "%s: image format %u is not a skp_image_format", what,
-                   t->format);
+            refuse(c, "%s: image format %u is not a skp_image_format", what, t->format);
         }
         if (t->width < 1 || t->width > SKP_MAX_TEXTURE_SIZE || t->height < 1 ||
             t->height > SKP_MAX_TEXTURE_SIZE || t->channels < 1 || t->channels > 4) {
-            refuse(c, "%s: %ux%ux%u is outside 1 .. %u pixels and 1 .. 4 channels",
-                   what, t->width, t->height, t->channels, SKP_MAX_TEXTURE_SIZE);
+            refuse(c, "%s: %ux%ux%u is outside 1 .. %u pixels and 1 .. 4 channels", what, t->width,
+                   t->height, t->channels, SKP_MAX_TEXTURE_SIZE);
             continue;
         }
         /* The pack promises the size as decoded at bake time; confirm the
@@ -492,8 +489,8 @@ static void check_textures(skc_check *c, const skc_model *m)
             refuse(c, "%s: the bytes are not an image stb_image can read", what);
         } else if ((uint32_t)w != t->width || (uint32_t)h != t->height ||
                    (uint32_t)ch != t->channels) {
-            refuse(c, "%s: says %ux%ux%u but the image is %dx%dx%d", what,
-                   t->width, t->height, t->channels, w, h, ch);
+            refuse(c, "%s: says %ux%ux%u but the image is %dx%dx%d", what, t->width, t->height,
+                   t->channels, w, h, ch);
         }
     }
 }
@@ -501,8 +498,7 @@ static void check_textures(skc_check *c, const skc_model *m)
 static void check_clips(skc_check *c, const skc_model *m)
 {
     if (m->clip_count > SKP_MAX_CLIPS) {
-        refuse(c, "%zu clips, more than the pack limit of %u", m->clip_count,
-               SKP_MAX_CLIPS);
+        refuse(c, "%zu clips, more than the pack limit of %u", m->clip_count, SKP_MAX_CLIPS);
         return;
     }
     size_t total_tracks = 0;
@@ -527,24 +523,22 @@ static void check_clips(skc_check *c, const skc_model *m)
             continue;
         }
         if (!isfinite(cl->sample_rate) || cl->sample_rate <= 0.0f) {
-            refuse(c, "%s: sample rate %g must be finite and > 0", what,
-                   cl->sample_rate);
+            refuse(c, "%s: sample rate %g must be finite and > 0", what, cl->sample_rate);
             continue;
         }
         if (cl->frame_count < 1 || cl->frame_count > SKP_MAX_FRAMES) {
-            refuse(c, "%s: %u frames, must be 1 .. %u", what, cl->frame_count,
-                   SKP_MAX_FRAMES);
+            refuse(c, "%s: %u frames, must be 1 .. %u", what, cl->frame_count, SKP_MAX_FRAMES);
             continue;
         }
         double implied = (double)(cl->frame_count - 1) / cl->sample_rate;
         if (fabs(implied - cl->duration) >
             SKC_DURATION_TOLERANCE * fmax(1.0, (double)cl->duration)) {
-            refuse(c, "%s: %u frames at %g Hz last %g s, but the duration is %g s",
-                   what, cl->frame_count, cl->sample_rate, implied, cl->duration);
+            refuse(c, "%s: %u frames at %g Hz last %g s, but the duration is %g s", what,
+                   cl->frame_count, cl->sample_rate, implied, cl->duration);
         }
         if (cl->root_joint != SKP_NONE && cl->root_joint >= m->joint_count) {
-            refuse(c, "%s: root joint %u out of range (%zu joints)", what,
-                   cl->root_joint, m->joint_count);
+            refuse(c, "%s: root joint %u out of range (%zu joints)", what, cl->root_joint,
+                   m->joint_count);
         }
         if (cl->flags & ~(uint32_t)SKP_CLIP_LOOP) {
             refuse(c, "%s: unknown flags 0x%x", what, cl->flags);
@@ -556,27 +550,31 @@ static void check_clips(skc_check *c, const skc_model *m)
         for (size_t t = 0; t < cl->track_count; ++t) {
             const skc_track *tr = &cl->tracks[t];
             if (tr->joint >= m->joint_count) {
-                refuse(c, "%s: track %zu joint %u out of range (%zu joints)", what,
-                       t, tr->joint, m->joint_count);
+                refuse(c, "%s: track %zu joint %u out of range (%zu joints)", what, t, tr->joint,
+                       m->joint_count);
                 break;
             }
             const char *jn = nm(m->joints[tr->joint].name);
             if (tr->kind < SKP_TRACK_TRANSLATION || tr->kind > SKP_TRACK_SCALE) {
-                refuse(c, "%s: track %zu (joint '%s') kind %u is not a track kind",
-                       what, t, jn, tr->kind);
+                refuse(c, "%s: track %zu (joint '%s') kind %u is not a track kind", what, t, jn,
+                       tr->kind);
                 break;
             }
             if (tr->encoding != SKP_TRACK_CONSTANT && tr->encoding != SKP_TRACK_UNIFORM) {
-                refuse(c, "%s: track %zu (joint '%s') encoding %u is not a track "
-                          "encoding", what, t, jn, tr->encoding);
+                refuse(c,
+                       "%s: track %zu (joint '%s') encoding %u is not a track "
+                       "encoding",
+                       what, t, jn, tr->encoding);
                 break;
             }
             if (t > 0) {
                 const skc_track *prev = &cl->tracks[t - 1];
                 if (prev->joint > tr->joint ||
                     (prev->joint == tr->joint && prev->kind >= tr->kind)) {
-                    refuse(c, "%s: track %zu (joint '%s') is not sorted by joint "
-                              "then kind, or repeats a (joint, kind)", what, t, jn);
+                    refuse(c,
+                           "%s: track %zu (joint '%s') is not sorted by joint "
+                           "then kind, or repeats a (joint, kind)",
+                           what, t, jn);
                     break;
                 }
             }
@@ -588,15 +586,17 @@ static void check_clips(skc_check *c, const skc_model *m)
             size_t count = tr->encoding == SKP_TRACK_UNIFORM ? cl->frame_count : 1;
             size_t bad = first_non_finite(tr->values, width * count);
             if (bad < width * count) {
-                refuse(c, "%s: track %zu (joint '%s') value %zu is not finite",
-                       what, t, jn, bad / width);
+                refuse(c, "%s: track %zu (joint '%s') value %zu is not finite", what, t, jn,
+                       bad / width);
                 break;
             }
             if (tr->kind == SKP_TRACK_ROTATION) {
                 for (size_t k = 0; k < count; ++k) {
                     if (!is_unit_quat(tr->values + k * 4)) {
-                        refuse(c, "%s: track %zu (joint '%s') rotation %zu is not a "
-                                  "unit quaternion", what, t, jn, k);
+                        refuse(c,
+                               "%s: track %zu (joint '%s') rotation %zu is not a "
+                               "unit quaternion",
+                               what, t, jn, k);
                         break;
                     }
                 }
@@ -604,16 +604,15 @@ static void check_clips(skc_check *c, const skc_model *m)
         }
     }
     if (total_tracks > SKP_MAX_TRACKS) {
-        refuse(c, "%zu tracks in all clips, more than the pack limit of %u",
-               total_tracks, SKP_MAX_TRACKS);
+        refuse(c, "%zu tracks in all clips, more than the pack limit of %u", total_tracks,
+               SKP_MAX_TRACKS);
     }
 }
 
 static void check_meta(skc_check *c, const skc_model *m)
 {
     if (m->meta_count > SKP_MAX_META) {
-        refuse(c, "%zu meta entries, more than the pack limit of %u",
-               m->meta_count, SKP_MAX_META);
+        refuse(c, "%zu meta entries, more than the pack limit of %u", m->meta_count, SKP_MAX_META);
         return;
     }
     for (size_t i = 0; i < m->meta_count; ++i) {
@@ -626,8 +625,8 @@ static void check_meta(skc_check *c, const skc_model *m)
 
 /* ---- payloads ------------------------------------------------------------- */
 
-static void payload_header(skc_buf *b, uint32_t count, uint32_t record_size,
-                           uint32_t aux_count, uint32_t aux_record_size)
+static void payload_header(skc_buf *b, uint32_t count, uint32_t record_size, uint32_t aux_count,
+                           uint32_t aux_record_size)
 {
     skp_payload_header h;
     memset(&h, 0, sizeof(h));
@@ -799,7 +798,7 @@ typedef struct skc_section {
     uint32_t item_count;
     uint32_t aux_count;
     skc_buf raw;
-    uint8_t *zstd;      /* compressed bytes, NULL when stored RAW */
+    uint8_t *zstd; /* compressed bytes, NULL when stored RAW */
     size_t zstd_size;
 } skc_section;
 
@@ -834,8 +833,8 @@ static size_t align16(size_t n)
     return (n + SKP_ALIGN - 1) / SKP_ALIGN * SKP_ALIGN;
 }
 
-static int write_memory(const skc_model *model, uint8_t **out, size_t *out_size,
-                        skc_logger *log, const char *file)
+static int write_memory(const skc_model *model, uint8_t **out, size_t *out_size, skc_logger *log,
+                        const char *file)
 {
     if (!model || !out || !out_size) {
         skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_WRITE_FAILED, file,
@@ -904,10 +903,12 @@ static int write_memory(const skc_model *model, uint8_t **out, size_t *out_size,
 
     if (st.bytes.failed || st.bytes.size > SKP_MAX_STRING_BYTES) {
         skc_log(log, SKC_LEVEL_ERROR,
-                st.bytes.failed && st.bytes.size <= SKP_MAX_STRING_BYTES
-                    ? SKC_MSG_OUT_OF_MEMORY : SKC_MSG_LIMIT_EXCEEDED,
-                file, "the string table is over the pack limit of %u bytes, or "
-                "memory ran out building it", SKP_MAX_STRING_BYTES);
+                st.bytes.failed && st.bytes.size <= SKP_MAX_STRING_BYTES ? SKC_MSG_OUT_OF_MEMORY
+                                                                         : SKC_MSG_LIMIT_EXCEEDED,
+                file,
+                "the string table is over the pack limit of %u bytes, or "
+                "memory ran out building it",
+                SKP_MAX_STRING_BYTES);
         goto done;
     }
     sec[0].raw = st.bytes;
@@ -918,7 +919,8 @@ static int write_memory(const skc_model *model, uint8_t **out, size_t *out_size,
         if (sec[i].raw.failed) {
             skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_LIMIT_EXCEEDED, file,
                     "section %s is over the pack limit of %u bytes, or memory ran "
-                    "out building it", tag_name(sec[i].tag, tag), SKP_MAX_SECTION_BYTES);
+                    "out building it",
+                    tag_name(sec[i].tag, tag), SKP_MAX_SECTION_BYTES);
             goto done;
         }
         if (compress_section(&sec[i]) != 0) {
@@ -981,8 +983,8 @@ static int write_memory(const skc_model *model, uint8_t **out, size_t *out_size,
         char tag[5];
         skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_SELF_CHECK_FAILED, file,
                 "the written pack does not load back: %s (section %s, offset %llu); "
-                "this is a converter bug", skr_result_str(res),
-                report.section_tag ? tag_name(report.section_tag, tag) : "-",
+                "this is a converter bug",
+                skr_result_str(res), report.section_tag ? tag_name(report.section_tag, tag) : "-",
                 (unsigned long long)report.offset);
         goto done;
     }
@@ -1003,8 +1005,7 @@ done:
     return rc;
 }
 
-int skc_write_pack_memory(const skc_model *model, uint8_t **out, size_t *size,
-                          skc_logger *log)
+int skc_write_pack_memory(const skc_model *model, uint8_t **out, size_t *size, skc_logger *log)
 {
     return write_memory(model, out, size, log, NULL);
 }
@@ -1040,8 +1041,7 @@ static mode_t file_mode(void)
 int skc_write_pack(const skc_model *model, const char *path, skc_logger *log)
 {
     if (!path || !*path) {
-        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_WRITE_FAILED, path,
-                "no output path given");
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_WRITE_FAILED, path, "no output path given");
         return -1;
     }
     uint8_t *bytes = NULL;
@@ -1090,8 +1090,8 @@ int skc_write_pack(const skc_model *model, const char *path, skc_logger *log)
         err = errno;
     }
     if (step) {
-        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_WRITE_FAILED, path, "%s '%s': %s",
-                step, tmp, strerror(err));
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_WRITE_FAILED, path, "%s '%s': %s", step, tmp,
+                strerror(err));
         unlink(tmp);
         free(tmp);
         free(bytes);

@@ -19,7 +19,9 @@
 #include <sys/stat.h>
 
 #include "skc_dump.h"
+#include "skc_map.h"
 #include "skc_pipeline.h"
+#include "skc_retarget.h"
 #include "skelpack.h"
 
 enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2 };
@@ -34,23 +36,32 @@ typedef enum skc_mode {
     SKC_MODE_VERSION = 3
 } skc_mode;
 
+/* One --anim FILE and the --map after it (NULL: apply by joint name). */
+typedef struct skc_cli_anim {
+    const char *path;
+    const char *map;
+} skc_cli_anim;
+
 /* Everything the command line said. Pointers point into argv. */
 typedef struct skc_cli {
     skc_mode mode;
     const char *input;
     const char *output;
-    double rate;              /* 0: not given */
+    double rate; /* 0: not given */
     const char *rate_text;
-    double ticks_per_second;  /* 0: not given */
+    double ticks_per_second; /* 0: not given */
     const char *ticks_text;
     int strict;
     int quiet;
     int verbose;
-    const char *dump;         /* pack to dump */
+    const char *dump; /* pack to dump */
     int json;
-    const char *pose;         /* CLIP@SECONDS as given */
-    /* Planned: --anim FILE (repeatable) as an array of paths and a count,
-     * --map MAP.json as one path; both feed the bake after import. */
+    const char *pose; /* CLIP@SECONDS as given */
+    /* --anim FILE, in order, each with the --map that follows it (before
+     * the next --anim). anims has room for argc entries (parse_args). */
+    skc_cli_anim *anims;
+    size_t anim_count;
+    const char *own_map; /* a --map before any --anim: the model's own clips */
 } skc_cli;
 
 /* ---- messages ------------------------------------------------------------ */
@@ -76,8 +87,7 @@ static void cli_log_fn(void *user, skc_level level, skc_msg id, const char *file
     const char *name = level == SKC_LEVEL_ERROR     ? "error"
                        : level == SKC_LEVEL_WARNING ? "warning"
                                                     : "note";
-    if ((level == SKC_LEVEL_WARNING && cfg->quiet) ||
-        (level == SKC_LEVEL_INFO && !cfg->verbose)) {
+    if ((level == SKC_LEVEL_WARNING && cfg->quiet) || (level == SKC_LEVEL_INFO && !cfg->verbose)) {
         return;
     }
     if (cfg->verbose) {
@@ -92,7 +102,8 @@ static void cli_log_fn(void *user, skc_level level, skc_msg id, const char *file
 #if defined(__GNUC__)
 __attribute__((format(printf, 1, 2)))
 #endif
-static int usage_error(const char *fmt, ...)
+static int
+usage_error(const char *fmt, ...)
 {
     char message[512];
     va_list args;
@@ -106,40 +117,49 @@ static int usage_error(const char *fmt, ...)
 
 static void print_usage(FILE *out)
 {
-    fprintf(out, 
-        "usage: skelconv INPUT -o OUTPUT.pack [options]\n"
-        "       skelconv --dump PACK [--json] [--pose CLIP@SECONDS]\n"
-        "       skelconv --help | --version\n"
-        "\n"
-        "Convert a rigged, skinned, animated character (.x, .fbx, .bvh or\n"
-        "anything else assimp reads) into a skelconv pack, or describe a pack.\n"
-        "\n"
-        "Bake options:\n"
-        "  -o, --output FILE          write the pack to FILE (required); the file\n"
-        "                             is replaced only once the bake succeeded\n"
-        "      --rate HZ              resample every clip at HZ samples per second,\n"
-        "                             0 < HZ <= 1000 (default: keep the source's\n"
-        "                             key timing accuracy)\n"
-        "      --ticks-per-second N   read animation key times at N ticks per\n"
-        "                             second, 0 < N <= 1000000 (default: the\n"
-        "                             file's, or %g when it gives none)\n"
-        "      --strict               treat warnings as errors\n"
-        "  -q, --quiet                print errors only, no summary\n"
-        "  -v, --verbose              also print notes, and message ids\n"
-        "\n"
-        "Dump options:\n"
-        "      --dump PACK            describe PACK: format version, sections,\n"
-        "                             skeleton tree, meshes, materials, textures,\n"
-        "                             clips and meta\n"
-        "      --json                 print the description as one JSON document\n"
-        "      --pose CLIP@SECONDS    print the model-space pose of CLIP at SECONDS\n"
-        "                             as JSON (joint positions and rotations)\n"
-        "\n"
-        "  -h, --help                 show this help and exit\n"
-        "      --version              show the version and exit\n"
-        "\n"
-        "Exit status: 0 success, 1 the bake or dump failed, 2 bad usage.\n",
-        SKC_DEFAULT_TICKS_PER_SECOND);
+    fprintf(out,
+            "usage: skelconv INPUT [--map MAP.json] [--anim FILE [--map MAP.json]]...\n"
+            "                -o OUTPUT.pack [options]\n"
+            "       skelconv --dump PACK [--json] [--pose CLIP@SECONDS]\n"
+            "       skelconv --help | --version\n"
+            "\n"
+            "Convert a rigged, skinned, animated character (.x, .fbx, .bvh or\n"
+            "anything else assimp reads) into a skelconv pack, or describe a pack.\n"
+            "\n"
+            "Bake options:\n"
+            "  -o, --output FILE          write the pack to FILE (required); the file\n"
+            "                             is replaced only once the bake succeeded\n"
+            "      --anim FILE            add the clips of motion file FILE (repeatable);\n"
+            "                             its channels drive the joints of the same\n"
+            "                             name, unmatched ones are reported\n"
+            "      --map MAP.json         retarget map (docs/retarget-maps.md) for the\n"
+            "                             --anim just before it; one map per --anim.\n"
+            "                             Before any --anim, it sets speed, direction\n"
+            "                             and loop of INPUT's own clips (no bones)\n"
+            "      --rate HZ              resample every clip at HZ samples per second,\n"
+            "                             0 < HZ <= 1000 (default: keep the source's\n"
+            "                             key timing accuracy)\n"
+            "      --ticks-per-second N   read INPUT's animation key times at N ticks\n"
+            "                             per second, 0 < N <= 1000000 (default: the\n"
+            "                             file's, or %g when it gives none); --anim\n"
+            "                             files keep their own timing\n"
+            "      --strict               treat warnings as errors\n"
+            "  -q, --quiet                print errors only, no summary\n"
+            "  -v, --verbose              also print notes, and message ids\n"
+            "\n"
+            "Dump options:\n"
+            "      --dump PACK            describe PACK: format version, sections,\n"
+            "                             skeleton tree, meshes, materials, textures,\n"
+            "                             clips and meta\n"
+            "      --json                 print the description as one JSON document\n"
+            "      --pose CLIP@SECONDS    print the model-space pose of CLIP at SECONDS\n"
+            "                             as JSON (joint positions and rotations)\n"
+            "\n"
+            "  -h, --help                 show this help and exit\n"
+            "      --version              show the version and exit\n"
+            "\n"
+            "Exit status: 0 success, 1 the bake or dump failed, 2 bad usage.\n",
+            SKC_DEFAULT_TICKS_PER_SECOND);
 }
 
 /* ---- parsing --------------------------------------------------------------- */
@@ -153,8 +173,7 @@ static int parse_number(const char *text, double min, double max, double *out)
     char *end = NULL;
     errno = 0;
     double v = strtod(text, &end);
-    if (end == text || *end != '\0' || errno == ERANGE || !isfinite(v) ||
-        !(v > min) || v > max) {
+    if (end == text || *end != '\0' || errno == ERANGE || !isfinite(v) || !(v > min) || v > max) {
         return -1;
     }
     *out = v;
@@ -183,7 +202,8 @@ static int opt_rate(skc_cli *cli, const char *flag, const char *value)
 {
     if (parse_number(value, 0.0, RATE_MAX, &cli->rate) != 0) {
         return usage_error("%s: '%s' is not a number of samples per second in "
-                           "(0, %g]", flag, value, RATE_MAX);
+                           "(0, %g]",
+                           flag, value, RATE_MAX);
     }
     cli->rate_text = value;
     return EXIT_OK;
@@ -193,7 +213,8 @@ static int opt_ticks(skc_cli *cli, const char *flag, const char *value)
 {
     if (parse_number(value, 0.0, TICKS_MAX, &cli->ticks_per_second) != 0) {
         return usage_error("%s: '%s' is not a number of ticks per second in "
-                           "(0, %g]", flag, value, TICKS_MAX);
+                           "(0, %g]",
+                           flag, value, TICKS_MAX);
     }
     cli->ticks_text = value;
     return EXIT_OK;
@@ -249,6 +270,38 @@ static int opt_pose(skc_cli *cli, const char *flag, const char *value)
     return EXIT_OK;
 }
 
+static int opt_anim(skc_cli *cli, const char *flag, const char *value)
+{
+    if (!*value) {
+        return usage_error("%s: the motion file path is empty", flag);
+    }
+    cli->anims[cli->anim_count].path = value;
+    cli->anims[cli->anim_count].map = NULL;
+    cli->anim_count++;
+    return EXIT_OK;
+}
+
+/* A map belongs to the --anim before it; before any --anim, to the model's
+ * own clips. One map each: a map holds one set of bones. */
+static int opt_map(skc_cli *cli, const char *flag, const char *value)
+{
+    if (!*value) {
+        return usage_error("%s: the map path is empty", flag);
+    }
+    const char **slot = cli->anim_count ? &cli->anims[cli->anim_count - 1].map : &cli->own_map;
+    if (*slot) {
+        if (cli->anim_count) {
+            return usage_error("%s given twice for --anim %s ('%s' and '%s'); "
+                               "give the motion file again for a second map",
+                               flag, cli->anims[cli->anim_count - 1].path, *slot, value);
+        }
+        return usage_error("%s given twice for the model's own clips ('%s' and '%s')", flag,
+                           *slot, value);
+    }
+    *slot = value;
+    return EXIT_OK;
+}
+
 static int opt_help(skc_cli *cli, const char *flag, const char *value)
 {
     (void)flag;
@@ -271,6 +324,8 @@ static const cli_option cli_options[] = {
     {"--output", "-o", 1, opt_output},
     {"--rate", NULL, 1, opt_rate},
     {"--ticks-per-second", NULL, 1, opt_ticks},
+    {"--anim", NULL, 1, opt_anim},
+    {"--map", NULL, 1, opt_map},
     {"--strict", NULL, 0, opt_strict},
     {"--quiet", "-q", 0, opt_quiet},
     {"--verbose", "-v", 0, opt_verbose},
@@ -285,13 +340,17 @@ static const cli_option cli_options[] = {
 static int parse_args(int argc, char **argv, skc_cli *cli)
 {
     memset(cli, 0, sizeof(*cli));
+    cli->anims = calloc((size_t)(argc > 0 ? argc : 1), sizeof(*cli->anims));
+    if (!cli->anims) {
+        print_message("error", NULL, "out of memory");
+        return EXIT_FAIL;
+    }
     int options_done = 0;
     for (int i = 1; i < argc; ++i) {
         const char *arg = argv[i];
         if (options_done || arg[0] != '-' || arg[1] == '\0') {
             if (cli->input) {
-                return usage_error("more than one input file ('%s' and '%s')",
-                                   cli->input, arg);
+                return usage_error("more than one input file ('%s' and '%s')", cli->input, arg);
             }
             cli->input = arg;
             continue;
@@ -306,8 +365,7 @@ static int parse_args(int argc, char **argv, skc_cli *cli)
         const cli_option *opt = NULL;
         for (size_t k = 0; k < sizeof(cli_options) / sizeof(cli_options[0]); ++k) {
             const cli_option *o = &cli_options[k];
-            if ((strlen(o->long_name) == name_len &&
-                 strncmp(o->long_name, arg, name_len) == 0) ||
+            if ((strlen(o->long_name) == name_len && strncmp(o->long_name, arg, name_len) == 0) ||
                 (!eq && o->short_name && strcmp(o->short_name, arg) == 0)) {
                 opt = o;
                 break;
@@ -342,9 +400,10 @@ static int parse_args(int argc, char **argv, skc_cli *cli)
         if (cli->input) {
             return usage_error("--dump takes one pack; '%s' is extra", cli->input);
         }
-        if (cli->output || cli->rate_text || cli->ticks_text || cli->strict) {
+        if (cli->output || cli->rate_text || cli->ticks_text || cli->strict ||
+            cli->anim_count || cli->own_map) {
             return usage_error("--dump cannot be combined with bake options "
-                               "(-o, --rate, --ticks-per-second, --strict)");
+                               "(-o, --anim, --map, --rate, --ticks-per-second, --strict)");
         }
         return EXIT_OK;
     }
@@ -391,6 +450,92 @@ static int add_option_meta(skc_model *model, const char *name, double v)
     return skc_model_add_meta(model, "option", text);
 }
 
+/* How many channels of source's anims name a joint of model, out of all:
+ * the summary line of a by-name --anim (the warnings list the misses). */
+static void count_matches(const skc_model *model, const skc_model *source, size_t *matched,
+                          size_t *total)
+{
+    *matched = 0;
+    *total = 0;
+    for (size_t a = 0; a < source->anim_count; ++a) {
+        const skc_anim *anim = &source->anims[a];
+        for (size_t c = 0; c < anim->channel_count; ++c) {
+            uint32_t j = anim->channels[c].joint;
+            const char *name = j < source->joint_count ? source->joints[j].name : NULL;
+            *total += 1;
+            *matched += name && skc_model_find_joint(model, name) >= 0;
+        }
+    }
+}
+
+/* Import one --anim file and add its clips to model, through its map or by
+ * joint name. result collects the clip settings skc_retarget_apply needs
+ * after resampling. Returns 0, or -1 after reporting. */
+static int add_motion(skc_model *model, const skc_cli_anim *anim, int quiet,
+                      skc_retarget_result *result, skc_logger *log)
+{
+    const int errors_before = log->error_count;
+    skc_map *map = NULL;
+    skc_model source;
+    memset(&source, 0, sizeof(source));
+    int rc = -1;
+    /* The map first: a typo in it is reported before a long import. */
+    if (anim->map && !(map = skc_map_load(anim->map, log))) {
+        goto done;
+    }
+    skc_import_desc import_desc;
+    memset(&import_desc, 0, sizeof(import_desc));
+    if (skc_import_file(anim->path, &import_desc, &source, log) != 0 ||
+        log->error_count != errors_before) {
+        goto done;
+    }
+    if (source.anim_count == 0) {
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_FILE_EMPTY, anim->path,
+                "has no animation; --anim wants a file with motion in it");
+        goto done;
+    }
+    const size_t anims_before = model->anim_count;
+    if (map) {
+        if (skc_map_validate(map, model, &source, log) != 0 ||
+            log->error_count != errors_before ||
+            skc_retarget(model, &source, map, anim->path, result, log) != 0) {
+            goto done;
+        }
+    } else {
+        size_t matched = 0, total = 0;
+        count_matches(model, &source, &matched, &total);
+        if (skc_retarget_by_name(model, &source, anim->path, result, log) != 0) {
+            goto done;
+        }
+        if (!quiet) {
+            printf("skelconv: %s: %zu of %zu animated joints match the model by name\n",
+                   anim->path, matched, total);
+        }
+    }
+    if (log->error_count != errors_before) {
+        goto done;
+    }
+    if (!quiet) {
+        for (size_t a = anims_before; a < model->anim_count; ++a) {
+            printf("skelconv: %s: clip \"%s\"%s%s\n", anim->path, model->anims[a].name,
+                   map ? " through " : "", map ? anim->map : "");
+        }
+    }
+    rc = 0;
+
+done:
+    skc_map_free(map);
+    skc_model_free(&source);
+    return rc;
+}
+
+static int add_text_option_meta(skc_model *model, const char *name, const char *value)
+{
+    char text[512];
+    snprintf(text, sizeof(text), "%s=%s", name, value);
+    return skc_model_add_meta(model, "option", text);
+}
+
 /* Writing the pack over its own source would destroy the input. */
 static int same_file(const char *a, const char *b)
 {
@@ -408,9 +553,23 @@ static int bake(const skc_cli *cli, skc_logger *log)
                 "is the input file; refusing to overwrite it");
         return EXIT_FAIL;
     }
+    for (size_t i = 0; i < cli->anim_count; ++i) {
+        const char *other[2] = {cli->anims[i].path, cli->anims[i].map};
+        for (int k = 0; k < 2; ++k) {
+            if (other[k] && same_file(other[k], cli->output)) {
+                skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_USAGE, cli->output,
+                        "is the %s file; refusing to overwrite it",
+                        k == 0 ? "--anim" : "--map");
+                return EXIT_FAIL;
+            }
+        }
+    }
 
     skc_model model;
     memset(&model, 0, sizeof(model));
+    skc_retarget_result retarget;
+    memset(&retarget, 0, sizeof(retarget));
+    skc_map *own_map = NULL;
     int rc = EXIT_FAIL;
 
     skc_import_desc import_desc;
@@ -418,6 +577,19 @@ static int bake(const skc_cli *cli, skc_logger *log)
     import_desc.ticks_per_second = cli->ticks_per_second;
     if (skc_import_file(in, &import_desc, &model, log) != 0 || log->error_count) {
         goto done;
+    }
+
+    if (cli->own_map) {
+        own_map = skc_map_load(cli->own_map, log);
+        if (!own_map || skc_retarget_own(&model, own_map, in, &retarget, log) != 0 ||
+            log->error_count) {
+            goto done;
+        }
+    }
+    for (size_t i = 0; i < cli->anim_count; ++i) {
+        if (add_motion(&model, &cli->anims[i], cli->quiet, &retarget, log) != 0) {
+            goto done;
+        }
     }
 
     skc_process_desc process_desc;
@@ -432,6 +604,9 @@ static int bake(const skc_cli *cli, skc_logger *log)
     if (skc_resample(&model, &resample_desc, in, log) != 0 || log->error_count) {
         goto done;
     }
+    if (skc_retarget_apply(&model, &retarget, in, log) != 0 || log->error_count) {
+        goto done;
+    }
 
     /* Only options that change the output are recorded (formats/pack.md). */
     int meta_rc = skc_model_add_meta(&model, "converter", "skelconv " SKC_VERSION);
@@ -439,8 +614,20 @@ static int bake(const skc_cli *cli, skc_logger *log)
     if (cli->rate_text) {
         meta_rc |= add_option_meta(&model, "rate", cli->rate);
     }
+    for (size_t i = 0; i < cli->anim_count; ++i) {
+        meta_rc |= skc_model_add_meta(&model, "anim", base_name(cli->anims[i].path));
+    }
     if (cli->ticks_text) {
         meta_rc |= add_option_meta(&model, "ticks-per-second", cli->ticks_per_second);
+    }
+    /* Maps in command-line order: the model's own first, then each --anim's. */
+    if (cli->own_map) {
+        meta_rc |= add_text_option_meta(&model, "map", base_name(cli->own_map));
+    }
+    for (size_t i = 0; i < cli->anim_count; ++i) {
+        if (cli->anims[i].map) {
+            meta_rc |= add_text_option_meta(&model, "map", base_name(cli->anims[i].map));
+        }
     }
     if (meta_rc != 0) {
         skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, in, "out of memory");
@@ -455,12 +642,15 @@ static int bake(const skc_cli *cli, skc_logger *log)
         struct stat st;
         long long bytes = stat(cli->output, &st) == 0 ? (long long)st.st_size : -1;
         printf("skelconv: wrote %s: %zu joints, %zu meshes, %zu textures, "
-               "%zu clips, %lld bytes\n", cli->output, model.joint_count,
-               model.mesh_count, model.texture_count, model.clip_count, bytes);
+               "%zu clips, %lld bytes\n",
+               cli->output, model.joint_count, model.mesh_count, model.texture_count,
+               model.clip_count, bytes);
     }
     rc = EXIT_OK;
 
 done:
+    skc_retarget_result_free(&retarget);
+    skc_map_free(own_map);
     skc_model_free(&model);
     return rc;
 }
@@ -470,8 +660,7 @@ done:
 static int dump(const skc_cli *cli, skc_logger *log)
 {
     if (!cli->pose) {
-        return skc_dump_pack(cli->dump, stdout, cli->json, log) == 0 ? EXIT_OK
-                                                                    : EXIT_FAIL;
+        return skc_dump_pack(cli->dump, stdout, cli->json, log) == 0 ? EXIT_OK : EXIT_FAIL;
     }
     /* The last '@' splits, so clip names may contain '@'. */
     const char *at = strrchr(cli->pose, '@');
