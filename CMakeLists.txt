@@ -5,6 +5,7 @@ option(SKELCONV_BUILD_CONVERTER "Build skelconv (needs assimp, cJSON, zstd)" ON)
 option(SKELCONV_BUILD_PLAYER "Build the player (needs GLFW, OpenGL, stb)" ON)
 option(SKELCONV_BUILD_TESTS "Build the tests" ON)
 option(SKELCONV_WERROR "Treat warnings as errors" OFF)
+option(SKELCONV_BUILD_FUZZ "Build the libFuzzer targets (clang; see docs/fuzzing.md)" OFF)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -63,7 +64,7 @@ if(SKELCONV_BUILD_CONVERTER)
   target_link_libraries(skc_core PUBLIC skr PkgConfig::ZSTD PkgConfig::CJSON PkgConfig::STB m)
   skelconv_warnings(skc_core)
 
-  add_library(skc_import STATIC tools/skelconv/skc_import.c)
+  add_library(skc_import STATIC tools/skelconv/skc_import.c tools/skelconv/skc_verify.c)
   target_link_libraries(skc_import PUBLIC skc_core PRIVATE PkgConfig::ASSIMP)
   skelconv_warnings(skc_import)
 
@@ -84,6 +85,10 @@ endif()
 if(SKELCONV_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+# Fuzz replay drivers run with the tests; libFuzzer targets need _FUZZ.
+if(SKELCONV_BUILD_TESTS OR SKELCONV_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 add_subdirectory(bench)

@@ -69,7 +69,37 @@ if(SKELCONV_BUILD_CONVERTER)
       SKIP_RETURN_CODE 77)
   endforeach()
   # END cli tests
+
+  # BEGIN verify tests
+  # test_verify runs `skelconv --verify` (path as its argument) on the sample,
+  # the retargeted sample walk and, when present, the seed characters; it
+  # also calls the source evaluator and --tolerance parser directly.
+  add_executable(test_verify test_verify.c)
+  target_link_libraries(test_verify PRIVATE skc_import skc_core skr PkgConfig::CJSON)
+  target_compile_definitions(test_verify PRIVATE _POSIX_C_SOURCE=200809L)
+  skelconv_warnings(test_verify)
+  add_dependencies(test_verify skelconv)
+  add_test(NAME test_verify COMMAND test_verify $<TARGET_FILE:skelconv>)
+  set_tests_properties(test_verify PROPERTIES
+    ENVIRONMENT "SKELCONV_SOURCE_DIR=${CMAKE_SOURCE_DIR};SKELCONV_SEED_DIR=${SKELCONV_SEED_DIR}"
+    SKIP_RETURN_CODE 77)
+  # END verify tests
 endif()
+
+# BEGIN seed e2e tests
+# The characters end to end: sample, and the seed characters when present,
+# baked with their --anim files and assets/maps/*.json through the binary.
+if(SKELCONV_BUILD_CONVERTER)
+  add_executable(test_seed_e2e test_seed_e2e.c)
+  target_link_libraries(test_seed_e2e PRIVATE skr PkgConfig::CJSON m)
+  skelconv_warnings(test_seed_e2e)
+  add_dependencies(test_seed_e2e skelconv)
+  add_test(NAME test_seed_e2e COMMAND test_seed_e2e $<TARGET_FILE:skelconv>)
+  set_tests_properties(test_seed_e2e PROPERTIES
+    ENVIRONMENT "SKELCONV_SOURCE_DIR=${CMAKE_SOURCE_DIR};SKELCONV_SEED_DIR=${SKELCONV_SEED_DIR}"
+    SKIP_RETURN_CODE 77)
+endif()
+# END seed e2e tests
 
 if(SKELCONV_BUILD_PLAYER AND TARGET player)
   # ---- player tests (headless, under Xvfb) ----
@@ -115,3 +145,81 @@ if(SKELCONV_BUILD_PLAYER AND TARGET player)
     SKIP_RETURN_CODE 77)
   # END player tests
 endif()
+
+# BEGIN hostile input tests
+# Hostile models, motions, maps and packs through the binary
+# (test_malformed), outputs that are never lost or half-written
+# (test_output_safety), and valgrind runs of skelconv and the player, label
+# "valgrind" (skip them with `ctest -LE valgrind`; they SKIP without
+# valgrind). The player's run suppresses Mesa/LLVM internals only
+# (valgrind.supp).
+if(SKELCONV_BUILD_CONVERTER)
+  foreach(hostile_test test_malformed test_output_safety)
+    add_executable(${hostile_test} ${hostile_test}.c)
+    target_link_libraries(${hostile_test} PRIVATE skr)
+    skelconv_warnings(${hostile_test})
+    add_dependencies(${hostile_test} skelconv)
+    add_test(NAME ${hostile_test} COMMAND ${hostile_test} $<TARGET_FILE:skelconv>)
+    set_tests_properties(${hostile_test} PROPERTIES
+      ENVIRONMENT "SKELCONV_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
+      LABELS "hostile" SKIP_RETURN_CODE 77)
+  endforeach()
+endif()
+
+find_program(SKELCONV_VALGRIND valgrind)
+set(valgrind_work ${CMAKE_BINARY_DIR}/valgrind-tests)
+file(MAKE_DIRECTORY ${valgrind_work})
+set(valgrind_flags -q --leak-check=full --errors-for-leak-kinds=definite --keep-debuginfo=yes
+    --suppressions=${CMAKE_CURRENT_SOURCE_DIR}/valgrind.supp)
+set(valgrind_sample ${CMAKE_SOURCE_DIR}/assets/sample)
+set(valgrind_tests "")
+if(TARGET skelconv)
+  list(APPEND valgrind_tests valgrind_skelconv_bake valgrind_skelconv_dump
+       valgrind_skelconv_pose valgrind_skelconv_error)
+endif()
+if(TARGET player)
+  list(APPEND valgrind_tests valgrind_player_screenshot)
+endif()
+foreach(vg_test ${valgrind_tests})
+  if(NOT SKELCONV_VALGRIND)
+    add_test(NAME ${vg_test} COMMAND sh -c "echo 'SKIP: valgrind not found'; exit 77")
+  endif()
+endforeach()
+if(SKELCONV_VALGRIND AND TARGET skelconv)
+  add_test(NAME valgrind_skelconv_bake
+           COMMAND ${SKELCONV_VALGRIND} ${valgrind_flags} --error-exitcode=1
+                   $<TARGET_FILE:skelconv> ${valgrind_sample}/sample.x
+                   --anim ${valgrind_sample}/sample_walk.bvh
+                   --map ${CMAKE_SOURCE_DIR}/assets/maps/sample.json
+                   -o ${valgrind_work}/sample.pack)
+  add_test(NAME valgrind_skelconv_dump
+           COMMAND ${SKELCONV_VALGRIND} ${valgrind_flags} --error-exitcode=1
+                   $<TARGET_FILE:skelconv> --dump ${CMAKE_SOURCE_DIR}/baked/sample.pack --json)
+  add_test(NAME valgrind_skelconv_pose
+           COMMAND ${SKELCONV_VALGRIND} ${valgrind_flags} --error-exitcode=1
+                   $<TARGET_FILE:skelconv> --dump ${CMAKE_SOURCE_DIR}/baked/sample.pack
+                   --pose wave@0.5)
+  # A failed bake must free everything too: skelconv exits 1, valgrind 99.
+  add_test(NAME valgrind_skelconv_error
+           COMMAND sh -c "\"$0\" \"$@\"; test $? -eq 1" ${SKELCONV_VALGRIND} ${valgrind_flags}
+                   --error-exitcode=99 $<TARGET_FILE:skelconv>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/malformed/nan_key.x
+                   -o ${valgrind_work}/never-written.pack)
+endif()
+if(SKELCONV_VALGRIND AND TARGET player)
+  find_program(SKELCONV_XVFB_RUN xvfb-run)
+  if(SKELCONV_XVFB_RUN)
+    set(vg_display ${SKELCONV_XVFB_RUN} -a -s "-screen 0 1280x1024x24")
+  else()
+    set(vg_display "")
+  endif()
+  add_test(NAME valgrind_player_screenshot
+           COMMAND ${vg_display} ${SKELCONV_VALGRIND} ${valgrind_flags} --error-exitcode=1
+                   $<TARGET_FILE:player> ${CMAKE_SOURCE_DIR}/baked/sample.pack
+                   --screenshot ${valgrind_work}/sample.png --size 160x120)
+endif()
+foreach(vg_test ${valgrind_tests})
+  set_tests_properties(${vg_test} PROPERTIES LABELS "valgrind" SKIP_RETURN_CODE 77
+                       ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1")
+endforeach()
+# END hostile input tests

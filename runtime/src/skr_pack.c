@@ -129,6 +129,71 @@ static uint64_t skr_first_nonzero(const uint8_t *data, uint64_t begin, uint64_t 
     return end;
 }
 
+/* The most bytes one zstd frame can decode to, read from its block headers
+ * (RFC 8878, section 3.1.1): a raw or RLE block gives exactly its size, a
+ * compressed block at most the block maximum, min(window, 128 KiB). A frame
+ * header may claim any content size, so without this bound a file of a few
+ * hundred bytes could make the reader allocate gigabytes before decoding
+ * fails. The frame's structure was already checked by
+ * ZSTD_findFrameCompressedSize(); anything unexpected gives 0, which no
+ * non-empty payload passes. */
+static uint64_t skr_zstd_bound(const uint8_t *p, uint64_t size)
+{
+    static const uint8_t dict_bytes[4] = {0, 1, 2, 4};
+    static const uint8_t fcs_bytes[4] = {0, 2, 4, 8};
+    uint64_t at = 5, window = 0, block_max, total = 0;
+    uint8_t fhd;
+    unsigned single, fcs_len, i;
+
+    if (size < 5)
+        return 0;
+    fhd = p[4];
+    single = (fhd >> 5) & 1u;
+    fcs_len = fcs_bytes[fhd >> 6];
+    if (single && fcs_len == 0)
+        fcs_len = 1;
+    if (!single) {
+        const uint8_t wd = p[at++];
+        const uint64_t base = (uint64_t)1 << (10 + (wd >> 3));
+        window = base + (base / 8) * (wd & 7u);
+    }
+    at += dict_bytes[fhd & 3u];
+    if (at + fcs_len > size)
+        return 0;
+    if (single) {
+        uint64_t fcs = 0;
+        for (i = 0; i < fcs_len; ++i)
+            fcs |= (uint64_t)p[at + i] << (8 * i);
+        window = fcs_len == 2 ? fcs + 256 : fcs;
+    }
+    at += fcs_len;
+    block_max = window < ((uint64_t)128 << 10) ? window : ((uint64_t)128 << 10);
+    for (;;) {
+        uint32_t header, type, block_size;
+
+        if (at + 3 > size)
+            return 0;
+        header = (uint32_t)p[at] | ((uint32_t)p[at + 1] << 8) | ((uint32_t)p[at + 2] << 16);
+        at += 3;
+        type = (header >> 1) & 3u;
+        block_size = header >> 3;
+        if (type == 0) {
+            total += block_size;
+            at += block_size;
+        } else if (type == 1) {
+            total += block_size;
+            at += 1;
+        } else if (type == 2) {
+            total += block_max;
+            at += block_size;
+        } else {
+            return 0;
+        }
+        if (header & 1u)
+            return total;
+    }
+}
+
 /* Table-level rules for one known section, before anything is allocated. */
 static skr_result skr_scan_known(const skr_ctx *ctx, int k, const skp_section_entry *e,
                                  uint64_t entry_at)
@@ -267,7 +332,8 @@ static skr_result skr_scan(const uint8_t *data, size_t size, skr_ctx *ctx, skr_p
         if (skr_known_index(e.tag) < 0 || e.encoding != SKP_ENCODING_ZSTD)
             continue;
         /* One frame, exactly filling the stored bytes, whose header (when it
-         * states a size) agrees with raw_size: checked before allocating. */
+         * states a size) agrees with raw_size, and whose blocks can produce
+         * raw_size bytes: checked before allocating. */
         {
             const unsigned long long content =
                 ZSTD_getFrameContentSize(stored, (size_t)e.stored_size);
@@ -275,7 +341,8 @@ static skr_result skr_scan(const uint8_t *data, size_t size, skr_ctx *ctx, skr_p
 
             if (content == ZSTD_CONTENTSIZE_ERROR ||
                 (content != ZSTD_CONTENTSIZE_UNKNOWN && content != e.raw_size) ||
-                ZSTD_isError(frame) || frame != e.stored_size)
+                ZSTD_isError(frame) || frame != e.stored_size ||
+                e.raw_size > skr_zstd_bound(stored, e.stored_size))
                 return skr_fail(ctx, SKR_ERR_DECOMPRESS, e.tag, e.offset);
         }
     }

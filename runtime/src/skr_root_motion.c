@@ -74,8 +74,9 @@ static void root_at(const skr_pack *pack, const skr_clip *clip, float time, floa
     float a = f - (float)i0;
     const float *v0 = track->values + 3 * (size_t)i0;
     const float *v1 = v0 + 3;
+    /* In double, as skr_sample_job does: v1 - v0 may overflow a float. */
     for (int k = 0; k < 3; ++k)
-        out[k] = v0[k] + (v1[k] - v0[k]) * a;
+        out[k] = (float)((double)v0[k] + ((double)v1[k] - (double)v0[k]) * (double)a);
 }
 
 skr_result skr_root_motion_sample(const skr_pack *pack, const skr_clip *clip,

@@ -36,12 +36,15 @@ skr_result skr_sample_job_validate(const skr_sample_job *job)
     return SKR_OK;
 }
 
+/* In double: b - a of two finite floats can overflow a float (and then
+ * times a frac of 0 gives NaN), never a double; and the result, rounded back
+ * to float, stays between a and b. */
 static void skr_lerp3(float out[3], const float a[3], const float b[3], float t)
 {
     int i;
 
     for (i = 0; i < 3; ++i)
-        out[i] = a[i] + (b[i] - a[i]) * t;
+        out[i] = (float)((double)a[i] + ((double)b[i] - (double)a[i]) * (double)t);
 }
 
 skr_result skr_sample_job_run(const skr_sample_job *job)

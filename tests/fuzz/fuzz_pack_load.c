@@ -17,6 +17,7 @@
  * range; names the spec calls unique are; a sampled translation or scale
  * lies between the keys it came from and a sampled rotation is unit.
  */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -201,8 +202,10 @@ static const skr_track *fuzz_find_track(const skr_clip *clip, uint32_t joint, ui
     return NULL;
 }
 
-/* Component k of a sampled value lies between the smallest and largest key
- * of its track (or equals the bind value when there is no track). */
+/* Each component of a sampled value is finite and lies between the
+ * smallest and largest key of its track (or equals the bind value when there
+ * is no track). a + (b - a) * t may round a few ulps past an end, which is
+ * allowed; overflowing to infinity or NaN between finite keys is not. */
 static void fuzz_check_between(const skr_clip *clip, const skr_track *track, const float *bind,
                                const float *got, size_t width)
 {
@@ -221,7 +224,18 @@ static void fuzz_check_between(const skr_clip *clip, const skr_track *track, con
             lo = v < lo ? v : lo;
             hi = v > hi ? v : hi;
         }
-        FUZZ_CHECK(got[k] >= lo && got[k] <= hi);
+        {
+            const double mag = fabs((double)lo) > fabs((double)hi) ? fabs((double)lo)
+                                                                   : fabs((double)hi);
+            const double tol = 4.0 * FLT_EPSILON * mag;
+            const int ok = isfinite(got[k]) && got[k] >= lo - tol && got[k] <= hi + tol;
+            if (!ok)
+                fprintf(stderr,
+                        "track of joint %u kind %u: component %zu is %.9g, keys span "
+                        "[%.9g, %.9g]\n",
+                        track->joint, track->kind, k, got[k], lo, hi);
+            FUZZ_CHECK(ok);
+        }
     }
 }
 
@@ -371,7 +385,8 @@ static void fuzz_use(const skr_pack *pack)
     for (c = 0; c < pack->clip_count; ++c) {
         const skr_clip *clip = &pack->clips[c];
         const float d = clip->duration;
-        const float step = 1.0f / clip->sample_rate;
+        /* 1 / a denormal rate is infinite; such a clip has one frame. */
+        const float step = isfinite(1.0f / clip->sample_rate) ? 1.0f / clip->sample_rate : 0.0f;
         const float times[] = {0.0f,      -1.0f,   -d - 0.25f, 0.5f * d,     d,
                                d + 1.0f,  1e6f,    -1e6f,      0.37f * d,    step,
                                1.5f * step, d - step, 3.0e38f, -3.0e38f,     1e-30f};
@@ -491,6 +506,11 @@ static skr_result fuzz_load(const uint8_t *data, size_t size)
 
     /* skr_pack_size runs the same checks up to decoding. */
     rs = skr_pack_size(data, size, &need);
+    /* Nothing the reader allocates may be out of proportion to the file: a
+     * zstd block of 4 bytes decodes to at most 128 KiB, and the descriptor
+     * arrays are no larger than the records they describe. */
+    if (rs == SKR_OK)
+        FUZZ_CHECK(need <= (size_t)1 << 20 || need / 100000u <= size);
     if (r == SKR_OK)
         FUZZ_CHECK(rs == SKR_OK);
     if (rs != SKR_OK)

@@ -15,13 +15,54 @@
 #define _POSIX_C_SOURCE 200809L
 
 #include <dirent.h>
+#include <fcntl.h>
+#include <signal.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "fuzz_check.h"
+
+/* The input being run, so a crash leaves it behind as
+ * crash-replay-TARGET in the working directory (for regressions/). */
+static const uint8_t *volatile g_current;
+static volatile size_t g_current_size;
+
+static void on_crash(int sig)
+{
+    char name[128];
+    int fd;
+    size_t n = 0;
+    const char *prefix = "crash-replay-";
+
+    while (prefix[n] && n < sizeof name - 1) {
+        name[n] = prefix[n];
+        ++n;
+    }
+    for (size_t i = 0; fuzz_target_name[i] && n < sizeof name - 1; ++i)
+        name[n++] = fuzz_target_name[i];
+    name[n] = '\0';
+    fd = open(name, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0 && g_current) {
+        if (write(fd, (const void *)g_current, g_current_size) < 0) {
+            /* nothing more can be done inside a signal handler */
+        }
+        close(fd);
+    }
+    signal(sig, SIG_DFL);
+    raise(sig);
+}
+
+static void run_one(const uint8_t *data, size_t size)
+{
+    g_current = data;
+    g_current_size = size;
+    LLVMFuzzerTestOneInput(data, size);
+    g_current = NULL;
+}
 
 static uint8_t *read_file(const char *path, size_t *size)
 {
@@ -138,7 +179,7 @@ static void replay_file(const char *path, long mutations, replay_stats *st)
         st->failed = 1;
         return;
     }
-    LLVMFuzzerTestOneInput(data, size);
+    run_one(data, size);
     ++st->inputs;
     if (mutations > 0) {
         scratch = (uint8_t *)malloc(size + 64);
@@ -159,7 +200,7 @@ static void replay_file(const char *path, long mutations, replay_stats *st)
             if (!exact)
                 break;
             memcpy(exact, scratch, n);
-            LLVMFuzzerTestOneInput(exact, n);
+            run_one(exact, n);
             free(exact);
             ++st->mutations;
         }
@@ -228,6 +269,10 @@ int main(int argc, char **argv)
     long mutations = 0;
     int i;
 
+    signal(SIGABRT, on_crash);
+    signal(SIGSEGV, on_crash);
+    signal(SIGBUS, on_crash);
+    signal(SIGFPE, on_crash);
     for (i = 1; i < argc; ++i) {
         if (strcmp(argv[i], "--mutate") == 0 && i + 1 < argc) {
             mutations = strtol(argv[++i], NULL, 10);

@@ -1664,7 +1664,7 @@ int skc_import_file(const char *path, const skc_import_desc *desc, skc_model *ou
 
 typedef struct src_channel {
     int32_t node;
-    struct aiVectorKey *pos;   /* sorted by time, equal times dropped (the first kept) */
+    struct aiVectorKey *pos; /* sorted by time, equal times dropped (the first kept) */
     size_t pos_count;
     struct aiQuatKey *rot;
     size_t rot_count;
@@ -1674,11 +1674,11 @@ typedef struct src_channel {
 
 typedef struct src_anim {
     char *name;
-    double tps;                /* ticks per second actually used */
-    double duration;           /* seconds */
+    double tps;      /* ticks per second actually used */
+    double duration; /* seconds */
     src_channel *channels;
     size_t channel_count;
-    int32_t *channel_of_node;  /* node -> channel, or -1 */
+    int32_t *channel_of_node; /* node -> channel, or -1 */
 } src_anim;
 
 struct skc_source {
@@ -1785,8 +1785,8 @@ static int src_anim_name_taken(const skc_source *src, size_t upto, const char *n
     return 0;
 }
 
-static int src_read_anim(skc_source *src, const struct aiScene *s, unsigned index,
-                         const imp_ctx *c, double tps_override)
+static int src_read_anim(skc_source *src, const struct aiScene *s, unsigned index, const imp_ctx *c,
+                         double tps_override)
 {
     const struct aiAnimation *aa = s->mAnimations[index];
     src_anim *an = &src->anims[index];
@@ -2047,11 +2047,17 @@ int skc_source_key_times(const skc_source *src, size_t anim, double **out, size_
     t[n++] = 0.0;
     t[n++] = an->duration;
     qsort(t, n, sizeof(double), cmp_double);
+    /* Times within a microsecond are one key: FBX key times come through a
+     * float conversion, so one frame's keys differ by millionths of a tick
+     * between channels. */
     size_t m = 0;
     for (size_t i = 0; i < n; ++i) {
-        if (m == 0 || t[i] > t[m - 1]) {
+        if (m == 0 || t[i] > t[m - 1] + 1e-6) {
             t[m++] = t[i];
         }
+    }
+    if (m >= 2 && t[m - 1] < an->duration) {
+        t[m - 1] = an->duration;
     }
     *out = t;
     *count = m;

@@ -305,6 +305,40 @@ static void parse_bone(map_parser *p, skc_map *map, const cJSON *item)
     map->bones[map->bone_count++] = bone;
 }
 
+/* "feet": an array of target joint names. */
+static void parse_feet(map_parser *p, skc_map *map, const cJSON *v)
+{
+    if (!cJSON_IsArray(v)) {
+        map_error(p, SKC_MSG_MAP_TYPE, "feet", "expected an array of joint names, got %s",
+                  json_kind(v));
+        return;
+    }
+    size_t n = (size_t)cJSON_GetArraySize(v);
+    map->feet = calloc(n ? n : 1, sizeof(*map->feet));
+    if (!map->feet) {
+        map_error(p, SKC_MSG_OUT_OF_MEMORY, "feet", "out of memory");
+        return;
+    }
+    int i = 0;
+    for (const cJSON *f = v->child; f; f = f->next, ++i) {
+        char sub[64];
+        snprintf(sub, sizeof(sub), "feet[%d]", i);
+        char *name = NULL;
+        if (get_string(p, f, sub, &name) != 0) {
+            continue;
+        }
+        for (size_t k = 0; k < map->foot_count; ++k) {
+            if (strcmp(map->feet[k], name) == 0) {
+                map_error(p, SKC_MSG_MAP_DUPLICATE_BONE, sub, "\"%s\" is listed twice", name);
+            }
+        }
+        map->feet[map->foot_count++] = name;
+    }
+    if (map->foot_count == 0 && !p->errors) {
+        map_error(p, SKC_MSG_MAP_BAD_VALUE, "feet", "must name at least one joint");
+    }
+}
+
 static void parse_clip(map_parser *p, skc_map *map, const cJSON *item, int index)
 {
     char where[64];
@@ -315,7 +349,8 @@ static void parse_clip(map_parser *p, skc_map *map, const cJSON *item, int index
         return;
     }
     static const char *const keys[] = {"name", "anim", "start", "end", "loop",
-                                       "base", "speed", "direction", NULL};
+                                       "base", "base_start", "base_end", "speed",
+                                       "direction", NULL};
     check_keys(p, item, where, keys);
 
     skc_map_clip clip;
@@ -376,9 +411,37 @@ static void parse_clip(map_parser *p, skc_map *map, const cJSON *item, int index
         path_join(sub, sizeof(sub), where, "base");
         get_string(p, v, sub, &clip.base);
     }
+    if ((v = cJSON_GetObjectItemCaseSensitive(item, "base_start")) != NULL) {
+        path_join(sub, sizeof(sub), where, "base_start");
+        if (get_number(p, v, sub, &clip.base_start) == 0) {
+            clip.has_base_start = 1;
+            if (clip.base_start < 0.0) {
+                map_error(p, SKC_MSG_MAP_BAD_VALUE, sub, "must be >= 0");
+            }
+        }
+    }
+    if ((v = cJSON_GetObjectItemCaseSensitive(item, "base_end")) != NULL) {
+        path_join(sub, sizeof(sub), where, "base_end");
+        if (get_number(p, v, sub, &clip.base_end) == 0) {
+            clip.has_base_end = 1;
+            if (clip.base_end < (clip.has_base_start ? clip.base_start : 0.0)) {
+                map_error(p, SKC_MSG_MAP_BAD_VALUE, sub, "must not be before base_start (%g)",
+                          clip.has_base_start ? clip.base_start : 0.0);
+            }
+        }
+    }
+    if ((clip.has_base_start || clip.has_base_end) && !clip.base) {
+        path_join(sub, sizeof(sub), where, clip.has_base_start ? "base_start" : "base_end");
+        map_error(p, SKC_MSG_MAP_BAD_VALUE, sub, "needs \"base\"");
+    }
     if ((v = cJSON_GetObjectItemCaseSensitive(item, "speed")) != NULL) {
         path_join(sub, sizeof(sub), where, "speed");
-        if (get_number(p, v, sub, &clip.speed) == 0) {
+        if (cJSON_IsString(v) && v->valuestring && strcmp(v->valuestring, "auto") == 0) {
+            clip.speed_auto = 1;
+        } else if (cJSON_IsString(v)) {
+            map_error(p, SKC_MSG_MAP_BAD_VALUE, sub,
+                      "expected a number >= 0 or \"auto\", got \"%s\"", v->valuestring);
+        } else if (get_number(p, v, sub, &clip.speed) == 0) {
             clip.has_speed = 1;
             if (clip.speed < 0.0) {
                 map_error(p, SKC_MSG_MAP_BAD_VALUE, sub,
@@ -389,6 +452,7 @@ static void parse_clip(map_parser *p, skc_map *map, const cJSON *item, int index
     if ((v = cJSON_GetObjectItemCaseSensitive(item, "direction")) != NULL) {
         path_join(sub, sizeof(sub), where, "direction");
         if (get_vec3(p, v, sub, clip.direction) == 0) {
+            clip.has_direction = 1;
             float len = sqrtf(clip.direction[0] * clip.direction[0] +
                               clip.direction[1] * clip.direction[1] +
                               clip.direction[2] * clip.direction[2]);
@@ -760,7 +824,7 @@ skc_map *skc_map_parse(const char *text, size_t size, const char *name,
 
     static const char *const keys[] = {
         "version", "root", "auto_match", "rest", "translation", "unit_scale",
-        "height_ratio", "source_rotation", "up", "bones", "clips", NULL};
+        "height_ratio", "source_rotation", "up", "feet", "bones", "clips", NULL};
     check_keys(&p, root, "", keys);
 
     const cJSON *v;
@@ -820,6 +884,9 @@ skc_map *skc_map_parse(const char *text, size_t size, const char *name,
     }
     if ((v = cJSON_GetObjectItemCaseSensitive(root, "up")) != NULL) {
         parse_up(&p, map, v);
+    }
+    if ((v = cJSON_GetObjectItemCaseSensitive(root, "feet")) != NULL) {
+        parse_feet(&p, map, v);
     }
     if ((v = cJSON_GetObjectItemCaseSensitive(root, "bones")) != NULL) {
         if (!cJSON_IsObject(v)) {
@@ -917,6 +984,11 @@ void skc_map_free(skc_map *map)
         free(map->bones[i].source);
     }
     free(map->bones);
+    for (size_t i = 0; i < map->foot_count; ++i) {
+        free(map->feet[i]);
+    }
+    free(map->feet);
+    free(map->foot_joints);
     for (size_t i = 0; i < map->clip_count; ++i) {
         free(map->clips[i].name);
         free(map->clips[i].anim_name);
@@ -1225,6 +1297,37 @@ static int validate_root(map_parser *p, skc_map *map, const skc_model *target,
     return 0;
 }
 
+/* "feet" are target joints; "speed": "auto" needs them. */
+static int validate_feet(map_parser *p, skc_map *map, const skc_model *target)
+{
+    int errors = p->errors;
+    free(map->foot_joints);
+    map->foot_joints = malloc((map->foot_count ? map->foot_count : 1) * sizeof(int));
+    if (!map->foot_joints) {
+        map_error(p, SKC_MSG_OUT_OF_MEMORY, "feet", "out of memory");
+        return -1;
+    }
+    for (size_t i = 0; i < map->foot_count; ++i) {
+        map->foot_joints[i] = skc_model_find_joint(target, map->feet[i]);
+        if (map->foot_joints[i] < 0) {
+            char where[64], hint[512];
+            snprintf(where, sizeof(where), "feet[%zu]", i);
+            close_names(hint, sizeof(hint), target, map->feet[i]);
+            map_error(p, SKC_MSG_MAP_UNKNOWN_BONE, where, "the target has no joint \"%s\"%s",
+                      map->feet[i], hint);
+        }
+    }
+    for (size_t i = 0; i < map->clip_count; ++i) {
+        if (map->clips[i].speed_auto && map->foot_count == 0) {
+            char where[64];
+            snprintf(where, sizeof(where), "clips[%zu].speed", i);
+            map_error(p, SKC_MSG_MAP_BAD_VALUE, where,
+                      "\"auto\" measures the speed from the feet: list them in \"feet\"");
+        }
+    }
+    return p->errors != errors ? -1 : 0;
+}
+
 static int validate_clips(map_parser *p, skc_map *map, const skc_model *target,
                           const skc_model *source)
 {
@@ -1328,6 +1431,17 @@ static int validate_clips(map_parser *p, skc_map *map, const skc_model *target,
                 map_error(p, SKC_MSG_MAP_UNKNOWN_CLIP, sub,
                           "the target has no clip \"%s\" (it has: %s)", c->base,
                           names);
+            } else {
+                double bd = target->anims[c->base_anim].duration;
+                const char *late = c->has_base_start && c->base_start > bd + 1e-6 ? "base_start"
+                                   : c->has_base_end && c->base_end > bd + 1e-6  ? "base_end"
+                                                                                 : NULL;
+                if (late) {
+                    snprintf(sub, sizeof(sub), "%s.%s", where, late);
+                    map_error(p, SKC_MSG_MAP_BAD_VALUE, sub,
+                              "%g is after the end of clip \"%s\" (%g s)",
+                              late[5] == 's' ? c->base_start : c->base_end, c->base, bd);
+                }
             }
         }
         snprintf(sub, sizeof(sub), "%s.name", where);
@@ -1445,9 +1559,128 @@ int skc_map_validate(skc_map *map, const skc_model *target,
                   "no target bone is mapped to a source bone");
         return -1;
     }
+    if (validate_feet(&p, map, target) != 0) {
+        return -1;
+    }
     if (validate_clips(&p, map, target, source) != 0) {
         return -1;
     }
     warn_unused(&p, map, source);
     return 0;
+}
+
+/* ---- a map for the model's own clips ------------------------------------ */
+
+int skc_map_validate_own(skc_map *map, const skc_model *model, skc_logger *log)
+{
+    map_parser p = {map && map->path ? map->path : "", log, 0};
+    if (!map || !model) {
+        map_error(&p, SKC_MSG_USAGE, NULL, "skc_map_validate_own: missing argument");
+        return -1;
+    }
+    /* Everything about a second skeleton means nothing here: say so rather
+     * than ignore it. */
+    const char *bad = map->bone_count    ? "bones"
+                      : map->auto_match  ? "auto_match"
+                      : map->source_root ? "root.source"
+                                         : NULL;
+    if (bad) {
+        map_error(&p, SKC_MSG_MAP_BAD_VALUE, bad,
+                  "a map for the model's own clips (--map before any --anim) maps no "
+                  "bones; put --anim FILE before --map to retarget a motion file");
+        return -1;
+    }
+    char names[512];
+    if (map->clip_count == 0) {
+        map_error(&p, SKC_MSG_MAP_NO_MATCH, "clips",
+                  "a map for the model's own clips needs \"clips\" naming them");
+        return -1;
+    }
+    if (model->anim_count == 0) {
+        map_error(&p, SKC_MSG_MAP_UNKNOWN_CLIP, "clips",
+                  "the model has no clips of its own; put --anim FILE before --map");
+        return -1;
+    }
+    if (validate_feet(&p, map, model) != 0) {
+        return -1;
+    }
+    map->target_root_joint = -1;
+    map->source_root_joint = -1;
+    if (map->target_root) {
+        map->target_root_joint = skc_model_find_joint(model, map->target_root);
+        if (map->target_root_joint < 0) {
+            char hint[512];
+            close_names(hint, sizeof(hint), model, map->target_root);
+            map_error(&p, SKC_MSG_MAP_UNKNOWN_BONE, "root", "the model has no joint \"%s\"%s",
+                      map->target_root, hint);
+        }
+    }
+    for (size_t i = 0; i < map->clip_count; ++i) {
+        skc_map_clip *c = &map->clips[i];
+        char where[64], sub[96];
+        snprintf(where, sizeof(where), "clips[%zu]", i);
+        c->source_anim = -1;
+        c->base_anim = -1;
+        /* "anim" picks the clip and "name" renames it; "name" alone picks. */
+        const char *pick = c->anim_name ? c->anim_name : c->anim_index < 0 ? c->name : NULL;
+        snprintf(sub, sizeof(sub), "%s.%s", where, c->anim_name || c->anim_index >= 0 ? "anim" : "name");
+        if (pick) {
+            c->source_anim = find_anim(model, pick);
+        } else if (c->anim_index >= 0) {
+            c->source_anim = (size_t)c->anim_index < model->anim_count ? c->anim_index : -1;
+        } else if (model->anim_count == 1) {
+            c->source_anim = 0;
+        }
+        if (c->source_anim < 0) {
+            anim_names(names, sizeof(names), model);
+            if (pick) {
+                map_error(&p, SKC_MSG_MAP_UNKNOWN_CLIP, sub, "the model has no clip \"%s\" (it has: %s)",
+                          pick, names);
+            } else if (c->anim_index >= 0) {
+                map_error(&p, SKC_MSG_MAP_UNKNOWN_CLIP, sub,
+                          "anim index %d is out of range (the model has: %s)", c->anim_index,
+                          names);
+            } else {
+                map_error(&p, SKC_MSG_MAP_UNKNOWN_CLIP, where,
+                          "the model has several clips; choose one with \"anim\" or \"name\" "
+                          "(it has: %s)", names);
+            }
+            continue;
+        }
+        const char *only = c->has_start ? "start" : c->has_end ? "end" : c->base ? "base" : NULL;
+        if (only) {
+            snprintf(sub, sizeof(sub), "%s.%s", where, only);
+            map_error(&p, SKC_MSG_MAP_BAD_VALUE, sub,
+                      "only for clips from an --anim file; the model's own clips keep "
+                      "their length and their motion");
+        }
+        for (size_t k = 0; k < i; ++k) {
+            if (map->clips[k].source_anim == c->source_anim) {
+                map_error(&p, SKC_MSG_DUPLICATE_CLIP, where,
+                          "clip \"%s\" is already set by clips[%zu]",
+                          model->anims[c->source_anim].name, k);
+            }
+        }
+        const char *own = model->anims[c->source_anim].name ? model->anims[c->source_anim].name : "";
+        if (!c->name) {
+            c->name = skc_strdup(own);
+            if (!c->name) {
+                map_error(&p, SKC_MSG_OUT_OF_MEMORY, where, "out of memory");
+                continue;
+            }
+        }
+        snprintf(sub, sizeof(sub), "%s.name", where);
+        int other = find_anim(model, c->name);
+        if (other >= 0 && other != c->source_anim) {
+            map_error(&p, SKC_MSG_DUPLICATE_CLIP, sub, "the model already has a clip \"%s\"",
+                      c->name);
+        }
+        for (size_t k = 0; k < i; ++k) {
+            if (map->clips[k].name && strcmp(map->clips[k].name, c->name) == 0) {
+                map_error(&p, SKC_MSG_DUPLICATE_CLIP, sub,
+                          "clip \"%s\" is produced twice (also by clips[%zu])", c->name, k);
+            }
+        }
+    }
+    return p.errors ? -1 : 0;
 }

@@ -67,8 +67,13 @@ typedef struct skc_map_clip {
     double start, end;               /* seconds of the source anim */
     int loop;                        /* 1 default */
     char *base;                      /* target anim for bones the map leaves out; NULL: bind pose */
+    int has_base_start, has_base_end;
+    double base_start, base_end;     /* seconds of base that loop under the clip; whole base */
     int has_speed;
     double speed;                    /* target units per second */
+    int speed_auto;                  /* "speed": "auto": measured from the map's feet
+                                        (has_speed is 0 until skc_retarget measures) */
+    int has_direction;               /* "direction" given; else auto measures it too */
     float direction[3];              /* target model space; default 0 0 1 */
     /* Filled by skc_map_validate: */
     int source_anim;                 /* index into source->anims */
@@ -91,7 +96,11 @@ typedef struct skc_map {
     double height_ratio;             /* for "scaled"; auto from the rest poses */
     float source_rotation[4];        /* source model space -> target model space */
     float up[3];                     /* target model space up, unit; default 0 1 0 */
+    char **feet;                     /* target joints that plant on the floor, for
+                                        "speed": "auto" */
+    size_t foot_count;
     /* Filled by skc_map_validate: */
+    int *foot_joints;                /* foot_count target joint indices */
     int target_root_joint;           /* -1 if no bone is mapped */
     int source_root_joint;
     int clips_implicit;              /* 1 when clips were made from the source anims */
@@ -119,6 +128,18 @@ void skc_map_free(skc_map *map);
  * with auto_match, adds the matched bones. Returns 0, or -1 after errors. */
 int skc_map_validate(skc_map *map, const skc_model *target,
                      const skc_model *source, skc_logger *log);
+
+/* For a map given before any --anim: it sets speed, direction and loop of
+ * the model's own clips and maps no bones. Checks that it has no "bones",
+ * "auto_match" or "root.source"; that "clips" is not empty; that each clip
+ * names one of model's anims ("anim" by name or index, else "name", else
+ * the only one) and none twice; that no clip gives "start", "end" or "base"
+ * (SKC_MSG_MAP_BAD_VALUE); that "root", if given, is a joint of model; and
+ * that a "name" given with "anim" (a rename) is not taken. Fills
+ * clips[].source_anim (an index into model->anims), clips[].name (the
+ * clip's final name) and target_root_joint (-1 unless "root" is given).
+ * Returns 0, or -1 after errors. */
+int skc_map_validate_own(skc_map *map, const skc_model *model, skc_logger *log);
 
 /* Euler angles in degrees to a quaternion: about x first, then y, then z
  * (q = qz * qy * qx), the convention of the map's "offset" and

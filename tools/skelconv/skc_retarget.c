@@ -637,8 +637,12 @@ static void target_pose(clip_job *job, double t, double tt, float (*first_t)[3],
     const skc_model *tg = job->target;
     (void)t;
     double tb = 0.0;
-    if (job->base_anim && job->base_anim->duration > 0.0) {
-        tb = fmod(tt, job->base_anim->duration);
+    if (job->base_anim) {
+        /* The base loops on its own duration, or on [base_start, base_end). */
+        const skc_map_clip *c = job->clip;
+        double b0 = c->has_base_start ? c->base_start : 0.0;
+        double b1 = c->has_base_end ? c->base_end : job->base_anim->duration;
+        tb = b1 > b0 ? b0 + fmod(tt, b1 - b0) : b0;
     }
     for (size_t j = 0; j < tg->joint_count; ++j) {
         float *lt = job->tgt.t[j], *lr = job->tgt.r[j], *ls = job->tgt.s[j];
@@ -858,6 +862,10 @@ static int add_speed_meta(skc_model *target, const skc_retarget_clip *info)
     return skc_model_add_meta(target, key, value);
 }
 
+static int retarget_auto_speed(skc_model *target, const skc_map *map, const skc_map_clip *clip,
+                               skc_anim *made, skc_retarget_clip *info, const char *file,
+                               skc_logger *log);
+
 int skc_retarget(skc_model *target, const skc_model *source, const skc_map *map,
                  const char *source_file, skc_retarget_result *result,
                  skc_logger *log)
@@ -968,6 +976,12 @@ int skc_retarget(skc_model *target, const skc_model *source, const skc_map *map,
             goto done;
         }
         if (retarget_clip(&job, &made[i], &infos[i]) != 0) {
+            goto done;
+        }
+        if (clip->speed_auto &&
+            retarget_auto_speed(target, map, clip, &made[i], &infos[i], file, log) != 0) {
+            anim_free(&made[i]);
+            clip_info_free(&infos[i]);
             goto done;
         }
         done_count = i + 1;
@@ -1226,5 +1240,402 @@ int skc_retarget_apply(skc_model *model, const skc_retarget_result *result,
             clip->root_joint = info->root_joint;
         }
     }
+    return rc;
+}
+
+/* ---- speed from the feet --------------------------------------------------- */
+
+static int cmp_float(const void *a, const void *b)
+{
+    float x = *(const float *)a, y = *(const float *)b;
+    return x < y ? -1 : x > y ? 1 : 0;
+}
+
+#define FOOT_SAMPLE_RATE 60.0   /* samples per second of the measurement */
+#define FOOT_CONTACT_FRACTION 0.03f /* of the skeleton's height: "on the floor" */
+
+/* The velocity (across up) at which the body must travel for anim's feet to
+ * stand still while they are on the floor. In an in-place walk a foot on
+ * the floor slides backwards at exactly the speed the body should move
+ * forwards, so: sample the clip at FOOT_SAMPLE_RATE; in each interval take
+ * the lowest foot; if it stays within FOOT_CONTACT_FRACTION of the
+ * skeleton's rest height above the lowest any foot reaches, its backward
+ * horizontal velocity is one measurement; the result is the median of each
+ * component (robust to heel strike, toe-off and flight). *used receives how
+ * many intervals counted; with none the velocity is 0. Returns 0 or -1 for
+ * memory. */
+static int measure_foot_velocity(const skc_model *model, const skc_anim *anim,
+                                 const int *feet, size_t foot_count, const float up[3],
+                                 float out[3], size_t *used)
+{
+    memset(out, 0, sizeof(float) * 3);
+    *used = 0;
+    if (!(anim->duration > 0.0) || foot_count == 0) {
+        return 0;
+    }
+    size_t n = (size_t)ceil(anim->duration * FOOT_SAMPLE_RATE) + 1;
+    if (n > 100000) {
+        n = 100000;
+    }
+    float (*pos)[3] = malloc(n * foot_count * sizeof(*pos));
+    float *vel = malloc(3 * (n ? n : 1) * sizeof(*vel));
+    int *chan = channel_table(anim, model->joint_count);
+    pose p;
+    int have_pose = pose_alloc(&p, model->joint_count) == 0;
+    if (!pos || !vel || !chan || !have_pose) {
+        free(pos);
+        free(vel);
+        free(chan);
+        if (have_pose) {
+            pose_free(&p);
+        }
+        return -1;
+    }
+    /* The skeleton's rest height along up sets the contact tolerance. */
+    pose_bind(&p, model);
+    float lo = 0.0f, hi = 0.0f;
+    for (size_t j = 0; j < model->joint_count; ++j) {
+        float o[3];
+        mat_origin(o, p.gm[j]);
+        float h = v3_dot(o, up);
+        lo = j == 0 || h < lo ? h : lo;
+        hi = j == 0 || h > hi ? h : hi;
+    }
+    float ground = 0.0f;
+    for (size_t i = 0; i < n; ++i) {
+        double t = anim->duration * (double)i / (double)(n - 1);
+        pose_sample(&p, model, anim, chan, t);
+        for (size_t f = 0; f < foot_count; ++f) {
+            mat_origin(pos[i * foot_count + f], p.gm[feet[f]]);
+            float h = v3_dot(pos[i * foot_count + f], up);
+            ground = (i == 0 && f == 0) || h < ground ? h : ground;
+        }
+    }
+    const float limit = ground + FOOT_CONTACT_FRACTION * (hi - lo);
+    const double dt = anim->duration / (double)(n - 1);
+    size_t m = 0;
+    for (size_t i = 0; i + 1 < n; ++i) {
+        size_t best = 0;
+        float best_h = 0.0f;
+        for (size_t f = 0; f < foot_count; ++f) {
+            float h = v3_dot(pos[i * foot_count + f], up) +
+                      v3_dot(pos[(i + 1) * foot_count + f], up);
+            if (f == 0 || h < best_h) {
+                best = f;
+                best_h = h;
+            }
+        }
+        const float *a = pos[i * foot_count + best], *b = pos[(i + 1) * foot_count + best];
+        if (v3_dot(a, up) > limit || v3_dot(b, up) > limit) {
+            continue;
+        }
+        float d[3], dh[3];
+        v3_sub(d, a, b); /* backwards: the body's way */
+        v3_horizontal(dh, d, up);
+        for (int k = 0; k < 3; ++k) {
+            vel[k * n + m] = dh[k] / (float)dt;
+        }
+        m++;
+    }
+    for (int k = 0; k < 3 && m; ++k) {
+        qsort(vel + k * n, m, sizeof(float), cmp_float);
+        out[k] = m % 2 ? vel[k * n + m / 2] : 0.5f * (vel[k * n + m / 2 - 1] + vel[k * n + m / 2]);
+    }
+    *used = m;
+    free(pos);
+    free(vel);
+    free(chan);
+    pose_free(&p);
+    return 0;
+}
+
+/* Turn a measured velocity into a clip's speed and direction: along the
+ * map's direction when one is given (never backwards), else the velocity's
+ * own. */
+static void auto_speed(const skc_map_clip *clip, const float vel[3], const float up[3],
+                       skc_retarget_clip *info)
+{
+    info->has_speed = 1;
+    if (clip->has_direction) {
+        float dir[3];
+        v3_horizontal(dir, clip->direction, up);
+        float len = v3_len(dir);
+        if (len > 1e-6f) {
+            v3_scale(dir, dir, 1.0f / len);
+        }
+        float along = v3_dot(vel, dir);
+        info->speed = along > 0.0f ? along : 0.0f;
+        memcpy(info->direction, dir, sizeof(dir));
+        return;
+    }
+    float len = v3_len(vel);
+    /* Below a thousandth of a unit per second is noise, not a walk. */
+    if (len > 1e-3f) {
+        info->speed = len;
+        v3_scale(info->direction, vel, 1.0f / len);
+    } else {
+        info->speed = 0.0f;
+        info->direction[0] = 0.0f;
+        info->direction[1] = 0.0f;
+        info->direction[2] = 1.0f;
+    }
+}
+
+static int own_add_travel(const skc_model *model, skc_anim *anim, size_t j,
+                          const float dir[3], double speed);
+
+/* "speed": "auto" on a retargeted clip: measure the made anim on the target
+ * and add the travel to it. */
+static int retarget_auto_speed(skc_model *target, const skc_map *map, const skc_map_clip *clip,
+                               skc_anim *made, skc_retarget_clip *info, const char *file,
+                               skc_logger *log)
+{
+    float vel[3];
+    size_t used = 0;
+    int root = map->target_root_joint;
+    if (root < 0) {
+        return 0;
+    }
+    if (measure_foot_velocity(target, made, map->foot_joints, map->foot_count, map->up, vel,
+                              &used) != 0) {
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, file, "out of memory");
+        return -1;
+    }
+    auto_speed(clip, vel, map->up, info);
+    if (own_add_travel(target, made, (size_t)root, info->direction, info->speed) != 0) {
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, file, "out of memory");
+        return -1;
+    }
+    info->root_joint = (uint32_t)root;
+    skc_log(log, SKC_LEVEL_INFO, SKC_MSG_NONE, map->path,
+            "clip \"%s\": speed %.4g units/s towards %.3f %.3f %.3f, measured from %zu "
+            "samples with a foot on the floor", clip->name, (double)info->speed,
+            (double)info->direction[0], (double)info->direction[1],
+            (double)info->direction[2], used);
+    return 0;
+}
+
+/* ---- the model's own clips ----------------------------------------------- */
+
+/* The joint skc_resample makes the model's root-motion joint (see
+ * tools/skelconv/README.md): the topmost joint (least deep, then lowest
+ * index) whose translation keys move in any anim; failing that the topmost
+ * with translation keys, then the topmost animated joint, then joint 0. */
+static int own_default_root(const skc_model *model)
+{
+    int best[3] = {-1, -1, -1};
+    int depth[3] = {0, 0, 0};
+    for (size_t a = 0; a < model->anim_count; ++a) {
+        const skc_anim *anim = &model->anims[a];
+        for (size_t c = 0; c < anim->channel_count; ++c) {
+            const skc_channel *ch = &anim->channels[c];
+            if (ch->joint >= model->joint_count) {
+                continue;
+            }
+            int moves = 0;
+            for (size_t k = 1; k < ch->translation_count; ++k) {
+                for (int i = 0; i < 3; ++i) {
+                    moves |= ch->translation[k].value[i] != ch->translation[0].value[i];
+                }
+            }
+            int level = moves ? 0 : ch->translation_count ? 1 : 2;
+            int d = joint_depth(model, ch->joint);
+            for (int l = level; l < 3; ++l) {
+                if (best[l] < 0 || d < depth[l] || (d == depth[l] && (int)ch->joint < best[l])) {
+                    best[l] = (int)ch->joint;
+                    depth[l] = d;
+                }
+            }
+        }
+    }
+    for (int l = 0; l < 3; ++l) {
+        if (best[l] >= 0) {
+            return best[l];
+        }
+    }
+    return model->joint_count ? 0 : -1;
+}
+
+/* Add speed * t * dir (model space) to joint j's translation keys, turned
+ * into the parent's frame at each key's time. Keys at 0 and at the end are
+ * added so the travel spans the whole clip; between keys it is linear, as
+ * the resampler interpolates. */
+static int own_add_travel(const skc_model *model, skc_anim *anim, size_t j,
+                          const float dir[3], double speed)
+{
+    int *chan = channel_table(anim, model->joint_count);
+    if (!chan) {
+        return -1;
+    }
+    if (chan[j] < 0) {
+        skc_channel *grown = realloc(anim->channels, (anim->channel_count + 1) * sizeof(*grown));
+        if (!grown) {
+            free(chan);
+            return -1;
+        }
+        anim->channels = grown;
+        memset(&grown[anim->channel_count], 0, sizeof(*grown));
+        grown[anim->channel_count].joint = (uint32_t)j;
+        chan[j] = (int)anim->channel_count++;
+    }
+    skc_channel *ch = &anim->channels[chan[j]];
+    const size_t n = ch->translation_count;
+    const double end = anim->duration > 0.0 ? anim->duration : 0.0;
+    skc_key3 *keys = malloc((n + 2) * sizeof(*keys));
+    pose p;
+    if (!keys || pose_alloc(&p, model->joint_count) != 0) {
+        free(keys);
+        free(chan);
+        return -1;
+    }
+    size_t m = 0;
+    keys[m++].time = 0.0;
+    for (size_t k = 0; k < n; ++k) {
+        if (ch->translation[k].time > 0.0 && ch->translation[k].time < end) {
+            keys[m++].time = ch->translation[k].time;
+        }
+    }
+    if (end > 0.0) {
+        keys[m++].time = end;
+    }
+    const int parent = joint_parent(model, j);
+    for (size_t k = 0; k < m; ++k) {
+        const double t = keys[k].time;
+        pose_sample(&p, model, anim, chan, t);
+        float travel[3], local[3];
+        for (int a = 0; a < 3; ++a) {
+            travel[a] = dir[a] * (float)(speed * t);
+        }
+        if (parent >= 0) {
+            float inv[16];
+            skr_mat4_invert(inv, p.gm[parent]);
+            skr_mat4_transform_vector(local, inv, travel);
+        } else {
+            memcpy(local, travel, sizeof(local));
+        }
+        for (int a = 0; a < 3; ++a) {
+            keys[k].value[a] = p.t[j][a] + local[a];
+        }
+    }
+    free(ch->translation);
+    ch->translation = keys;
+    ch->translation_count = m;
+    pose_free(&p);
+    free(chan);
+    return 0;
+}
+
+int skc_retarget_own(skc_model *model, const skc_map *map, const char *file,
+                     skc_retarget_result *result, skc_logger *log)
+{
+    const char *where = map && map->path ? map->path : file ? file : "";
+    if (!model || !map) {
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_USAGE, where, "skc_retarget_own: missing argument");
+        return -1;
+    }
+    for (size_t i = 0; i < map->clip_count; ++i) {
+        if (map->clips[i].source_anim < 0 ||
+            (size_t)map->clips[i].source_anim >= model->anim_count || !map->clips[i].name) {
+            skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_USAGE, where,
+                    "skc_retarget_own: the map was not validated against this model");
+            return -1;
+        }
+    }
+    const size_t count = map->clip_count;
+    const int root = map->target_root_joint >= 0 ? map->target_root_joint
+                                                 : own_default_root(model);
+    skc_retarget_clip *infos = calloc(count ? count : 1, sizeof(*infos));
+    char **names = calloc(count ? count : 1, sizeof(*names));
+    int rc = -1;
+    if (!infos || !names) {
+        goto oom;
+    }
+    /* Everything that can fail for memory first, so that the model is
+     * changed only once nothing else can go wrong... */
+    for (size_t i = 0; i < count; ++i) {
+        const skc_map_clip *c = &map->clips[i];
+        infos[i].name = skc_strdup(c->name);
+        names[i] = skc_strdup(c->name);
+        if (!infos[i].name || !names[i]) {
+            goto oom;
+        }
+        infos[i].loop = c->loop ? 1 : 0;
+        infos[i].root_joint = SKP_NONE;
+        infos[i].direction[2] = 1.0f;
+        if (c->speed_auto && root >= 0) {
+            float vel[3];
+            size_t used = 0;
+            const skc_anim *anim = &model->anims[c->source_anim];
+            if (measure_foot_velocity(model, anim, map->foot_joints, map->foot_count, map->up,
+                                      vel, &used) != 0) {
+                goto oom;
+            }
+            auto_speed(c, vel, map->up, &infos[i]);
+            infos[i].root_joint = (uint32_t)root;
+            skc_log(log, SKC_LEVEL_INFO, SKC_MSG_NONE, where,
+                    "clip \"%s\": speed %.4g units/s towards %.3f %.3f %.3f, measured from "
+                    "%zu samples with a foot on the floor", c->name, (double)infos[i].speed,
+                    (double)infos[i].direction[0], (double)infos[i].direction[1],
+                    (double)infos[i].direction[2], used);
+        } else if (c->has_speed && root >= 0) {
+            float dir[3];
+            v3_horizontal(dir, c->direction, map->up);
+            float len = v3_len(dir);
+            if (!(len > 1e-6f)) {
+                skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_MAP_BAD_VALUE, where,
+                        "clips[%zu].direction: points along \"up\"; travel must be across it",
+                        i);
+                goto done;
+            }
+            v3_scale(infos[i].direction, dir, 1.0f / len);
+            infos[i].has_speed = 1;
+            infos[i].speed = (float)c->speed;
+            infos[i].root_joint = (uint32_t)root;
+        }
+    }
+    skc_retarget_clip *grown = NULL;
+    if (result) {
+        grown = realloc(result->clips, (result->clip_count + count) * sizeof(*grown));
+        if (!grown) {
+            goto oom;
+        }
+        result->clips = grown;
+    }
+    /* ...except the travel, which would be hard to take back: a failure
+     * there leaves a model the caller must discard anyway. */
+    for (size_t i = 0; i < count; ++i) {
+        skc_anim *anim = &model->anims[map->clips[i].source_anim];
+        if (infos[i].has_speed &&
+            own_add_travel(model, anim, (size_t)root, infos[i].direction,
+                           infos[i].speed) != 0) {
+            goto oom;
+        }
+        if (infos[i].has_speed && add_speed_meta(model, &infos[i]) != 0) {
+            goto oom;
+        }
+    }
+    for (size_t i = 0; i < count; ++i) {
+        skc_anim *anim = &model->anims[map->clips[i].source_anim];
+        free(anim->name);
+        anim->name = names[i];
+        names[i] = NULL;
+    }
+    if (result) {
+        memcpy(result->clips + result->clip_count, infos, count * sizeof(*infos));
+        result->clip_count += count;
+        memset(infos, 0, count * sizeof(*infos));
+    }
+    rc = 0;
+    goto done;
+
+oom:
+    skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, where, "out of memory");
+done:
+    for (size_t i = 0; infos && names && i < count; ++i) {
+        clip_info_free(&infos[i]);
+        free(names[i]);
+    }
+    free(infos);
+    free(names);
     return rc;
 }

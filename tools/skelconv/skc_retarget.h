@@ -6,16 +6,26 @@
  * entries to target->anims whose channels drive target joints, with keys in
  * seconds; skc_resample then turns them into clips like any other anim.
  *
- *   skelconv MODEL --anim FILE [--map MAP.json]
+ *   skelconv MODEL [--map OWN.json] [--anim FILE [--map MAP.json]]...
  *
- *     skc_import_file(MODEL) -> target      skc_import_file(FILE) -> source
- *     map = skc_map_load(MAP); skc_map_validate(map, target, source)
- *     skc_retarget(target, source, map, FILE, &result)     (with a map)
- *     skc_retarget_by_name(target, source, FILE, &result)  (without)
- *     skc_model_free(source)
+ *     skc_import_file(MODEL) -> target
+ *     own = skc_map_load(OWN); skc_map_validate_own(own, target)
+ *     skc_retarget_own(target, own, MODEL, &result)        (a map before any --anim)
+ *     for each --anim FILE, with the --map after it if any:
+ *         map = skc_map_load(MAP)                (first: typos before a long import)
+ *         skc_import_file(FILE) -> source
+ *         skc_map_validate(map, target, source)
+ *         skc_retarget(target, source, map, FILE, &result)     (with a map)
+ *         skc_retarget_by_name(target, source, FILE, &result)  (without)
+ *         skc_model_free(source); skc_map_free(map)
  *     skc_process(target); skc_resample(target)
  *     skc_retarget_apply(target, &result)   loop flags and root joints
  *     skc_retarget_result_free(&result)
+ *
+ * (tools/skelconv/skelconv_main.c does exactly this.) A clip's "speed":
+ * "auto" is measured on the target after the clip is built, from the map's
+ * "feet" (docs/retarget-maps.md, "Speed from the feet"), then added like a
+ * given speed.
  *
  * Clip settings wait in a skc_retarget_result because skc_anim has no field
  * for them; skc_retarget_apply copies them onto the resampled clips of the
@@ -81,6 +91,22 @@ int skc_retarget(skc_model *target, const skc_model *source,
 int skc_retarget_by_name(skc_model *target, const skc_model *source,
                          const char *source_file, skc_retarget_result *result,
                          skc_logger *log);
+
+/* For a map given before any --anim (skelconv MODEL --map MAP.json): set
+ * the model's own clips' speed, direction, loop and name. map must have
+ * passed skc_map_validate_own against model. A clip with "speed" gets
+ * speed * t * direction (its part across the map's "up", normalised) added
+ * to the translation keys of the root joint: "root" if the map gives one,
+ * else the joint skc_resample will pick (the topmost whose translation
+ * moves in any clip), converted into its parent's frame at each key, with
+ * keys added at 0 and at the end; it also gets the clip.NAME.speed and
+ * clip.NAME.direction META entries of skc_retarget. result (may be NULL)
+ * receives one entry per map clip (loop, and the root joint for clips with
+ * speed) for skc_retarget_apply. file names the model in messages about the
+ * map's use. Returns 0 or -1 (SKC_MSG_MAP_BAD_VALUE for a direction along
+ * up, SKC_MSG_OUT_OF_MEMORY). */
+int skc_retarget_own(skc_model *model, const skc_map *map, const char *file,
+                     skc_retarget_result *result, skc_logger *log);
 
 /* After skc_resample: set loop flag and root joint on model->clips named in
  * result. A missing clip is SKC_MSG_CLIP_NOT_FOUND (error). Returns 0 or -1. */

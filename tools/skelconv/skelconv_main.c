@@ -22,18 +22,22 @@
 #include "skc_map.h"
 #include "skc_pipeline.h"
 #include "skc_retarget.h"
+#include "skc_verify.h"
 #include "skelpack.h"
 
 enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2 };
 
 #define RATE_MAX 1000.0
 #define TICKS_MAX 1.0e6
+/* Each --anim adds a META entry; SKP_MAX_META (256) bounds them all. */
+#define MAX_ANIM_FILES 64
 
 typedef enum skc_mode {
     SKC_MODE_BAKE = 0,
     SKC_MODE_DUMP = 1,
     SKC_MODE_HELP = 2,
-    SKC_MODE_VERSION = 3
+    SKC_MODE_VERSION = 3,
+    SKC_MODE_VERIFY = 4
 } skc_mode;
 
 /* One --anim FILE and the --map after it (NULL: apply by joint name). */
@@ -58,10 +62,17 @@ typedef struct skc_cli {
     int json;
     const char *pose; /* CLIP@SECONDS as given */
     /* --anim FILE, in order, each with the --map that follows it (before
-     * the next --anim). anims has room for argc entries (parse_args). */
-    skc_cli_anim *anims;
+     * the next --anim). */
+    skc_cli_anim anims[MAX_ANIM_FILES];
     size_t anim_count;
     const char *own_map; /* a --map before any --anim: the model's own clips */
+    /* --verify (skc_verify.h): after the bake, or of PACK INPUT given as
+     * two files without -o. */
+    int verify;
+    const char *second_input; /* skelconv --verify PACK INPUT: INPUT */
+    skc_verify_limits tolerance_keys, tolerance_between; /* 0: default */
+    int tolerance_given;
+    double units_per_metre; /* 0: guessed from the height */
 } skc_cli;
 
 /* ---- messages ------------------------------------------------------------ */
@@ -120,6 +131,8 @@ static void print_usage(FILE *out)
     fprintf(out,
             "usage: skelconv INPUT [--map MAP.json] [--anim FILE [--map MAP.json]]...\n"
             "                -o OUTPUT.pack [options]\n"
+            "       skelconv --verify PACK INPUT [--anim FILE [--map MAP.json]]...\n"
+            "                [verify options]\n"
             "       skelconv --dump PACK [--json] [--pose CLIP@SECONDS]\n"
             "       skelconv --help | --version\n"
             "\n"
@@ -154,6 +167,23 @@ static void print_usage(FILE *out)
             "      --json                 print the description as one JSON document\n"
             "      --pose CLIP@SECONDS    print the model-space pose of CLIP at SECONDS\n"
             "                             as JSON (joint positions and rotations)\n"
+            "\n"
+            "Verify options (docs/verify.md):\n"
+            "      --verify               with -o: verify the pack after the bake;\n"
+            "                             without: verify PACK against INPUT and the\n"
+            "                             --anim/--map it was baked with. Samples every\n"
+            "                             clip at the source's key times and between\n"
+            "                             them and reports max / p99 errors of joint\n"
+            "                             positions, rotations, virtual vertices 3 cm\n"
+            "                             from each joint and skinned vertices; exit\n"
+            "                             status 1 when one exceeds its tolerance\n"
+            "      --json                 print the verification as one JSON document\n"
+            "      --tolerance LIST       override tolerances: NAME=VALUE[,...], NAME one\n"
+            "                             of position, vertex, skin (%% of the model's\n"
+            "                             height), rotation (degrees), alone or as\n"
+            "                             keys.NAME / between.NAME\n"
+            "      --units-per-metre N    model units in a metre (default: guessed\n"
+            "                             from the model's height)\n"
             "\n"
             "  -h, --help                 show this help and exit\n"
             "      --version              show the version and exit\n"
@@ -275,6 +305,9 @@ static int opt_anim(skc_cli *cli, const char *flag, const char *value)
     if (!*value) {
         return usage_error("%s: the motion file path is empty", flag);
     }
+    if (cli->anim_count == MAX_ANIM_FILES) {
+        return usage_error("%s: more than %d motion files", flag, MAX_ANIM_FILES);
+    }
     cli->anims[cli->anim_count].path = value;
     cli->anims[cli->anim_count].map = NULL;
     cli->anim_count++;
@@ -299,6 +332,33 @@ static int opt_map(skc_cli *cli, const char *flag, const char *value)
                            *slot, value);
     }
     *slot = value;
+    return EXIT_OK;
+}
+
+static int opt_verify(skc_cli *cli, const char *flag, const char *value)
+{
+    (void)flag;
+    (void)value;
+    cli->verify = 1;
+    return EXIT_OK;
+}
+
+static int opt_tolerance(skc_cli *cli, const char *flag, const char *value)
+{
+    char error[256];
+    if (skc_verify_parse_tolerance(value, &cli->tolerance_keys, &cli->tolerance_between, error,
+                                   sizeof(error)) != 0) {
+        return usage_error("%s: %s", flag, error);
+    }
+    cli->tolerance_given = 1;
+    return EXIT_OK;
+}
+
+static int opt_units(skc_cli *cli, const char *flag, const char *value)
+{
+    if (parse_number(value, 0.0, 1.0e9, &cli->units_per_metre) != 0) {
+        return usage_error("%s: '%s' is not a number of model units per metre > 0", flag, value);
+    }
     return EXIT_OK;
 }
 
@@ -332,6 +392,9 @@ static const cli_option cli_options[] = {
     {"--dump", NULL, 1, opt_dump},
     {"--json", NULL, 0, opt_json},
     {"--pose", NULL, 1, opt_pose},
+    {"--verify", NULL, 0, opt_verify},
+    {"--tolerance", NULL, 1, opt_tolerance},
+    {"--units-per-metre", NULL, 1, opt_units},
     {"--help", "-h", 0, opt_help},
     {"--version", NULL, 0, opt_version},
 };
@@ -340,19 +403,15 @@ static const cli_option cli_options[] = {
 static int parse_args(int argc, char **argv, skc_cli *cli)
 {
     memset(cli, 0, sizeof(*cli));
-    cli->anims = calloc((size_t)(argc > 0 ? argc : 1), sizeof(*cli->anims));
-    if (!cli->anims) {
-        print_message("error", NULL, "out of memory");
-        return EXIT_FAIL;
-    }
     int options_done = 0;
     for (int i = 1; i < argc; ++i) {
         const char *arg = argv[i];
         if (options_done || arg[0] != '-' || arg[1] == '\0') {
-            if (cli->input) {
+            if (cli->input && cli->second_input) {
                 return usage_error("more than one input file ('%s' and '%s')", cli->input, arg);
             }
-            cli->input = arg;
+            /* A second file is only right for --verify PACK INPUT (checked below). */
+            *(cli->input ? &cli->second_input : &cli->input) = arg;
             continue;
         }
         if (strcmp(arg, "--") == 0) {
@@ -400,6 +459,9 @@ static int parse_args(int argc, char **argv, skc_cli *cli)
         if (cli->input) {
             return usage_error("--dump takes one pack; '%s' is extra", cli->input);
         }
+        if (cli->verify) {
+            return usage_error("--dump and --verify cannot be combined");
+        }
         if (cli->output || cli->rate_text || cli->ticks_text || cli->strict ||
             cli->anim_count || cli->own_map) {
             return usage_error("--dump cannot be combined with bake options "
@@ -407,8 +469,29 @@ static int parse_args(int argc, char **argv, skc_cli *cli)
         }
         return EXIT_OK;
     }
-    if (cli->json || cli->pose) {
-        return usage_error("%s needs --dump PACK", cli->json ? "--json" : "--pose");
+    if ((cli->json && !cli->verify) || cli->pose) {
+        return usage_error("%s needs --dump PACK%s", cli->json ? "--json" : "--pose",
+                           cli->json ? " or --verify" : "");
+    }
+    if (!cli->verify && (cli->tolerance_given || cli->units_per_metre > 0.0)) {
+        return usage_error("%s needs --verify",
+                           cli->tolerance_given ? "--tolerance" : "--units-per-metre");
+    }
+    if (cli->second_input && (!cli->verify || cli->output)) {
+        return usage_error("more than one input file ('%s' and '%s')", cli->input,
+                           cli->second_input);
+    }
+    if (cli->verify && !cli->output) {
+        if (!cli->second_input) {
+            return usage_error("--verify without -o checks an existing pack: skelconv --verify "
+                               "PACK INPUT [--anim FILE [--map MAP.json]]...");
+        }
+        if (cli->rate_text) {
+            return usage_error("--rate is a bake option; --verify PACK INPUT reads the pack's "
+                               "own rate");
+        }
+        cli->mode = SKC_MODE_VERIFY;
+        return EXIT_OK;
     }
     if (!cli->input) {
         return usage_error("no input file");
@@ -450,22 +533,33 @@ static int add_option_meta(skc_model *model, const char *name, double v)
     return skc_model_add_meta(model, "option", text);
 }
 
-/* How many channels of source's anims name a joint of model, out of all:
- * the summary line of a by-name --anim (the warnings list the misses). */
-static void count_matches(const skc_model *model, const skc_model *source, size_t *matched,
-                          size_t *total)
+/* How many of source's animated joints (in any of its anims) have a joint
+ * of the same name in model, out of how many: the summary line of a
+ * by-name --anim (the warnings list the misses). */
+static int count_matches(const skc_model *model, const skc_model *source, size_t *matched,
+                         size_t *total)
 {
     *matched = 0;
     *total = 0;
+    unsigned char *seen = calloc(source->joint_count ? source->joint_count : 1, 1);
+    if (!seen) {
+        return -1;
+    }
     for (size_t a = 0; a < source->anim_count; ++a) {
         const skc_anim *anim = &source->anims[a];
         for (size_t c = 0; c < anim->channel_count; ++c) {
             uint32_t j = anim->channels[c].joint;
-            const char *name = j < source->joint_count ? source->joints[j].name : NULL;
+            if (j >= source->joint_count || seen[j]) {
+                continue;
+            }
+            seen[j] = 1;
             *total += 1;
-            *matched += name && skc_model_find_joint(model, name) >= 0;
+            *matched += source->joints[j].name &&
+                        skc_model_find_joint(model, source->joints[j].name) >= 0;
         }
     }
+    free(seen);
+    return 0;
 }
 
 /* Import one --anim file and add its clips to model, through its map or by
@@ -503,7 +597,10 @@ static int add_motion(skc_model *model, const skc_cli_anim *anim, int quiet,
         }
     } else {
         size_t matched = 0, total = 0;
-        count_matches(model, &source, &matched, &total);
+        if (count_matches(model, &source, &matched, &total) != 0) {
+            skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, anim->path, "out of memory");
+            goto done;
+        }
         if (skc_retarget_by_name(model, &source, anim->path, result, log) != 0) {
             goto done;
         }
@@ -553,6 +650,11 @@ static int bake(const skc_cli *cli, skc_logger *log)
                 "is the input file; refusing to overwrite it");
         return EXIT_FAIL;
     }
+    if (cli->own_map && same_file(cli->own_map, cli->output)) {
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_USAGE, cli->output,
+                "is the --map file; refusing to overwrite it");
+        return EXIT_FAIL;
+    }
     for (size_t i = 0; i < cli->anim_count; ++i) {
         const char *other[2] = {cli->anims[i].path, cli->anims[i].map};
         for (int k = 0; k < 2; ++k) {
@@ -581,7 +683,8 @@ static int bake(const skc_cli *cli, skc_logger *log)
 
     if (cli->own_map) {
         own_map = skc_map_load(cli->own_map, log);
-        if (!own_map || skc_retarget_own(&model, own_map, in, &retarget, log) != 0 ||
+        if (!own_map || skc_map_validate_own(own_map, &model, log) != 0 ||
+            skc_retarget_own(&model, own_map, in, &retarget, log) != 0 ||
             log->error_count) {
             goto done;
         }
@@ -684,6 +787,44 @@ static int dump(const skc_cli *cli, skc_logger *log)
     return rc == 0 ? EXIT_OK : EXIT_FAIL;
 }
 
+/* ---- verify ----------------------------------------------------------------- */
+
+/* Check pack against the command line's sources (skc_verify.h); a
+ * tolerance exceeded is exit status 1. */
+static int verify(const skc_cli *cli, const char *pack, const char *model, skc_logger *log)
+{
+    skc_verify_anim anims[MAX_ANIM_FILES];
+    for (size_t i = 0; i < cli->anim_count; ++i) {
+        anims[i].path = cli->anims[i].path;
+        anims[i].map = cli->anims[i].map;
+    }
+    skc_verify_desc desc;
+    memset(&desc, 0, sizeof(desc));
+    desc.pack = pack;
+    desc.model = model;
+    desc.anims = anims;
+    desc.anim_count = cli->anim_count;
+    desc.ticks_per_second = cli->ticks_per_second;
+    desc.units_per_metre = cli->units_per_metre;
+    desc.keys = cli->tolerance_keys;
+    desc.between = cli->tolerance_between;
+    skc_verify_report report;
+    if (skc_verify(&desc, &report, log) != 0 || log->error_count) {
+        skc_verify_report_free(&report);
+        return EXIT_FAIL;
+    }
+    skc_verify_print(&report, stdout, cli->json);
+    const int pass = report.pass;
+    if (!pass) {
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_SELF_CHECK_FAILED, pack,
+                report.unverified_count
+                    ? "verification failed: clips without a source (see the warnings)"
+                    : "verification failed: an error exceeds its tolerance");
+    }
+    skc_verify_report_free(&report);
+    return pass ? EXIT_OK : EXIT_FAIL;
+}
+
 int main(int argc, char **argv)
 {
     skc_cli cli;
@@ -708,7 +849,14 @@ int main(int argc, char **argv)
     log.user = &log_cfg;
     log.strict = cli.strict;
 
-    rc = cli.mode == SKC_MODE_DUMP ? dump(&cli, &log) : bake(&cli, &log);
+    if (cli.mode == SKC_MODE_VERIFY) {
+        rc = verify(&cli, cli.input, cli.second_input, &log);
+    } else {
+        rc = cli.mode == SKC_MODE_DUMP ? dump(&cli, &log) : bake(&cli, &log);
+        if (rc == EXIT_OK && cli.mode == SKC_MODE_BAKE && cli.verify) {
+            rc = verify(&cli, cli.output, cli.input, &log);
+        }
+    }
     if (fflush(stdout) != 0 && rc == EXIT_OK) {
         print_message("error", NULL, "cannot write to standard output");
         rc = EXIT_FAIL;

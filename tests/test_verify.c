@@ -1,0 +1,497 @@
+/*
+ * test_verify.c - skelconv --verify (tools/skelconv/skc_verify.h), run as a
+ * separate process, plus the parts of its API that need no files.
+ *
+ * usage: test_verify PATH/TO/skelconv
+ *
+ * - the independent source evaluator returns the file's own key values at
+ *   key times (a BVH the test writes), and interpolates between them;
+ * - --tolerance parsing, good and bad;
+ * - the sample character (assets/sample/sample.x, clip "wave") verifies
+ *   within the default tolerances, after a bake and as an existing pack;
+ *   baked at 5 Hz it exceeds them (exit status 1), and a loose
+ *   --tolerance lets the same pack pass;
+ * - the sample walk retargeted through assets/maps/sample.json verifies
+ *   its mapped joints' rotations, and fails at 5 Hz;
+ * - a pack checked against the wrong source, and usage errors;
+ * - with $SKELCONV_SEED_DIR: ArmyPilot.x (20 clips), dwarf.x,
+ *   avatar_walk.bvh, run.fbx, and run.fbx applied to mannequin.fbx by name,
+ *   all within the default tolerances.
+ */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <cjson/cJSON.h>
+
+#include "skc_verify.h"
+#include "test_spawn.h"
+
+static int failures = 0;
+static int checks = 0;
+static const char *exe;
+static char dir[] = "/tmp/skc-test-verify-XXXXXX";
+
+#define CHECK(cond, ...)                                                                           \
+    do {                                                                                           \
+        ++checks;                                                                                  \
+        if (!(cond)) {                                                                             \
+            ++failures;                                                                            \
+            printf("FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond);                                 \
+            printf(__VA_ARGS__);                                                                   \
+            printf("\n");                                                                          \
+        }                                                                                          \
+    } while (0)
+
+static spawn_result run_argv(const char *const *args)
+{
+    char *argv[40];
+    int n = 0;
+    argv[n++] = (char *)(uintptr_t)exe;
+    for (; *args && n < 39; ++args) {
+        argv[n++] = (char *)(uintptr_t)*args;
+    }
+    argv[n] = NULL;
+    return spawn_run(argv);
+}
+
+#define RUN(...) run_argv((const char *const[]){__VA_ARGS__, NULL})
+
+static char *path_in(const char *name)
+{
+    static char buf[8][512];
+    static int next = 0;
+    char *p = buf[next++ % 8];
+    snprintf(p, 512, "%s/%s", dir, name);
+    return p;
+}
+
+/* ---- the report, read back from --json ------------------------------------- */
+
+static const cJSON *clip_named(const cJSON *doc, const char *name)
+{
+    const cJSON *clip;
+    cJSON_ArrayForEach(clip, cJSON_GetObjectItemCaseSensitive(doc, "clips"))
+    {
+        const cJSON *n = cJSON_GetObjectItemCaseSensitive(clip, "name");
+        if (cJSON_IsString(n) && strcmp(n->valuestring, name) == 0) {
+            return clip;
+        }
+    }
+    return NULL;
+}
+
+static double stat_of(const cJSON *clip, const char *when, const char *metric, const char *what)
+{
+    const cJSON *w = cJSON_GetObjectItemCaseSensitive(clip, when);
+    const cJSON *m = cJSON_GetObjectItemCaseSensitive(w, metric);
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(m, what);
+    return cJSON_IsNumber(v) ? v->valuedouble : NAN;
+}
+
+static int has_metric(const cJSON *clip, const char *when, const char *metric)
+{
+    return cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(clip, when), metric) !=
+           NULL;
+}
+
+static int json_true(const cJSON *obj, const char *key)
+{
+    return cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(obj, key));
+}
+
+static const char *const metrics[] = {"position", "rotation", "vertex", "skin"};
+
+/* Every clip of doc: measured at keys and between them, every metric within
+ * its limit; full (own, by-name) clips have every metric, skin only with
+ * meshes. Prints the maxima so the log shows what was measured. */
+static void check_all_within(const char *what, const cJSON *doc, int with_skin)
+{
+    const cJSON *clip;
+    int n = 0;
+    cJSON_ArrayForEach(clip, cJSON_GetObjectItemCaseSensitive(doc, "clips"))
+    {
+        ++n;
+        const char *name = cJSON_GetObjectItemCaseSensitive(clip, "name")->valuestring;
+        const char *kind = cJSON_GetObjectItemCaseSensitive(clip, "kind")->valuestring;
+        const int full = strcmp(kind, "mapped") != 0;
+        CHECK(json_true(clip, "pass"), "%s: clip %s did not pass", what, name);
+        CHECK(cJSON_GetObjectItemCaseSensitive(clip, "key_times")->valueint >= 2,
+              "%s: clip %s: too few key times", what, name);
+        CHECK(cJSON_GetObjectItemCaseSensitive(clip, "between_times")->valueint >= 1,
+              "%s: clip %s: no midpoints", what, name);
+        printf("  %s %s (%s):", what, name, kind);
+        for (int m = 0; m < 4; ++m) {
+            const int expected = full ? (m != 3 || with_skin) : m == 1;
+            for (int b = 0; b < 2; ++b) {
+                const char *when = b ? "between" : "keys";
+                CHECK(has_metric(clip, when, metrics[m]) == expected,
+                      "%s: clip %s: %s %s measured=%d, expected %d", what, name, when, metrics[m],
+                      has_metric(clip, when, metrics[m]), expected);
+                if (!expected) {
+                    continue;
+                }
+                double max = stat_of(clip, when, metrics[m], "max");
+                double p99 = stat_of(clip, when, metrics[m], "p99");
+                double limit = stat_of(clip, when, metrics[m], "limit");
+                CHECK(max <= limit, "%s: clip %s: %s %s max %g > limit %g", what, name, when,
+                      metrics[m], max, limit);
+                CHECK(p99 <= max, "%s: clip %s: %s %s p99 %g > max %g", what, name, when,
+                      metrics[m], p99, max);
+                if (!b) {
+                    printf(" %s %.3g", metrics[m], max);
+                }
+            }
+        }
+        printf("\n");
+    }
+    CHECK(n > 0, "%s: no clip verified", what);
+}
+
+/* Run a verify that must pass; returns its parsed --json report or NULL. */
+static cJSON *verify_json(const char *what, const char *const *args, int want_status)
+{
+    spawn_result r = run_argv(args);
+    CHECK(r.status == want_status, "%s: exit status %d, expected %d; stderr: %s", what, r.status,
+          want_status, r.err);
+    /* A bake prints its summary lines first; the report is the last JSON
+     * document, starting at the last line that is just "{". */
+    const char *start = r.out;
+    for (const char *p = r.out; (p = strstr(p, "{\n")) != NULL; ++p) {
+        if (p == r.out || p[-1] == '\n') {
+            start = p;
+        }
+    }
+    cJSON *doc = cJSON_Parse(start);
+    CHECK(doc != NULL, "%s: --json output does not parse: %.300s", what, r.out);
+    spawn_result_free(&r);
+    return doc;
+}
+
+/* ---- API: evaluator and tolerance parsing ----------------------------------------- */
+
+static const char bvh_text[] = "HIERARCHY\n"
+                               "ROOT hips\n"
+                               "{\n"
+                               "  OFFSET 0 1 0\n"
+                               "  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation "
+                               "Yrotation\n"
+                               "  JOINT knee\n"
+                               "  {\n"
+                               "    OFFSET 0 -0.5 0\n"
+                               "    CHANNELS 3 Zrotation Xrotation Yrotation\n"
+                               "    End Site\n"
+                               "    {\n"
+                               "      OFFSET 0 -0.5 0\n"
+                               "    }\n"
+                               "  }\n"
+                               "}\n"
+                               "MOTION\n"
+                               "Frames: 3\n"
+                               "Frame Time: 0.1\n"
+                               "0 1 0 0 0 0 0 0 0\n"
+                               "2 1 0 0 0 0 90 0 0\n"
+                               "2 1 4 0 0 0 0 0 0\n";
+
+static void test_source_eval(void)
+{
+    const char *bvh = path_in("tiny.bvh");
+    CHECK(spawn_write_file(bvh, bvh_text, strlen(bvh_text)) == 0, "cannot write %s", bvh);
+    skc_logger log = {0};
+    skc_source *src = skc_source_open(bvh, NULL, &log);
+    CHECK(src != NULL, "skc_source_open(%s) failed", bvh);
+    if (!src) {
+        return;
+    }
+    CHECK(skc_source_anim_count(src) == 1, "anims %zu", skc_source_anim_count(src));
+    CHECK(fabs(skc_source_anim_duration(src, 0) - 0.2) < 1e-6, "duration %g",
+          skc_source_anim_duration(src, 0));
+    double *times = NULL;
+    size_t n = 0;
+    CHECK(skc_source_key_times(src, 0, &times, &n) == 0 && n == 3, "key times: %zu", n);
+    for (size_t i = 0; i < n && n == 3; ++i) {
+        CHECK(fabs(times[i] - 0.1 * (double)i) < 1e-6, "key time %zu = %g", i, times[i]);
+    }
+    free(times);
+    int32_t hips = skc_source_find_node(src, "hips");
+    int32_t knee = skc_source_find_node(src, "knee");
+    CHECK(hips >= 0 && knee >= 0 && skc_source_node_parent(src, (size_t)knee) == hips,
+          "nodes hips %d knee %d", hips, knee);
+    CHECK((skc_source_anim_kinds(src, 0, (size_t)knee) & SKC_SOURCE_ROTATION) != 0,
+          "knee is not animated");
+    size_t nn = skc_source_node_count(src);
+    float *g = malloc(nn * 16 * sizeof(float));
+    skr_transform *l = malloc(nn * sizeof(skr_transform));
+    if (g && l && hips >= 0 && knee >= 0) {
+        /* At the second key: hips at x = 2, knee turned 90 degrees about z,
+         * so the end of the shin swings from below the knee to beside it. */
+        CHECK(skc_source_eval(src, 0, 0.1, l, g) == 0, "eval failed");
+        CHECK(fabsf(g[hips * 16 + 12] - 2.0f) < 1e-5f, "hips x %g", g[hips * 16 + 12]);
+        CHECK(fabsf(g[knee * 16 + 13] - 0.5f) < 1e-5f, "knee y %g", g[knee * 16 + 13]);
+        const float angle = 2.0f * acosf(fminf(1.0f, fabsf(l[knee].rotation[3])));
+        CHECK(fabsf(angle - 1.5707964f) < 1e-4f, "knee angle %g", angle);
+        /* Halfway between the first two keys: lerped and slerped. */
+        CHECK(skc_source_eval(src, 0, 0.05, l, g) == 0, "eval failed");
+        CHECK(fabsf(g[hips * 16 + 12] - 1.0f) < 1e-5f, "hips x at 0.05: %g", g[hips * 16 + 12]);
+        const float half = 2.0f * acosf(fminf(1.0f, fabsf(l[knee].rotation[3])));
+        CHECK(fabsf(half - 0.7853982f) < 1e-4f, "knee angle at 0.05: %g", half);
+        /* Past the end: the last key; the bind pose: the offsets. */
+        CHECK(skc_source_eval(src, 0, 5.0, NULL, g) == 0, "eval failed");
+        CHECK(fabsf(g[hips * 16 + 14] - 4.0f) < 1e-5f, "hips z after the end %g",
+              g[hips * 16 + 14]);
+        CHECK(skc_source_eval(src, -1, 0.0, NULL, g) == 0, "bind eval failed");
+        CHECK(fabsf(g[knee * 16 + 13] - 0.5f) < 1e-5f && fabsf(g[knee * 16 + 12]) < 1e-6f,
+              "bind knee at %g %g", g[knee * 16 + 12], g[knee * 16 + 13]);
+        CHECK(skc_source_eval(src, 1, 0.0, NULL, g) != 0, "anim 1 of 1 accepted");
+    }
+    free(g);
+    free(l);
+    skc_source_free(src);
+
+    skc_source *missing = skc_source_open(path_in("missing.x"), NULL, &log);
+    CHECK(missing == NULL && log.error_count == 1, "a missing file opened");
+    printf("ok: source evaluator on a 3-frame BVH\n");
+}
+
+static void test_parse_tolerance(void)
+{
+    skc_verify_limits k = {{0}}, b = {{0}};
+    char err[256];
+    CHECK(skc_verify_parse_tolerance("rotation=1,keys.position=0.5%,between.skin=3", &k, &b, err,
+                                     sizeof(err)) == 0,
+          "good list refused: %s", err);
+    CHECK(k.value[SKC_VERIFY_ROTATION] == 1.0 && b.value[SKC_VERIFY_ROTATION] == 1.0,
+          "rotation not set on both");
+    CHECK(k.value[SKC_VERIFY_POSITION] == 0.5 && b.value[SKC_VERIFY_POSITION] == 0.0,
+          "keys.position");
+    CHECK(b.value[SKC_VERIFY_SKIN] == 3.0 && k.value[SKC_VERIFY_SKIN] == 0.0, "between.skin");
+    const char *bad[] = {
+        "",        "rotation", "rotation=",   "rotation=-1", "rotation=0", "rotation=1%",
+        "speed=1", "keys.=1",  "position=1,", "position=abc"};
+    for (size_t i = 0; i < sizeof(bad) / sizeof(bad[0]); ++i) {
+        skc_verify_limits k2 = k;
+        CHECK(skc_verify_parse_tolerance(bad[i], &k2, &b, err, sizeof(err)) != 0, "'%s' accepted",
+              bad[i]);
+        CHECK(memcmp(&k2, &k, sizeof(k)) == 0, "'%s' changed the limits", bad[i]);
+    }
+    skc_verify_limits d = skc_verify_default_limits(0), db = skc_verify_default_limits(1);
+    for (int m = 0; m < SKC_VERIFY_METRIC_COUNT; ++m) {
+        CHECK(d.value[m] > 0.0 && db.value[m] >= d.value[m], "defaults of %s",
+              skc_verify_metric_name((skc_verify_metric)m));
+    }
+    printf("ok: --tolerance parsing\n");
+}
+
+/* ---- the sample --------------------------------------------------------------- */
+
+static void test_sample(const char *src_dir)
+{
+    char sample[1024], walk[1024], map[1024];
+    snprintf(sample, sizeof(sample), "%s/assets/sample/sample.x", src_dir);
+    snprintf(walk, sizeof(walk), "%s/assets/sample/sample_walk.bvh", src_dir);
+    snprintf(map, sizeof(map), "%s/assets/maps/sample.json", src_dir);
+    if (!spawn_exists(sample)) {
+        printf("SKIP: sample tests: %s not found\n", sample);
+        return;
+    }
+
+    /* Bake and verify in one go. */
+    const char *pack = path_in("sample.pack");
+    cJSON *doc =
+        verify_json("sample bake --verify",
+                    (const char *const[]){sample, "-o", pack, "--verify", "--json", "-q", NULL}, 0);
+    if (doc) {
+        CHECK(json_true(doc, "pass"), "sample: report does not pass");
+        const cJSON *wave = clip_named(doc, "wave");
+        CHECK(wave != NULL, "sample: no clip wave in the report");
+        CHECK(wave &&
+                  strcmp(cJSON_GetObjectItemCaseSensitive(wave, "kind")->valuestring, "own") == 0,
+              "sample: wave is not an own clip");
+        double h = cJSON_GetObjectItemCaseSensitive(doc, "height")->valuedouble;
+        double upm = cJSON_GetObjectItemCaseSensitive(doc, "units_per_metre")->valuedouble;
+        CHECK(fabs(h - 1.805) < 0.01 && upm == 1.0, "sample: height %g, units per metre %g", h,
+              upm);
+        check_all_within("sample", doc, 1);
+        cJSON_Delete(doc);
+    }
+
+    /* The same pack, verified as an existing file, in text. */
+    spawn_result r = RUN("--verify", pack, sample);
+    CHECK(r.status == 0, "sample --verify PACK INPUT: status %d: %s", r.status, r.err);
+    CHECK(strstr(r.out, "clip 'wave' (own") && strstr(r.out, "verify: PASS"),
+          "sample text report: %s", r.out);
+    spawn_result_free(&r);
+
+    /* 5 Hz cannot follow the wave: the errors grow past the tolerances. */
+    const char *slow = path_in("sample5.pack");
+    doc = verify_json(
+        "sample at 5 Hz",
+        (const char *const[]){sample, "-o", slow, "--rate", "5", "--verify", "--json", "-q", NULL},
+        1);
+    if (doc) {
+        const cJSON *wave = clip_named(doc, "wave");
+        CHECK(!json_true(doc, "pass") && wave && !json_true(wave, "pass"), "sample at 5 Hz passed");
+        double rot = stat_of(wave, "keys", "rotation", "max");
+        double lim = stat_of(wave, "keys", "rotation", "limit");
+        double pos = stat_of(wave, "keys", "position", "max_percent");
+        printf("  sample at 5 Hz: rotation max %.3g deg (limit %g), position max %.3g%%\n", rot,
+               lim, pos);
+        CHECK(rot > lim && pos > 0.25, "5 Hz errors too small: %g deg, %g%%", rot, pos);
+        cJSON_Delete(doc);
+    }
+    r = RUN("--verify", slow, sample);
+    CHECK(r.status == 1 && strstr(r.out, "FAIL") && strstr(r.err, "verification failed"),
+          "5 Hz text: status %d\n%s%s", r.status, r.out, r.err);
+    spawn_result_free(&r);
+    /* Loose enough tolerances let it pass: the failure was the tolerance. */
+    r = RUN("--verify", slow, sample, "--tolerance", "position=20,vertex=20,skin=40,rotation=90");
+    CHECK(r.status == 0, "5 Hz with loose tolerances: status %d: %s", r.status, r.err);
+    spawn_result_free(&r);
+
+    /* Wrong source: the sample's pack against the walk. */
+    r = RUN("--verify", pack, walk);
+    CHECK(r.status == 1 && strstr(r.err, "has no clip 'Motion'"), "wrong source: status %d: %s",
+          r.status, r.err);
+    spawn_result_free(&r);
+
+    /* Usage errors. */
+    const char *const *usage[] = {
+        (const char *const[]){"--verify", pack, NULL},
+        (const char *const[]){"--verify", pack, sample, "--rate", "30", NULL},
+        (const char *const[]){"--verify", pack, sample, "--tolerance", "speed=1", NULL},
+        (const char *const[]){"--verify", pack, sample, "--units-per-metre", "-1", NULL},
+        (const char *const[]){sample, "-o", pack, "--tolerance", "rotation=1", NULL},
+        (const char *const[]){pack, sample, "-o", pack, "--verify", NULL},
+        (const char *const[]){"--dump", pack, "--verify", NULL},
+    };
+    for (size_t i = 0; i < sizeof(usage) / sizeof(usage[0]); ++i) {
+        r = run_argv(usage[i]);
+        CHECK(r.status == 2 && strstr(r.err, "skelconv: error: "), "usage case %zu: status %d: %s",
+              i, r.status, r.err);
+        spawn_result_free(&r);
+    }
+    printf("ok: sample verifies, 5 Hz fails, usage errors\n");
+
+    /* The retargeted walk: mapped joints' rotations. */
+    if (!spawn_exists(walk) || !spawn_exists(map)) {
+        printf("SKIP: retargeted walk: %s or %s not found\n", walk, map);
+        return;
+    }
+    const char *rt = path_in("walk.pack");
+    doc = verify_json("retargeted walk",
+                      (const char *const[]){sample, "--anim", walk, "--map", map, "-o", rt,
+                                            "--verify", "--json", "-q", NULL},
+                      0);
+    if (doc) {
+        const cJSON *w = clip_named(doc, "walk");
+        CHECK(w && strcmp(cJSON_GetObjectItemCaseSensitive(w, "kind")->valuestring, "mapped") == 0,
+              "walk is not a mapped clip");
+        CHECK(w && cJSON_GetObjectItemCaseSensitive(w, "joints")->valueint == 19,
+              "walk: %d mapped joints compared, expected 19",
+              w ? cJSON_GetObjectItemCaseSensitive(w, "joints")->valueint : -1);
+        check_all_within("retargeted", doc, 1);
+        cJSON_Delete(doc);
+    }
+    r = RUN("--verify", rt, sample, "--anim", walk, "--map", map);
+    CHECK(r.status == 0 && strstr(r.out, "clip 'walk' (mapped"), "walk text: %d %s%s", r.status,
+          r.out, r.err);
+    spawn_result_free(&r);
+    /* Without the --anim/--map it was baked with, walk has no source. */
+    r = RUN("--verify", rt, sample);
+    CHECK(r.status == 1 && strstr(r.err, "clip 'walk' comes from none of the sources") &&
+              strstr(r.out, "not verified"),
+          "walk without its sources: %d %s%s", r.status, r.out, r.err);
+    spawn_result_free(&r);
+    const char *rt5 = path_in("walk5.pack");
+    doc = verify_json("retargeted walk at 5 Hz",
+                      (const char *const[]){sample, "--anim", walk, "--map", map, "-o", rt5,
+                                            "--rate", "5", "--verify", "--json", "-q", NULL},
+                      1);
+    if (doc) {
+        const cJSON *w = clip_named(doc, "walk");
+        double rot = stat_of(w, "keys", "rotation", "max");
+        printf("  retargeted walk at 5 Hz: rotation max %.3g deg\n", rot);
+        CHECK(w && !json_true(w, "pass") && rot > stat_of(w, "keys", "rotation", "limit"),
+              "walk at 5 Hz passed (%g deg)", rot);
+        cJSON_Delete(doc);
+    }
+    printf("ok: retargeted walk verifies its mapped joints, 5 Hz fails\n");
+}
+
+/* ---- seed characters ---------------------------------------------------------------- */
+
+static void seed_case(const char *what, const char *const *args, int clips, int with_skin)
+{
+    cJSON *doc = verify_json(what, args, 0);
+    if (!doc) {
+        return;
+    }
+    int n = cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(doc, "clips"));
+    CHECK(n == clips, "%s: %d clips verified, expected %d", what, n, clips);
+    CHECK(cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(doc, "unverified")) == 0,
+          "%s: unverified clips", what);
+    CHECK(json_true(doc, "pass"), "%s: does not pass", what);
+    check_all_within(what, doc, with_skin);
+    cJSON_Delete(doc);
+}
+
+static int test_seeds(void)
+{
+    const char *seed = getenv("SKELCONV_SEED_DIR");
+    char army[1024], dwarf[1024], bvh[1024], man[1024], run[1024];
+    if (!seed || !*seed) {
+        printf("SKIP: seed characters: SKELCONV_SEED_DIR is not set\n");
+        return 0;
+    }
+    snprintf(army, sizeof(army), "%s/armypilot/ArmyPilot.x", seed);
+    snprintf(dwarf, sizeof(dwarf), "%s/dwarf/dwarf.x", seed);
+    snprintf(bvh, sizeof(bvh), "%s/dwarf/avatar_walk.bvh", seed);
+    snprintf(man, sizeof(man), "%s/mannequin/mannequin.fbx", seed);
+    snprintf(run, sizeof(run), "%s/mannequin/run.fbx", seed);
+    if (!spawn_exists(army) || !spawn_exists(dwarf) || !spawn_exists(bvh) || !spawn_exists(man) ||
+        !spawn_exists(run)) {
+        printf("SKIP: seed characters: not all found in %s\n", seed);
+        return 0;
+    }
+    const char *p = path_in("seed.pack");
+    seed_case("ArmyPilot", (const char *const[]){army, "-o", p, "--verify", "--json", "-q", NULL},
+              20, 1);
+    seed_case("dwarf", (const char *const[]){dwarf, "-o", p, "--verify", "--json", "-q", NULL}, 1,
+              1);
+    seed_case("avatar_walk", (const char *const[]){bvh, "-o", p, "--verify", "--json", "-q", NULL},
+              1, 0);
+    seed_case("run.fbx", (const char *const[]){run, "-o", p, "--verify", "--json", "-q", NULL}, 1,
+              0);
+    seed_case("mannequin+run",
+              (const char *const[]){man, "--anim", run, "-o", p, "--verify", "--json", "-q", NULL},
+              1, 1);
+    printf("ok: seed characters verify within the default tolerances\n");
+    return 1;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        fprintf(stderr, "usage: test_verify PATH/TO/skelconv\n");
+        return 1;
+    }
+    exe = argv[1];
+    const char *src_dir = getenv("SKELCONV_SOURCE_DIR");
+    if (!src_dir) {
+        src_dir = ".";
+    }
+    if (!mkdtemp(dir)) {
+        perror("mkdtemp");
+        return 1;
+    }
+    test_source_eval();
+    test_parse_tolerance();
+    test_sample(src_dir);
+    test_seeds();
+    spawn_remove_tree(dir);
+    printf("%d checks, %d failures\n", checks, failures);
+    return failures ? 1 : 0;
+}
