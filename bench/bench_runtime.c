@@ -17,6 +17,8 @@
 
 #include "skr_math.h"
 #include "skr_pose.h"
+/* internal: run one skinning implementation (tests and this bench only) */
+#include "../runtime/src/skr_skin_internal.h"
 
 #ifdef SKR_BENCH_HAVE_BUILDER
 #include "test_pack_builder.h"
@@ -41,6 +43,19 @@ static float frand(float lo, float hi)
 
 /* Keeps results alive so the compiler cannot drop the work. */
 static volatile float sink;
+
+static int cmp_double(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* Median of n values; sorts them. */
+static double median(double *v, int n)
+{
+    qsort(v, (size_t)n, sizeof(double), cmp_double);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
 
 /* ---- synthetic pack for sampling ---------------------------------------- */
 
@@ -243,40 +258,73 @@ static void bench_skinning(uint32_t n, int reps)
     ijob.in_normals = iv[0].nrm;
     ijob.in_normals_stride = sizeof(interleaved);
 
-    double best_fast = 1e30, best_inter = 1e30, best_naive = 1e30;
+    /* Every variant once per repetition, so all of them see the same
+     * machine state; best and median over the repetitions. */
+    enum { V_PACKED, V_INTERLEAVED, V_AVX2, V_PORTABLE, V_NAIVE, V_COUNT };
+    const skr_skin_impl best_impl = skr_skin_impl_best();
+    double *t[V_COUNT];
+    for (int v = 0; v < V_COUNT; ++v)
+        t[v] = malloc(sizeof(double) * (size_t)reps);
+    const int have_avx2 = skr_skin_impl_available(SKR_SKIN_IMPL_AVX2) && best_impl != SKR_SKIN_IMPL_AVX2;
     for (int rep = 0; rep < reps; ++rep) {
         double t0 = now_s();
         skr_skin_job_run(&job);
         double t1 = now_s();
         skr_skin_job_run(&ijob);
         double t2 = now_s();
-        naive_skin(n, palette, jt, w, pos, nrm, rp, rn);
+        if (have_avx2)
+            skr_skin_job_run_impl(&job, SKR_SKIN_IMPL_AVX2);
         double t3 = now_s();
-        if (t1 - t0 < best_fast)
-            best_fast = t1 - t0;
-        if (t2 - t1 < best_inter)
-            best_inter = t2 - t1;
-        if (t3 - t2 < best_naive)
-            best_naive = t3 - t2;
+        /* the portable path is slow; a tenth of the mesh is enough */
+        skr_skin_job pjob = job;
+        pjob.vertex_count = n / 10;
+        skr_skin_job_run_impl(&pjob, SKR_SKIN_IMPL_PORTABLE);
+        double t4 = now_s();
+        naive_skin(n, palette, jt, w, pos, nrm, rp, rn);
+        double t5 = now_s();
+        t[V_PACKED][rep] = t1 - t0;
+        t[V_INTERLEAVED][rep] = t2 - t1;
+        t[V_AVX2][rep] = t3 - t2;
+        t[V_PORTABLE][rep] = (t4 - t3) * 10.0;
+        t[V_NAIVE][rep] = t5 - t4;
     }
-    /* the packed run came before the interleaved one in every repetition,
-     * so redo it to compare its own output */
+    /* the packed run came before the others in every repetition, so redo
+     * it to compare its own output */
     skr_skin_job_run(&job);
     double err = 0;
     for (uint32_t i = 0; i < 3 * n; ++i) {
         err = fmax(err, fabs(op[i] - rp[i]));
         err = fmax(err, fabs(on[i] - rn[i]));
     }
-    double mf = n / best_fast * 1e-6, mi = n / best_inter * 1e-6, mn = n / best_naive * 1e-6;
-    /* bytes that must move per vertex: 48 in (pos, normal, joints, weights), 24 out */
-    printf("skinning %u vertices, position + normal, 4 influences, %d joints, best of %d:\n", n,
-           PALETTE_JOINTS, reps);
-    printf("  skr_skin_job packed streams   %7.1f M vertices/s  (%.1f GB/s)  target >= 300; %.1fx naive\n",
-           mf, mf * 72e-3, mf / mn);
-    printf("  skr_skin_job interleaved      %7.1f M vertices/s  (%.1f GB/s)  %.1fx naive\n",
-           mi, mi * 72e-3, mi / mn);
-    printf("  naive 4x4 + inverse-transpose %7.1f M vertices/s  (baseline)\n", mn);
-    printf("  max difference skr vs naive: %.2g\n", err);
+    double best[V_COUNT], med[V_COUNT];
+    for (int v = 0; v < V_COUNT; ++v) {
+        best[v] = 1e30;
+        for (int rep = 0; rep < reps; ++rep)
+            best[v] = fmin(best[v], t[v][rep]);
+        med[v] = median(t[v], reps);
+        free(t[v]);
+    }
+    /* M vertices/s from seconds for n vertices */
+#define MVPS(sec) ((double)n / (sec) * 1e-6)
+    const double naive = MVPS(best[V_NAIVE]);
+    printf("skinning %u vertices, position + normal, 4 influences, %d joints, %d repetitions, "
+           "M vertices/s best (median):\n", n, PALETTE_JOINTS, reps);
+    printf("  skr_skin_job packed streams [%-8s] %7.1f (%6.1f)  %5.1f GB/s  target >= 300: %.2fx; %.1fx naive\n",
+           skr_skin_impl_name(best_impl), MVPS(best[V_PACKED]), MVPS(med[V_PACKED]),
+           MVPS(best[V_PACKED]) * 72e-3, MVPS(best[V_PACKED]) / 300.0, MVPS(best[V_PACKED]) / naive);
+    printf("  skr_skin_job interleaved    [%-8s] %7.1f (%6.1f)  %5.1f GB/s  %.1fx naive\n",
+           skr_skin_impl_name(best_impl), MVPS(best[V_INTERLEAVED]), MVPS(med[V_INTERLEAVED]),
+           MVPS(best[V_INTERLEAVED]) * 72e-3, MVPS(best[V_INTERLEAVED]) / naive);
+    if (have_avx2)
+        printf("  AVX2+FMA path, packed       [avx2    ] %7.1f (%6.1f)  %5.1f GB/s  %.1fx naive\n",
+               MVPS(best[V_AVX2]), MVPS(med[V_AVX2]), MVPS(best[V_AVX2]) * 72e-3, MVPS(best[V_AVX2]) / naive);
+    printf("  portable C path, packed     [portable] %7.1f (%6.1f)  %5.1f GB/s  %.1fx naive  (a tenth of the mesh)\n",
+           MVPS(best[V_PORTABLE]), MVPS(med[V_PORTABLE]), MVPS(best[V_PORTABLE]) * 72e-3,
+           MVPS(best[V_PORTABLE]) / naive);
+    printf("  naive 4x4 + inverse-transpose          %7.1f (%6.1f)  baseline\n", naive, MVPS(med[V_NAIVE]));
+    printf("  (GB/s counts the 48 bytes read and 24 written per vertex; max difference skr vs naive %.2g)\n",
+           err);
+#undef MVPS
 
     free(palette);
     free(pos);
@@ -351,6 +399,96 @@ static void bench_load(const char *path, const char *what)
     free(data);
 }
 
+/* The CPU work a player does before it can show a first frame: load the
+ * pack file, pose the first clip at t = 0 (or the bind pose), model and
+ * palette jobs, and CPU-skin every mesh into freshly allocated buffers.
+ * Everything it allocates is counted. Returns 0, or -1 if a step failed. */
+static int first_frame(const char *path, double *seconds)
+{
+    const double t0 = now_s();
+    skr_pack *pack = NULL;
+    skr_result r = skr_pack_load_file(path, NULL, &pack);
+    if (r != SKR_OK)
+        return -1;
+    const uint32_t jc = pack->joint_count;
+    skr_transform *local = malloc(sizeof(skr_transform) * (jc ? jc : 1));
+    float *model = malloc(sizeof(float) * 16 * (jc ? jc : 1));
+    float *palette = malloc(sizeof(float) * 16 * (jc ? jc : 1));
+    int ok = local && model && palette;
+    if (ok && jc) {
+        if (pack->clip_count) {
+            const skr_sample_job sample = {pack, &pack->clips[0], 0.0f, SKR_WRAP_DEFAULT, local, jc};
+            ok = skr_sample_job_run(&sample) == SKR_OK;
+        } else {
+            ok = skr_pack_bind_pose(pack, local, jc) == SKR_OK;
+        }
+        const skr_model_job mj = {pack, local, jc, model, jc};
+        const skr_palette_job pj = {pack, model, jc, palette, jc};
+        ok = ok && skr_model_job_run(&mj) == SKR_OK && skr_palette_job_run(&pj) == SKR_OK;
+    }
+    for (uint32_t m = 0; ok && m < pack->mesh_count; ++m) {
+        const skr_mesh *mesh = &pack->meshes[m];
+        float *op = malloc(sizeof(float) * 3 * (mesh->vertex_count ? mesh->vertex_count : 1));
+        float *on = malloc(sizeof(float) * 3 * (mesh->vertex_count ? mesh->vertex_count : 1));
+        ok = op && on;
+        if (ok && jc && mesh->vertex_count) {
+            skr_skin_job job = {0};
+            job.vertex_count = mesh->vertex_count;
+            job.palette = palette;
+            job.palette_count = jc;
+            job.joints = mesh->joints;
+            job.weights = mesh->weights;
+            job.in_positions = mesh->positions;
+            job.in_normals = mesh->normals;
+            job.out_positions = op;
+            job.out_normals = on;
+            ok = skr_skin_job_run(&job) == SKR_OK;
+            if (ok)
+                sink = op[0] + on[0];
+        }
+        free(op);
+        free(on);
+    }
+    free(local);
+    free(model);
+    free(palette);
+    skr_pack_free(pack);
+    *seconds = now_s() - t0;
+    return ok ? 0 : -1;
+}
+
+static void bench_first_frame(const char *path)
+{
+    enum { REPS = 50 };
+    double t[REPS];
+    for (int rep = 0; rep < REPS; ++rep) {
+        if (first_frame(path, &t[rep]) != 0) {
+            printf("load to first frame: %s: a step failed\n", path);
+            return;
+        }
+    }
+    double best = t[0];
+    for (int rep = 1; rep < REPS; ++rep)
+        best = fmin(best, t[rep]);
+    const double med = median(t, REPS);
+    /* baseline in the same run: reading the file's bytes, which any loader must do */
+    double read_best = 1e30;
+    for (int rep = 0; rep < REPS; ++rep) {
+        size_t size = 0;
+        const double t0 = now_s();
+        void *data = read_file(path, &size);
+        const double t1 = now_s();
+        free(data);
+        read_best = fmin(read_best, t1 - t0);
+    }
+    printf("load to first frame (%s: skr_pack_load_file, first clip sampled at t = 0, model and\n"
+           "  palette jobs, every mesh CPU-skinned into new buffers), %d repetitions:\n", path, REPS);
+    printf("  best %.3f ms, median %.3f ms  target <= 20 ms: %.3fx of the target (%.0fx under)\n",
+           best * 1e3, med * 1e3, med / 20e-3, 20e-3 / med);
+    printf("  baseline: reading the file's bytes alone %.3f ms (best); load to first frame is %.1fx that\n",
+           read_best * 1e3, best / read_best);
+}
+
 int main(int argc, char **argv)
 {
     char default_path[4096];
@@ -382,6 +520,8 @@ int main(int argc, char **argv)
 
     if (r == SKR_OK) {
         bench_load(path, "pack");
+        printf("\n");
+        bench_first_frame(path);
     } else {
 #ifdef SKR_BENCH_HAVE_BUILDER
         tpb_pack tp;

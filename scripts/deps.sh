@@ -9,6 +9,7 @@ skelconv_packages=(
     libassimp-dev libcjson-dev libstb-dev   # converter
     libglfw3-dev libgl-dev libgl1-mesa-dri  # player (Mesa)
     xvfb xauth               # headless rendering and its tests
+    valgrind                 # memory checks of skelconv and the player (ctest -L valgrind)
 )
 
 missing=()

@@ -296,6 +296,24 @@ static cJSON *parse_json(const char *what, const char *text)
     return doc;
 }
 
+/* The first "1 <plural>" in text ("1 meshes", "max 1 influences"), or
+ * NULL: a count of one takes the singular. A plural is a word of 3 letters
+ * or more ending in 's' ("1 s" is seconds). */
+static const char *one_with_plural(const char *text)
+{
+    for (const char *p = text; (p = strstr(p, " 1 ")) != NULL; ++p) {
+        const char *w = p + 3;
+        size_t n = 0;
+        while (w[n] >= 'a' && w[n] <= 'z') {
+            ++n;
+        }
+        if (n >= 3 && w[n - 1] == 's') {
+            return p + 1;
+        }
+    }
+    return NULL;
+}
+
 static void check_dumps(const char *what, const char *pack_path)
 {
     skr_pack *pack = NULL;
@@ -308,7 +326,8 @@ static void check_dumps(const char *what, const char *pack_path)
     spawn_result r = run("--dump", pack_path, NULL);
     CHECK(r.status == 0, "%s: --dump exit %d: %s", what, r.status, r.err);
     char line[128];
-    snprintf(line, sizeof(line), "skeleton: %u joints\n", pack->joint_count);
+    snprintf(line, sizeof(line), "skeleton: %u joint%s\n", pack->joint_count,
+             pack->joint_count == 1 ? "" : "s");
     CHECK(strstr(r.out, line) != NULL, "%s: text dump has '%s'", what, line);
     snprintf(line, sizeof(line), "clips: %u\n", pack->clip_count);
     CHECK(strstr(r.out, line) != NULL, "%s: text dump has '%s'", what, line);
@@ -320,6 +339,8 @@ static void check_dumps(const char *what, const char *pack_path)
         CHECK(strstr(r.out, line) != NULL, "%s: tree lists '%s'", what, line);
     }
     CHECK(strstr(r.out, "converter = skelconv " SKC_VERSION) != NULL, "%s: meta converter", what);
+    const char *plural = one_with_plural(r.out);
+    CHECK(plural == NULL, "%s: text dump says '%.24s'", what, plural ? plural : "");
     spawn_result_free(&r);
 
     r = run("--dump", pack_path, "--json", NULL);
@@ -547,15 +568,54 @@ static void check_unknown_section(const char *pack_path)
     printf("unknown section XTRA: loaded, listed and marked unknown in text and JSON\n");
 }
 
+/* Counts of one in the summary and the dump: tiny.bvh cut to one frame
+ * bakes to one clip of one frame, no mesh, no texture. */
+static void test_singular(void)
+{
+    const char *motion = strstr(tiny_bvh, "MOTION\n");
+    char text[sizeof(tiny_bvh) + 64];
+    snprintf(text, sizeof(text), "%.*sMOTION\nFrames: 1\nFrame Time: 0.1\n%s\n",
+             (int)(motion - tiny_bvh), tiny_bvh, "0 0 0 0 0 0 0 0 0 0 0 0");
+    const char *in = path_in("one.bvh"), *out = path_in("one.pack");
+    CHECK(spawn_write_file(in, text, strlen(text)) == 0, "cannot write %s", in);
+    spawn_result r = run(in, "-o", out, NULL);
+    CHECK(r.status == 0 && strstr(r.out, ": 3 joints, 0 meshes, 0 textures, 1 clip, "),
+          "one frame: summary '%s' (%s)", r.out, r.err);
+    spawn_result_free(&r);
+    r = run("--dump", out, NULL);
+    const char *plural = one_with_plural(r.out);
+    CHECK(r.status == 0 && strstr(r.out, ", 1 frame, 0 animated, 9 constant tracks, ") &&
+              plural == NULL,
+          "one frame: the dump's clip line (%s)", plural ? plural : r.out);
+    spawn_result_free(&r);
+    unlink(in);
+    unlink(out);
+    printf("one frame: \"1 clip\" in the summary, \"1 frame\" in the dump\n");
+}
+
 static void test_bake(const char *what, const char *input)
 {
     const char *out = path_in("baked.pack");
     unlink(out);
     spawn_result r = run(input, "-o", out, NULL);
     CHECK(r.status == 0, "%s: bake exit %d: %s", what, r.status, r.err);
-    CHECK(strncmp(r.out, "skelconv: wrote ", 16) == 0 && strstr(r.out, " joints, ") &&
-              strstr(r.out, " clips, ") && strstr(r.out, " bytes\n"),
-          "%s: one-line summary, got '%s'", what, r.out);
+    /* The summary, word for word, from the pack it describes: singular for
+     * one ("1 mesh, 1 clip"), plural otherwise. */
+    char summary[1024] = "";
+    skr_pack *pack = NULL;
+    struct stat st;
+    if (skr_pack_load_file(out, NULL, &pack) == SKR_OK && stat(out, &st) == 0) {
+        snprintf(summary, sizeof(summary),
+                 "skelconv: wrote %s: %u joint%s, %u mesh%s, %u texture%s, %u clip%s, %lld "
+                 "bytes\n",
+                 out, pack->joint_count, pack->joint_count == 1 ? "" : "s", pack->mesh_count,
+                 pack->mesh_count == 1 ? "" : "es", pack->texture_count,
+                 pack->texture_count == 1 ? "" : "s", pack->clip_count,
+                 pack->clip_count == 1 ? "" : "s", (long long)st.st_size);
+    }
+    skr_pack_free(pack);
+    CHECK(summary[0] && strcmp(r.out, summary) == 0, "%s: one-line summary '%s', got '%s'", what,
+          summary, r.out);
     CHECK(spawn_count_entries(dir, ".tmp-") == 0, "%s: no temporary file", what);
     printf("%s: %s", what, r.out);
     spawn_result_free(&r);
@@ -648,6 +708,7 @@ int main(int argc, char **argv)
     test_usage();
     test_bad_inputs();
     test_bake("tiny.bvh", path_in("tiny.bvh"));
+    test_singular();
     check_damaged(path_in("baked.pack"));
     check_unknown_section(path_in("baked.pack"));
 

@@ -589,6 +589,10 @@ static int test_armypilot(void)
     CHECK(m.texture_count == 3 && cap.count[SKC_MSG_TEXTURE_MISSING] == 0,
           "ArmyPilot.x: 3 textures found from C:/Users/.../soldier/*.png (%zu)",
           m.texture_count);
+    CHECK(cap.count[SKC_MSG_MESH_PLACED_BY_BONES] == 3,
+          "ArmyPilot.x: its 3 meshes are placed by their bones' offsets, not by 'Pelvis', one "
+          "SKC_MSG_MESH_PLACED_BY_BONES note each (%d)",
+          cap.count[SKC_MSG_MESH_PLACED_BY_BONES]);
     int named = 1;
     for (size_t i = 0; i < m.texture_count; ++i) {
         named &= strncmp(m.textures[i].name, "C:/Users/", 9) == 0 &&
@@ -732,8 +736,10 @@ static int test_bvh(void)
     if (rc != 0) {
         return 1;
     }
-    CHECK(m.mesh_count == 0 && m.material_count == 0,
-          "avatar_walk.bvh: assimp's stick-figure mesh and SkeletonMaterial are dropped");
+    CHECK(m.mesh_count == 0 && m.material_count == 0 &&
+              cap.count[SKC_MSG_SKELETON_MESH_DROPPED] == 1,
+          "avatar_walk.bvh: assimp's stick-figure mesh and SkeletonMaterial are dropped, with "
+          "one SKC_MSG_SKELETON_MESH_DROPPED note");
     int endsite = 0;
     for (size_t i = 0; i < m.joint_count; ++i) {
         endsite |= strncmp(m.joints[i].name, "EndSite", 7) == 0;

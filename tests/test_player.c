@@ -398,6 +398,20 @@ static void check_character(const tp_context *ctx, const char *pack_path)
              "smoke mode draws 12 frames (CPU skinning, skeleton)");
     spawn_result_free(&sm);
 
+    /* --bench-frames (the bench target's player figures): times frames and
+     * prints them, in both skinning modes */
+    for (int cpu_mode = 0; cpu_mode < 2; ++cpu_mode) {
+        const char *a_bench[] = {ctx->player, pack_path, "--bench-frames", "5", "--size",
+                                 "160x120", cpu_mode ? "--cpu-skinning" : NULL, NULL};
+        spawn_result bm = tp_run(a_bench);
+        TP_CHECK(bm.status == 0 && strstr(bm.out, "5 frames") && strstr(bm.out, "frame time:  mean ") &&
+                     strstr(bm.out, "start-up to first frame: ") && strstr(bm.out, "GL renderer: ") &&
+                     strstr(bm.out, cpu_mode ? "CPU (skr_skin_job) skinning" : "GPU skinning"),
+                 "--bench-frames 5%s prints the frame time and start-up time",
+                 cpu_mode ? " --cpu-skinning" : "");
+        spawn_result_free(&bm);
+    }
+
     free(base);
     free(empty);
     free(later);

@@ -36,7 +36,7 @@ int main(int argc, char **argv)
     static const char *const listed[] = {
         "--clip", "--time", "--speed", "--camera", "--cpu-skinning", "--no-shadow",
         "--skeleton", "--wireframe", "--up", "--size", "--screenshot", "--contact-sheet",
-        "--frames", "--no-model", "--print-joints", "UP / DOWN", "LEFT / RIGHT",
+        "--frames", "--bench-frames", "--no-model", "--print-joints", "UP / DOWN", "LEFT / RIGHT",
         "SPACE / X", "1 .. 9", "P ", "+ / -", "S ", "B ", "W ", "C ", "ESC"};
     int missing = 0;
     for (size_t i = 0; i < sizeof(listed) / sizeof(listed[0]); ++i)
@@ -92,6 +92,10 @@ int main(int argc, char **argv)
     const char *a10[] = {player, garbage, "--screenshot", "a.png", "--contact-sheet", "b.png",
                          NULL};
     expect_error("two outputs", a10, 2, "not both");
+    const char *a12[] = {player, garbage, "--bench-frames", "0", NULL};
+    expect_error("bad --bench-frames", a12, 2, "--bench-frames wants a count");
+    const char *a13[] = {player, garbage, "--bench-frames", "3", "--frames", "3", NULL};
+    expect_error("--bench-frames with --frames", a13, 2, "--bench-frames is a mode of its own");
 
     /* A valid pack without a display: the error names the missing GL. */
     if (argc == 5 && spawn_exists(argv[3])) {

@@ -93,6 +93,15 @@ static skc_key3 *keys3(size_t n, const double *times, const float (*values)[3])
     return k;
 }
 
+/* Channel ch drives joint with n translation keys. */
+static void set_translation(skc_channel *ch, uint32_t joint, size_t n, const double *times,
+                            const float (*values)[3])
+{
+    ch->joint = joint;
+    ch->translation = keys3(n, times, values);
+    ch->translation_count = n;
+}
+
 static skc_key3 *uniform_keys3(size_t n, double rate)
 {
     skc_key3 *k = malloc(n * sizeof(*k));
@@ -374,19 +383,11 @@ static void test_root_choice(void)
     const float still[2][3] = {{0, 1, 0}, {0, 1, 0}};
     const float moving[2][3] = {{0, 1, 0}, {0, 1, 4}};
     skc_anim *a = model_add_anim(&m, "run", 1.0, 2);
-    a->channels[0].joint = 0;
-    a->channels[0].translation = keys3(2, tt, still);
-    a->channels[0].translation_count = 2;
-    a->channels[1].joint = 1;
-    a->channels[1].translation = keys3(2, tt, moving);
-    a->channels[1].translation_count = 2;
+    set_translation(&a->channels[0], 0, 2, tt, still);
+    set_translation(&a->channels[1], 1, 2, tt, moving);
     skc_anim *b = model_add_anim(&m, "idle", 1.0, 2);
-    b->channels[0].joint = 1;
-    b->channels[0].translation = keys3(2, tt, still);
-    b->channels[0].translation_count = 2;
-    b->channels[1].joint = 2;
-    b->channels[1].translation = keys3(2, tt, moving);
-    b->channels[1].translation_count = 2;
+    set_translation(&b->channels[0], 1, 2, tt, still);
+    set_translation(&b->channels[1], 2, 2, tt, moving);
     skc_anim *c = model_add_anim(&m, "none", 1.0, 0);
     (void)c;
     int rc = skc_resample(&m, NULL, "test", &log);
@@ -402,6 +403,33 @@ static void test_root_choice(void)
     skc_model_free(&m);
 }
 
+static void test_duplicate_channel(void)
+{
+    /* Two channels of one anim on one joint: the first is used, with a
+     * SKC_MSG_DUPLICATE_CHANNEL warning (not DUPLICATE_NODE: no node was
+     * renamed). */
+    skc_model m;
+    model_init(&m);
+    capture cap;
+    memset(&cap, 0, sizeof(cap));
+    skc_logger log = {capture_fn, &cap, 0, 0, 0};
+    const double tt[2] = {0.0, 1.0};
+    const float first[2][3] = {{0, 1, 0}, {0, 2, 0}};
+    const float second[2][3] = {{5, 5, 5}, {6, 6, 6}};
+    skc_anim *a = model_add_anim(&m, "twice", 1.0, 2);
+    set_translation(&a->channels[0], 1, 2, tt, first);
+    set_translation(&a->channels[1], 1, 2, tt, second);
+    int rc = skc_resample(&m, NULL, "test", &log);
+    CHECK(rc == 0 && cap.count[SKC_MSG_DUPLICATE_CHANNEL] == 1 &&
+              cap.count[SKC_MSG_DUPLICATE_NODE] == 0 && log.warning_count == 1,
+          "duplicate channel: one SKC_MSG_DUPLICATE_CHANNEL warning (%d)",
+          cap.count[SKC_MSG_DUPLICATE_CHANNEL]);
+    CHECK(rc == 0 && m.clip_count == 1 && m.clips[0].track_count == 1 &&
+              m.clips[0].tracks[0].values[1] == 1.0f,
+          "duplicate channel: one track, from the first channel");
+    skc_model_free(&m);
+}
+
 int main(void)
 {
     test_sample_key3();
@@ -409,6 +437,7 @@ int main(void)
     test_default_rate();
     test_resample_clip();
     test_root_choice();
+    test_duplicate_channel();
     printf("test_resample: %d checks, %d failed\n", checks, failures);
     return failures ? 1 : 0;
 }

@@ -1,13 +1,21 @@
 /* test_skin.c - skr_palette_job and skr_skin_job against a plain reference:
- * a full 4x4 blend per vertex and an explicit inverse-transpose, in double. */
+ * a full 4x4 blend per vertex and an explicit inverse-transpose, in double.
+ * The skinning checks run once per implementation this CPU has (portable
+ * C, AVX2, AVX-512; see runtime/src/skr_skin_internal.h), so each is
+ * tested on a machine that has them all. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "skr_pose.h"
+/* internal: run one skinning implementation */
+#include "../runtime/src/skr_skin_internal.h"
 
 static int failures;
+
+/* The implementation every skinning run below uses. */
+static skr_skin_impl impl = SKR_SKIN_IMPL_AUTO;
 
 #define CHECK(cond, ...)                                   \
     do {                                                   \
@@ -180,6 +188,7 @@ typedef struct layout {
     size_t in_pos, in_nrm, joints, weights, out_pos, out_nrm;
     int interleaved_in, interleaved_out;
     int normals;
+    size_t out_offset; /* separate outputs start this many bytes past malloc's alignment */
 } layout;
 
 /* Interleaved vertex as a renderer might hold it: the skin job must leave
@@ -238,8 +247,8 @@ static void run_layout(const layout *lay, const float *palette, uint32_t n)
         /* exact sizes: the last element ends the buffer, so ASan sees any
          * access past it */
         size_t op_size = out_pos * (n - 1) + 12, on_size = out_nrm * (n - 1) + 12;
-        op = malloc(op_size);
-        onr = malloc(on_size);
+        op = (unsigned char *)malloc(op_size + lay->out_offset) + lay->out_offset;
+        onr = (unsigned char *)malloc(on_size + lay->out_offset) + lay->out_offset;
         memset(op, 0xA5, op_size);
         memset(onr, 0xA5, on_size);
     }
@@ -278,8 +287,9 @@ static void run_layout(const layout *lay, const float *palette, uint32_t n)
         job.out_normals = (float *)(void *)onr;
         job.out_normals_stride = lay->interleaved_out ? out_nrm : lay->out_nrm;
     }
-    skr_result r = skr_skin_job_run(&job);
-    CHECK(r == SKR_OK, "%s n=%u: run returned %d", lay->name, n, (int)r);
+    skr_result r = skr_skin_job_run_impl(&job, impl);
+    CHECK(r == SKR_OK, "%s n=%u [%s]: run returned %d", lay->name, n, skr_skin_impl_name(impl),
+          (int)r);
 
     int bad = 0, guards_ok = 1;
     for (uint32_t i = 0; i < n && r == SKR_OK; ++i) {
@@ -299,7 +309,8 @@ static void run_layout(const layout *lay, const float *palette, uint32_t n)
             if (e > max_pos_err)
                 max_pos_err = e;
             if (!(e < 1e-5) && bad++ < 5)
-                CHECK(0, "%s n=%u vertex %u position[%d] %.7g, reference %.7g", lay->name, n, i, k, gp[k], rp[k]);
+                CHECK(0, "%s n=%u [%s] vertex %u position[%d] %.7g, reference %.7g", lay->name, n,
+                      skr_skin_impl_name(impl), i, k, gp[k], rp[k]);
         }
         if (lay->normals) {
             memcpy(gn, onr + i * out_nrm, 12);
@@ -308,7 +319,8 @@ static void run_layout(const layout *lay, const float *palette, uint32_t n)
                 if (e > max_nrm_err)
                     max_nrm_err = e;
                 if (!(e < 1e-4) && bad++ < 5)
-                    CHECK(0, "%s n=%u vertex %u normal[%d] %.7g, reference %.7g", lay->name, n, i, k, gn[k], rn[k]);
+                    CHECK(0, "%s n=%u [%s] vertex %u normal[%d] %.7g, reference %.7g", lay->name,
+                          n, skr_skin_impl_name(impl), i, k, gn[k], rn[k]);
             }
         }
         if (lay->interleaved_out) {
@@ -332,7 +344,8 @@ static void run_layout(const layout *lay, const float *palette, uint32_t n)
                 guards_ok = 0;
         }
     }
-    CHECK(guards_ok, "%s n=%u: bytes outside the output elements were written", lay->name, n);
+    CHECK(guards_ok, "%s n=%u [%s]: bytes outside the output elements were written", lay->name, n,
+          skr_skin_impl_name(impl));
 
     if (lay->interleaved_in) {
         free(in_block);
@@ -345,8 +358,8 @@ static void run_layout(const layout *lay, const float *palette, uint32_t n)
     if (lay->interleaved_out) {
         free(out_block);
     } else {
-        free(op);
-        free(onr);
+        free(op - lay->out_offset);
+        free(onr - lay->out_offset);
     }
 }
 
@@ -363,20 +376,23 @@ static void test_random_layouts(void)
         {"packed in, interleaved out", 0, 0, 0, 0, 0, 0, 0, 1, 1},
         {"interleaved in and out", 0, 0, 0, 0, 0, 0, 1, 1, 1},
         {"interleaved, positions only", 0, 0, 0, 0, 0, 0, 1, 1, 0},
+        {"packed, outputs 4 bytes past alignment", 0, 0, 0, 0, 0, 0, 0, 0, 1, 4},
+        {"packed, outputs 36 bytes past alignment", 0, 0, 0, 0, 0, 0, 0, 0, 1, 36},
     };
-    /* counts around the 8-vertex batches of the vector path */
-    static const uint32_t counts[] = {1, 2, 7, 8, 9, 15, 16, 17, 33, 1000, 4099};
+    /* counts around the 8- and 16-vertex batches of the vector paths, and
+     * around 256, where the AVX-512 path starts aligning its stores */
+    static const uint32_t counts[] = {1, 2, 7, 8, 9, 15, 16, 17, 31, 32, 33, 255, 256, 257, 1000, 4099};
     int runs = 0;
     for (size_t l = 0; l < sizeof(layouts) / sizeof(layouts[0]); ++l)
         for (size_t c = 0; c < sizeof(counts) / sizeof(counts[0]); ++c) {
             run_layout(&layouts[l], palette, counts[c]);
             ++runs;
         }
-    printf("random skinning vs 4x4 reference with explicit inverse-transpose: %d runs "
+    printf("[%s] random skinning vs 4x4 reference with explicit inverse-transpose: %d runs "
            "(%zu layouts x %zu vertex counts), max position error %.2g (relative), "
            "max normal error %.2g\n",
-           runs, sizeof(layouts) / sizeof(layouts[0]), sizeof(counts) / sizeof(counts[0]),
-           max_pos_err, max_nrm_err);
+           skr_skin_impl_name(impl), runs, sizeof(layouts) / sizeof(layouts[0]),
+           sizeof(counts) / sizeof(counts[0]), max_pos_err, max_nrm_err);
 }
 
 static void test_one_joint_identity(void)
@@ -404,14 +420,15 @@ static void test_one_joint_identity(void)
     job.in_normals = nrm;
     job.out_positions = op;
     job.out_normals = on;
-    CHECK(skr_skin_job_run(&job) == SKR_OK, "one joint identity: run failed");
+    CHECK(skr_skin_job_run_impl(&job, impl) == SKR_OK, "one joint identity: run failed");
     CHECK(memcmp(op, pos, sizeof(pos)) == 0, "one joint identity: positions changed");
     /* normals are renormalised, which may cost an ulp */
     double err = 0;
     for (int i = 0; i < N * 3; ++i)
         err = fmax(err, fabs(on[i] - nrm[i]));
     CHECK(err <= 2.5e-7, "one joint identity: normals changed by %g", err);
-    printf("one joint, identity palette: %d positions copied exactly, normals within %.2g\n", N, err);
+    printf("[%s] one joint, identity palette: %d positions copied exactly, normals within %.2g\n",
+           skr_skin_impl_name(impl), N, err);
 }
 
 static void test_degenerate_normal(void)
@@ -439,14 +456,16 @@ static void test_degenerate_normal(void)
     job.in_normals = nrm;
     job.out_positions = op;
     job.out_normals = on;
-    CHECK(skr_skin_job_run(&job) == SKR_OK, "zero scale: run failed");
+    CHECK(skr_skin_job_run_impl(&job, impl) == SKR_OK, "zero scale: run failed");
     int ok = 1;
     for (int i = 0; i < N; ++i)
         for (int k = 0; k < 3; ++k)
             if (op[i * 3 + k] != (float)(k + 1) || on[i * 3 + k] != 0.0f)
                 ok = 0;
-    CHECK(ok, "zero scale: expected positions (1,2,3) and zero normals");
-    printf("zero-scale palette: positions at the translation, normals zero (no NaN)\n");
+    CHECK(ok, "[%s] zero scale: expected positions (1,2,3) and zero normals",
+          skr_skin_impl_name(impl));
+    printf("[%s] zero-scale palette: positions at the translation, normals zero (no NaN)\n",
+           skr_skin_impl_name(impl));
 }
 
 static void test_palette_job(void)
@@ -560,15 +579,49 @@ static void test_validation(void)
     printf("skin validation: %d invalid jobs rejected by validate and run, outputs untouched\n",
            cases + 1);
 
+    /* the internal entry point validates the same way, and rejects an
+     * implementation that is not one or that this CPU lacks */
+    CHECK(skr_skin_job_run_impl(NULL, SKR_SKIN_IMPL_PORTABLE) == SKR_ERR_INVALID_ARGUMENT,
+          "NULL job run_impl accepted");
+    CHECK(skr_skin_job_run_impl(&good, SKR_SKIN_IMPL_COUNT) == SKR_ERR_INVALID_ARGUMENT,
+          "implementation SKR_SKIN_IMPL_COUNT accepted");
+    CHECK(skr_skin_job_run_impl(&good, (skr_skin_impl)-1) == SKR_ERR_INVALID_ARGUMENT,
+          "implementation -1 accepted");
+    for (int i = 0; i < SKR_SKIN_IMPL_COUNT; ++i)
+        if (!skr_skin_impl_available((skr_skin_impl)i))
+            CHECK(skr_skin_job_run_impl(&good, (skr_skin_impl)i) == SKR_ERR_INVALID_ARGUMENT,
+                  "unavailable implementation %s accepted", skr_skin_impl_name((skr_skin_impl)i));
+    untouched = 1;
+    for (int i = 0; i < 6; ++i)
+        if (op[i] != 9 || on[i] != 9)
+            untouched = 0;
+    CHECK(untouched, "a rejected run_impl wrote its outputs");
+
     good.vertex_count = 0;
     CHECK(skr_skin_job_run(&good) == SKR_OK, "zero vertices rejected");
 }
 
 int main(void)
 {
-    test_random_layouts();
-    test_one_joint_identity();
-    test_degenerate_normal();
+    CHECK(skr_skin_impl_available(skr_skin_impl_best()) && skr_skin_impl_best() != SKR_SKIN_IMPL_AUTO,
+          "best implementation %s not available", skr_skin_impl_name(skr_skin_impl_best()));
+    int tested = 0;
+    for (int i = 0; i < SKR_SKIN_IMPL_COUNT; ++i) {
+        impl = (skr_skin_impl)i;
+        if (!skr_skin_impl_available(impl)) {
+            printf("[%s] not available in this build or on this CPU: not tested\n",
+                   skr_skin_impl_name(impl));
+            continue;
+        }
+        max_pos_err = max_nrm_err = 0.0;
+        test_random_layouts();
+        test_one_joint_identity();
+        test_degenerate_normal();
+        ++tested;
+    }
+    printf("skinning tested with %d implementations; skr_skin_job_run uses %s here\n", tested,
+           skr_skin_impl_name(skr_skin_impl_best()));
+    impl = SKR_SKIN_IMPL_AUTO;
     test_palette_job();
     test_validation();
     if (failures) {

@@ -14,7 +14,15 @@
  * - the sample walk retargeted through assets/maps/sample.json verifies
  *   its mapped joints' rotations, and fails at 5 Hz;
  * - a pack checked against the wrong source, and usage errors;
- * - with $SKELCONV_SEED_DIR: ArmyPilot.x (20 clips), dwarf.x,
+ * - a map for the sample's own clip (written here) that gives "wave" a
+ *   speed and a direction: the travel is modelled, so the pack verifies
+ *   as strictly as without it (after the bake, and as PACK INPUT --map,
+ *   also with an --anim and its map after it); verified against a map with
+ *   another speed, without the map, or a pack baked without it against the
+ *   map, it fails; a rename is followed;
+ * - with $SKELCONV_SEED_DIR: ArmyPilot.x (20 clips) alone and with
+ *   assets/maps/armypilot.json ("speed": "auto" on 12 clips), and against
+ *   a copy of that map with another speed for "Walk" (fails); dwarf.x,
  *   avatar_walk.bvh, run.fbx, and run.fbx applied to mannequin.fbx by name,
  *   all within the default tolerances.
  */
@@ -287,14 +295,25 @@ static void test_parse_tolerance(void)
 
 /* ---- the sample --------------------------------------------------------------- */
 
+/* The sample character, its walk and its map under src_dir; 0 (after a
+ * SKIP line naming what) when the character is missing. */
+static int sample_files(const char *src_dir, const char *what, char sample[1024], char walk[1024],
+                        char map[1024])
+{
+    snprintf(sample, 1024, "%s/assets/sample/sample.x", src_dir);
+    snprintf(walk, 1024, "%s/assets/sample/sample_walk.bvh", src_dir);
+    snprintf(map, 1024, "%s/assets/maps/sample.json", src_dir);
+    if (!spawn_exists(sample)) {
+        printf("SKIP: %s: %s not found\n", what, sample);
+        return 0;
+    }
+    return 1;
+}
+
 static void test_sample(const char *src_dir)
 {
     char sample[1024], walk[1024], map[1024];
-    snprintf(sample, sizeof(sample), "%s/assets/sample/sample.x", src_dir);
-    snprintf(walk, sizeof(walk), "%s/assets/sample/sample_walk.bvh", src_dir);
-    snprintf(map, sizeof(map), "%s/assets/maps/sample.json", src_dir);
-    if (!spawn_exists(sample)) {
-        printf("SKIP: sample tests: %s not found\n", sample);
+    if (!sample_files(src_dir, "sample tests", sample, walk, map)) {
         return;
     }
 
@@ -421,6 +440,164 @@ static void test_sample(const char *src_dir)
     printf("ok: retargeted walk verifies its mapped joints, 5 Hz fails\n");
 }
 
+/* ---- a map for the model's own clips ------------------------------------------------ */
+
+static const cJSON *travel_of(const cJSON *clip)
+{
+    const cJSON *t = cJSON_GetObjectItemCaseSensitive(clip, "travel");
+    return cJSON_IsObject(t) ? t : NULL;
+}
+
+static double travel_number(const cJSON *clip, const char *key, int index)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(travel_of(clip), key);
+    if (index >= 0) {
+        v = cJSON_GetArrayItem(v, index);
+    }
+    return cJSON_IsNumber(v) ? v->valuedouble : NAN;
+}
+
+static void test_own_map(const char *src_dir)
+{
+    char sample[1024], walk[1024], map[1024];
+    if (!sample_files(src_dir, "own-clip map tests", sample, walk, map)) {
+        return;
+    }
+    /* "wave" stands in place; the map makes it travel 1 unit/s along
+     * (1, 0, 1), i.e. 0.707 0 0.707, which at 2 s is 1.4 units: 80% of the
+     * sample's height, where the tolerance is 0.25%. */
+    const char *own = path_in("own.json"), *fast = path_in("own-fast.json");
+    const char *renamed = path_in("own-renamed.json");
+    const char own_text[] = "{\"clips\": [{\"anim\": \"wave\", \"speed\": 1.0, "
+                            "\"direction\": [1, 0, 1], \"loop\": false}]}\n";
+    const char fast_text[] =
+        "{\"clips\": [{\"anim\": \"wave\", \"speed\": 1.1, \"direction\": [1, 0, 1]}]}\n";
+    const char renamed_text[] = "{\"clips\": [{\"anim\": \"wave\", \"name\": \"hello\", "
+                                "\"speed\": 1.0, \"direction\": [0, 0, -1]}]}\n";
+    CHECK(spawn_write_file(own, own_text, strlen(own_text)) == 0 &&
+              spawn_write_file(fast, fast_text, strlen(fast_text)) == 0 &&
+              spawn_write_file(renamed, renamed_text, strlen(renamed_text)) == 0,
+          "cannot write the own-clip maps in %s", dir);
+
+    const char *pack = path_in("own.pack");
+    cJSON *doc = verify_json(
+        "own map: bake --verify",
+        (const char *const[]){sample, "--map", own, "-o", pack, "--verify", "--json", "-q", NULL},
+        0);
+    if (doc) {
+        const cJSON *wave = clip_named(doc, "wave");
+        CHECK(wave && travel_of(wave), "own map: wave has no travel in the report");
+        if (wave && travel_of(wave)) {
+            const double sp = travel_number(wave, "speed", -1);
+            const double dx = travel_number(wave, "direction", 0);
+            const double dy = travel_number(wave, "direction", 1);
+            const double dz = travel_number(wave, "direction", 2);
+            const cJSON *joint = cJSON_GetObjectItemCaseSensitive(travel_of(wave), "joint");
+            CHECK(fabs(sp - 1.0) < 1e-6 && fabs(dx - 0.70710678) < 1e-5 && fabs(dy) < 1e-6 &&
+                      fabs(dz - 0.70710678) < 1e-5,
+                  "own map: travel %g towards %g %g %g, expected 1 towards 0.707 0 0.707", sp, dx,
+                  dy, dz);
+            CHECK(cJSON_IsString(joint) && strcmp(joint->valuestring, "pelvis") == 0,
+                  "own map: the travel should be on pelvis");
+            CHECK(json_true(wave, "travel_meta_agrees"), "own map: META does not agree");
+            /* The travel is modelled, not tolerated: what is left is float
+             * rounding, as for the sample without a map. */
+            const double pos = stat_of(wave, "keys", "position", "max_percent");
+            CHECK(pos < 0.001, "own map: position max %g%% of the height, expected rounding", pos);
+            printf("  own map: wave travels %g towards %.3f %.3f %.3f on pelvis; position max "
+                   "%.2g%%\n",
+                   sp, dx, dy, dz, pos);
+        }
+        check_all_within("own map", doc, 1);
+        cJSON_Delete(doc);
+    }
+
+    /* The existing pack, with the map as PACK INPUT --map, in text. */
+    spawn_result r = RUN("--verify", pack, sample, "--map", own);
+    CHECK(r.status == 0 && strstr(r.out, "travel 1 units/s") && strstr(r.out, "verify: PASS"),
+          "own map: --verify PACK INPUT --map: status %d\n%s%s", r.status, r.out, r.err);
+    spawn_result_free(&r);
+    /* --map may come before the files too. */
+    r = RUN("--verify", "--map", own, pack, sample);
+    CHECK(r.status == 0, "own map: --verify --map MAP PACK INPUT: status %d: %s", r.status, r.err);
+    spawn_result_free(&r);
+
+    /* Another speed: the pack's travel and META are not that map's. */
+    doc = verify_json(
+        "own map: verified against another speed",
+        (const char *const[]){"--verify", pack, sample, "--map", fast, "--json", NULL}, 1);
+    if (doc) {
+        const cJSON *wave = clip_named(doc, "wave");
+        const double pos = stat_of(wave, "keys", "position", "max");
+        const double lim = stat_of(wave, "keys", "position", "limit");
+        CHECK(wave && !json_true(wave, "pass") && !json_true(doc, "pass"),
+              "own map: another speed passed");
+        CHECK(wave && !json_true(wave, "travel_meta_agrees"),
+              "own map: META should disagree with speed 1.1");
+        /* 0.1 unit/s over 2 s. */
+        CHECK(pos > 0.15 && pos > lim, "own map: another speed gives position max %g (limit %g)",
+              pos, lim);
+        printf("  own map: against speed 1.1: position max %.3g (limit %.3g), META disagrees\n",
+               pos, lim);
+        cJSON_Delete(doc);
+    }
+    r = RUN("--verify", pack, sample, "--map", fast);
+    CHECK(r.status == 1 && strstr(r.err, "the pack's META says speed 1") &&
+              strstr(r.err, "verification failed"),
+          "own map: another speed, text: status %d: %s", r.status, r.err);
+    spawn_result_free(&r);
+    /* Without the map: the pack's travel has no source. */
+    r = RUN("--verify", pack, sample);
+    CHECK(r.status == 1 && strstr(r.err, "META gives it travel") && strstr(r.out, "FAIL"),
+          "own map: verified without the map: status %d: %s", r.status, r.err);
+    spawn_result_free(&r);
+    /* A pack baked without the map, verified with it. */
+    const char *plain = path_in("plain.pack");
+    r = RUN(sample, "-o", plain, "-q");
+    CHECK(r.status == 0, "own map: plain bake: status %d: %s", r.status, r.err);
+    spawn_result_free(&r);
+    r = RUN("--verify", plain, sample, "--map", own);
+    CHECK(r.status == 1 && strstr(r.err, "META says speed (none)") && strstr(r.out, "FAIL"),
+          "own map: a plain pack against the map: status %d: %s", r.status, r.err);
+    spawn_result_free(&r);
+
+    /* A rename: the map names the pack clip. */
+    const char *hello = path_in("hello.pack");
+    r = RUN(sample, "--map", renamed, "-o", hello, "-q", "--verify");
+    CHECK(r.status == 0 && strstr(r.out, "clip 'hello' (own, from 'wave'"),
+          "own map: renamed clip: status %d\n%s%s", r.status, r.out, r.err);
+    spawn_result_free(&r);
+    r = RUN("--verify", hello, sample);
+    CHECK(r.status == 1 && strstr(r.err, "has no clip 'wave'") && strstr(r.err, "--map"),
+          "own map: renamed clip without the map: status %d: %s", r.status, r.err);
+    spawn_result_free(&r);
+    printf("ok: a map for the model's own clips: travel modelled; another speed, no map, or a "
+           "pack without it fail\n");
+
+    /* With an --anim and its map after the own map. */
+    if (!spawn_exists(walk) || !spawn_exists(map)) {
+        printf("SKIP: own map with --anim: %s or %s not found\n", walk, map);
+        return;
+    }
+    const char *both = path_in("both.pack");
+    doc = verify_json("own map + retargeted walk",
+                      (const char *const[]){sample, "--map", own, "--anim", walk, "--map", map,
+                                            "-o", both, "--verify", "--json", "-q", NULL},
+                      0);
+    if (doc) {
+        CHECK(clip_named(doc, "wave") && travel_of(clip_named(doc, "wave")) &&
+                  clip_named(doc, "walk"),
+              "own map + walk: clips wave (with travel) and walk expected");
+        check_all_within("own map + walk", doc, 1);
+        cJSON_Delete(doc);
+    }
+    r = RUN("--verify", both, sample, "--map", own, "--anim", walk, "--map", map);
+    CHECK(r.status == 0 && strstr(r.out, "verify: PASS (2 clips checked"),
+          "own map + walk as PACK INPUT: status %d\n%s%s", r.status, r.out, r.err);
+    spawn_result_free(&r);
+    printf("ok: own map and an --anim map together\n");
+}
+
 /* ---- seed characters ---------------------------------------------------------------- */
 
 static void seed_case(const char *what, const char *const *args, int clips, int with_skin)
@@ -436,6 +613,74 @@ static void seed_case(const char *what, const char *const *args, int clips, int 
     CHECK(json_true(doc, "pass"), "%s: does not pass", what);
     check_all_within(what, doc, with_skin);
     cJSON_Delete(doc);
+}
+
+/* ArmyPilot.x with assets/maps/armypilot.json: 12 clips get travel
+ * measured from their feet; verify models it. A copy of the map with
+ * another speed for one clip fails that clip only. */
+static void test_pilot_map(const char *army)
+{
+    const char *src_dir = getenv("SKELCONV_SOURCE_DIR");
+    char map[1024];
+    snprintf(map, sizeof(map), "%s/assets/maps/armypilot.json", src_dir ? src_dir : ".");
+    size_t size = 0;
+    char *text = spawn_slurp(map, &size);
+    CHECK(text != NULL, "cannot read %s", map);
+    if (!text) {
+        return;
+    }
+    const char *p = path_in("pilot.pack");
+    cJSON *doc = verify_json(
+        "ArmyPilot --map armypilot.json",
+        (const char *const[]){army, "--map", map, "-o", p, "--verify", "--json", "-q", NULL}, 0);
+    if (doc) {
+        int travels = 0;
+        const cJSON *clip;
+        cJSON_ArrayForEach(clip, cJSON_GetObjectItemCaseSensitive(doc, "clips"))
+        {
+            travels += travel_of(clip) != NULL;
+            CHECK(json_true(clip, "travel_meta_agrees"), "ArmyPilot map: META disagrees");
+        }
+        CHECK(travels == 12, "ArmyPilot map: %d clips with travel, expected 12", travels);
+        const cJSON *run = clip_named(doc, "Run_Forwards");
+        printf("  ArmyPilot map: %d clips travel; Run_Forwards %.4g units/s\n", travels,
+               travel_number(run, "speed", -1));
+        CHECK(travel_number(run, "speed", -1) > 50.0, "ArmyPilot map: Run_Forwards too slow");
+        cJSON_Delete(doc);
+    }
+    seed_case("ArmyPilot --verify PACK INPUT --map",
+              (const char *const[]){"--verify", p, army, "--map", map, "--json", NULL}, 20, 1);
+
+    /* The same map with Walk at 50 units/s instead of its measured ~110. */
+    const char *needle = "{\"anim\": \"Walk\", \"speed\": \"auto\"}";
+    const char *at = strstr(text, needle);
+    CHECK(at != NULL, "%s has no %s", map, needle);
+    if (at) {
+        char *changed = malloc(size + 64);
+        int n = snprintf(changed, size + 64, "%.*s{\"anim\": \"Walk\", \"speed\": 50}%s",
+                         (int)(at - text), text, at + strlen(needle));
+        const char *slow = path_in("armypilot-slow.json");
+        CHECK(n > 0 && spawn_write_file(slow, changed, (size_t)n) == 0, "cannot write %s", slow);
+        doc = verify_json("ArmyPilot against a map with another Walk speed",
+                          (const char *const[]){"--verify", p, army, "--map", slow, "--json", NULL},
+                          1);
+        if (doc) {
+            int failing = 0;
+            const cJSON *clip;
+            cJSON_ArrayForEach(clip, cJSON_GetObjectItemCaseSensitive(doc, "clips"))
+            {
+                failing += !json_true(clip, "pass");
+            }
+            const cJSON *w = clip_named(doc, "Walk");
+            CHECK(failing == 1 && w && !json_true(w, "pass") && !json_true(w, "travel_meta_agrees"),
+                  "ArmyPilot slow Walk: %d clips fail, expected Walk alone", failing);
+            printf("  ArmyPilot against Walk at 50 units/s: Walk fails, position max %.3g%%\n",
+                   stat_of(w, "keys", "position", "max_percent"));
+            cJSON_Delete(doc);
+        }
+        free(changed);
+    }
+    free(text);
 }
 
 static int test_seeds(void)
@@ -459,6 +704,7 @@ static int test_seeds(void)
     const char *p = path_in("seed.pack");
     seed_case("ArmyPilot", (const char *const[]){army, "-o", p, "--verify", "--json", "-q", NULL},
               20, 1);
+    test_pilot_map(army);
     seed_case("dwarf", (const char *const[]){dwarf, "-o", p, "--verify", "--json", "-q", NULL}, 1,
               1);
     seed_case("avatar_walk", (const char *const[]){bvh, "-o", p, "--verify", "--json", "-q", NULL},
@@ -490,6 +736,7 @@ int main(int argc, char **argv)
     test_source_eval();
     test_parse_tolerance();
     test_sample(src_dir);
+    test_own_map(src_dir);
     test_seeds();
     spawn_remove_tree(dir);
     printf("%d checks, %d failures\n", checks, failures);

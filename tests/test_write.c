@@ -696,44 +696,49 @@ typedef struct refusal {
     const char *what;
     mutator fn;
     const char *needle; /* the message must name this */
+    skc_msg id;         /* LIMIT_EXCEEDED above an SKP_MAX_* limit, else INVALID_MODEL */
 } refusal;
 
 static const refusal refusals[] = {
-    {"no joints", mut_no_joints, "no joints"},
-    {"parent after child", mut_parent_forward, "joint 1 'spine'"},
-    {"parent is itself", mut_parent_self, "joint 2 'head'"},
-    {"duplicate joint name", mut_duplicate_joint, "joint 2 'spine'"},
-    {"non-unit bind rotation", mut_bad_rotation, "joint 1 'spine'"},
-    {"NaN bind translation", mut_nan_translation, "joint 0 'root'"},
-    {"inverse bind row 3", mut_inverse_bind_row, "joint 1 'spine'"},
-    {"weights do not sum to 1", mut_weight_sum, "mesh 0 'body': vertex 1"},
-    {"negative weight", mut_negative_weight, "mesh 0 'body': vertex 2"},
-    {"index out of range", mut_index_range, "mesh 0 'body': index 4"},
-    {"index count not a multiple of 3", mut_index_count, "mesh 0 'body'"},
-    {"joint index out of range", mut_joint_range, "mesh 0 'body': vertex 1"},
-    {"infinite position", mut_nan_position, "mesh 0 'body': vertex 2"},
-    {"no skin weights", mut_no_skin, "mesh 0 'body'"},
-    {"mesh material out of range", mut_mesh_material, "mesh 0 'body': material 1"},
-    {"material texture out of range", mut_material_texture, "material 0 'skin'"},
-    {"diffuse out of 0..1", mut_diffuse_range, "material 0 'skin'"},
-    {"texture size disagrees with image", mut_texture_size, "texture 0 'textures/skin.png'"},
-    {"texture format invalid", mut_texture_format, "texture 0"},
-    {"texture bytes not an image", mut_texture_bytes, "texture 0"},
-    {"duplicate clip name", mut_clip_duplicate, "clip 1 'walk'"},
-    {"duration disagrees with frames", mut_clip_duration, "clip 0 'walk'"},
-    {"zero sample rate", mut_clip_rate, "clip 0 'walk'"},
-    {"zero frames", mut_clip_frames, "clip 1 'idle'"},
-    {"root joint out of range", mut_clip_root, "clip 0 'walk': root joint"},
-    {"tracks unsorted", mut_track_order, "clip 0 'walk': track 1"},
-    {"two tracks for one (joint, kind)", mut_track_repeat, "clip 1 'idle': track 1"},
-    {"track joint out of range", mut_track_joint, "clip 0 'walk': track 2"},
-    {"track kind invalid", mut_track_kind, "clip 0 'walk': track 2"},
-    {"non-unit track rotation", mut_track_quat, "rotation 5"},
-    {"NaN track value", mut_track_nan, "value 9"},
-    {"string not UTF-8", mut_bad_utf8, "not valid UTF-8"},
-    {"too many joints", mut_too_many_joints, "4097 joints"},
-    {"too many meta entries", mut_too_many_meta, "257 meta"},
-    {"too many frames", mut_too_many_frames, "clip 1 'idle'"},
+    {"no joints", mut_no_joints, "no joints", SKC_MSG_INVALID_MODEL},
+    {"parent after child", mut_parent_forward, "joint 1 'spine'", SKC_MSG_INVALID_MODEL},
+    {"parent is itself", mut_parent_self, "joint 2 'head'", SKC_MSG_INVALID_MODEL},
+    {"duplicate joint name", mut_duplicate_joint, "joint 2 'spine'", SKC_MSG_INVALID_MODEL},
+    {"non-unit bind rotation", mut_bad_rotation, "joint 1 'spine'", SKC_MSG_INVALID_MODEL},
+    {"NaN bind translation", mut_nan_translation, "joint 0 'root'", SKC_MSG_INVALID_MODEL},
+    {"inverse bind row 3", mut_inverse_bind_row, "joint 1 'spine'", SKC_MSG_INVALID_MODEL},
+    {"weights do not sum to 1", mut_weight_sum, "mesh 0 'body': vertex 1", SKC_MSG_INVALID_MODEL},
+    {"negative weight", mut_negative_weight, "mesh 0 'body': vertex 2", SKC_MSG_INVALID_MODEL},
+    {"index out of range", mut_index_range, "mesh 0 'body': index 4", SKC_MSG_INVALID_MODEL},
+    {"index count not a multiple of 3", mut_index_count, "mesh 0 'body'", SKC_MSG_INVALID_MODEL},
+    {"joint index out of range", mut_joint_range, "mesh 0 'body': vertex 1", SKC_MSG_INVALID_MODEL},
+    {"infinite position", mut_nan_position, "mesh 0 'body': vertex 2", SKC_MSG_INVALID_MODEL},
+    {"no skin weights", mut_no_skin, "mesh 0 'body'", SKC_MSG_INVALID_MODEL},
+    {"mesh material out of range", mut_mesh_material, "mesh 0 'body': material 1",
+     SKC_MSG_INVALID_MODEL},
+    {"material texture out of range", mut_material_texture, "material 0 'skin'",
+     SKC_MSG_INVALID_MODEL},
+    {"diffuse out of 0..1", mut_diffuse_range, "material 0 'skin'", SKC_MSG_INVALID_MODEL},
+    {"texture size disagrees with image", mut_texture_size, "texture 0 'textures/skin.png'",
+     SKC_MSG_INVALID_MODEL},
+    {"texture format invalid", mut_texture_format, "texture 0", SKC_MSG_INVALID_MODEL},
+    {"texture bytes not an image", mut_texture_bytes, "texture 0", SKC_MSG_INVALID_MODEL},
+    {"duplicate clip name", mut_clip_duplicate, "clip 1 'walk'", SKC_MSG_INVALID_MODEL},
+    {"duration disagrees with frames", mut_clip_duration, "clip 0 'walk'", SKC_MSG_INVALID_MODEL},
+    {"zero sample rate", mut_clip_rate, "clip 0 'walk'", SKC_MSG_INVALID_MODEL},
+    {"zero frames", mut_clip_frames, "clip 1 'idle'", SKC_MSG_INVALID_MODEL},
+    {"root joint out of range", mut_clip_root, "clip 0 'walk': root joint", SKC_MSG_INVALID_MODEL},
+    {"tracks unsorted", mut_track_order, "clip 0 'walk': track 1", SKC_MSG_INVALID_MODEL},
+    {"two tracks for one (joint, kind)", mut_track_repeat, "clip 1 'idle': track 1",
+     SKC_MSG_INVALID_MODEL},
+    {"track joint out of range", mut_track_joint, "clip 0 'walk': track 2", SKC_MSG_INVALID_MODEL},
+    {"track kind invalid", mut_track_kind, "clip 0 'walk': track 2", SKC_MSG_INVALID_MODEL},
+    {"non-unit track rotation", mut_track_quat, "rotation 5", SKC_MSG_INVALID_MODEL},
+    {"NaN track value", mut_track_nan, "value 9", SKC_MSG_INVALID_MODEL},
+    {"string not UTF-8", mut_bad_utf8, "not valid UTF-8", SKC_MSG_INVALID_MODEL},
+    {"too many joints", mut_too_many_joints, "4097 joints", SKC_MSG_LIMIT_EXCEEDED},
+    {"too many meta entries", mut_too_many_meta, "257 meta", SKC_MSG_LIMIT_EXCEEDED},
+    {"too many frames", mut_too_many_frames, "clip 1 'idle'", SKC_MSG_LIMIT_EXCEEDED},
 };
 
 static void test_refusals(void)
@@ -751,8 +756,8 @@ static void test_refusals(void)
         int rc = skc_write_pack_memory(&m, &bytes, &size, &log);
         CHECK(rc == -1, "%s: refused", r->what);
         CHECK(bytes == (uint8_t *)&cap && size == 12345, "%s: no output", r->what);
-        CHECK(cap.last_id == SKC_MSG_LIMIT_EXCEEDED, "%s: id %d, expected %d (%s)", r->what,
-              (int)cap.last_id, (int)SKC_MSG_LIMIT_EXCEEDED, cap.last_message);
+        CHECK(cap.last_id == r->id, "%s: id %d, expected %d (%s)", r->what, (int)cap.last_id,
+              (int)r->id, cap.last_message);
         CHECK(cap.last_level == SKC_LEVEL_ERROR && log.error_count >= 1, "%s: an error", r->what);
         CHECK(cap.all_same_id, "%s: every message has the same id", r->what);
         CHECK(strstr(cap.all, r->needle) != NULL, "%s: messages '%s' should name '%s'", r->what,

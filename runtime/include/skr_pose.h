@@ -20,9 +20,9 @@
  * Threading
  *   No global or static mutable state. Jobs read only their inputs and write
  *   only their outputs, so independent jobs may run on different threads.
- *   (skr_skin_job_run asks the CPU once per call whether it has AVX2 and
- *   FMA; that reads the compiler runtime's CPU description, it writes
- *   nothing of ours.)
+ *   (skr_skin_job_run asks the CPU once per call whether it has AVX-512,
+ *   AVX2 and FMA; that reads the compiler runtime's CPU description, it
+ *   writes nothing of ours.)
  */
 #ifndef SKR_POSE_H
 #define SKR_POSE_H
@@ -123,8 +123,12 @@ skr_result skr_palette_job_run(const skr_palette_job *job);
  * the palette covers pack->joint_count joints (the pack reader checks every
  * index). Outputs must not overlap any input or each other.
  *
- * On x86-64 built with GCC or clang, run uses an AVX2+FMA path when the CPU
- * has them, else portable C; both give the same results to float rounding.
+ * On x86-64 built with GCC or clang, run uses an AVX-512 path (F and VL)
+ * or an AVX2+FMA path when the CPU has them, else portable C; all give the
+ * same results to float rounding. The AVX-512 path takes about 17 KB of
+ * stack (room for a 64-byte aligned copy of a palette of up to 256 joints,
+ * made when the palette is not so aligned and the mesh is large enough to
+ * gain from it).
  *
  * _validate() rejects (SKR_ERR_INVALID_ARGUMENT): palette NULL;
  * palette_count 0; joints, weights, in_positions or out_positions NULL;

@@ -1,19 +1,21 @@
 /*
  * skv_main.c - the player: command line, window and input, and the
- * headless screenshot, contact-sheet and smoke modes.
+ * headless screenshot, contact-sheet, smoke and frame-time (--bench-frames)
+ * modes.
  *
  * Headless modes create an invisible GLFW window only for its GL context
  * and draw into a multisampled framebuffer object of the requested size,
  * so the output does not depend on a window manager or screen size. They
  * still need an X display; under CI use xvfb-run (Mesa's llvmpipe).
  */
-#define _POSIX_C_SOURCE 200809L /* getpid */
+#define _POSIX_C_SOURCE 200809L /* getpid, clock_gettime */
 
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #define GLFW_INCLUDE_NONE
@@ -36,6 +38,10 @@ typedef struct skv_options {
     const char *contact_sheet;
     const char *clip;
     int frames;             /* contact-sheet cells, or smoke-mode frames */
+    int bench_frames;       /* --bench-frames: timed frames, 0 if not benchmarking */
+    double start_s;         /* skv_now_s() when main() began, */
+    double loaded_s;        /* when the pack was loaded and the scene set up, */
+    double ready_s;         /* when GL and the renderer were ready */
     double time;
     int width, height;      /* 0: mode default */
     float yaw, pitch, dist; /* --camera */
@@ -87,6 +93,11 @@ static void skv_usage(FILE *f)
             "                          --screenshot/--contact-sheet: smoke mode, render N\n"
             "                          frames at 30 frames per second offscreen, crossfading\n"
             "                          to the next clip every second, and exit\n"
+            "  --bench-frames N        time N frames offscreen (update, draw, glFinish; 30\n"
+            "                          frames per second of clip time, no crossfades) and\n"
+            "                          print the mean and median frame time and the time\n"
+            "                          from start-up to the first finished frame; with\n"
+            "                          --cpu-skinning, of CPU skinning\n"
             "  --no-model              draw the floor only (a reference image)\n"
             "  --print-joints          with --screenshot: print every joint's world\n"
             "                          position and pixel position in the image\n"
@@ -149,6 +160,14 @@ static int skv_parse_args(int argc, char **argv, skv_options *o)
             SKV_NEED_VALUE();
             if (skv_parse_int(v, &o->frames) || o->frames < 1 || o->frames > 10000) {
                 fprintf(stderr, "player: error: --frames wants a count 1..10000, not '%s'\n", v);
+                return -1;
+            }
+        } else if (!strcmp(a, "--bench-frames")) {
+            SKV_NEED_VALUE();
+            if (skv_parse_int(v, &o->bench_frames) || o->bench_frames < 1 ||
+                o->bench_frames > 100000) {
+                fprintf(stderr, "player: error: --bench-frames wants a count 1..100000, not '%s'\n",
+                        v);
                 return -1;
             }
         } else if (!strcmp(a, "--time")) {
@@ -235,6 +254,11 @@ static int skv_parse_args(int argc, char **argv, skv_options *o)
     }
     if (o->screenshot && o->contact_sheet) {
         fprintf(stderr, "player: error: use --screenshot or --contact-sheet, not both\n");
+        return -1;
+    }
+    if (o->bench_frames && (o->screenshot || o->contact_sheet || o->frames)) {
+        fprintf(stderr, "player: error: --bench-frames is a mode of its own; drop --screenshot, "
+                        "--contact-sheet and --frames\n");
         return -1;
     }
     if (o->print_joints && !o->screenshot) {
@@ -442,6 +466,19 @@ static void skv_place_camera(const skv_scene *scene, float yaw, float pitch, flo
 
 /* ---- headless ---------------------------------------------------------- */
 
+static double skv_now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+static int skv_cmp_double(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
 static int skv_render_frame(skv_renderer *r, skv_scene *scene, const skv_options *o, int w,
                             int h, skv_camera *cam)
 {
@@ -475,6 +512,70 @@ static void skv_print_joints(const skv_scene *scene, const skv_camera *cam, int 
     }
 }
 
+/* --bench-frames: each frame is posing, drawing and glFinish(), so the
+ * figure is the time the frame takes to be finished, not to be queued. */
+static int skv_run_bench(skv_renderer *r, skv_scene *scene, const skv_gl *gl,
+                         const skv_options *o, const skv_target *target)
+{
+    const int frames = o->bench_frames;
+    double *ms = malloc(sizeof(double) * (size_t)frames);
+    if (!ms) {
+        fprintf(stderr, "player: error: out of memory\n");
+        return 1;
+    }
+    const char *renderer = (const char *)gl->GetString(GL_RENDERER);
+    if (!renderer)
+        renderer = "unknown";
+    /* Mesa's software rasterisers, as Xvfb gives them: frame times measure
+     * the CPU drawing pixels, not a GPU. */
+    const int software = strstr(renderer, "llvmpipe") || strstr(renderer, "softpipe") ||
+                         strstr(renderer, "Software") || strstr(renderer, "software");
+    skv_camera cam;
+    double first_frame = 0.0;
+    skv_scene_seek(scene, o->time);
+    int status = 0;
+    for (int f = 0; f < frames && !status; ++f) {
+        const double t0 = skv_now_s();
+        status = skv_render_frame(r, scene, o, target->width, target->height, &cam) ? 1 : 0;
+        gl->Finish();
+        const double t1 = skv_now_s();
+        if (f == 0)
+            first_frame = t1 - o->start_s;
+        ms[f] = (t1 - t0) * 1e3;
+        skv_scene_advance(scene, 1.0 / 30.0);
+    }
+    if (!status && gl->GetError() != GL_NO_ERROR) {
+        fprintf(stderr, "player: error: OpenGL reported an error while drawing\n");
+        status = 1;
+    }
+    if (!status) {
+        double sum = 0.0;
+        for (int f = 0; f < frames; ++f)
+            sum += ms[f];
+        const double first = ms[0];
+        qsort(ms, (size_t)frames, sizeof(double), skv_cmp_double);
+        const double median = frames % 2 ? ms[frames / 2]
+                                         : 0.5 * (ms[frames / 2 - 1] + ms[frames / 2]);
+        printf("player bench: %s, %dx%d offscreen%s, %s skinning, %d frames\n", o->pack_path,
+               target->width, target->height, target->samples ? " (4x MSAA)" : "",
+               o->draw.cpu_skinning ? "CPU (skr_skin_job)" : "GPU", frames);
+        printf("  GL renderer: %s%s\n", renderer,
+               software ? " -- a software rasteriser: frame times are CPU time spent drawing "
+                          "pixels, not GPU time"
+                        : "");
+        printf("  start-up to first frame: %8.2f ms  (main() entry to the first frame finished: "
+               "pack load and scene %.2f ms, GL context, shaders and textures %.2f ms, "
+               "offscreen target and first frame %.2f ms)\n",
+               first_frame * 1e3, (o->loaded_s - o->start_s) * 1e3,
+               (o->ready_s - o->loaded_s) * 1e3, (first_frame - (o->ready_s - o->start_s)) * 1e3);
+        printf("  frame time:  mean %.3f ms, median %.3f ms, min %.3f ms, max %.3f ms, "
+               "first %.3f ms  (pose + draw + glFinish)\n",
+               sum / frames, median, ms[0], ms[frames - 1], first);
+    }
+    free(ms);
+    return status;
+}
+
 static int skv_run_headless(skv_renderer *r, skv_scene *scene, const skv_gl *gl,
                             const skv_options *o)
 {
@@ -499,8 +600,10 @@ static int skv_run_headless(skv_renderer *r, skv_scene *scene, const skv_gl *gl,
     }
     if (!status) {
         const skr_pack *pack = scene->pack;
-        printf("player: %s: %u meshes, %u/%u textures decoded, %u joints, ", o->pack_path,
-               pack->mesh_count, r->textures_decoded, pack->texture_count, pack->joint_count);
+        printf("player: %s: %u mesh%s, %u/%u texture%s decoded, %u joint%s, ", o->pack_path,
+               pack->mesh_count, pack->mesh_count == 1 ? "" : "es", r->textures_decoded,
+               pack->texture_count, pack->texture_count == 1 ? "" : "s", pack->joint_count,
+               pack->joint_count == 1 ? "" : "s");
         if (scene->clip >= 0)
             printf("clip %d '%s' of %u%s\n", scene->clip, pack->clips[scene->clip].name,
                    pack->clip_count,
@@ -509,7 +612,9 @@ static int skv_run_headless(skv_renderer *r, skv_scene *scene, const skv_gl *gl,
             printf("no clips\n");
     }
     skv_camera cam;
-    if (!status && !o->screenshot && !sheet) {
+    if (!status && o->bench_frames) {
+        status = skv_run_bench(r, scene, gl, o, &target);
+    } else if (!status && !o->screenshot && !sheet) {
         /* Smoke mode: real frames, as the window loop would run them. */
         const int frames = o->frames ? o->frames : 60;
         skv_scene_seek(scene, o->time);
@@ -527,7 +632,7 @@ static int skv_run_headless(skv_renderer *r, skv_scene *scene, const skv_gl *gl,
             status = 1;
         }
         if (!status)
-            printf("player: %s: %d frames drawn\n", o->pack_path, frames);
+            printf("player: %s: %d frame%s drawn\n", o->pack_path, frames, frames == 1 ? "" : "s");
     }
     for (int c = 0; !status && (o->screenshot || sheet) && c < cells; ++c) {
         double t = o->time;
@@ -698,9 +803,11 @@ static int skv_run_window(GLFWwindow *window, skv_renderer *r, skv_app *app)
 
 int main(int argc, char **argv)
 {
+    const double start = skv_now_s();
     skv_options opt;
     if (skv_parse_args(argc, argv, &opt) != 0)
         return 2;
+    opt.start_s = start;
 
     /* The pack first: a bad file is reported the same with or without GL. */
     skr_pack *pack = skv_load_pack(opt.pack_path);
@@ -729,8 +836,9 @@ int main(int argc, char **argv)
     }
     if (clip >= 0)
         skv_scene_play(&app.scene, clip, 0);
+    opt.loaded_s = skv_now_s();
 
-    const int headless = opt.screenshot || opt.contact_sheet || opt.frames;
+    const int headless = opt.screenshot || opt.contact_sheet || opt.frames || opt.bench_frames;
     if (!glfwInit()) {
         fprintf(stderr,
                 "player: error: OpenGL is not available: GLFW cannot start (%s); "
@@ -771,6 +879,7 @@ int main(int argc, char **argv)
         }
     }
     if (!status) {
+        opt.ready_s = skv_now_s();
         if (headless) {
             status = skv_run_headless(&renderer, &app.scene, &gl, &opt);
         } else {

@@ -7,7 +7,7 @@
  * exactly the inverse-transpose direction, without a division or a
  * singular-matrix case.
  *
- * Two implementations of the same arithmetic:
+ * Three implementations of the same arithmetic:
  *   - skin_range_c: portable C, one vertex at a time, no branches;
  *   - skin_range_avx2 (x86-64, GCC/clang, chosen at run time): eight
  *     vertices at a time. Each vertex's matrix is blended in AoS form
@@ -15,10 +15,26 @@
  *     then eight blended matrices, positions and normals are transposed to
  *     SoA so the transform, cofactors and normalisation run eight-wide, and
  *     transposed back for the stores.
+ *   - skin_range_avx512 (the same, when the CPU has AVX-512 F and VL):
+ *     sixteen vertices at a time, a whole palette entry per zmm.
+ * skr_skin_job_run_impl (skr_skin_internal.h) picks one; the best one runs
+ * the bulk of a mesh and the narrower ones its last few vertices.
+ *
+ * Where the AVX-512 path's time goes (Sapphire Rapids, 100k vertices, about
+ * 11 cycles per vertex at 3.5 GHz): per 16 vertices it issues some 190
+ * vector operations that only ports 0 and 5 execute (64 blend FMAs, 52
+ * transpose shuffles, 24 stream permutes, about 50 for the transform,
+ * cofactors and normalisation), 64 scalar joint loads and shifts, and 64
+ * 64-byte palette loads next to 64 weight broadcasts. Removing the joint
+ * index loads (constant addresses) gains 20%, fewer vector operations gain
+ * in proportion; latency is not the limit (a software-pipelined variant was
+ * slower), and neither is the bandwidth below 1 MB of mesh.
  */
 #include "skr_pose.h"
+#include "skr_skin_internal.h"
 
 #include <math.h>
+#include <string.h>
 
 #include "skr_math.h"
 
@@ -339,23 +355,374 @@ static int have_avx2(void)
 {
     return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
 }
+
+/* ---- skinning: AVX-512 -------------------------------------------------- */
+
+/* avx2 and fma are listed so the 128-bit helpers and FMA contraction are
+ * the same as in the AVX2 path; every AVX-512F CPU has both. */
+#define SKR_AVX512_FN __attribute__((target("avx2,fma,avx512f,avx512vl")))
+#define SKR_UNROLL16 _Pragma("GCC unroll 16")
+#define SKR_SKIN_PREFETCH 128 /* vertices */
+/* The helpers pass arrays of vectors; only when inlined do those stay in
+ * registers (GCC stops inlining them once the loop has two copies). */
+#define SKR_AVX512_INLINE SKR_AVX512_FN static inline __attribute__((always_inline))
+
+/* vpermt2ps tables for 16 packed float3 (three zmm of 16 floats, f[48]).
+ * Loading component c: t = perm(v0, load_idx_a[c], v1) gathers the elements
+ * f[3i + c] that lie in v0 and v1, then perm(t, load_idx_b[c], v2) keeps
+ * those and fetches the rest from v2. Storing output vector k (f[16k ..
+ * 16k + 15]) is the reverse: x and y elements first, then z. Read-only. */
+static const int32_t load_idx_a[3][16] = {
+    {0, 3, 6, 9, 12, 15, 18, 21, 24, 27, 30, 0, 0, 0, 0, 0},
+    {1, 4, 7, 10, 13, 16, 19, 22, 25, 28, 31, 0, 0, 0, 0, 0},
+    {2, 5, 8, 11, 14, 17, 20, 23, 26, 29, 0, 0, 0, 0, 0, 0},
+};
+static const int32_t load_idx_b[3][16] = {
+    {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 17, 20, 23, 26, 29},
+    {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 18, 21, 24, 27, 30},
+    {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 16, 19, 22, 25, 28, 31},
+};
+static const int32_t store_idx_a[3][16] = {
+    {0, 16, 0, 1, 17, 0, 2, 18, 0, 3, 19, 0, 4, 20, 0, 5},
+    {21, 0, 6, 22, 0, 7, 23, 0, 8, 24, 0, 9, 25, 0, 10, 26},
+    {0, 11, 27, 0, 12, 28, 0, 13, 29, 0, 14, 30, 0, 15, 31, 0},
+};
+static const int32_t store_idx_b[3][16] = {
+    {0, 1, 16, 3, 4, 17, 6, 7, 18, 9, 10, 19, 12, 13, 20, 15},
+    {0, 21, 2, 3, 22, 5, 6, 23, 8, 9, 24, 11, 12, 25, 14, 15},
+    {26, 1, 2, 27, 4, 5, 28, 7, 8, 29, 10, 11, 30, 13, 14, 31},
+};
+
+SKR_AVX512_INLINE __m512i idx_load(const int32_t t[16])
+{
+    return _mm512_loadu_si512((const void *)t);
+}
+
+/* Sixteen column-major 4x4 matrices r[v] (one per vertex) to the twelve
+ * SoA vectors of their upper three rows: out[4 * q + c] holds component q
+ * (x, y, z) of column c (a, b, c, translation) for vertices 0..15. The
+ * usual 16x16 transpose (unpack, shuffle, two 128-bit lane shuffles) with
+ * the bottom row's work left out: 52 shuffles instead of 64. */
+SKR_AVX512_INLINE void transpose_16x12(const __m512 r[16], __m512 out[12])
+{
+    __m512 lo[8], hi[8];
+    SKR_UNROLL16
+    for (int g = 0; g < 8; ++g) {
+        lo[g] = _mm512_unpacklo_ps(r[2 * g], r[2 * g + 1]);
+        hi[g] = _mm512_unpackhi_ps(r[2 * g], r[2 * g + 1]);
+    }
+    /* q[k][h]: component k of each column (one per 128-bit lane) for
+     * vertices 4h .. 4h + 3 */
+    __m512 q[3][4];
+    SKR_UNROLL16
+    for (int h = 0; h < 4; ++h) {
+        q[0][h] = _mm512_shuffle_ps(lo[2 * h], lo[2 * h + 1], 0x44);
+        q[1][h] = _mm512_shuffle_ps(lo[2 * h], lo[2 * h + 1], 0xEE);
+        q[2][h] = _mm512_shuffle_ps(hi[2 * h], hi[2 * h + 1], 0x44);
+    }
+    /* 4x4 transpose of 128-bit lanes: lane h of column c = lane c of q[k][h] */
+    SKR_UNROLL16
+    for (int k = 0; k < 3; ++k) {
+        __m512 t0 = _mm512_shuffle_f32x4(q[k][0], q[k][1], 0x44);
+        __m512 t1 = _mm512_shuffle_f32x4(q[k][0], q[k][1], 0xEE);
+        __m512 t2 = _mm512_shuffle_f32x4(q[k][2], q[k][3], 0x44);
+        __m512 t3 = _mm512_shuffle_f32x4(q[k][2], q[k][3], 0xEE);
+        out[4 * k + 0] = _mm512_shuffle_f32x4(t0, t2, 0x88);
+        out[4 * k + 1] = _mm512_shuffle_f32x4(t0, t2, 0xDD);
+        out[4 * k + 2] = _mm512_shuffle_f32x4(t1, t3, 0x88);
+        out[4 * k + 3] = _mm512_shuffle_f32x4(t1, t3, 0xDD);
+    }
+}
+
+/* Sixteen float3 at base + v * stride to SoA x, y, z. Packed (stride 12):
+ * three 64-byte loads and six permutes. Otherwise one 16-byte load per
+ * vertex, as in the AVX2 path: the caller guarantees a next vertex follows,
+ * so the extra 4 bytes lie inside the caller's buffer (and are discarded). */
+SKR_AVX512_INLINE void load_float3x16(const unsigned char *base, size_t stride, __m512 *x,
+                                      __m512 *y, __m512 *z)
+{
+    if (stride == 12) {
+        const float *f = (const float *)(const void *)base;
+        const __m512 v0 = _mm512_loadu_ps(f);
+        const __m512 v1 = _mm512_loadu_ps(f + 16);
+        const __m512 v2 = _mm512_loadu_ps(f + 32);
+        __m512 c[3];
+        SKR_UNROLL16
+        for (int k = 0; k < 3; ++k) {
+            __m512 t = _mm512_permutex2var_ps(v0, idx_load(load_idx_a[k]), v1);
+            c[k] = _mm512_permutex2var_ps(t, idx_load(load_idx_b[k]), v2);
+        }
+        *x = c[0];
+        *y = c[1];
+        *z = c[2];
+        return;
+    }
+    /* a[k] holds vertices k, k + 4, k + 8, k + 12 in its four lanes */
+    __m512 a[4];
+    SKR_UNROLL16
+    for (int k = 0; k < 4; ++k) {
+        const unsigned char *p = base + (size_t)k * stride;
+        __m512 t = _mm512_castps128_ps512(_mm_loadu_ps((const float *)(const void *)p));
+        t = _mm512_insertf32x4(t, _mm_loadu_ps((const float *)(const void *)(p + 4 * stride)), 1);
+        t = _mm512_insertf32x4(t, _mm_loadu_ps((const float *)(const void *)(p + 8 * stride)), 2);
+        t = _mm512_insertf32x4(t, _mm_loadu_ps((const float *)(const void *)(p + 12 * stride)), 3);
+        a[k] = t;
+    }
+    const __m512 u0 = _mm512_unpacklo_ps(a[0], a[1]);
+    const __m512 u1 = _mm512_unpackhi_ps(a[0], a[1]);
+    const __m512 u2 = _mm512_unpacklo_ps(a[2], a[3]);
+    const __m512 u3 = _mm512_unpackhi_ps(a[2], a[3]);
+    *x = _mm512_shuffle_ps(u0, u2, 0x44);
+    *y = _mm512_shuffle_ps(u0, u2, 0xEE);
+    *z = _mm512_shuffle_ps(u1, u3, 0x44);
+}
+
+/* SoA x, y, z to sixteen float3 at base + v * stride. Packed: six permutes
+ * and three 64-byte stores of exactly the 192 bytes. Otherwise a masked
+ * 12-byte store per vertex, touching nothing else in an interleaved
+ * buffer. */
+SKR_AVX512_INLINE void store_float3x16(unsigned char *base, size_t stride, __m512 x, __m512 y,
+                                       __m512 z)
+{
+    if (stride == 12) {
+        float *f = (float *)(void *)base;
+        SKR_UNROLL16
+        for (int k = 0; k < 3; ++k) {
+            __m512 t = _mm512_permutex2var_ps(x, idx_load(store_idx_a[k]), y);
+            _mm512_storeu_ps(f + 16 * k, _mm512_permutex2var_ps(t, idx_load(store_idx_b[k]), z));
+        }
+        return;
+    }
+    const __m512 u0 = _mm512_unpacklo_ps(x, y);
+    const __m512 u1 = _mm512_unpackhi_ps(x, y);
+    const __m512 u2 = _mm512_unpacklo_ps(z, z);
+    const __m512 u3 = _mm512_unpackhi_ps(z, z);
+    /* o[e], lane L: x y z z of vertex 4L + e */
+    __m512 o[4];
+    o[0] = _mm512_shuffle_ps(u0, u2, 0x44);
+    o[1] = _mm512_shuffle_ps(u0, u2, 0xEE);
+    o[2] = _mm512_shuffle_ps(u1, u3, 0x44);
+    o[3] = _mm512_shuffle_ps(u1, u3, 0xEE);
+    SKR_UNROLL16
+    for (int e = 0; e < 4; ++e) {
+        _mm_mask_storeu_ps((float *)(void *)(base + (size_t)e * stride), 0x7,
+                           _mm512_castps512_ps128(o[e]));
+        _mm_mask_storeu_ps((float *)(void *)(base + (size_t)(e + 4) * stride), 0x7,
+                           _mm512_extractf32x4_ps(o[e], 1));
+        _mm_mask_storeu_ps((float *)(void *)(base + (size_t)(e + 8) * stride), 0x7,
+                           _mm512_extractf32x4_ps(o[e], 2));
+        _mm_mask_storeu_ps((float *)(void *)(base + (size_t)(e + 12) * stride), 0x7,
+                           _mm512_extractf32x4_ps(o[e], 3));
+    }
+}
+
+/* Vertices [begin, end); end must be < the vertex count (see the loads).
+ * Each vertex's matrix is blended whole: one 4x4 palette entry is one zmm,
+ * so four loads and four FMAs with broadcast weights; sixteen blended
+ * matrices are then transposed to SoA and the rest runs sixteen-wide with
+ * the AVX2 path's arithmetic. palette is s->palette or a 64-byte aligned
+ * copy of it (see skr_skin_job_run_impl). */
+SKR_AVX512_INLINE void skin_range_avx512_strides(const skin_streams *s, const float *palette,
+                                                 size_t begin, size_t end,
+                                                 size_t joints_stride, size_t weights_stride)
+{
+    const __m512i sign_mask = _mm512_set1_epi32((int32_t)0x80000000u);
+    const __m512 half = _mm512_set1_ps(0.5f);
+    const __m512 three_halves = _mm512_set1_ps(1.5f);
+    const __m512 zero = _mm512_setzero_ps();
+
+    for (size_t i = begin; i + 16 <= end; i += 16) {
+        __m512 m[16];
+        const unsigned char *jb = s->joints + i * joints_stride;
+        const unsigned char *wb = s->weights + i * weights_stride;
+        /* Packed streams: ask for the lines eight batches ahead (about 3%;
+         * the hardware prefetcher alone leaves some L2 misses). */
+        if (i + SKR_SKIN_PREFETCH + 16 <= end) {
+            const size_t f = i + SKR_SKIN_PREFETCH;
+            if (s->in_pos_stride == 12)
+                for (int k = 0; k < 3; ++k)
+                    _mm_prefetch((const char *)(s->in_pos + f * 12 + 64 * k), _MM_HINT_T0);
+            if (s->in_nrm && s->in_nrm_stride == 12)
+                for (int k = 0; k < 3; ++k)
+                    _mm_prefetch((const char *)(s->in_nrm + f * 12 + 64 * k), _MM_HINT_T0);
+            if (joints_stride == 8)
+                for (int k = 0; k < 2; ++k)
+                    _mm_prefetch((const char *)(s->joints + f * 8 + 64 * k), _MM_HINT_T0);
+            if (weights_stride == 16)
+                for (int k = 0; k < 4; ++k)
+                    _mm_prefetch((const char *)(s->weights + f * 16 + 64 * k), _MM_HINT_T0);
+        }
+        SKR_UNROLL16
+        for (int v = 0; v < 16; ++v) {
+            const uint16_t *jv = (const uint16_t *)(const void *)(jb + (size_t)v * joints_stride);
+            const float *wv = (const float *)(const void *)(wb + (size_t)v * weights_stride);
+            __m512 acc = _mm512_mul_ps(_mm512_set1_ps(wv[0]), _mm512_loadu_ps(palette + 16 * (size_t)jv[0]));
+            acc = _mm512_fmadd_ps(_mm512_set1_ps(wv[1]), _mm512_loadu_ps(palette + 16 * (size_t)jv[1]), acc);
+            acc = _mm512_fmadd_ps(_mm512_set1_ps(wv[2]), _mm512_loadu_ps(palette + 16 * (size_t)jv[2]), acc);
+            acc = _mm512_fmadd_ps(_mm512_set1_ps(wv[3]), _mm512_loadu_ps(palette + 16 * (size_t)jv[3]), acc);
+            m[v] = acc;
+        }
+        __m512 c[12];
+        transpose_16x12(m, c);
+        const __m512 ax = c[0], bx = c[1], cx = c[2];
+        const __m512 ay = c[4], by = c[5], cy = c[6];
+        const __m512 az = c[8], bz = c[9], cz = c[10];
+
+        __m512 px, py, pz;
+        load_float3x16(s->in_pos + i * s->in_pos_stride, s->in_pos_stride, &px, &py, &pz);
+        const __m512 ox = _mm512_fmadd_ps(ax, px, _mm512_fmadd_ps(bx, py, _mm512_fmadd_ps(cx, pz, c[3])));
+        const __m512 oy = _mm512_fmadd_ps(ay, px, _mm512_fmadd_ps(by, py, _mm512_fmadd_ps(cy, pz, c[7])));
+        const __m512 oz = _mm512_fmadd_ps(az, px, _mm512_fmadd_ps(bz, py, _mm512_fmadd_ps(cz, pz, c[11])));
+        store_float3x16(s->out_pos + i * s->out_pos_stride, s->out_pos_stride, ox, oy, oz);
+
+        if (!s->in_nrm)
+            continue;
+        __m512 nx, ny, nz;
+        load_float3x16(s->in_nrm + i * s->in_nrm_stride, s->in_nrm_stride, &nx, &ny, &nz);
+        /* The cofactor matrix (columns b x c, c x a, a x b) times n, as
+         * c x (a ny - b nx) + (a x b) nz, and det = c . (a x b): the same
+         * quantities in 24 operations instead of 30. */
+        const __m512 dx = _mm512_fmsub_ps(ax, ny, _mm512_mul_ps(bx, nx));
+        const __m512 dy = _mm512_fmsub_ps(ay, ny, _mm512_mul_ps(by, nx));
+        const __m512 dz = _mm512_fmsub_ps(az, ny, _mm512_mul_ps(bz, nx));
+        const __m512 r2x = _mm512_fmsub_ps(ay, bz, _mm512_mul_ps(az, by));
+        const __m512 r2y = _mm512_fmsub_ps(az, bx, _mm512_mul_ps(ax, bz));
+        const __m512 r2z = _mm512_fmsub_ps(ax, by, _mm512_mul_ps(ay, bx));
+        const __m512 det = _mm512_fmadd_ps(cx, r2x, _mm512_fmadd_ps(cy, r2y, _mm512_mul_ps(cz, r2z)));
+        const __m512 vx = _mm512_fmadd_ps(r2x, nz, _mm512_fmsub_ps(cy, dz, _mm512_mul_ps(cz, dy)));
+        const __m512 vy = _mm512_fmadd_ps(r2y, nz, _mm512_fmsub_ps(cz, dx, _mm512_mul_ps(cx, dz)));
+        const __m512 vz = _mm512_fmadd_ps(r2z, nz, _mm512_fmsub_ps(cx, dy, _mm512_mul_ps(cy, dx)));
+        const __m512 len2 = _mm512_fmadd_ps(vx, vx, _mm512_fmadd_ps(vy, vy, _mm512_mul_ps(vz, vz)));
+        /* rsqrt14 (14 bits) and one Newton step (about 27 bits); zero
+         * where len2 is not > 0, and the sign of det */
+        __m512 e = _mm512_rsqrt14_ps(len2);
+        e = _mm512_maskz_mul_ps(_mm512_cmp_ps_mask(len2, zero, _CMP_GT_OQ), e,
+                                _mm512_fnmadd_ps(_mm512_mul_ps(half, len2), _mm512_mul_ps(e, e), three_halves));
+        /* e ^ (det & sign_mask) in one instruction */
+        e = _mm512_castsi512_ps(_mm512_ternarylogic_epi32(_mm512_castps_si512(e),
+                                                          _mm512_castps_si512(det), sign_mask, 0x78));
+        store_float3x16(s->out_nrm + i * s->out_nrm_stride, s->out_nrm_stride,
+                        _mm512_mul_ps(vx, e), _mm512_mul_ps(vy, e), _mm512_mul_ps(vz, e));
+    }
+}
+
+/* Packed joints and weights (the pack's own layout) get their own copy of
+ * the loop, with constant offsets instead of per-vertex address
+ * arithmetic. */
+SKR_AVX512_FN static void skin_range_avx512(const skin_streams *s, const float *palette,
+                                            size_t begin, size_t end)
+{
+    if (s->joints_stride == 8 && s->weights_stride == 16)
+        skin_range_avx512_strides(s, palette, begin, end, 8, 16);
+    else
+        skin_range_avx512_strides(s, palette, begin, end, s->joints_stride, s->weights_stride);
+}
+
+static int have_avx512(void)
+{
+    return have_avx2() && __builtin_cpu_supports("avx512f") &&
+           __builtin_cpu_supports("avx512vl");
+}
 #endif /* SKR_SKIN_AVX2 */
 
-skr_result skr_skin_job_run(const skr_skin_job *job)
+/* ---- skinning: dispatch ------------------------------------------------- */
+
+int skr_skin_impl_available(skr_skin_impl impl)
+{
+    switch (impl) {
+    case SKR_SKIN_IMPL_AUTO:
+    case SKR_SKIN_IMPL_PORTABLE:
+        return 1;
+#ifdef SKR_SKIN_AVX2
+    case SKR_SKIN_IMPL_AVX2:
+        return have_avx2();
+    case SKR_SKIN_IMPL_AVX512:
+        return have_avx512();
+#endif
+    default:
+        return 0;
+    }
+}
+
+skr_skin_impl skr_skin_impl_best(void)
+{
+    if (skr_skin_impl_available(SKR_SKIN_IMPL_AVX512))
+        return SKR_SKIN_IMPL_AVX512;
+    if (skr_skin_impl_available(SKR_SKIN_IMPL_AVX2))
+        return SKR_SKIN_IMPL_AVX2;
+    return SKR_SKIN_IMPL_PORTABLE;
+}
+
+const char *skr_skin_impl_name(skr_skin_impl impl)
+{
+    switch (impl) {
+    case SKR_SKIN_IMPL_AUTO:
+        return "auto";
+    case SKR_SKIN_IMPL_PORTABLE:
+        return "portable";
+    case SKR_SKIN_IMPL_AVX2:
+        return "avx2";
+    case SKR_SKIN_IMPL_AVX512:
+        return "avx512";
+    default:
+        return "unknown";
+    }
+}
+
+#ifdef SKR_SKIN_AVX2
+/* A misaligned palette makes every 64-byte palette load of the AVX-512 path
+ * straddle two cache lines, which costs it about 14% (malloc aligns to 16);
+ * the palette is small next to a mesh, so copy it to an aligned stack
+ * buffer when the mesh has at least four vertices per joint. Palettes above
+ * 256 joints stay where they are. */
+#define SKR_SKIN_ALIGNED_PALETTE_MAX 256
+#endif
+
+skr_result skr_skin_job_run_impl(const skr_skin_job *job, skr_skin_impl impl)
 {
     skin_streams s;
     skr_result r = skin_resolve(job, &s);
     if (r != SKR_OK)
         return r;
+    if ((unsigned)impl >= SKR_SKIN_IMPL_COUNT || !skr_skin_impl_available(impl))
+        return SKR_ERR_INVALID_ARGUMENT;
+    if (impl == SKR_SKIN_IMPL_AUTO)
+        impl = skr_skin_impl_best();
     size_t done = 0;
 #ifdef SKR_SKIN_AVX2
-    /* Whole batches of eight that leave at least one vertex after them, so
-     * the 16-byte loads and packed stores never pass the last vertex. */
-    if (s.n > 8 && have_avx2()) {
-        done = (s.n - 1) / 8 * 8;
-        skin_range_avx2(&s, 0, done);
+    /* Whole batches that leave at least one vertex after them, so the
+     * 16-byte loads and packed stores never pass the last vertex. */
+    if (impl == SKR_SKIN_IMPL_AVX512 && s.n > 16) {
+        /* Packed positions: start where the output is 64-byte aligned, so
+         * the 64-byte stores (and in the common case of equally aligned
+         * buffers, the loads) do not straddle cache lines; 4-byte aligned
+         * 12-byte strides reach every 4-byte residue within 16 vertices. */
+        if (s.out_pos_stride == 12 && s.n >= 256)
+            while (!aligned(s.out_pos + done * 12, 64))
+                ++done;
+        skin_range_c(&s, 0, done);
+        const size_t end = done + (s.n - 1 - done) / 16 * 16;
+        _Alignas(64) float local[16 * SKR_SKIN_ALIGNED_PALETTE_MAX];
+        const float *palette = s.palette;
+        if (!aligned(palette, 64) && job->palette_count <= SKR_SKIN_ALIGNED_PALETTE_MAX &&
+            end >= 4 * (size_t)job->palette_count) {
+            memcpy(local, palette, sizeof(float) * 16 * job->palette_count);
+            palette = local;
+        }
+        skin_range_avx512(&s, palette, done, end);
+        done = end;
+    }
+    if ((impl == SKR_SKIN_IMPL_AVX512 || impl == SKR_SKIN_IMPL_AVX2) && s.n - done > 8) {
+        const size_t end = done + (s.n - done - 1) / 8 * 8;
+        skin_range_avx2(&s, done, end);
+        done = end;
     }
 #endif
     skin_range_c(&s, done, s.n);
     return SKR_OK;
+}
+
+skr_result skr_skin_job_run(const skr_skin_job *job)
+{
+    return skr_skin_job_run_impl(job, SKR_SKIN_IMPL_AUTO);
 }

@@ -387,13 +387,19 @@ static void fuzz_use(const skr_pack *pack)
         const float d = clip->duration;
         /* 1 / a denormal rate is infinite; such a clip has one frame. */
         const float step = isfinite(1.0f / clip->sample_rate) ? 1.0f / clip->sample_rate : 0.0f;
-        const float times[] = {0.0f,      -1.0f,   -d - 0.25f, 0.5f * d,     d,
-                               d + 1.0f,  1e6f,    -1e6f,      0.37f * d,    step,
-                               1.5f * step, d - step, 3.0e38f, -3.0e38f,     1e-30f};
+        float times[] = {0.0f,      -1.0f,   -d - 0.25f, 0.5f * d,     d,
+                         d + 1.0f,  1e6f,    -1e6f,      0.37f * d,    step,
+                         1.5f * step, d - step, 3.0e38f, -3.0e38f,     1e-30f};
         const int time_count = (int)(sizeof times / sizeof times[0]);
         skr_sample_job job;
         int i, w;
 
+        /* Near FLT_MAX (a rate near 1e-39 has a step near 3e38) a time
+         * can overflow; those are the refusal cases tested below. */
+        for (i = 0; i < time_count; ++i) {
+            if (!isfinite(times[i]))
+                times[i] = 0.0f;
+        }
         memset(&job, 0, sizeof job);
         job.pack = pack;
         job.clip = clip;

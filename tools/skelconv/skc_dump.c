@@ -174,6 +174,12 @@ static void joint_tree_free(joint_tree *t)
 
 /* ---- text ---------------------------------------------------------------- */
 
+/* The "s" of a plural noun after count n ("1 frame", "2 frames"). */
+static const char *plural(unsigned long long n)
+{
+    return n == 1 ? "" : "s";
+}
+
 static int dump_text(const char *path, const skr_pack *p, FILE *out)
 {
     fprintf(out, "pack: %s\n", path);
@@ -191,7 +197,7 @@ static int dump_text(const char *path, const skr_pack *p, FILE *out)
                 s->known ? "" : "  (unknown, skipped)");
     }
 
-    fprintf(out, "skeleton: %u joints\n", p->joint_count);
+    fprintf(out, "skeleton: %u joint%s\n", p->joint_count, plural(p->joint_count));
     joint_tree tree;
     if (joint_tree_build(p, &tree) != 0) {
         return -1;
@@ -237,10 +243,10 @@ static int dump_text(const char *path, const skr_pack *p, FILE *out)
         const skr_mesh *m = &p->meshes[i];
         const char *mat =
             m->material < p->material_count ? p->materials[m->material].name : "(none)";
-        fprintf(out,
-                "  %s: %u vertices, %u triangles, max %u influences, "
-                "material %s%s\n",
-                m->name, m->vertex_count, m->index_count / 3, max_influences(m), mat,
+        const unsigned influences = max_influences(m);
+        fprintf(out, "  %s: %u %s, %u triangle%s, max %u influence%s, material %s%s\n", m->name,
+                m->vertex_count, m->vertex_count == 1 ? "vertex" : "vertices", m->index_count / 3,
+                plural(m->index_count / 3), influences, plural(influences), mat,
                 (m->flags & SKP_MESH_HAS_UVS) ? "" : ", no uvs");
     }
 
@@ -255,8 +261,8 @@ static int dump_text(const char *path, const skr_pack *p, FILE *out)
     fprintf(out, "textures: %u\n", p->texture_count);
     for (uint32_t i = 0; i < p->texture_count; ++i) {
         const skr_texture *t = &p->textures[i];
-        fprintf(out, "  %s: %s, %u bytes, %ux%ux%u\n", t->name, image_format_name(t->format),
-                t->size, t->width, t->height, t->channels);
+        fprintf(out, "  %s: %s, %u byte%s, %ux%ux%u\n", t->name, image_format_name(t->format),
+                t->size, plural(t->size), t->width, t->height, t->channels);
     }
 
     fprintf(out, "clips: %u\n", p->clip_count);
@@ -264,11 +270,14 @@ static int dump_text(const char *path, const skr_pack *p, FILE *out)
         const skr_clip *c = &p->clips[i];
         clip_stats s = clip_stats_of(c);
         const char *root = joint_name(p, c->root_joint);
+        /* "2 animated, 1 constant track": the noun agrees with the count
+         * next to it. */
         fprintf(out,
-                "  %s: %g s, %g Hz, %u frames, %u animated, %u constant "
-                "tracks, %llu bytes of track data, root joint %s%s\n",
-                c->name, c->duration, c->sample_rate, c->frame_count, s.uniform, s.constant,
-                (unsigned long long)s.bytes, root ? root : "(none)",
+                "  %s: %g s, %g Hz, %u frame%s, %u animated, %u constant "
+                "track%s, %llu byte%s of track data, root joint %s%s\n",
+                c->name, c->duration, c->sample_rate, c->frame_count, plural(c->frame_count),
+                s.uniform, s.constant, plural(s.constant), (unsigned long long)s.bytes,
+                plural(s.bytes), root ? root : "(none)",
                 (c->flags & SKP_CLIP_LOOP) ? ", loops" : "");
     }
 

@@ -939,7 +939,7 @@ static void mesh_to_model(imp_ctx *c, const struct aiMesh *am, const imp_node *n
     memcpy(out, first, sizeof(first));
     float identity[16];
     skr_mat4_identity(identity);
-    skc_log(c->log, SKC_LEVEL_INFO, SKC_MSG_NONE, c->path,
+    skc_log(c->log, SKC_LEVEL_INFO, SKC_MSG_MESH_PLACED_BY_BONES, c->path,
             "mesh '%s': its bones' offset matrices place it %s, not under node '%s'; "
             "the bones' placement is used",
             mesh_name, mat_close(first, identity, 1e-5f) ? "in model space" : "elsewhere",
@@ -1375,7 +1375,7 @@ static int convert_anim(imp_ctx *c, unsigned index)
             dup |= a->channels[k].joint == joint;
         }
         if (dup) {
-            skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_DUPLICATE_NODE, c->path,
+            skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_DUPLICATE_CHANNEL, c->path,
                     "animation '%s': node '%s' is animated by more than one channel; "
                     "channel %u ignored",
                     a->name, na->mNodeName.data, ci);
@@ -1495,7 +1495,7 @@ static int import_scene(imp_ctx *c)
         const struct aiMesh *m = s->mMeshes[i];
         if (is_skeleton_mesh(s, i)) {
             c->skip_mesh[i] = 1;
-            skc_log(c->log, SKC_LEVEL_INFO, SKC_MSG_NONE, c->path,
+            skc_log(c->log, SKC_LEVEL_INFO, SKC_MSG_SKELETON_MESH_DROPPED, c->path,
                     "the file has a skeleton but no mesh; assimp's stand-in stick figure "
                     "is left out");
         } else if (mesh_triangle_count(m) == 0) {

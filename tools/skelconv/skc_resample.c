@@ -342,7 +342,7 @@ static int resample_anim(const skc_model *model, const skc_anim *a, double wante
             return -1;
         }
         if (oi > 0 && a->channels[order[oi - 1]].joint == ch->joint) {
-            skc_log(log, SKC_LEVEL_WARNING, SKC_MSG_DUPLICATE_NODE, file,
+            skc_log(log, SKC_LEVEL_WARNING, SKC_MSG_DUPLICATE_CHANNEL, file,
                     "animation '%s': joint '%s' has more than one channel; the first is used",
                     a->name, model->joints[ch->joint].name);
             continue;

@@ -1407,7 +1407,7 @@ static int retarget_auto_speed(skc_model *target, const skc_map *map, const skc_
         return -1;
     }
     info->root_joint = (uint32_t)root;
-    skc_log(log, SKC_LEVEL_INFO, SKC_MSG_NONE, map->path,
+    skc_log(log, SKC_LEVEL_INFO, SKC_MSG_MAP_SPEED_MEASURED, map->path,
             "clip \"%s\": speed %.4g units/s towards %.3f %.3f %.3f, measured from %zu "
             "samples with a foot on the floor", clip->name, (double)info->speed,
             (double)info->direction[0], (double)info->direction[1],
@@ -1572,7 +1572,7 @@ int skc_retarget_own(skc_model *model, const skc_map *map, const char *file,
             }
             auto_speed(c, vel, map->up, &infos[i]);
             infos[i].root_joint = (uint32_t)root;
-            skc_log(log, SKC_LEVEL_INFO, SKC_MSG_NONE, where,
+            skc_log(log, SKC_LEVEL_INFO, SKC_MSG_MAP_SPEED_MEASURED, where,
                     "clip \"%s\": speed %.4g units/s towards %.3f %.3f %.3f, measured from "
                     "%zu samples with a foot on the floor", c->name, (double)infos[i].speed,
                     (double)infos[i].direction[0], (double)infos[i].direction[1],

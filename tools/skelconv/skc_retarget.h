@@ -104,7 +104,10 @@ int skc_retarget_by_name(skc_model *target, const skc_model *source,
  * receives one entry per map clip (loop, and the root joint for clips with
  * speed) for skc_retarget_apply. file names the model in messages about the
  * map's use. Returns 0 or -1 (SKC_MSG_MAP_BAD_VALUE for a direction along
- * up, SKC_MSG_OUT_OF_MEMORY). */
+ * up, SKC_MSG_OUT_OF_MEMORY). The measured "auto" speeds are notes
+ * (SKC_MSG_MAP_SPEED_MEASURED). skc_verify calls it too, on its own import
+ * of the model, to learn each clip's travel (result's speed, direction and
+ * root joint) and add it to the source it compares against. */
 int skc_retarget_own(skc_model *model, const skc_map *map, const char *file,
                      skc_retarget_result *result, skc_logger *log);
 

@@ -22,6 +22,7 @@
 
 #include "skc_map.h"
 #include "skc_model.h"
+#include "skc_retarget.h"
 #include "skelpack.h"
 #include "skr_math.h"
 #include "skr_pose.h"
@@ -453,7 +454,7 @@ static skc_verify_clip *add_clip(vctx *v, const skr_clip *clip, skc_verify_kind 
 
 static void finish_clip(vctx *v, skc_verify_clip *c)
 {
-    c->pass = 1;
+    c->within_tolerance = 1;
     for (int b = 0; b < 2; ++b) {
         const skc_verify_limits *lim = b ? &v->rep->between : &v->rep->keys;
         for (int m = 0; m < SKC_VERIFY_METRIC_COUNT; ++m) {
@@ -463,13 +464,139 @@ static void finish_clip(vctx *v, skc_verify_clip *c)
             double limit =
                 m == SKC_VERIFY_ROTATION ? lim->value[m] : lim->value[m] * v->rep->height / 100.0;
             if (s.count && !(s.max <= limit)) {
-                c->pass = 0;
+                c->within_tolerance = 0;
             }
         }
     }
+    c->pass = c->within_tolerance;
 }
 
 /* ---- own and by-name clips --------------------------------------------------- */
+
+/* The travel a map for the model's own clips adds to one of them
+ * (skc_retarget_own): speed * t * direction in model space, on the
+ * translation of the root joint, so on everything below it too. */
+typedef struct vtravel {
+    int has;
+    double speed;
+    float direction[3];
+    char *joint; /* the root joint's name */
+} vtravel;
+
+/* One clip of the model as its own map leaves it. */
+typedef struct vown {
+    char *anim; /* the model's animation, as imported */
+    char *clip; /* the pack clip: anim, or the map's rename */
+    vtravel travel;
+} vown;
+
+static const vown *find_own(const vown *owns, size_t count, const char *anim)
+{
+    for (size_t i = 0; i < count; ++i) {
+        if (strcmp(owns[i].anim, anim) == 0) {
+            return &owns[i];
+        }
+    }
+    return NULL;
+}
+
+static const char *meta_value(const skr_pack *p, const char *key)
+{
+    for (uint32_t i = 0; i < p->meta_count; ++i) {
+        if (strcmp(p->meta[i].key, key) == 0) {
+            return p->meta[i].value;
+        }
+    }
+    return NULL;
+}
+
+/* Does the pack's META (clip.NAME.speed, clip.NAME.direction, written with
+ * %.9g, so a float reads back exactly) record travel (may be NULL)? Both
+ * or neither must be there; a small slack absorbs a reader's rounding. */
+static int meta_travel_agrees(const skr_pack *p, const char *clip, const vtravel *travel,
+                              const char **speed_text, const char **direction_text)
+{
+    char key[320];
+    snprintf(key, sizeof(key), "clip.%s.speed", clip);
+    *speed_text = meta_value(p, key);
+    snprintf(key, sizeof(key), "clip.%s.direction", clip);
+    *direction_text = meta_value(p, key);
+    if (!travel || !travel->has) {
+        return !*speed_text && !*direction_text;
+    }
+    if (!*speed_text || !*direction_text) {
+        return 0;
+    }
+    char *end = NULL;
+    double speed = strtod(*speed_text, &end);
+    if (end == *speed_text || *end != '\0' || !isfinite(speed) ||
+        fabs(speed - travel->speed) > 1e-6 * fmax(1.0, fabs(travel->speed))) {
+        return 0;
+    }
+    const char *q = *direction_text;
+    for (int a = 0; a < 3; ++a) {
+        double d = strtod(q, &end);
+        if (end == q || !isfinite(d) || fabs(d - (double)travel->direction[a]) > 1e-6) {
+            return 0;
+        }
+        q = end;
+    }
+    while (*q == ' ') {
+        ++q;
+    }
+    return *q == '\0';
+}
+
+/* Record travel on the report's clip and check the META against it.
+ * Returns 0, or -1 out of memory. */
+static int note_travel(vctx *v, skc_verify_clip *c, const skr_clip *clip, const vtravel *travel,
+                       const char *file)
+{
+    if (travel && travel->has) {
+        c->has_travel = 1;
+        c->speed = travel->speed;
+        memcpy(c->direction, travel->direction, sizeof(c->direction));
+        c->travel_joint = skc_strdup(travel->joint);
+        if (!c->travel_joint) {
+            return -1;
+        }
+    }
+    const char *speed = NULL, *direction = NULL;
+    if (meta_travel_agrees(v->pack, clip->name, travel, &speed, &direction)) {
+        return 0;
+    }
+    c->travel_meta_mismatch = 1;
+    if (travel && travel->has) {
+        skc_log(v->log, SKC_LEVEL_WARNING, SKC_MSG_VERIFY_TRAVEL_MISMATCH, v->desc->pack,
+                "clip '%s': the pack's META says speed %s, direction %s, but the --map for "
+                "the model's own clips (%s) gives %.9g towards %.9g %.9g %.9g for '%s'; the clip "
+                "fails (was the pack baked with another map?)",
+                clip->name, speed ? speed : "(none)", direction ? direction : "(none)",
+                v->desc->own_map, travel->speed, (double)travel->direction[0],
+                (double)travel->direction[1], (double)travel->direction[2], file);
+    } else {
+        skc_log(v->log, SKC_LEVEL_WARNING, SKC_MSG_VERIFY_TRAVEL_MISMATCH, v->desc->pack,
+                "clip '%s': the pack's META gives it travel (speed %s, direction %s) that %s; "
+                "the clip fails (give the --map the bake had before any --anim)",
+                clip->name, speed ? speed : "(none)", direction ? direction : "(none)",
+                v->desc->own_map ? "the --map for the model's own clips does not add"
+                                 : "no --map for the model's own clips was given to add");
+    }
+    return 0;
+}
+
+/* moved[n] = 1 for node root and every node below it. */
+static void mark_subtree(const skc_source *src, int32_t root, uint8_t *moved)
+{
+    const size_t nn = skc_source_node_count(src);
+    for (size_t n = 0; n < nn; ++n) {
+        int32_t k = (int32_t)n;
+        while (k >= 0 && k != root) {
+            k = skc_source_node_parent(src, (size_t)k);
+        }
+        moved[n] = k == root;
+    }
+}
 
 /* Map pack joints to source nodes by name. Returns the number found. */
 static size_t map_joints(const vctx *v, const skc_source *src, int32_t *node_of)
@@ -482,28 +609,46 @@ static size_t map_joints(const vctx *v, const skc_source *src, int32_t *node_of)
     return found;
 }
 
+/* travel (own clips; may be NULL) is added to the source side. */
 static int verify_full(vctx *v, const skc_source *src, size_t anim, const skr_clip *clip,
-                       skc_verify_kind kind, const char *file)
+                       skc_verify_kind kind, const char *file, const vtravel *travel)
 {
     skc_verify_clip *c = add_clip(v, clip, kind, file, skc_source_anim_name(src, anim));
     size_t nn = skc_source_node_count(src);
+    const double duration = skc_source_anim_duration(src, anim);
     int32_t *node_of = malloc((v->nj ? v->nj : 1) * sizeof(int32_t));
     uint8_t *use = calloc(v->nj ? v->nj : 1, 1);
+    uint8_t *moved = calloc(nn ? nn : 1, 1);
     skr_transform *src_local = malloc((nn ? nn : 1) * sizeof(skr_transform));
     float *src_global = malloc((nn ? nn : 1) * 16 * sizeof(float));
     size_t time_count = 0;
-    vtime *times = make_times(src, anim, 0.0, skc_source_anim_duration(src, anim), clip->duration,
-                              &time_count);
+    vtime *times = make_times(src, anim, 0.0, duration, clip->duration, &time_count);
     int rc = -1;
-    if (!c || !node_of || !use || !src_local || !src_global || !times) {
+    if (!c || !node_of || !use || !moved || !src_local || !src_global || !times) {
         vctx_oom(v, file);
         goto done;
+    }
+    if (kind == SKC_VERIFY_KIND_OWN && note_travel(v, c, clip, travel, file) != 0) {
+        vctx_oom(v, file);
+        goto done;
+    }
+    const int travels = kind == SKC_VERIFY_KIND_OWN && travel && travel->has;
+    if (travels) {
+        const int32_t root = skc_source_find_node(src, travel->joint);
+        if (root < 0) {
+            skc_log(v->log, SKC_LEVEL_ERROR, SKC_MSG_VERIFY_JOINT_MISSING, file,
+                    "clip '%s': the joint '%s' that the --map's travel is on is not a node "
+                    "of the file",
+                    clip->name, travel->joint);
+            goto done;
+        }
+        mark_subtree(src, root, moved);
     }
     size_t found = map_joints(v, src, node_of);
     if (kind == SKC_VERIFY_KIND_OWN && found < v->nj) {
         for (uint32_t j = 0; j < v->nj; ++j) {
             if (node_of[j] < 0) {
-                skc_log(v->log, SKC_LEVEL_WARNING, SKC_MSG_CLIP_NOT_FOUND, file,
+                skc_log(v->log, SKC_LEVEL_WARNING, SKC_MSG_VERIFY_JOINT_MISSING, file,
                         "pack joint '%s' is not a node of the source; it is left out of the "
                         "comparison (is this the file the pack was baked from?)",
                         v->pack->joints[j].name);
@@ -519,6 +664,19 @@ static int verify_full(vctx *v, const skc_source *src, size_t anim, const skr_cl
             skc_source_eval(src, (int)anim, times[i].src, src_local, src_global) != 0) {
             vctx_oom(v, file);
             goto done;
+        }
+        if (travels) {
+            /* As skc_retarget_own: the travel at the clip's time, in model
+             * space, moves the root joint and everything below it. */
+            const double t = times[i].src < 0.0        ? 0.0
+                             : times[i].src > duration ? duration
+                                                       : times[i].src;
+            for (size_t n = 0; n < nn; ++n) {
+                for (int a = 0; moved[n] && a < 3; ++a) {
+                    src_global[n * 16 + 12 + a] +=
+                        (float)(travel->speed * t * (double)travel->direction[a]);
+                }
+            }
         }
         if (kind == SKC_VERIFY_KIND_OWN) {
             for (uint32_t j = 0; j < v->nj; ++j) {
@@ -563,11 +721,13 @@ static int verify_full(vctx *v, const skc_source *src, size_t anim, const skr_cl
         goto done;
     }
     finish_clip(v, c);
+    c->pass = c->within_tolerance && !c->travel_meta_mismatch;
     rc = 0;
 
 done:
     free(node_of);
     free(use);
+    free(moved);
     free(src_local);
     free(src_global);
     free(times);
@@ -771,13 +931,13 @@ static int verify_anim_file(vctx *v, const skc_verify_anim *va, const skc_model 
             const char *name = skc_source_anim_name(src, a);
             int32_t ci = by_name_clip(v, name, path, index);
             if (ci < 0 || v->claimed[ci]) {
-                skc_log(v->log, SKC_LEVEL_ERROR, SKC_MSG_CLIP_NOT_FOUND, d->pack,
+                skc_log(v->log, SKC_LEVEL_ERROR, SKC_MSG_VERIFY_CLIP_MISSING, d->pack,
                         "no clip for animation '%s' of '%s' (applied by name)", name, path);
                 rc = -1;
                 break;
             }
             v->claimed[ci] = 1;
-            rc = verify_full(v, src, a, &v->pack->clips[ci], SKC_VERIFY_KIND_BY_NAME, path);
+            rc = verify_full(v, src, a, &v->pack->clips[ci], SKC_VERIFY_KIND_BY_NAME, path, NULL);
         }
         skc_source_free(src);
         return rc;
@@ -800,7 +960,7 @@ static int verify_anim_file(vctx *v, const skc_verify_anim *va, const skc_model 
         int32_t ci = mc->name ? skr_pack_find_clip(v->pack, mc->name) : -1;
         if (ci < 0 || v->claimed[ci] || mc->source_anim < 0 ||
             (size_t)mc->source_anim >= skc_source_anim_count(src)) {
-            skc_log(v->log, SKC_LEVEL_ERROR, SKC_MSG_CLIP_NOT_FOUND, d->pack,
+            skc_log(v->log, SKC_LEVEL_ERROR, SKC_MSG_VERIFY_CLIP_MISSING, d->pack,
                     "no clip '%s' for map '%s' with '%s'", mc->name ? mc->name : "?", va->map,
                     path);
             rc = -1;
@@ -834,6 +994,83 @@ static int check_limits(const skc_verify_limits *given, skc_verify_limits *out, 
     return 0;
 }
 
+static void owns_free(vown *owns, size_t count)
+{
+    for (size_t i = 0; owns && i < count; ++i) {
+        free(owns[i].anim);
+        free(owns[i].clip);
+        free(owns[i].travel.joint);
+    }
+    free(owns);
+}
+
+/* Apply the map for the model's own clips to target (the importer's model
+ * of it) as the bake does, and collect per map clip the original animation
+ * name, the clip's name and the travel added. target is changed as in the
+ * bake (renames, travel keys), so --anim maps see the same model. Returns
+ * 0, or -1 after an error was reported. */
+static int apply_own_map(vctx *v, skc_model *target, skc_logger *quiet, vown **out, size_t *count)
+{
+    const skc_verify_desc *d = v->desc;
+    skc_retarget_result result;
+    memset(&result, 0, sizeof(result));
+    vown *owns = NULL;
+    size_t n = 0;
+    int rc = -1;
+    skc_map *map = skc_map_load(d->own_map, quiet);
+    if (!map || skc_map_validate_own(map, target, quiet) != 0 || quiet->error_count) {
+        goto done;
+    }
+    n = map->clip_count;
+    owns = calloc(n ? n : 1, sizeof(*owns));
+    if (!owns) {
+        vctx_oom(v, d->own_map);
+        goto done;
+    }
+    for (size_t i = 0; i < n; ++i) {
+        owns[i].anim = skc_strdup(target->anims[map->clips[i].source_anim].name);
+        owns[i].clip = skc_strdup(map->clips[i].name);
+        if (!owns[i].anim || !owns[i].clip) {
+            vctx_oom(v, d->own_map);
+            goto done;
+        }
+    }
+    if (skc_retarget_own(target, map, d->model, &result, quiet) != 0 || quiet->error_count) {
+        goto done;
+    }
+    for (size_t r = 0; r < result.clip_count; ++r) {
+        const skc_retarget_clip *rc_clip = &result.clips[r];
+        for (size_t i = 0; i < n; ++i) {
+            if (!rc_clip->has_speed || rc_clip->root_joint >= target->joint_count ||
+                strcmp(owns[i].clip, rc_clip->name) != 0) {
+                continue;
+            }
+            vtravel *t = &owns[i].travel;
+            t->has = 1;
+            t->speed = rc_clip->speed;
+            memcpy(t->direction, rc_clip->direction, sizeof(t->direction));
+            t->joint = skc_strdup(target->joints[rc_clip->root_joint].name);
+            if (!t->joint) {
+                vctx_oom(v, d->own_map);
+                goto done;
+            }
+        }
+    }
+    rc = 0;
+
+done:
+    skc_retarget_result_free(&result);
+    skc_map_free(map);
+    if (rc != 0) {
+        owns_free(owns, n);
+        owns = NULL;
+        n = 0;
+    }
+    *out = owns;
+    *count = n;
+    return rc;
+}
+
 int skc_verify(const skc_verify_desc *desc, skc_verify_report *report, skc_logger *log)
 {
     if (!report) {
@@ -862,6 +1099,9 @@ int skc_verify(const skc_verify_desc *desc, skc_verify_report *report, skc_logge
     skc_model target;
     memset(&target, 0, sizeof(target));
     skc_source *own = NULL;
+    vown *owns = NULL;
+    size_t own_count = 0;
+    skc_logger quiet = {errors_only, log, 0, 0, 0};
     int rc = -1;
 
     skr_result lr = skr_pack_load_file(desc->pack, NULL, &v.pack);
@@ -916,7 +1156,7 @@ int skc_verify(const skc_verify_desc *desc, skc_verify_report *report, skc_logge
                 id.ticks_per_second = tps;
             }
         } else if (strcmp(m->key, "source") == 0 && strcmp(m->value, model_base) != 0) {
-            skc_log(log, SKC_LEVEL_WARNING, SKC_MSG_NONE, desc->pack,
+            skc_log(log, SKC_LEVEL_WARNING, SKC_MSG_VERIFY_OTHER_SOURCE, desc->pack,
                     "was baked from '%s', not '%s'", m->value, model_base);
         }
     }
@@ -925,36 +1165,48 @@ int skc_verify(const skc_verify_desc *desc, skc_verify_report *report, skc_logge
     if (!own) {
         goto done;
     }
+    int any_map = desc->own_map != NULL;
+    for (size_t i = 0; i < desc->anim_count; ++i) {
+        any_map |= desc->anims[i].map != NULL;
+        if (!desc->anims[i].path) {
+            skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_USAGE, "", "skc_verify: anim %zu has no path", i);
+            goto done;
+        }
+    }
+    /* Maps name the model's joints and clips; they are resolved against
+     * the importer's model of it, as in the bake, the own map first. */
+    if (any_map && (skc_import_file(desc->model, &id, &target, &quiet) != 0 || quiet.error_count)) {
+        goto done;
+    }
+    if (desc->own_map && apply_own_map(&v, &target, &quiet, &owns, &own_count) != 0) {
+        goto done;
+    }
     for (size_t a = 0; a < skc_source_anim_count(own); ++a) {
         const char *name = skc_source_anim_name(own, a);
-        int32_t ci = skr_pack_find_clip(v.pack, name);
-        if (ci < 0) {
-            skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_CLIP_NOT_FOUND, desc->pack,
-                    "has no clip '%s', an animation of '%s'", name, desc->model);
+        const vown *o = find_own(owns, own_count, name);
+        const char *clip_name = o ? o->clip : name;
+        int32_t ci = skr_pack_find_clip(v.pack, clip_name);
+        if (ci < 0 || v.claimed[ci]) {
+            if (o && strcmp(o->clip, name) != 0) {
+                skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_VERIFY_CLIP_MISSING, desc->pack,
+                        "has no clip '%s', the animation '%s' of '%s' as '%s' renames it",
+                        clip_name, name, desc->model, desc->own_map);
+            } else {
+                skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_VERIFY_CLIP_MISSING, desc->pack,
+                        "has no clip '%s', an animation of '%s'%s", name, desc->model,
+                        desc->own_map ? ""
+                                      : " (if a --map renamed it, give that --map before any "
+                                        "--anim)");
+            }
             goto done;
         }
         v.claimed[ci] = 1;
-        if (verify_full(&v, own, a, &v.pack->clips[ci], SKC_VERIFY_KIND_OWN, desc->model) != 0) {
+        if (verify_full(&v, own, a, &v.pack->clips[ci], SKC_VERIFY_KIND_OWN, desc->model,
+                        o ? &o->travel : NULL) != 0) {
             goto done;
         }
     }
     if (desc->anim_count > 0) {
-        skc_logger quiet = {errors_only, log, 0, 0, 0};
-        int any_map = 0;
-        for (size_t i = 0; i < desc->anim_count; ++i) {
-            any_map |= desc->anims[i].map != NULL;
-            if (!desc->anims[i].path) {
-                skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_USAGE, "", "skc_verify: anim %zu has no path",
-                        i);
-                goto done;
-            }
-        }
-        /* Maps name the model's joints; they are resolved against the
-         * importer's model of it, as in the bake. */
-        if (any_map &&
-            (skc_import_file(desc->model, &id, &target, &quiet) != 0 || quiet.error_count)) {
-            goto done;
-        }
         for (size_t i = 0; i < desc->anim_count; ++i) {
             if (verify_anim_file(&v, &desc->anims[i], &target, i) != 0) {
                 goto done;
@@ -977,7 +1229,7 @@ int skc_verify(const skc_verify_desc *desc, skc_verify_report *report, skc_logge
             goto done;
         }
         report->unverified_count++;
-        skc_log(log, SKC_LEVEL_WARNING, SKC_MSG_CLIP_NOT_FOUND, desc->pack,
+        skc_log(log, SKC_LEVEL_WARNING, SKC_MSG_VERIFY_NO_SOURCE, desc->pack,
                 "clip '%s' comes from none of the sources given; not verified (give the "
                 "--anim and --map the bake had)",
                 v.pack->clips[c].name);
@@ -1005,6 +1257,7 @@ done:
     free(v.skin_s);
     free(v.claimed);
     skc_source_free(own);
+    owns_free(owns, own_count);
     skc_model_free(&target);
     skr_pack_free(v.pack);
     if (rc != 0) {
@@ -1022,6 +1275,7 @@ void skc_verify_report_free(skc_verify_report *report)
         free(report->clips[i].name);
         free(report->clips[i].source);
         free(report->clips[i].anim);
+        free(report->clips[i].travel_joint);
     }
     for (size_t i = 0; i < report->unverified_count; ++i) {
         free(report->unverified[i]);
@@ -1107,6 +1361,18 @@ static void print_json(const skc_verify_report *r, FILE *out)
                 "\"between_times\": %zu, \"joints\": %zu, \"pass\": %s",
                 c->duration, c->sample_rate, c->key_times, c->between_times, c->joint_count,
                 c->pass ? "true" : "false");
+        if (c->has_travel) {
+            fprintf(out,
+                    ", \"travel\": {\"speed\": %.9g, \"direction\": [%.9g, %.9g, %.9g], "
+                    "\"joint\": ",
+                    c->speed, (double)c->direction[0], (double)c->direction[1],
+                    (double)c->direction[2]);
+            json_string(out, c->travel_joint);
+            fprintf(out, "}");
+        } else {
+            fprintf(out, ", \"travel\": null");
+        }
+        fprintf(out, ", \"travel_meta_agrees\": %s", c->travel_meta_mismatch ? "false" : "true");
         for (int b = 0; b < 2; ++b) {
             const skc_verify_stat *s = b ? c->between : c->keys;
             const skc_verify_limits *l = b ? &r->between : &r->keys;
@@ -1184,10 +1450,22 @@ void skc_verify_print(const skc_verify_report *r, FILE *out, int json)
     for (size_t i = 0; i < r->clip_count; ++i) {
         const skc_verify_clip *c = &r->clips[i];
         fprintf(out,
-                "\nclip '%s' (%s, from '%s' of %s): %.4g s at %.6g Hz, %zu key times + %zu "
-                "midpoints, %zu joints: %s\n",
+                "\nclip '%s' (%s, from '%s' of %s): %.4g s at %.6g Hz, %zu key time%s + %zu "
+                "midpoint%s, %zu joint%s: %s\n",
                 c->name, kind_name(c->kind), c->anim, c->source, c->duration, c->sample_rate,
-                c->key_times, c->between_times, c->joint_count, c->pass ? "PASS" : "FAIL");
+                c->key_times, c->key_times == 1 ? "" : "s", c->between_times,
+                c->between_times == 1 ? "" : "s", c->joint_count, c->joint_count == 1 ? "" : "s",
+                c->pass ? "PASS" : "FAIL");
+        if (c->has_travel) {
+            fprintf(out,
+                    "  travel %.6g units/s towards %.4f %.4f %.4f on joint '%s' (--map), "
+                    "added to the source%s\n",
+                    c->speed, (double)c->direction[0], (double)c->direction[1],
+                    (double)c->direction[2], c->travel_joint,
+                    c->travel_meta_mismatch ? "; the pack's META disagrees !" : "");
+        } else if (c->travel_meta_mismatch) {
+            fprintf(out, "  travel: the pack's META gives some, the sources none !\n");
+        }
         fprintf(out, "  %-10s  %-36s  %-36s\n", "max / p99", "at keys", "between keys");
         for (int m = 0; m < SKC_VERIFY_METRIC_COUNT; ++m) {
             if (!c->keys[m].count && !c->between[m].count) {

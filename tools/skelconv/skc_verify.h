@@ -128,6 +128,7 @@ typedef struct skc_verify_anim {
 } skc_verify_anim;
 
 /* Zero is default:
+ *   own_map NULL              -> the model's own clips as the file has them
  *   anims NULL / anim_count 0 -> only the model's own animations
  *   ticks_per_second 0        -> the pack's META "option" ticks-per-second=N
  *                                when the bake recorded one, else as the
@@ -136,8 +137,18 @@ typedef struct skc_verify_anim {
  *   units_per_metre 0         -> guessed from the model's height
  *   keys, between             -> each 0 value: the default tolerance */
 typedef struct skc_verify_desc {
-    const char *pack;             /* the pack to check (required) */
-    const char *model;            /* the source model it was baked from (required) */
+    const char *pack;  /* the pack to check (required) */
+    const char *model; /* the source model it was baked from (required) */
+    /* The --map given before any --anim (docs/retarget-maps.md, "Maps for
+     * the model's own clips"). It is applied to the importer's model of
+     * desc->model as in the bake (skc_map_validate_own, skc_retarget_own):
+     * its renames name the pack clips, and the travel it adds to a clip
+     * (speed * t * direction on the root joint) is added to the source's
+     * model-space positions of that joint and every node below it before
+     * they are compared, so everything else is compared as strictly as a
+     * clip without travel. The pack META clip.NAME.speed and
+     * clip.NAME.direction must agree with that travel. */
+    const char *own_map;
     const skc_verify_anim *anims; /* --anim motion files, in bake order */
     size_t anim_count;
     double ticks_per_second;
@@ -170,9 +181,19 @@ typedef struct skc_verify_clip {
     size_t key_times;     /* times evaluated at source keys */
     size_t between_times; /* midpoints evaluated */
     size_t joint_count;   /* joints compared */
+    /* Own clips only: the travel desc->own_map adds (has_travel), and
+     * whether the pack's META agrees with it (travel_meta_mismatch: META
+     * clip.NAME.speed / direction missing, different, or present for a clip
+     * the map gives no travel; it fails the clip, SKC_MSG_VERIFY_TRAVEL_MISMATCH). */
+    int has_travel;
+    double speed;       /* model units per second */
+    float direction[3]; /* unit, model space */
+    char *travel_joint; /* the joint carrying it (NULL without travel) */
+    int travel_meta_mismatch;
     skc_verify_stat keys[SKC_VERIFY_METRIC_COUNT];
     skc_verify_stat between[SKC_VERIFY_METRIC_COUNT];
-    int pass; /* every measured max within its tolerance */
+    int within_tolerance; /* every measured max within its tolerance */
+    int pass;             /* within_tolerance and no travel_meta_mismatch */
 } skc_verify_clip;
 
 typedef struct skc_verify_report {
@@ -199,8 +220,11 @@ typedef struct skc_verify_report {
  * see report->pass; the report is filled and must be freed), -1 after an
  * error was reported (unreadable pack or source, bad map, a bad desc
  * value; then report is zeroed). A pack clip without a source is listed in
- * unverified with a warning (SKC_MSG_CLIP_NOT_FOUND) and fails the check;
- * a source animation the pack lacks is an error (SKC_MSG_CLIP_NOT_FOUND). */
+ * unverified with a warning (SKC_MSG_VERIFY_NO_SOURCE) and fails the check;
+ * a source animation the pack lacks is an error
+ * (SKC_MSG_VERIFY_CLIP_MISSING). Pack joints that are not nodes of the
+ * model are warnings (SKC_MSG_VERIFY_JOINT_MISSING), a META source naming
+ * another file too (SKC_MSG_VERIFY_OTHER_SOURCE). */
 int skc_verify(const skc_verify_desc *desc, skc_verify_report *report, skc_logger *log);
 
 /* A readable table per clip, or (json) one JSON document. */

@@ -12,8 +12,10 @@
  *   5. load the result with the runtime as a self-check.
  *
  * The output depends only on the model: no clocks, no pointers, every pad
- * and reserved byte zero, one zstd level. Every refusal in step 1 is
- * reported as SKC_MSG_LIMIT_EXCEEDED.
+ * and reserved byte zero, one zstd level. A refusal in step 1 is reported
+ * as SKC_MSG_LIMIT_EXCEEDED when a count or size is above an SKP_MAX_*
+ * limit, and as SKC_MSG_INVALID_MODEL for every other rule (names, order,
+ * ranges, numbers).
  */
 #define _POSIX_C_SOURCE 200809L
 
@@ -206,19 +208,40 @@ typedef struct skc_check {
     int ok;
 } skc_check;
 
+static void refuse_va(skc_check *c, skc_msg id, const char *fmt, va_list args)
+{
+    char message[768];
+    vsnprintf(message, sizeof(message), fmt, args);
+    skc_log(c->log, SKC_LEVEL_ERROR, id, c->file, "%s", message);
+    c->ok = 0;
+}
+
+/* A rule the reader enforces is broken (SKC_MSG_INVALID_MODEL). */
 #if defined(__GNUC__)
 __attribute__((format(printf, 2, 3)))
 #endif
 static void
 refuse(skc_check *c, const char *fmt, ...)
 {
-    char message[768];
     va_list args;
     va_start(args, fmt);
-    vsnprintf(message, sizeof(message), fmt, args);
+    refuse_va(c, SKC_MSG_INVALID_MODEL, fmt, args);
     va_end(args);
-    skc_log(c->log, SKC_LEVEL_ERROR, SKC_MSG_LIMIT_EXCEEDED, c->file, "%s", message);
-    c->ok = 0;
+}
+
+/* over_limit: a count or size is above its SKP_MAX_* limit
+ * (SKC_MSG_LIMIT_EXCEEDED); else as refuse, for a value below the range
+ * the same message gives. */
+#if defined(__GNUC__)
+__attribute__((format(printf, 3, 4)))
+#endif
+static void
+refuse_limit(skc_check *c, int over_limit, const char *fmt, ...)
+{
+    va_list args;
+    va_start(args, fmt);
+    refuse_va(c, over_limit ? SKC_MSG_LIMIT_EXCEEDED : SKC_MSG_INVALID_MODEL, fmt, args);
+    va_end(args);
 }
 
 static const char *nm(const char *s)
@@ -309,7 +332,8 @@ static void check_joints(skc_check *c, const skc_model *m)
         return;
     }
     if (m->joint_count > SKP_MAX_JOINTS) {
-        refuse(c, "%zu joints, more than the pack limit of %u", m->joint_count, SKP_MAX_JOINTS);
+        refuse_limit(c, 1, "%zu joints, more than the pack limit of %u", m->joint_count,
+                     SKP_MAX_JOINTS);
         return;
     }
     for (size_t i = 0; i < m->joint_count; ++i) {
@@ -352,7 +376,8 @@ static void check_joints(skc_check *c, const skc_model *m)
 static void check_meshes(skc_check *c, const skc_model *m)
 {
     if (m->mesh_count > SKP_MAX_MESHES) {
-        refuse(c, "%zu meshes, more than the pack limit of %u", m->mesh_count, SKP_MAX_MESHES);
+        refuse_limit(c, 1, "%zu meshes, more than the pack limit of %u", m->mesh_count,
+                     SKP_MAX_MESHES);
         return;
     }
     for (size_t i = 0; i < m->mesh_count; ++i) {
@@ -361,12 +386,14 @@ static void check_meshes(skc_check *c, const skc_model *m)
         snprintf(what, sizeof(what), "mesh %zu '%s'", i, nm(me->name));
         check_string(c, what, me->name);
         if (me->vertex_count == 0 || me->vertex_count > SKP_MAX_VERTICES) {
-            refuse(c, "%s: %u vertices, must be 1 .. %u", what, me->vertex_count, SKP_MAX_VERTICES);
+            refuse_limit(c, me->vertex_count > SKP_MAX_VERTICES, "%s: %u vertices, must be 1 .. %u",
+                         what, me->vertex_count, SKP_MAX_VERTICES);
             continue;
         }
         if (me->index_count < 3 || me->index_count % 3 != 0 || me->index_count > SKP_MAX_INDICES) {
-            refuse(c, "%s: %u indices, must be a multiple of 3 in 3 .. %u", what, me->index_count,
-                   SKP_MAX_INDICES);
+            refuse_limit(c, me->index_count > SKP_MAX_INDICES,
+                         "%s: %u indices, must be a multiple of 3 in 3 .. %u", what,
+                         me->index_count, SKP_MAX_INDICES);
             continue;
         }
         if (me->material != SKP_NONE && me->material >= m->material_count) {
@@ -434,8 +461,8 @@ static void check_meshes(skc_check *c, const skc_model *m)
 static void check_materials(skc_check *c, const skc_model *m)
 {
     if (m->material_count > SKP_MAX_MATERIALS) {
-        refuse(c, "%zu materials, more than the pack limit of %u", m->material_count,
-               SKP_MAX_MATERIALS);
+        refuse_limit(c, 1, "%zu materials, more than the pack limit of %u", m->material_count,
+                     SKP_MAX_MATERIALS);
         return;
     }
     for (size_t i = 0; i < m->material_count; ++i) {
@@ -460,8 +487,8 @@ static void check_materials(skc_check *c, const skc_model *m)
 static void check_textures(skc_check *c, const skc_model *m)
 {
     if (m->texture_count > SKP_MAX_TEXTURES) {
-        refuse(c, "%zu textures, more than the pack limit of %u", m->texture_count,
-               SKP_MAX_TEXTURES);
+        refuse_limit(c, 1, "%zu textures, more than the pack limit of %u", m->texture_count,
+                     SKP_MAX_TEXTURES);
         return;
     }
     for (size_t i = 0; i < m->texture_count; ++i) {
@@ -470,7 +497,8 @@ static void check_textures(skc_check *c, const skc_model *m)
         snprintf(what, sizeof(what), "texture %zu '%s'", i, nm(t->name));
         check_string(c, what, t->name);
         if (!t->data || t->size == 0 || t->size > SKP_MAX_TEXTURE_BYTES) {
-            refuse(c, "%s: %zu bytes, must be 1 .. %u", what, t->size, SKP_MAX_TEXTURE_BYTES);
+            refuse_limit(c, t->size > SKP_MAX_TEXTURE_BYTES, "%s: %zu bytes, must be 1 .. %u", what,
+                         t->size, SKP_MAX_TEXTURE_BYTES);
             continue;
         }
         if (t->format < SKP_IMAGE_PNG || t->format > SKP_IMAGE_OTHER) {
@@ -478,8 +506,9 @@ static void check_textures(skc_check *c, const skc_model *m)
         }
         if (t->width < 1 || t->width > SKP_MAX_TEXTURE_SIZE || t->height < 1 ||
             t->height > SKP_MAX_TEXTURE_SIZE || t->channels < 1 || t->channels > 4) {
-            refuse(c, "%s: %ux%ux%u is outside 1 .. %u pixels and 1 .. 4 channels", what, t->width,
-                   t->height, t->channels, SKP_MAX_TEXTURE_SIZE);
+            refuse_limit(c, t->width > SKP_MAX_TEXTURE_SIZE || t->height > SKP_MAX_TEXTURE_SIZE,
+                         "%s: %ux%ux%u is outside 1 .. %u pixels and 1 .. 4 channels", what,
+                         t->width, t->height, t->channels, SKP_MAX_TEXTURE_SIZE);
             continue;
         }
         /* The pack promises the size as decoded at bake time; confirm the
@@ -498,7 +527,8 @@ static void check_textures(skc_check *c, const skc_model *m)
 static void check_clips(skc_check *c, const skc_model *m)
 {
     if (m->clip_count > SKP_MAX_CLIPS) {
-        refuse(c, "%zu clips, more than the pack limit of %u", m->clip_count, SKP_MAX_CLIPS);
+        refuse_limit(c, 1, "%zu clips, more than the pack limit of %u", m->clip_count,
+                     SKP_MAX_CLIPS);
         return;
     }
     size_t total_tracks = 0;
@@ -527,7 +557,8 @@ static void check_clips(skc_check *c, const skc_model *m)
             continue;
         }
         if (cl->frame_count < 1 || cl->frame_count > SKP_MAX_FRAMES) {
-            refuse(c, "%s: %u frames, must be 1 .. %u", what, cl->frame_count, SKP_MAX_FRAMES);
+            refuse_limit(c, cl->frame_count > SKP_MAX_FRAMES, "%s: %u frames, must be 1 .. %u",
+                         what, cl->frame_count, SKP_MAX_FRAMES);
             continue;
         }
         double implied = (double)(cl->frame_count - 1) / cl->sample_rate;
@@ -604,15 +635,16 @@ static void check_clips(skc_check *c, const skc_model *m)
         }
     }
     if (total_tracks > SKP_MAX_TRACKS) {
-        refuse(c, "%zu tracks in all clips, more than the pack limit of %u", total_tracks,
-               SKP_MAX_TRACKS);
+        refuse_limit(c, 1, "%zu tracks in all clips, more than the pack limit of %u", total_tracks,
+                     SKP_MAX_TRACKS);
     }
 }
 
 static void check_meta(skc_check *c, const skc_model *m)
 {
     if (m->meta_count > SKP_MAX_META) {
-        refuse(c, "%zu meta entries, more than the pack limit of %u", m->meta_count, SKP_MAX_META);
+        refuse_limit(c, 1, "%zu meta entries, more than the pack limit of %u", m->meta_count,
+                     SKP_MAX_META);
         return;
     }
     for (size_t i = 0; i < m->meta_count; ++i) {

@@ -131,8 +131,8 @@ static void print_usage(FILE *out)
     fprintf(out,
             "usage: skelconv INPUT [--map MAP.json] [--anim FILE [--map MAP.json]]...\n"
             "                -o OUTPUT.pack [options]\n"
-            "       skelconv --verify PACK INPUT [--anim FILE [--map MAP.json]]...\n"
-            "                [verify options]\n"
+            "       skelconv --verify PACK INPUT [--map MAP.json]\n"
+            "                [--anim FILE [--map MAP.json]]... [verify options]\n"
             "       skelconv --dump PACK [--json] [--pose CLIP@SECONDS]\n"
             "       skelconv --help | --version\n"
             "\n"
@@ -171,7 +171,7 @@ static void print_usage(FILE *out)
             "Verify options (docs/verify.md):\n"
             "      --verify               with -o: verify the pack after the bake;\n"
             "                             without: verify PACK against INPUT and the\n"
-            "                             --anim/--map it was baked with. Samples every\n"
+            "                             --map/--anim it was baked with. Samples every\n"
             "                             clip at the source's key times and between\n"
             "                             them and reports max / p99 errors of joint\n"
             "                             positions, rotations, virtual vertices 3 cm\n"
@@ -484,7 +484,7 @@ static int parse_args(int argc, char **argv, skc_cli *cli)
     if (cli->verify && !cli->output) {
         if (!cli->second_input) {
             return usage_error("--verify without -o checks an existing pack: skelconv --verify "
-                               "PACK INPUT [--anim FILE [--map MAP.json]]...");
+                               "PACK INPUT [--map MAP.json] [--anim FILE [--map MAP.json]]...");
         }
         if (cli->rate_text) {
             return usage_error("--rate is a bake option; --verify PACK INPUT reads the pack's "
@@ -744,10 +744,12 @@ static int bake(const skc_cli *cli, skc_logger *log)
     if (!cli->quiet) {
         struct stat st;
         long long bytes = stat(cli->output, &st) == 0 ? (long long)st.st_size : -1;
-        printf("skelconv: wrote %s: %zu joints, %zu meshes, %zu textures, "
-               "%zu clips, %lld bytes\n",
-               cli->output, model.joint_count, model.mesh_count, model.texture_count,
-               model.clip_count, bytes);
+        printf("skelconv: wrote %s: %zu joint%s, %zu mesh%s, %zu texture%s, %zu clip%s, "
+               "%lld byte%s\n",
+               cli->output, model.joint_count, model.joint_count == 1 ? "" : "s",
+               model.mesh_count, model.mesh_count == 1 ? "" : "es", model.texture_count,
+               model.texture_count == 1 ? "" : "s", model.clip_count,
+               model.clip_count == 1 ? "" : "s", bytes, bytes == 1 ? "" : "s");
     }
     rc = EXIT_OK;
 
@@ -802,6 +804,7 @@ static int verify(const skc_cli *cli, const char *pack, const char *model, skc_l
     memset(&desc, 0, sizeof(desc));
     desc.pack = pack;
     desc.model = model;
+    desc.own_map = cli->own_map;
     desc.anims = anims;
     desc.anim_count = cli->anim_count;
     desc.ticks_per_second = cli->ticks_per_second;
@@ -816,10 +819,19 @@ static int verify(const skc_cli *cli, const char *pack, const char *model, skc_l
     skc_verify_print(&report, stdout, cli->json);
     const int pass = report.pass;
     if (!pass) {
-        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_SELF_CHECK_FAILED, pack,
-                report.unverified_count
-                    ? "verification failed: clips without a source (see the warnings)"
-                    : "verification failed: an error exceeds its tolerance");
+        int tolerance = 0, travel = 0;
+        for (size_t i = 0; i < report.clip_count; ++i) {
+            tolerance |= !report.clips[i].within_tolerance;
+            travel |= report.clips[i].travel_meta_mismatch;
+        }
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_VERIFY_FAILED, pack,
+                "verification failed: %s%s%s%s%s",
+                tolerance ? "an error exceeds its tolerance" : "",
+                tolerance && (travel || report.unverified_count) ? "; " : "",
+                travel ? "the travel in the pack's META is not the --map's (see the warnings)"
+                       : "",
+                travel && report.unverified_count ? "; " : "",
+                report.unverified_count ? "clips without a source (see the warnings)" : "");
     }
     skc_verify_report_free(&report);
     return pass ? EXIT_OK : EXIT_FAIL;
