@@ -1,5 +1,8 @@
 /* bench_runtime.c - runtime figures: sampling cost per joint, CPU skinning
- * throughput against a naive loop, and pack load time.
+ * throughput (every implementation this CPU has) against a naive loop
+ * measured in the same run, pack load time, and "load to first frame": the
+ * CPU work before a player can show the pack (the player's own frame times
+ * come from `player --bench-frames`, which the bench target also runs).
  *
  * Usage: bench_runtime [PACK]
  *   PACK defaults to $SKELCONV_SOURCE_DIR/baked/sample.pack; when it does
@@ -8,7 +11,8 @@
  *   the bench was built with the test pack builder).
  *
  * Every figure is the best of several repetitions, which is the number
- * least disturbed by other processes on a shared machine. */
+ * least disturbed by other processes on a shared machine; skinning and
+ * first-frame figures also give the median. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
