@@ -204,10 +204,11 @@ skr_load_desc skr_load_desc_defaults(const skr_load_desc *desc);
  * On success *out is a pack to release with skr_pack_free().
  * The pack is one allocation from desc->allocator, sized with
  * skr_pack_size() and made only after every check that needs no decoding
- * has passed; nothing is allocated for a file that exceeds a limit. (zstd's
- * ZSTD_decompress() creates and frees its own decoding context with malloc
- * while a compressed section is decoded.) Unknown sections are checked and
- * listed in pack->sections but not copied.
+ * has passed; nothing is allocated for a file that exceeds a limit. A pack
+ * with compressed sections also needs zstd's decoding context (about
+ * 100 KB, one per load), which comes from the same allocator and is freed
+ * before returning. Unknown sections are checked and listed in
+ * pack->sections but not copied.
  * Results: SKR_OK, SKR_ERR_INVALID_ARGUMENT (out NULL, data NULL with a
  * nonzero size, an allocator without alloc or free), SKR_ERR_OUT_OF_MEMORY,
  * and every format error (SKR_ERR_TRUNCATED .. SKR_ERR_BAD_LAYOUT). */
@@ -232,9 +233,12 @@ skr_result skr_pack_size(const void *data, size_t size, size_t *out_size);
 
 /* As skr_pack_load_memory(), but places the pack in buffer, which must be at
  * least skr_pack_size() bytes and aligned to 16; the caller owns it and the
- * pack's pointers point into it. Allocates nothing. buffer NULL or not
- * 16-aligned is SKR_ERR_INVALID_ARGUMENT. Adds SKR_ERR_BUFFER_TOO_SMALL
- * (after the checks skr_pack_size() runs). On failure buffer holds garbage. */
+ * pack's pointers point into it. Allocates nothing itself; for compressed
+ * sections zstd allocates its decoding context (about 100 KB, one per
+ * load) with malloc and frees it before returning, and
+ * SKR_ERR_OUT_OF_MEMORY means that failed. buffer NULL or not 16-aligned is
+ * SKR_ERR_INVALID_ARGUMENT. Adds SKR_ERR_BUFFER_TOO_SMALL (after the checks
+ * skr_pack_size() runs). On failure buffer holds garbage. */
 skr_result skr_pack_load_into(const void *data, size_t size, void *buffer, size_t buffer_size,
                               skr_load_report *report, skr_pack **out);
 

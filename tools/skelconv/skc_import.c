@@ -1255,6 +1255,7 @@ static int quat_keys(imp_ctx *c, const struct aiQuatKey *src, unsigned n, double
         return 0;
     }
     skc_key4 *k = malloc((size_t)n * sizeof(*k));
+    size_t degenerate = 0;
     if (!k) {
         oom(c);
         return -1;
@@ -1271,7 +1272,18 @@ static int quat_keys(imp_ctx *c, const struct aiQuatKey *src, unsigned n, double
             free(k);
             return -1;
         }
+        if (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3] < 1e-12f) {
+            ++degenerate;
+        }
         skr_quat_normalize(k[i].value, q);
+    }
+    if (degenerate) {
+        /* skr_quat_normalize turns them into the identity; say so, since it
+         * is a guess about what the exporter meant. */
+        skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_BAD_NUMBER, c->path,
+                "animation '%s', node '%s': %zu rotation key%s of zero length, taken as "
+                "no rotation",
+                anim, node, degenerate, degenerate == 1 ? " is" : "s are");
     }
     *count = keys_fix4(c, k, n, anim, node);
     *out = k;
