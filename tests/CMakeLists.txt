@@ -21,6 +21,13 @@ skelconv_test(test_pack test_pack_builder.c)
 skelconv_test(test_sample test_pack_builder.c)
 # END runtime tests
 
+# ---- golden packs and C++ compatibility of the public headers ----
+skelconv_test(test_baked)
+add_executable(test_headers_cpp test_headers_cpp.cpp)
+target_link_libraries(test_headers_cpp PRIVATE skr)
+skelconv_warnings(test_headers_cpp)
+add_test(NAME test_headers_cpp COMMAND test_headers_cpp)
+
 # ---- runtime pose tests: blending, skinning, root motion ----
 # BEGIN pose tests
 skelconv_test(test_blend)
