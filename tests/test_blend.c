@@ -5,35 +5,7 @@
 #include <string.h>
 
 #include "skr_pose.h"
-
-static int failures;
-
-#define CHECK(cond, ...)                                   \
-    do {                                                   \
-        if (!(cond)) {                                     \
-            printf("FAIL %s:%d: ", __FILE__, __LINE__);   \
-            printf(__VA_ARGS__);                           \
-            printf("\n");                                  \
-            ++failures;                                    \
-        }                                                  \
-    } while (0)
-
-static int near(float a, float b, float tol)
-{
-    return fabsf(a - b) <= tol;
-}
-
-static int near3(const float a[3], float x, float y, float z, float tol)
-{
-    return near(a[0], x, tol) && near(a[1], y, tol) && near(a[2], z, tol);
-}
-
-/* Same rotation: q or -q. */
-static int same_rotation(const float a[4], const float b[4], float tol)
-{
-    float d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
-    return fabsf(fabsf(d) - 1.0f) <= tol;
-}
+#include "test_check.h"
 
 static skr_transform make(float tx, float ty, float tz, float angle_z, float s)
 {
@@ -80,7 +52,7 @@ static void test_half_half(void)
     for (int j = 0; j < J; ++j) {
         CHECK(near3(out[j].translation, 1.0f, 2.0f, -3.0f, 1e-6f), "50/50 translation joint %d", j);
         CHECK(near3(out[j].scale, 2.0f, 2.0f, 2.0f, 1e-6f), "50/50 scale joint %d", j);
-        CHECK(same_rotation(out[j].rotation, expect_q, 1e-6f),
+        CHECK(quat_same(out[j].rotation, expect_q, 1e-6f),
               "50/50 of 0 and 90 degrees about z is 45 degrees, joint %d", j);
     }
     printf("two poses 50/50: translation and scale halfway, 0 and 90 degrees give 45\n");
@@ -121,7 +93,7 @@ static void test_shortest_arc(void)
     skr_transform out[J];
     CHECK(blend2(0.5f, 0.5f, NULL, NULL, 0.0f, out) == SKR_OK, "negated 50/50 failed");
     float expect_q[4] = {0.0f, 0.0f, sinf(PI / 8.0f), cosf(PI / 8.0f)};
-    CHECK(same_rotation(out[0].rotation, expect_q, 1e-6f),
+    CHECK(quat_same(out[0].rotation, expect_q, 1e-6f),
           "negated quaternion: expected 45 degrees, got (%g %g %g %g)", out[0].rotation[0],
           out[0].rotation[1], out[0].rotation[2], out[0].rotation[3]);
 
@@ -138,7 +110,7 @@ static void test_shortest_arc(void)
     float l = sqrtf(q[2] * q[2] + q[3] * q[3]);
     q[2] /= l;
     q[3] /= l;
-    CHECK(same_rotation(out[0].rotation, q, 1e-6f), "three layers with mixed signs");
+    CHECK(quat_same(out[0].rotation, q, 1e-6f), "three layers with mixed signs");
     memcpy(pose_b, saved, sizeof(saved));
     printf("shortest arc: a negated quaternion blends the same as the original\n");
 }
@@ -214,7 +186,7 @@ static void test_masks(void)
     /* reference rotation is the first layer that contributes: with a masked
      * out on joint 0, b alone decides it even if a is opposite */
     CHECK(blend2(1.0f, 1.0f, (const float[J]){0.0f, 1.0f, 1.0f}, NULL, 0.0f, out) == SKR_OK, "mask ref failed");
-    CHECK(same_rotation(out[0].rotation, pose_b[0].rotation, 1e-6f), "masked-out layer must not affect joint 0");
+    CHECK(quat_same(out[0].rotation, pose_b[0].rotation, 1e-6f), "masked-out layer must not affect joint 0");
     printf("per-joint masks: masked joints ignore the layer, 0.5 halves it, all-zero gives rest\n");
 }
 
@@ -271,10 +243,5 @@ int main(void)
     test_zero_weight();
     test_masks();
     test_validation();
-    if (failures) {
-        printf("test_blend: %d failure(s)\n", failures);
-        return 1;
-    }
-    printf("test_blend: all passed\n");
-    return 0;
+    return tc_summary("test_blend");
 }

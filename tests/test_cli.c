@@ -24,38 +24,25 @@
 #include "skc_pipeline.h"
 #include "skelpack.h"
 #include "skr.h"
+#include "test_check.h"
 #include "test_spawn.h"
 
-static int failures = 0;
-static int checks = 0;
 static const char *exe;
 static char dir[] = "/tmp/skc-test-cli-XXXXXX";
-
-#define CHECK(cond, ...)                                                                           \
-    do {                                                                                           \
-        ++checks;                                                                                  \
-        if (!(cond)) {                                                                             \
-            ++failures;                                                                            \
-            printf("FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond);                                 \
-            printf(__VA_ARGS__);                                                                   \
-            printf("\n");                                                                          \
-        }                                                                                          \
-    } while (0)
 
 /* Run skelconv with the NULL-terminated arguments. */
 static spawn_result run(const char *first, ...)
 {
-    char *argv[32];
+    const char *list[32];
     int n = 0;
-    argv[n++] = (char *)(uintptr_t)exe;
     va_list args;
     va_start(args, first);
     for (const char *a = first; a && n < 31; a = va_arg(args, const char *)) {
-        argv[n++] = (char *)(uintptr_t)a;
+        list[n++] = a;
     }
     va_end(args);
-    argv[n] = NULL;
-    return spawn_run(argv);
+    list[n] = NULL;
+    return spawn_run_list(exe, list);
 }
 
 static char *path_in(const char *name)
@@ -721,6 +708,5 @@ int main(int argc, char **argv)
     check_nothing_left("end");
 
     spawn_remove_tree(dir);
-    printf("%d checks, %d failures\n", checks, failures);
-    return failures ? 1 : 0;
+    return tc_summary("test_cli");
 }

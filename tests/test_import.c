@@ -26,44 +26,9 @@
 #include "skc_pipeline.h"
 #include "skelpack.h"
 #include "skr_math.h"
-
-static int failures;
-static int checks;
-
-#define CHECK(cond, ...)                    \
-    do {                                    \
-        ++checks;                           \
-        if (cond) {                         \
-            printf("ok: ");                 \
-        } else {                            \
-            printf("FAIL: ");               \
-            ++failures;                     \
-        }                                   \
-        printf(__VA_ARGS__);                \
-        printf("\n");                       \
-    } while (0)
-
-typedef struct capture {
-    int count[1000];
-    char last_error[1024];
-    int quiet;
-} capture;
-
-static void capture_fn(void *user, skc_level level, skc_msg id, const char *file,
-                       const char *message)
-{
-    (void)file;
-    capture *c = user;
-    if ((unsigned)id < 1000) {
-        c->count[id]++;
-    }
-    if (level == SKC_LEVEL_ERROR) {
-        snprintf(c->last_error, sizeof(c->last_error), "%s", message);
-    }
-    if (!c->quiet || level != SKC_LEVEL_INFO) {
-        printf("   log %d: %s\n", (int)id, message);
-    }
-}
+#define TEST_CHECK_VERBOSE
+#include "test_check.h"
+#include "test_log_capture.h"
 
 static int write_text(const char *path, const char *text)
 {
@@ -277,7 +242,7 @@ static int test_tiny(void)
     char *dir = mkdtemp(tmpl);
     if (!dir) {
         printf("FAIL: cannot make a temporary directory\n");
-        ++failures;
+        ++tc_failures;
         return 0;
     }
     char p[512], texdir[512], model[512], skin[512], face[512], broken[512];
@@ -767,9 +732,9 @@ int main(void)
     ran += test_mannequin();
     ran += test_run();
     ran += test_bvh();
-    printf("test_import: %d checks, %d failed\n", checks, failures);
+    const int status = tc_summary("test_import");
     if (ran == 0) {
         return 77;
     }
-    return failures ? 1 : 0;
+    return status;
 }

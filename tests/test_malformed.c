@@ -22,28 +22,16 @@
 #include <sys/stat.h>
 
 #include "skr.h"
+#include "test_check.h"
 #include "test_spawn.h"
-#include "test_spawn_timeout.h"
 
 #define TIMEOUT_S 20.0
 
-static int g_checks, g_failures;
 static const char *g_skelconv;
 static char g_work[256];
 static char g_out[512];
 static uint8_t *g_previous; /* what -o holds before each bake */
 static size_t g_previous_size;
-
-#define CHECK(cond, ...)                                                                           \
-    do {                                                                                           \
-        ++g_checks;                                                                                \
-        if (!(cond)) {                                                                             \
-            ++g_failures;                                                                          \
-            printf("    FAIL (%s:%d): %s: ", __FILE__, __LINE__, #cond);                           \
-            printf(__VA_ARGS__);                                                                   \
-            printf("\n");                                                                          \
-        }                                                                                          \
-    } while (0)
 
 enum expect {
     MUST_FAIL,   /* exit 1 with an error naming the file */
@@ -63,16 +51,6 @@ static char *unconst(const char *s)
     return p;
 }
 
-static const char *first_line(const char *text, char *buf, size_t size)
-{
-    size_t n = strcspn(text, "\n");
-    if (n >= size)
-        n = size - 1;
-    memcpy(buf, text, n);
-    buf[n] = '\0';
-    return buf;
-}
-
 static const char *base_name(const char *path)
 {
     const char *slash = strrchr(path, '/');
@@ -88,7 +66,7 @@ static void run_case(const char *what, enum expect expect, const char *blame, co
     char *argv[16];
     char how[96], line[400];
     int argc = 0, i;
-    tspawn_result r;
+    spawn_result r;
 
     argv[argc++] = unconst(g_skelconv);
     for (i = 0; args[i] && argc < 13; ++i)
@@ -100,15 +78,15 @@ static void run_case(const char *what, enum expect expect, const char *blame, co
     }
     argv[argc] = NULL;
 
-    r = tspawn_run(argv, TIMEOUT_S);
-    printf("  %-44s -> %s: %s\n", what, tspawn_describe(&r, how, sizeof how),
-           first_line(r.exit_code == 0 ? r.out : r.err, line, sizeof line));
+    r = spawn_run_timeout(argv, TIMEOUT_S);
+    printf("  %-44s -> %s: %s\n", what, spawn_describe(&r, how, sizeof how),
+           spawn_first_line(r.status == 0 ? r.out : r.err, line, sizeof line));
     CHECK(!r.timed_out && r.signal == 0, "%s", how);
-    CHECK(r.exit_code == 0 || r.exit_code == 1, "exit %d (1 is a failed bake, 2 bad usage)",
-          r.exit_code);
+    CHECK(r.status == 0 || r.status == 1, "exit %d (1 is a failed bake, 2 bad usage)",
+          r.status);
     if (expect == MUST_FAIL)
-        CHECK(r.exit_code == 1, "this input must be refused");
-    if (r.exit_code == 1) {
+        CHECK(r.status == 1, "this input must be refused");
+    if (r.status == 1) {
         char prefix[1024];
         snprintf(prefix, sizeof prefix, "skelconv: error: %s", blame);
         CHECK(strstr(r.err, prefix) != NULL, "stderr does not start an error with '%s': %s",
@@ -116,28 +94,28 @@ static void run_case(const char *what, enum expect expect, const char *blame, co
         if (must_say)
             CHECK(strstr(r.err, must_say) != NULL, "stderr does not say '%s'", must_say);
     }
-    if (bakes && r.exit_code != 0) {
+    if (bakes && r.status != 0) {
         size_t size = 0;
         char *now = spawn_slurp(g_out, &size);
         CHECK(now && size == g_previous_size && memcmp(now, g_previous, size) == 0,
               "the existing output file was changed");
         free(now);
     }
-    if (bakes && r.exit_code == 0) {
+    if (bakes && r.status == 0) {
         skr_pack *pack = NULL;
         const skr_result res = skr_pack_load_file(g_out, NULL, &pack);
         CHECK(res == SKR_OK, "the pack written does not load: %s", skr_result_str(res));
         if (pack)
             printf("    accepted: %u joints, %u meshes, %u clips%s%s\n", pack->joint_count,
                    pack->mesh_count, pack->clip_count, strstr(r.err, "warning") ? "; " : "",
-                   strstr(r.err, "warning") ? first_line(strstr(r.err, "warning"), line, 200)
+                   strstr(r.err, "warning") ? spawn_first_line(strstr(r.err, "warning"), line, 200)
                                             : "");
         skr_pack_free(pack);
     }
     if (bakes)
         CHECK(spawn_count_entries(g_work, ".tmp-") == 0, "a temporary file was left in %s",
               g_work);
-    tspawn_result_free(&r);
+    spawn_result_free(&r);
 }
 
 /* Bake of input (which is also what the error must name). */
@@ -306,9 +284,9 @@ static void test_corpus(const char *dir, const char *sample_x)
     /* Maps: only if this skelconv has --map. */
     {
         char *argv[3] = {unconst(g_skelconv), (char *)"--help", NULL};
-        tspawn_result r = tspawn_run(argv, TIMEOUT_S);
+        spawn_result r = spawn_run_timeout(argv, TIMEOUT_S);
         has_map = strstr(r.out, "--map") != NULL;
-        tspawn_result_free(&r);
+        spawn_result_free(&r);
     }
     if (!has_map) {
         printf("  note: this skelconv has no --map option; map cases skipped\n");
@@ -449,6 +427,5 @@ int main(int argc, char **argv)
 
     free(g_previous);
     spawn_remove_tree(g_work);
-    printf("%d checks, %d failed\n", g_checks, g_failures);
-    return g_failures ? 1 : 0;
+    return tc_summary("test_malformed");
 }

@@ -15,20 +15,8 @@
 #include "skc_log.h"
 #include "skc_map.h"
 #include "skc_model.h"
-
-static int failures;
-
-#define CHECK(cond, ...)                                   \
-    do {                                                   \
-        if (cond) {                                        \
-            printf("ok:   ");                              \
-        } else {                                           \
-            printf("FAIL: ");                              \
-            failures++;                                    \
-        }                                                  \
-        printf(__VA_ARGS__);                               \
-        printf("\n");                                      \
-    } while (0)
+#define TEST_CHECK_VERBOSE
+#include "test_check.h"
 
 /* ---- a logger that remembers ---------------------------------------------- */
 
@@ -210,7 +198,7 @@ static void expect_validate_error(const char *what, const char *text,
     skc_map_free(map);
 }
 
-static int near(double a, double b)
+static int near_d(double a, double b)
 {
     return fabs(a - b) < 1e-5;
 }
@@ -259,11 +247,11 @@ static void test_every_feature(void)
     CHECK(map->auto_match == 1, "auto_match true");
     CHECK(map->rest == SKC_MAP_REST_DELTA, "rest delta");
     CHECK(map->translation == SKC_MAP_TRANSLATION_ALL, "translation all");
-    CHECK(near(map->unit_scale, 0.01), "unit_scale 0.01");
-    CHECK(map->has_height_ratio && near(map->height_ratio, 0.5), "height_ratio 0.5");
+    CHECK(near_d(map->unit_scale, 0.01), "unit_scale 0.01");
+    CHECK(map->has_height_ratio && near_d(map->height_ratio, 0.5), "height_ratio 0.5");
     const float s45 = (float)sin(3.14159265358979 / 4.0);
-    CHECK(near(map->source_rotation[1], s45) && near(map->source_rotation[3], s45) &&
-              near(map->source_rotation[0], 0) && near(map->source_rotation[2], 0),
+    CHECK(near_d(map->source_rotation[1], s45) && near_d(map->source_rotation[3], s45) &&
+              near_d(map->source_rotation[0], 0) && near_d(map->source_rotation[2], 0),
           "source_rotation [0,90,0] is a quarter turn about y");
     CHECK(map->up[0] == 0.0f && map->up[1] == 0.0f && map->up[2] == 1.0f, "up z");
     CHECK(map->bone_count == 4, "4 bones (got %zu)", map->bone_count);
@@ -276,7 +264,7 @@ static void test_every_feature(void)
         CHECK(strcmp(b[1].target, "lThigh") == 0 && strcmp(b[1].source, "LeftUpLeg") == 0 &&
                   b[1].translation == SKC_MAP_TRANSLATION_SCALED &&
                   b[1].rest == SKC_MAP_REST_COPY && b[1].has_offset &&
-                  near(b[1].offset[0], s45) && near(b[1].offset[3], s45),
+                  near_d(b[1].offset[0], s45) && near_d(b[1].offset[3], s45),
               "bones.lThigh: object with translation scaled, rest copy, offset 90 about x");
         CHECK(b[2].translation == SKC_MAP_TRANSLATION_FIRST, "bones.lShin: translation first");
         CHECK(b[3].translation == SKC_MAP_TRANSLATION_NONE && b[3].rest == SKC_MAP_REST_ALIGN,
@@ -286,17 +274,17 @@ static void test_every_feature(void)
     if (map->clip_count == 3) {
         const skc_map_clip *c = map->clips;
         CHECK(strcmp(c[0].name, "walk") == 0 && strcmp(c[0].anim_name, "walk_take") == 0 &&
-                  c[0].anim_index == -1 && c[0].has_start && near(c[0].start, 0.25) &&
-                  c[0].has_end && near(c[0].end, 0.75) && c[0].loop == 0 &&
-                  strcmp(c[0].base, "idle") == 0 && c[0].has_speed && near(c[0].speed, 1.5) &&
-                  near(c[0].direction[0], 1.0) && near(c[0].direction[2], 0.0),
+                  c[0].anim_index == -1 && c[0].has_start && near_d(c[0].start, 0.25) &&
+                  c[0].has_end && near_d(c[0].end, 0.75) && c[0].loop == 0 &&
+                  strcmp(c[0].base, "idle") == 0 && c[0].has_speed && near_d(c[0].speed, 1.5) &&
+                  near_d(c[0].direction[0], 1.0) && near_d(c[0].direction[2], 0.0),
               "clips[0]: name, anim by name, start/end, loop false, base, speed, direction "
               "normalised");
         CHECK(strcmp(c[1].name, "run") == 0 && c[1].anim_index == 1 && !c[1].anim_name &&
                   c[1].loop == 1 && !c[1].base && !c[1].has_speed && !c[1].has_start,
               "clips[1]: anim by index, loop defaults to true");
         CHECK(!c[2].name && c[2].anim_index == -1 && !c[2].anim_name &&
-                  near(c[2].direction[2], 1.0),
+                  near_d(c[2].direction[2], 1.0),
               "clips[2]: all defaults (name from the anim, direction +z)");
     }
     skc_map_free(map);
@@ -596,7 +584,7 @@ static void test_euler(void)
     const float deg[3] = {90.0f, 90.0f, 0.0f};
     skc_map_euler_to_quat(q, deg);
     /* x then y: (qy * qx) has components 0.5 0.5 -0.5 0.5 */
-    CHECK(near(q[0], 0.5) && near(q[1], 0.5) && near(q[2], -0.5) && near(q[3], 0.5),
+    CHECK(near_d(q[0], 0.5) && near_d(q[1], 0.5) && near_d(q[2], -0.5) && near_d(q[3], 0.5),
           "[90, 90, 0] = qy(90) * qx(90) (got %.3f %.3f %.3f %.3f)", q[0], q[1], q[2], q[3]);
 }
 
@@ -607,10 +595,5 @@ int main(void)
     test_load_file();
     test_validate();
     test_euler();
-    if (failures) {
-        printf("test_map: %d check(s) FAILED\n", failures);
-        return 1;
-    }
-    printf("test_map: all checks passed\n");
-    return 0;
+    return tc_summary("test_map");
 }

@@ -4,38 +4,7 @@
 #include <string.h>
 
 #include "skr_math.h"
-
-static int g_checks, g_failures;
-
-#define CHECK(cond)                                                                                \
-    do {                                                                                           \
-        ++g_checks;                                                                                \
-        if (!(cond)) {                                                                             \
-            ++g_failures;                                                                          \
-            printf("%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond);                        \
-        }                                                                                          \
-    } while (0)
-
-static int near(float a, float b, float eps)
-{
-    return fabsf(a - b) <= eps;
-}
-
-static int vec_near(const float *a, const float *b, int n, float eps)
-{
-    int i;
-    for (i = 0; i < n; ++i) {
-        if (!near(a[i], b[i], eps))
-            return 0;
-    }
-    return 1;
-}
-
-/* Same rotation: q or -q. */
-static int quat_same(const float a[4], const float b[4], float eps)
-{
-    return fabsf(fabsf(skr_quat_dot(a, b)) - 1.0f) <= eps;
-}
+#include "test_check.h"
 
 static void axis_angle(float q[4], float x, float y, float z, float angle)
 {
@@ -332,6 +301,5 @@ int main(void)
     test_quat();
     test_interp();
     test_matrix();
-    printf("%d checks, %d failed\n", g_checks, g_failures);
-    return g_failures ? 1 : 0;
+    return tc_summary("test_math");
 }

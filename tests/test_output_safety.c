@@ -21,25 +21,13 @@
 #include <unistd.h>
 
 #include "skr.h"
+#include "test_check.h"
 #include "test_spawn.h"
-#include "test_spawn_timeout.h"
 
 #define TIMEOUT_S 20.0
 
-static int g_checks, g_failures;
 static const char *g_skelconv;
 static char g_work[256];
-
-#define CHECK(cond, ...)                                                                           \
-    do {                                                                                           \
-        ++g_checks;                                                                                \
-        if (!(cond)) {                                                                             \
-            ++g_failures;                                                                          \
-            printf("    FAIL (%s:%d): %s: ", __FILE__, __LINE__, #cond);                           \
-            printf(__VA_ARGS__);                                                                   \
-            printf("\n");                                                                          \
-        }                                                                                          \
-    } while (0)
 
 /* argv wants char *; the strings are never written through. */
 static char *unconst(const char *s)
@@ -47,16 +35,6 @@ static char *unconst(const char *s)
     char *p;
     memcpy(&p, &s, sizeof p);
     return p;
-}
-
-static const char *first_line(const char *text, char *buf, size_t size)
-{
-    size_t n = strcspn(text, "\n");
-    if (n >= size)
-        n = size - 1;
-    memcpy(buf, text, n);
-    buf[n] = '\0';
-    return buf;
 }
 
 /* A file's bytes, or NULL if it cannot be read. */
@@ -102,22 +80,22 @@ static void expect_refusal(const char *what, const char *blame, const char *must
     char *argv[16];
     char how[96], line[400], prefix[1024];
     int argc = 0, i;
-    tspawn_result r;
+    spawn_result r;
 
     argv[argc++] = unconst(g_skelconv);
     for (i = 0; args[i] && argc < 15; ++i)
         argv[argc++] = unconst(args[i]);
     argv[argc] = NULL;
-    r = tspawn_run(argv, TIMEOUT_S);
-    printf("  %-46s -> %s: %s\n", what, tspawn_describe(&r, how, sizeof how),
-           first_line(r.err, line, sizeof line));
+    r = spawn_run_timeout(argv, TIMEOUT_S);
+    printf("  %-46s -> %s: %s\n", what, spawn_describe(&r, how, sizeof how),
+           spawn_first_line(r.err, line, sizeof line));
     CHECK(!r.timed_out && r.signal == 0, "%s", how);
-    CHECK(r.exit_code == 1, "want exit 1, got %s", how);
+    CHECK(r.status == 1, "want exit 1, got %s", how);
     snprintf(prefix, sizeof prefix, "skelconv: error: %s", blame);
     CHECK(strstr(r.err, prefix) != NULL, "no '%s' in: %s", prefix, r.err);
     if (must_say)
         CHECK(strstr(r.err, must_say) != NULL, "no '%s' in: %s", must_say, r.err);
-    tspawn_result_free(&r);
+    spawn_result_free(&r);
 }
 
 static void test_unwritable(const char *input, const snapshot *good)
@@ -246,7 +224,7 @@ static void test_failed_bake_keeps_old(const char *good_input, const char *motio
                                        const snapshot *good, const char *malformed)
 {
     char out[1024], bad[1024], how[96];
-    tspawn_result r;
+    spawn_result r;
 
     printf("a failed bake over an existing good pack\n");
     snprintf(out, sizeof out, "%s/keep.pack", g_work);
@@ -270,14 +248,14 @@ static void test_failed_bake_keeps_old(const char *good_input, const char *motio
         char *argv[] = {unconst(g_skelconv), unconst(good_input), (char *)"-q", (char *)"-o", out,
                         NULL};
         skr_pack *pack = NULL;
-        r = tspawn_run(argv, TIMEOUT_S);
-        printf("  %-46s -> %s\n", "good model -o existing.pack", tspawn_describe(&r, how,
+        r = spawn_run_timeout(argv, TIMEOUT_S);
+        printf("  %-46s -> %s\n", "good model -o existing.pack", spawn_describe(&r, how,
                                                                              sizeof how));
-        CHECK(r.exit_code == 0, "the good bake failed: %s", r.err);
+        CHECK(r.status == 0, "the good bake failed: %s", r.err);
         CHECK(skr_pack_load_file(out, NULL, &pack) == SKR_OK, "the new pack does not load");
         skr_pack_free(pack);
         CHECK(temporaries(g_work) == 0, "a temporary file was left in %s", g_work);
-        tspawn_result_free(&r);
+        spawn_result_free(&r);
     }
 }
 
@@ -316,6 +294,5 @@ int main(int argc, char **argv)
 
     free(good.data);
     spawn_remove_tree(g_work);
-    printf("%d checks, %d failed\n", g_checks, g_failures);
-    return g_failures ? 1 : 0;
+    return tc_summary("test_output_safety");
 }

@@ -8,25 +8,15 @@
 #include <time.h>
 
 #include "skr.h"
+#include "test_check.h"
 #include "test_pack_builder.h"
-
-static int g_checks, g_failures;
-
-#define CHECK(cond)                                                                                \
-    do {                                                                                           \
-        ++g_checks;                                                                                \
-        if (!(cond)) {                                                                             \
-            ++g_failures;                                                                          \
-            printf("%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond);                        \
-        }                                                                                          \
-    } while (0)
 
 #define CHECK_CODE(got, want)                                                                      \
     do {                                                                                           \
         const skr_result got_ = (got), want_ = (want);                                             \
-        ++g_checks;                                                                                \
+        ++tc_checks;                                                                                \
         if (got_ != want_) {                                                                       \
-            ++g_failures;                                                                          \
+            ++tc_failures;                                                                          \
             printf("%s:%d: got %d (%s), want %d (%s)\n", __FILE__, __LINE__, (int)got_,            \
                    skr_result_str(got_), (int)want_, skr_result_str(want_));                       \
         }                                                                                          \
@@ -1151,6 +1141,5 @@ int main(void)
     test_damage(SKP_ENCODING_RAW);
     test_damage(SKP_ENCODING_ZSTD);
     test_baked();
-    printf("%d checks, %d failed\n", g_checks, g_failures);
-    return g_failures ? 1 : 0;
+    return tc_summary("test_pack");
 }

@@ -11,38 +11,9 @@
 #include "skc_pipeline.h"
 #include "skelpack.h"
 #include "skr_math.h"
-
-static int failures;
-static int checks;
-
-#define CHECK(cond, ...)                    \
-    do {                                    \
-        ++checks;                           \
-        if (cond) {                         \
-            printf("ok: ");                 \
-        } else {                            \
-            printf("FAIL: ");               \
-            ++failures;                     \
-        }                                   \
-        printf(__VA_ARGS__);                \
-        printf("\n");                       \
-    } while (0)
-
-typedef struct capture {
-    int count[1000];
-} capture;
-
-static void capture_fn(void *user, skc_level level, skc_msg id, const char *file,
-                       const char *message)
-{
-    (void)file;
-    (void)level;
-    capture *c = user;
-    if ((unsigned)id < 1000) {
-        c->count[id]++;
-    }
-    printf("   log %d: %s\n", (int)id, message);
-}
+#define TEST_CHECK_VERBOSE
+#include "test_check.h"
+#include "test_log_capture.h"
 
 #define JOINTS 8
 
@@ -296,6 +267,5 @@ int main(void)
     test_weights();
     test_rigid_and_cleanup();
     test_errors();
-    printf("test_process: %d checks, %d failed\n", checks, failures);
-    return failures ? 1 : 0;
+    return tc_summary("test_process");
 }

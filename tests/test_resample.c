@@ -10,43 +10,13 @@
 #include "skc_pipeline.h"
 #include "skelpack.h"
 #include "skr_math.h"
+#define TEST_CHECK_VERBOSE
+#include "test_check.h"
+#include "test_log_capture.h"
 
 #define TEST_PI 3.14159265358979323846
 
-static int failures;
-static int checks;
-
-#define CHECK(cond, ...)                    \
-    do {                                    \
-        ++checks;                           \
-        if (cond) {                         \
-            printf("ok: ");                 \
-        } else {                            \
-            printf("FAIL: ");               \
-            ++failures;                     \
-        }                                   \
-        printf(__VA_ARGS__);                \
-        printf("\n");                       \
-    } while (0)
-
-typedef struct capture {
-    int count[1000];
-    int last_level;
-} capture;
-
-static void capture_fn(void *user, skc_level level, skc_msg id, const char *file,
-                       const char *message)
-{
-    (void)file;
-    capture *c = user;
-    if ((unsigned)id < 1000) {
-        c->count[id]++;
-    }
-    c->last_level = level;
-    printf("   log %d: %s\n", (int)id, message);
-}
-
-static int near(double a, double b, double eps)
+static int near_d(double a, double b, double eps)
 {
     return fabs(a - b) <= eps;
 }
@@ -121,11 +91,11 @@ static void test_sample_key3(void)
     skc_key3 *k = keys3(3, t, v);
     float o[3];
     skc_sample_key3(k, 3, 0.05, o);
-    CHECK(near(o[0], 0.5, 1e-6) && near(o[1], 5.0, 1e-5) && near(o[2], -0.5, 1e-6),
+    CHECK(near_d(o[0], 0.5, 1e-6) && near_d(o[1], 5.0, 1e-5) && near_d(o[2], -0.5, 1e-6),
           "key3: non-uniform keys, t=0.05 lies halfway between keys 0 and 1 (%g %g %g)", o[0],
           o[1], o[2]);
     skc_sample_key3(k, 3, 0.3, o);
-    CHECK(near(o[0], 2.0, 1e-6) && near(o[1], 20.0, 1e-5),
+    CHECK(near_d(o[0], 2.0, 1e-6) && near_d(o[1], 20.0, 1e-5),
           "key3: t=0.3 lies halfway in the long 0.1..0.5 gap (%g %g)", o[0], o[1]);
     skc_sample_key3(k, 3, -1.0, o);
     CHECK(o[0] == 0.0f && o[1] == 0.0f, "key3: before the first key gives the first value");
@@ -148,9 +118,9 @@ static void test_sample_key3(void)
     const float sv[3][3] = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
     k = keys3(3, st, sv);
     skc_sample_key3(k, 3, 0.05 / 30.0, o);
-    CHECK(near(o[0], 0.5, 1e-5), "key3: sub-tick keys interpolate inside 0.1 tick (%g)", o[0]);
+    CHECK(near_d(o[0], 0.5, 1e-5), "key3: sub-tick keys interpolate inside 0.1 tick (%g)", o[0]);
     skc_sample_key3(k, 3, 0.55 / 30.0, o);
-    CHECK(near(o[0], 1.5, 1e-5), "key3: and across the following 0.9 tick gap (%g)", o[0]);
+    CHECK(near_d(o[0], 1.5, 1e-5), "key3: and across the following 0.9 tick gap (%g)", o[0]);
     free(k);
 }
 
@@ -167,7 +137,7 @@ static void test_sample_key4(void)
     CHECK(angle < 1e-3f, "key4: slerp takes the shortest arc when keys are q and -q "
                          "(%.6f rad from 45 degrees)", angle);
     float len = sqrtf(o[0] * o[0] + o[1] * o[1] + o[2] * o[2] + o[3] * o[3]);
-    CHECK(near(len, 1.0, 1e-5), "key4: the slerped quaternion is unit length (%g)", len);
+    CHECK(near_d(len, 1.0, 1e-5), "key4: the slerped quaternion is unit length (%g)", len);
     skc_sample_key4(k, 2, 1.0, o);
     CHECK(memcmp(o, k[1].value, sizeof(o)) == 0, "key4: exact at the last key time");
     skc_sample_key4(k, 2, 0.0, o);
@@ -290,9 +260,9 @@ static void test_resample_clip(void)
     const skc_clip *k = &m.clips[0];
     CHECK(k->frame_count == 32, "resample: 1.01 s at 30 Hz is ceil(30.3)+1 = 32 frames (%u)",
           k->frame_count);
-    CHECK(near(k->sample_rate, 31.0 / 1.01, 1e-4),
+    CHECK(near_d(k->sample_rate, 31.0 / 1.01, 1e-4),
           "resample: effective rate (frames-1)/duration = %g", k->sample_rate);
-    CHECK(near((k->frame_count - 1) / k->sample_rate, k->duration, 1e-6),
+    CHECK(near_d((k->frame_count - 1) / k->sample_rate, k->duration, 1e-6),
           "resample: the last sample lies at the duration");
     CHECK(k->flags == SKP_CLIP_LOOP, "resample: clips are flagged SKP_CLIP_LOOP");
     CHECK(k->track_count == 4, "resample: 4 tracks (j0 R, j2 T, j2 S, j3 R); j1 has none (%zu)",
@@ -438,6 +408,5 @@ int main(void)
     test_resample_clip();
     test_root_choice();
     test_duplicate_channel();
-    printf("test_resample: %d checks, %d failed\n", checks, failures);
-    return failures ? 1 : 0;
+    return tc_summary("test_resample");
 }

@@ -20,22 +20,10 @@
 #include "skc_retarget.h"
 #include "skelpack.h"
 #include "skr_math.h"
+#define TEST_CHECK_VERBOSE
+#include "test_check.h"
 
 #define PI 3.14159265358979323846
-
-static int failures;
-
-#define CHECK(cond, ...)                                   \
-    do {                                                   \
-        if (cond) {                                        \
-            printf("ok:   ");                              \
-        } else {                                           \
-            printf("FAIL: ");                              \
-            failures++;                                    \
-        }                                                  \
-        printf(__VA_ARGS__);                               \
-        printf("\n");                                      \
-    } while (0)
 
 /* ---- logging ------------------------------------------------------------- */
 
@@ -1192,10 +1180,5 @@ int main(void)
     test_misuse();
     test_sample_assets();
     test_seed_dwarf();
-    if (failures) {
-        printf("test_retarget: %d check(s) FAILED\n", failures);
-        return 1;
-    }
-    printf("test_retarget: all checks passed\n");
-    return 0;
+    return tc_summary("test_retarget");
 }

@@ -6,23 +6,7 @@
 #include <string.h>
 
 #include "skr_pose.h"
-
-static int failures;
-
-#define CHECK(cond, ...)                                   \
-    do {                                                   \
-        if (!(cond)) {                                     \
-            printf("FAIL %s:%d: ", __FILE__, __LINE__);   \
-            printf(__VA_ARGS__);                           \
-            printf("\n");                                  \
-            ++failures;                                    \
-        }                                                  \
-    } while (0)
-
-static int near3(const float a[3], float x, float y, float z, float tol)
-{
-    return fabsf(a[0] - x) <= tol && fabsf(a[1] - y) <= tol && fabsf(a[2] - z) <= tol;
-}
+#include "test_check.h"
 
 #define TOL 1e-5f
 
@@ -284,10 +268,5 @@ int main(void)
     test_delta();
     test_extract();
     test_validation();
-    if (failures) {
-        printf("test_root_motion: %d failure(s)\n", failures);
-        return 1;
-    }
-    printf("test_root_motion: all passed\n");
-    return 0;
+    return tc_summary("test_root_motion");
 }

@@ -20,18 +20,8 @@
 #include "skc_pipeline.h"
 #include "skelpack.h"
 #include "skr.h"
+#include "test_check.h"
 
-static int failures = 0;
-
-#define CHECK(cond, ...)                                                                           \
-    do {                                                                                           \
-        if (!(cond)) {                                                                             \
-            ++failures;                                                                            \
-            printf("FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond);                                 \
-            printf(__VA_ARGS__);                                                                   \
-            printf("\n");                                                                          \
-        }                                                                                          \
-    } while (0)
 
 static void print_log(void *user, skc_level level, skc_msg id, const char *file,
                       const char *message)
@@ -165,7 +155,7 @@ static void round_trip(const char *path)
     skc_model model;
     uint8_t *bytes = NULL;
     size_t size = 0;
-    int before = failures;
+    int before = tc_failures;
     if (bake(path, &model, &bytes, &size) != 0) {
         CHECK(0, "%s: bake failed", path);
         skc_model_free(&model);
@@ -189,7 +179,7 @@ static void round_trip(const char *path)
     }
     printf("%s %s: %zu joints, %zu meshes, %zu textures, %zu clips, %zu bytes; fields "
            "equal, re-bake identical\n",
-           failures == before ? "ok  " : "FAIL", path, model.joint_count, model.mesh_count,
+           tc_failures == before ? "ok  " : "FAIL", path, model.joint_count, model.mesh_count,
            model.texture_count, model.clip_count, size);
     free(bytes);
     free(bytes2);
@@ -274,6 +264,6 @@ int main(void)
         printf("SKIP: no inputs at all\n");
         return 77;
     }
-    printf("%d inputs, %d failures\n", tried, failures);
-    return failures ? 1 : 0;
+    printf("%d inputs\n", tried);
+    return tc_summary("test_roundtrip");
 }

@@ -6,35 +6,10 @@
 #include <string.h>
 
 #include "skr_math.h"
+#include "test_check.h"
 #include "test_pack_builder.h"
 
-static int g_checks, g_failures;
-
-#define CHECK(cond)                                                                                \
-    do {                                                                                           \
-        ++g_checks;                                                                                \
-        if (!(cond)) {                                                                             \
-            ++g_failures;                                                                          \
-            printf("%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond);                        \
-        }                                                                                          \
-    } while (0)
-
 static const float k_pi = 3.14159265358979f;
-
-static int near(float a, float b, float eps)
-{
-    return fabsf(a - b) <= eps;
-}
-
-static int vec_near(const float *a, const float *b, int n, float eps)
-{
-    int i;
-    for (i = 0; i < n; ++i) {
-        if (!near(a[i], b[i], eps))
-            return 0;
-    }
-    return 1;
-}
 
 static void rot_z(float q[4], float degrees)
 {
@@ -362,6 +337,5 @@ int main(void)
         }
         skr_pack_free(pack);
     }
-    printf("%d checks, %d failed\n", g_checks, g_failures);
-    return g_failures ? 1 : 0;
+    return tc_summary("test_sample");
 }

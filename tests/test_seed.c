@@ -18,21 +18,11 @@
 
 #include <cjson/cJSON.h>
 
+#include "test_check.h"
 #include "test_spawn.h"
 
-static int failures = 0;
 static const char *exe;
 static char dir[] = "/tmp/skc-test-seed-XXXXXX";
-
-#define CHECK(cond, ...)                                                                           \
-    do {                                                                                           \
-        if (!(cond)) {                                                                             \
-            ++failures;                                                                            \
-            printf("FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond);                                 \
-            printf(__VA_ARGS__);                                                                   \
-            printf("\n");                                                                          \
-        }                                                                                          \
-    } while (0)
 
 enum { CLIPS_SOME = -1, CLIPS_ANY = -2 };
 
@@ -88,7 +78,7 @@ static void check_seed(const char *seed_dir, const seed *s)
     char input[4096], out[4096];
     snprintf(input, sizeof(input), "%s/%s", seed_dir, s->file);
     snprintf(out, sizeof(out), "%s/%s.pack", dir, base_name(s->file));
-    int before = failures;
+    int before = tc_failures;
 
     spawn_result bake = run3(input, "-o", out, NULL);
     CHECK(bake.status == 0, "%s: bake exit %d: %s", s->file, bake.status, bake.err);
@@ -154,7 +144,7 @@ static void check_seed(const char *seed_dir, const seed *s)
     }
 
     printf("%s %s: %d joints, %d meshes, %d textures, %d clips\n",
-           failures == before ? "ok  " : "FAIL", s->file, joints, meshes, textures, clips);
+           tc_failures == before ? "ok  " : "FAIL", s->file, joints, meshes, textures, clips);
     spawn_result_free(&bake);
     spawn_result_free(&dump);
     unlink(out);
@@ -192,6 +182,6 @@ int main(int argc, char **argv)
         printf("SKIP: no seed asset present in %s\n", seed_dir);
         return 77;
     }
-    printf("%d seed assets, %d failures\n", present, failures);
-    return failures ? 1 : 0;
+    printf("%d seed assets\n", present);
+    return tc_summary("test_seed");
 }

@@ -37,23 +37,11 @@
 
 #include "skr.h"
 #include "skr_pose.h"
+#include "test_check.h"
 #include "test_spawn.h"
 
-static int failures = 0;
-static int checks = 0;
 static const char *exe;
 static char dir[] = "/tmp/skc-test-e2e-XXXXXX";
-
-#define CHECK(cond, ...)                                                                           \
-    do {                                                                                           \
-        ++checks;                                                                                  \
-        if (!(cond)) {                                                                             \
-            ++failures;                                                                            \
-            printf("FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond);                                 \
-            printf(__VA_ARGS__);                                                                   \
-            printf("\n");                                                                          \
-        }                                                                                          \
-    } while (0)
 
 static const float UP[3] = {0.0f, 1.0f, 0.0f};
 
@@ -62,14 +50,7 @@ static const float UP[3] = {0.0f, 1.0f, 0.0f};
 /* Run skelconv with args (NULL-terminated); 0 when it exits 0. */
 static int bake(const char *label, const char *const *args)
 {
-    char *argv[24];
-    int n = 0;
-    argv[n++] = (char *)(uintptr_t)exe;
-    for (; args[n - 1] && n < 23; ++n) {
-        argv[n] = (char *)(uintptr_t)args[n - 1];
-    }
-    argv[n] = NULL;
-    spawn_result r = spawn_run(argv);
+    spawn_result r = spawn_run_list(exe, args);
     CHECK(r.status == 0, "%s: skelconv exited %d:\n%s", label, r.status, r.err);
     int rc = r.status == 0 ? 0 : -1;
     spawn_result_free(&r);
@@ -535,14 +516,7 @@ static void check_sample(const char *src)
 static void expect_error(const char *what, const char *const *args, int want,
                          const char *const *needles)
 {
-    char *argv[24];
-    int n = 0;
-    argv[n++] = (char *)(uintptr_t)exe;
-    for (; args[n - 1] && n < 23; ++n) {
-        argv[n] = (char *)(uintptr_t)args[n - 1];
-    }
-    argv[n] = NULL;
-    spawn_result r = spawn_run(argv);
+    spawn_result r = spawn_run_list(exe, args);
     CHECK(r.status == want, "%s: exit %d, expected %d; stderr:\n%s", what, r.status, want, r.err);
     for (int i = 0; needles[i]; ++i) {
         CHECK(strstr(r.err, needles[i]) != NULL, "%s: stderr lacks \"%s\":\n%s", what, needles[i],
@@ -908,6 +882,5 @@ int main(int argc, char **argv)
         check_dwarf(src, seed_dir, "dwarf-full.json", "lelbo");
     }
     spawn_remove_tree(dir);
-    printf("%d checks, %d failures\n", checks, failures);
-    return failures ? 1 : 0;
+    return tc_summary("test_seed_e2e");
 }

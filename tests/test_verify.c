@@ -36,37 +36,13 @@
 #include <cjson/cJSON.h>
 
 #include "skc_verify.h"
+#include "test_check.h"
 #include "test_spawn.h"
 
-static int failures = 0;
-static int checks = 0;
 static const char *exe;
 static char dir[] = "/tmp/skc-test-verify-XXXXXX";
 
-#define CHECK(cond, ...)                                                                           \
-    do {                                                                                           \
-        ++checks;                                                                                  \
-        if (!(cond)) {                                                                             \
-            ++failures;                                                                            \
-            printf("FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond);                                 \
-            printf(__VA_ARGS__);                                                                   \
-            printf("\n");                                                                          \
-        }                                                                                          \
-    } while (0)
-
-static spawn_result run_argv(const char *const *args)
-{
-    char *argv[40];
-    int n = 0;
-    argv[n++] = (char *)(uintptr_t)exe;
-    for (; *args && n < 39; ++args) {
-        argv[n++] = (char *)(uintptr_t)*args;
-    }
-    argv[n] = NULL;
-    return spawn_run(argv);
-}
-
-#define RUN(...) run_argv((const char *const[]){__VA_ARGS__, NULL})
+#define RUN(...) spawn_run_list(exe, (const char *const[]){__VA_ARGS__, NULL})
 
 static char *path_in(const char *name)
 {
@@ -162,7 +138,7 @@ static void check_all_within(const char *what, const cJSON *doc, int with_skin)
 /* Run a verify that must pass; returns its parsed --json report or NULL. */
 static cJSON *verify_json(const char *what, const char *const *args, int want_status)
 {
-    spawn_result r = run_argv(args);
+    spawn_result r = spawn_run_list(exe, args);
     CHECK(r.status == want_status, "%s: exit status %d, expected %d; stderr: %s", what, r.status,
           want_status, r.err);
     /* A bake prints its summary lines first; the report is the last JSON
@@ -387,7 +363,7 @@ static void test_sample(const char *src_dir)
         (const char *const[]){"--dump", pack, "--verify", NULL},
     };
     for (size_t i = 0; i < sizeof(usage) / sizeof(usage[0]); ++i) {
-        r = run_argv(usage[i]);
+        r = spawn_run_list(exe, usage[i]);
         CHECK(r.status == 2 && strstr(r.err, "skelconv: error: "), "usage case %zu: status %d: %s",
               i, r.status, r.err);
         spawn_result_free(&r);
@@ -739,6 +715,5 @@ int main(int argc, char **argv)
     test_own_map(src_dir);
     test_seeds();
     spawn_remove_tree(dir);
-    printf("%d checks, %d failures\n", checks, failures);
-    return failures ? 1 : 0;
+    return tc_summary("test_verify");
 }

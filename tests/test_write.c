@@ -26,21 +26,9 @@
 #include "skelpack.h"
 #include "skr.h"
 #include "skr_math.h"
+#include "test_check.h"
 #include "test_spawn.h"
 
-static int failures = 0;
-static int checks = 0;
-
-#define CHECK(cond, ...)                                                                           \
-    do {                                                                                           \
-        ++checks;                                                                                  \
-        if (!(cond)) {                                                                             \
-            ++failures;                                                                            \
-            printf("FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond);                                 \
-            printf(__VA_ARGS__);                                                                   \
-            printf("\n");                                                                          \
-        }                                                                                          \
-    } while (0)
 
 /* ---- a logger that remembers the last message ---------------------------- */
 
@@ -938,6 +926,5 @@ int main(void)
     test_no_uvs();
     test_refusals();
     test_files();
-    printf("%d checks, %d failures\n", checks, failures);
-    return failures ? 1 : 0;
+    return tc_summary("test_write");
 }

@@ -204,10 +204,10 @@ skr_load_desc skr_load_desc_defaults(const skr_load_desc *desc);
  * On success *out is a pack to release with skr_pack_free().
  * The pack is one allocation from desc->allocator, sized with
  * skr_pack_size() and made only after every check that needs no decoding
- * has passed; nothing is allocated for a file that exceeds a limit. A pack
- * with compressed sections also needs zstd's decoding context (about
- * 100 KB, one per load), which comes from the same allocator and is freed
- * before returning. Unknown sections are checked and listed in
+ * has passed; nothing is allocated for a file that exceeds a limit. (For
+ * compressed sections zstd allocates one decoding context per load, about
+ * 100 KB, with malloc, and frees it before returning; SKR_ERR_OUT_OF_MEMORY
+ * if that fails.) Unknown sections are checked and listed in
  * pack->sections but not copied.
  * Results: SKR_OK, SKR_ERR_INVALID_ARGUMENT (out NULL, data NULL with a
  * nonzero size, an allocator without alloc or free), SKR_ERR_OUT_OF_MEMORY,
@@ -233,10 +233,8 @@ skr_result skr_pack_size(const void *data, size_t size, size_t *out_size);
 
 /* As skr_pack_load_memory(), but places the pack in buffer, which must be at
  * least skr_pack_size() bytes and aligned to 16; the caller owns it and the
- * pack's pointers point into it. Allocates nothing itself; for compressed
- * sections zstd allocates its decoding context (about 100 KB, one per
- * load) with malloc and frees it before returning, and
- * SKR_ERR_OUT_OF_MEMORY means that failed. buffer NULL or not 16-aligned is
+ * pack's pointers point into it. Allocates nothing itself (zstd's decoding
+ * context aside, as above). buffer NULL or not 16-aligned is
  * SKR_ERR_INVALID_ARGUMENT. Adds SKR_ERR_BUFFER_TOO_SMALL (after the checks
  * skr_pack_size() runs). On failure buffer holds garbage. */
 skr_result skr_pack_load_into(const void *data, size_t size, void *buffer, size_t buffer_size,

@@ -20,17 +20,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* ZSTD_createDCtx_advanced() and ZSTD_customMem route zstd's memory
- * through the pack's allocator. They are zstd's "experimental" API, which
- * the shared library exports (Debian's libzstd 1.5 does); build with
- * -DSKR_ZSTD_CUSTOM_MEM=0 for a libzstd that does not, and zstd then
- * allocates its decoding context with malloc. */
-#ifndef SKR_ZSTD_CUSTOM_MEM
-#define SKR_ZSTD_CUSTOM_MEM 1
-#endif
-#if SKR_ZSTD_CUSTOM_MEM
-#define ZSTD_STATIC_LINKING_ONLY
-#endif
 #include <zstd.h>
 
 #if defined(__BYTE_ORDER__) && defined(__ORDER_LITTLE_ENDIAN__) &&                                 \
@@ -800,27 +789,15 @@ static skr_result skr_load_clips(const skr_ctx *ctx, const skr_payload *strs, co
     return SKR_OK;
 }
 
-#if SKR_ZSTD_CUSTOM_MEM
-static void *skr_zstd_alloc(void *opaque, size_t size)
-{
-    const skr_allocator *a = (const skr_allocator *)opaque;
-    return a->alloc(size, a->user);
-}
-
-static void skr_zstd_free(void *opaque, void *address)
-{
-    const skr_allocator *a = (const skr_allocator *)opaque;
-    if (address)
-        a->free(address, a->user);
-}
-#endif
-
 /* Decode every known section into the block with one zstd context, made
- * at the first compressed section (a context is some 100 KB to set up; one
- * per section was most of a small pack's load time). allocator NULL: zstd
- * allocates it with malloc. */
+ * at the first compressed section (a context is about 100 KB to set up;
+ * one per section, as ZSTD_decompress() makes, was a third of a small
+ * pack's load time). zstd allocates it with malloc: routing it through the
+ * pack's allocator (ZSTD_createDCtx_advanced, which Debian's libzstd
+ * exports) would break the promise that a loaded pack is exactly one
+ * allocation from it. */
 static skr_result skr_decode(const uint8_t *data, const skr_plan *plan, const skr_ctx *ctx,
-                             uint8_t *block, const skr_allocator *allocator)
+                             uint8_t *block)
 {
     ZSTD_DCtx *dctx = NULL;
     skr_result r = SKR_OK;
@@ -837,17 +814,7 @@ static skr_result skr_decode(const uint8_t *data, const skr_plan *plan, const sk
             continue;
         }
         if (!dctx) {
-#if SKR_ZSTD_CUSTOM_MEM
-            if (allocator) {
-                const ZSTD_customMem mem = {skr_zstd_alloc, skr_zstd_free, (void *)(uintptr_t)allocator};
-                dctx = ZSTD_createDCtx_advanced(mem);
-            } else {
-                dctx = ZSTD_createDCtx();
-            }
-#else
-            (void)allocator;
             dctx = ZSTD_createDCtx();
-#endif
             if (!dctx) {
                 r = skr_fail(ctx, SKR_ERR_OUT_OF_MEMORY, e->tag, e->offset);
                 break;
@@ -865,7 +832,7 @@ static skr_result skr_decode(const uint8_t *data, const skr_plan *plan, const sk
 }
 
 static skr_result skr_fill(const uint8_t *data, const skr_plan *plan, skr_ctx *ctx, uint8_t *block,
-                           const skr_allocator *allocator, skr_pack **out)
+                           skr_pack **out)
 {
     skr_pack *pack = (skr_pack *)(void *)block;
     skr_section_info *infos = (skr_section_info *)(void *)(block + plan->at_sections);
@@ -886,7 +853,7 @@ static skr_result skr_fill(const uint8_t *data, const skr_plan *plan, skr_ctx *c
         infos[i].known = skr_known_index(e.tag) >= 0;
     }
 
-    SKR_CHECK(skr_decode(data, plan, ctx, block, allocator));
+    SKR_CHECK(skr_decode(data, plan, ctx, block));
     for (k = 0; k < SKR_K_COUNT; ++k)
         SKR_CHECK(skr_payload_open(ctx, plan, block, k, &pl[k]));
 
@@ -997,7 +964,7 @@ skr_result skr_pack_load_into(const void *data, size_t size, void *buffer, size_
         return r;
     if (buffer_size < plan.total)
         return skr_fail(&ctx, SKR_ERR_BUFFER_TOO_SMALL, 0, 0);
-    return skr_fill((const uint8_t *)data, &plan, &ctx, (uint8_t *)buffer, NULL, out);
+    return skr_fill((const uint8_t *)data, &plan, &ctx, (uint8_t *)buffer, out);
 }
 
 skr_result skr_pack_load_memory(const void *data, size_t size, const skr_load_desc *desc,
@@ -1018,7 +985,7 @@ skr_result skr_pack_load_memory(const void *data, size_t size, const skr_load_de
     block = d.allocator->alloc((size_t)plan.total, d.allocator->user);
     if (!block)
         return skr_fail(&ctx, SKR_ERR_OUT_OF_MEMORY, 0, 0);
-    r = skr_fill((const uint8_t *)data, &plan, &ctx, (uint8_t *)block, d.allocator, &pack);
+    r = skr_fill((const uint8_t *)data, &plan, &ctx, (uint8_t *)block, &pack);
     if (r != SKR_OK) {
         d.allocator->free(block, d.allocator->user);
         return r;

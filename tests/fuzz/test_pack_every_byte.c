@@ -15,18 +15,8 @@
 #include <string.h>
 #include <time.h>
 
+#include "../test_check.h"
 #include "skr.h"
-
-static int g_checks, g_failures;
-
-#define CHECK(cond)                                                                                \
-    do {                                                                                           \
-        ++g_checks;                                                                                \
-        if (!(cond)) {                                                                             \
-            ++g_failures;                                                                          \
-            printf("%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond);                        \
-        }                                                                                          \
-    } while (0)
 
 static uint8_t *read_file(const char *path, size_t *size)
 {
@@ -335,6 +325,5 @@ int main(int argc, char **argv)
     test_every_prefix(file, size);
     test_versions(file, size);
     free(file);
-    printf("%d checks, %d failed\n", g_checks, g_failures);
-    return g_failures ? 1 : 0;
+    return tc_summary("test_pack_every_byte");
 }
