@@ -201,21 +201,28 @@ typedef struct interleaved {
     float weights[4];
 } interleaved;
 
+/* Vertex streams and the palette sit on 64-byte boundaries, as a renderer's
+ * vertex and upload buffers do. Released with free(). */
+static void *stream_alloc(size_t size)
+{
+    return aligned_alloc(64, (size + 63) / 64 * 64);
+}
+
 static void bench_skinning(uint32_t n, int reps)
 {
-    float *palette = malloc(sizeof(float) * 16 * PALETTE_JOINTS);
+    float *palette = stream_alloc(sizeof(float) * 16 * PALETTE_JOINTS);
     for (int j = 0; j < PALETTE_JOINTS; ++j) {
         float q[4] = {frand(-0.3f, 0.3f), frand(-0.3f, 0.3f), frand(-0.3f, 0.3f), 1.0f};
         float r[4], t[3] = {frand(-1, 1), frand(-1, 1), frand(-1, 1)}, s[3] = {1, 1, 1};
         skr_quat_normalize(r, q);
         skr_mat4_from_trs(palette + 16 * j, t, r, s);
     }
-    float *pos = malloc(sizeof(float) * 3 * n), *nrm = malloc(sizeof(float) * 3 * n);
-    float *w = malloc(sizeof(float) * 4 * n);
-    uint16_t *jt = malloc(sizeof(uint16_t) * 4 * n);
-    float *op = malloc(sizeof(float) * 3 * n), *on = malloc(sizeof(float) * 3 * n);
-    float *rp = malloc(sizeof(float) * 3 * n), *rn = malloc(sizeof(float) * 3 * n);
-    interleaved *iv = malloc(sizeof(interleaved) * n);
+    float *pos = stream_alloc(sizeof(float) * 3 * n), *nrm = stream_alloc(sizeof(float) * 3 * n);
+    float *w = stream_alloc(sizeof(float) * 4 * n);
+    uint16_t *jt = stream_alloc(sizeof(uint16_t) * 4 * n);
+    float *op = stream_alloc(sizeof(float) * 3 * n), *on = stream_alloc(sizeof(float) * 3 * n);
+    float *rp = stream_alloc(sizeof(float) * 3 * n), *rn = stream_alloc(sizeof(float) * 3 * n);
+    interleaved *iv = stream_alloc(sizeof(interleaved) * n);
     for (uint32_t i = 0; i < n; ++i) {
         float sum = 0;
         for (int k = 0; k < 3; ++k) {
@@ -312,7 +319,7 @@ static void bench_skinning(uint32_t n, int reps)
 #define MVPS(sec) ((double)n / (sec) * 1e-6)
     const double naive = MVPS(best[V_NAIVE]);
     printf("skinning %u vertices, position + normal, 4 influences, %d joints, %d repetitions, "
-           "M vertices/s best (median):\n", n, PALETTE_JOINTS, reps);
+           "streams 64-byte aligned, M vertices/s best (median):\n", n, PALETTE_JOINTS, reps);
     printf("  skr_skin_job packed streams [%-8s] %7.1f (%6.1f)  %5.1f GB/s  target >= 300: %.2fx; %.1fx naive\n",
            skr_skin_impl_name(best_impl), MVPS(best[V_PACKED]), MVPS(med[V_PACKED]),
            MVPS(best[V_PACKED]) * 72e-3, MVPS(best[V_PACKED]) / 300.0, MVPS(best[V_PACKED]) / naive);
