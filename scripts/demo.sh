@@ -18,13 +18,22 @@ mkdir -p "$out"
     -o "$out/sample.pack"
 "$build/skelconv" --dump "$out/sample.pack"
 
-if [ ! -x "$build/player" ]; then
-    echo "demo: the player is not built; the dump above is what the pack holds."
-    exit 0
+player="$build/runtime/player/player"
+if [ ! -x "$player" ]; then
+    echo "demo: the player was not built; the dump above is what the pack holds." >&2
+    exit 1
 fi
 if [ -n "${DISPLAY:-}" ] && [ -z "${CI:-}" ]; then
-    exec "$build/player" "$out/sample.pack" --clip walk
+    exec "$player" "$out/sample.pack" --clip walk
 fi
+case "$out" in
+    /*) sheet="$out/sample-walk.png" ;;
+    *) sheet="$(pwd)/$out/sample-walk.png" ;;
+esac
 xvfb-run -a -s "-screen 0 1280x1024x24" \
-    "$build/player" "$out/sample.pack" --clip walk --contact-sheet "$out/sample-sheet.png" --frames 12
-echo "demo: no display, so the sample's walk was rendered to $out/sample-sheet.png"
+    "$player" "$out/sample.pack" --clip walk --contact-sheet "$sheet" --frames 12
+xvfb-run -a -s "-screen 0 1280x1024x24" \
+    "$player" "$out/sample.pack" --clip wave --contact-sheet "${sheet%walk.png}wave.png" --frames 6
+echo "demo: no display, so the sample was rendered instead:"
+echo "  $sheet (its walk, retargeted from sample_walk.bvh)"
+echo "  ${sheet%walk.png}wave.png (its own clip)"
