@@ -7,19 +7,7 @@
 #include <string.h>
 
 #include "skr.h"
-
-static int g_checks, g_failures;
-
-#define CHECK(cond, ...)                                                                           \
-    do {                                                                                           \
-        ++g_checks;                                                                                \
-        if (!(cond)) {                                                                             \
-            ++g_failures;                                                                          \
-            printf("  FAIL (%s:%d): %s: ", __FILE__, __LINE__, #cond);                            \
-            printf(__VA_ARGS__);                                                                   \
-            printf("\n");                                                                          \
-        }                                                                                          \
-    } while (0)
+#include "test_check.h"
 
 typedef struct expected_clip {
     const char *name;
@@ -99,6 +87,5 @@ int main(void)
     }
     for (i = 0; i < sizeof k_packs / sizeof k_packs[0]; ++i)
         check_pack(dir, &k_packs[i]);
-    printf("%d passed, %d failed\n", g_checks - g_failures, g_failures);
-    return g_failures ? 1 : 0;
+    return tc_summary("test_baked");
 }

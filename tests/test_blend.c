@@ -186,7 +186,8 @@ static void test_masks(void)
     /* reference rotation is the first layer that contributes: with a masked
      * out on joint 0, b alone decides it even if a is opposite */
     CHECK(blend2(1.0f, 1.0f, (const float[J]){0.0f, 1.0f, 1.0f}, NULL, 0.0f, out) == SKR_OK, "mask ref failed");
-    CHECK(quat_same(out[0].rotation, pose_b[0].rotation, 1e-6f), "masked-out layer must not affect joint 0");
+    CHECK(quat_same(out[0].rotation, pose_b[0].rotation, 1e-6f),
+          "masked-out layer must not affect joint 0");
     printf("per-joint masks: masked joints ignore the layer, 0.5 halves it, all-zero gives rest\n");
 }
 

@@ -82,8 +82,7 @@ static void run_case(const char *what, enum expect expect, const char *blame, co
     printf("  %-44s -> %s: %s\n", what, spawn_describe(&r, how, sizeof how),
            spawn_first_line(r.status == 0 ? r.out : r.err, line, sizeof line));
     CHECK(!r.timed_out && r.signal == 0, "%s", how);
-    CHECK(r.status == 0 || r.status == 1, "exit %d (1 is a failed bake, 2 bad usage)",
-          r.status);
+    CHECK(r.status == 0 || r.status == 1, "exit %d (1 is a failed bake, 2 bad usage)", r.status);
     if (expect == MUST_FAIL)
         CHECK(r.status == 1, "this input must be refused");
     if (r.status == 1) {

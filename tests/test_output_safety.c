@@ -249,8 +249,8 @@ static void test_failed_bake_keeps_old(const char *good_input, const char *motio
                         NULL};
         skr_pack *pack = NULL;
         r = spawn_run_timeout(argv, TIMEOUT_S);
-        printf("  %-46s -> %s\n", "good model -o existing.pack", spawn_describe(&r, how,
-                                                                             sizeof how));
+        printf("  %-46s -> %s\n", "good model -o existing.pack",
+               spawn_describe(&r, how, sizeof how));
         CHECK(r.status == 0, "the good bake failed: %s", r.err);
         CHECK(skr_pack_load_file(out, NULL, &pack) == SKR_OK, "the new pack does not load");
         skr_pack_free(pack);

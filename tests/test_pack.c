@@ -14,9 +14,9 @@
 #define CHECK_CODE(got, want)                                                                      \
     do {                                                                                           \
         const skr_result got_ = (got), want_ = (want);                                             \
-        ++tc_checks;                                                                                \
+        ++tc_checks;                                                                               \
         if (got_ != want_) {                                                                       \
-            ++tc_failures;                                                                          \
+            ++tc_failures;                                                                         \
             printf("%s:%d: got %d (%s), want %d (%s)\n", __FILE__, __LINE__, (int)got_,            \
                    skr_result_str(got_), (int)want_, skr_result_str(want_));                       \
         }                                                                                          \

@@ -92,8 +92,8 @@ static void test_sample_key3(void)
     float o[3];
     skc_sample_key3(k, 3, 0.05, o);
     CHECK(near_d(o[0], 0.5, 1e-6) && near_d(o[1], 5.0, 1e-5) && near_d(o[2], -0.5, 1e-6),
-          "key3: non-uniform keys, t=0.05 lies halfway between keys 0 and 1 (%g %g %g)", o[0],
-          o[1], o[2]);
+          "key3: non-uniform keys, t=0.05 lies halfway between keys 0 and 1 (%g %g %g)", o[0], o[1],
+          o[2]);
     skc_sample_key3(k, 3, 0.3, o);
     CHECK(near_d(o[0], 2.0, 1e-6) && near_d(o[1], 20.0, 1e-5),
           "key3: t=0.3 lies halfway in the long 0.1..0.5 gap (%g %g)", o[0], o[1]);

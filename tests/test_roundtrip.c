@@ -22,7 +22,6 @@
 #include "skr.h"
 #include "test_check.h"
 
-
 static void print_log(void *user, skc_level level, skc_msg id, const char *file,
                       const char *message)
 {

@@ -29,7 +29,6 @@
 #include "test_check.h"
 #include "test_spawn.h"
 
-
 /* ---- a logger that remembers the last message ---------------------------- */
 
 typedef struct capture {
