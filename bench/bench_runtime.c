@@ -104,12 +104,15 @@ static void synthetic_make(synthetic *s)
         const float *sc = v;
         v[0] = v[1] = v[2] = 1.0f;
         v += 3;
-        s->tracks[3 * j + 0] = (skr_track){(uint16_t)j, SKP_TRACK_TRANSLATION, SKP_TRACK_UNIFORM, t};
+        s->tracks[3 * j + 0] =
+            (skr_track){(uint16_t)j, SKP_TRACK_TRANSLATION, SKP_TRACK_UNIFORM, t};
         s->tracks[3 * j + 1] = (skr_track){(uint16_t)j, SKP_TRACK_ROTATION, SKP_TRACK_UNIFORM, r};
         s->tracks[3 * j + 2] = (skr_track){(uint16_t)j, SKP_TRACK_SCALE, SKP_TRACK_CONSTANT, sc};
     }
-    s->clip = (skr_clip){"synthetic", (SYN_FRAMES - 1) / SYN_RATE, SYN_RATE, SYN_FRAMES,
-                         SKP_CLIP_LOOP, 0, 3 * SYN_JOINTS, s->tracks};
+    s->clip = (skr_clip){"synthetic",    (SYN_FRAMES - 1) / SYN_RATE,
+                         SYN_RATE,       SYN_FRAMES,
+                         SKP_CLIP_LOOP,  0,
+                         3 * SYN_JOINTS, s->tracks};
     s->pack.version_major = SKP_VERSION_MAJOR;
     s->pack.joint_count = SYN_JOINTS;
     s->pack.joints = s->joints;
@@ -129,7 +132,7 @@ static double bench_sampling(const skr_pack *pack, const skr_clip *clip, int ord
     float d = clip->duration > 0.0f ? clip->duration : 1.0f;
     for (int i = 0; i < CALLS; ++i) {
         float step = (float)i / 60.0f;
-        times[i] = order == SAMPLE_FORWARD ? fmodf(step, d)
+        times[i] = order == SAMPLE_FORWARD    ? fmodf(step, d)
                    : order == SAMPLE_BACKWARD ? d - fmodf(step, d)
                                               : frand(0.0f, d);
     }
@@ -154,12 +157,12 @@ static void report_sampling(const char *what, const skr_pack *pack, const skr_cl
 {
     uint32_t tracks = clip->track_count;
     printf("sampling %s: %u joints, %u tracks, clip \"%s\" %.2f s at %.0f Hz\n"
-           "  (no target set; sampling keeps no cache, so the three orders should cost the same)\n", what,
-           pack->joint_count, tracks, clip->name ? clip->name : "", clip->duration, clip->sample_rate);
+           "  (no target set; sampling keeps no cache, so the three orders should cost the same)\n",
+           what, pack->joint_count, tracks, clip->name ? clip->name : "", clip->duration,
+           clip->sample_rate);
     static const char *const names[] = {"forward (1/60 s steps)", "backward", "random seek"};
     for (int o = 0; o < 3; ++o)
-        printf("  %-24s %7.2f ns/joint\n",
-               names[o], bench_sampling(pack, clip, o));
+        printf("  %-24s %7.2f ns/joint\n", names[o], bench_sampling(pack, clip, o));
 }
 
 /* ---- skinning ----------------------------------------------------------- */
@@ -169,8 +172,8 @@ static void report_sampling(const char *what, const skr_pack *pack, const skr_cl
 /* The straightforward loop: a 4x4 blended per vertex, its full inverse,
  * transposed, applied to the normal. This is what skr_skin_job replaces. */
 static void naive_skin(uint32_t n, const float *palette, const uint16_t *joints,
-                       const float *weights, const float *pos, const float *nrm,
-                       float *out_pos, float *out_nrm)
+                       const float *weights, const float *pos, const float *nrm, float *out_pos,
+                       float *out_nrm)
 {
     for (uint32_t i = 0; i < n; ++i) {
         float m[16] = {0};
@@ -229,7 +232,8 @@ static void bench_skinning(uint32_t n, int reps)
             pos[3 * i + k] = frand(-1, 1);
             nrm[3 * i + k] = frand(-1, 1);
         }
-        float nl = sqrtf(nrm[3 * i] * nrm[3 * i] + nrm[3 * i + 1] * nrm[3 * i + 1] + nrm[3 * i + 2] * nrm[3 * i + 2]);
+        float nl = sqrtf(nrm[3 * i] * nrm[3 * i] + nrm[3 * i + 1] * nrm[3 * i + 1] +
+                         nrm[3 * i + 2] * nrm[3 * i + 2]);
         for (int k = 0; k < 3; ++k)
             nrm[3 * i + k] /= nl;
         /* neighbouring joints, as a real mesh has */
@@ -276,7 +280,8 @@ static void bench_skinning(uint32_t n, int reps)
     double *t[V_COUNT];
     for (int v = 0; v < V_COUNT; ++v)
         t[v] = malloc(sizeof(double) * (size_t)reps);
-    const int have_avx2 = skr_skin_impl_available(SKR_SKIN_IMPL_AVX2) && best_impl != SKR_SKIN_IMPL_AVX2;
+    const int have_avx2 =
+        skr_skin_impl_available(SKR_SKIN_IMPL_AVX2) && best_impl != SKR_SKIN_IMPL_AVX2;
     for (int rep = 0; rep < reps; ++rep) {
         double t0 = now_s();
         skr_skin_job_run(&job);
@@ -316,24 +321,31 @@ static void bench_skinning(uint32_t n, int reps)
         free(t[v]);
     }
     /* M vertices/s from seconds for n vertices */
-#define MVPS(sec) ((double)n / (sec) * 1e-6)
+#define MVPS(sec) ((double)n / (sec)*1e-6)
     const double naive = MVPS(best[V_NAIVE]);
     printf("skinning %u vertices, position + normal, 4 influences, %d joints, %d repetitions, "
-           "streams 64-byte aligned, M vertices/s best (median):\n", n, PALETTE_JOINTS, reps);
-    printf("  skr_skin_job packed streams [%-8s] %7.1f (%6.1f)  %5.1f GB/s  target >= 300: %.2fx; %.1fx naive\n",
+           "streams 64-byte aligned, M vertices/s best (median):\n",
+           n, PALETTE_JOINTS, reps);
+    printf("  skr_skin_job packed streams [%-8s] %7.1f (%6.1f)  %5.1f GB/s  target >= 300: %.2fx; "
+           "%.1fx naive\n",
            skr_skin_impl_name(best_impl), MVPS(best[V_PACKED]), MVPS(med[V_PACKED]),
-           MVPS(best[V_PACKED]) * 72e-3, MVPS(best[V_PACKED]) / 300.0, MVPS(best[V_PACKED]) / naive);
+           MVPS(best[V_PACKED]) * 72e-3, MVPS(best[V_PACKED]) / 300.0,
+           MVPS(best[V_PACKED]) / naive);
     printf("  skr_skin_job interleaved    [%-8s] %7.1f (%6.1f)  %5.1f GB/s  %.1fx naive\n",
            skr_skin_impl_name(best_impl), MVPS(best[V_INTERLEAVED]), MVPS(med[V_INTERLEAVED]),
            MVPS(best[V_INTERLEAVED]) * 72e-3, MVPS(best[V_INTERLEAVED]) / naive);
     if (have_avx2)
         printf("  AVX2+FMA path, packed       [avx2    ] %7.1f (%6.1f)  %5.1f GB/s  %.1fx naive\n",
-               MVPS(best[V_AVX2]), MVPS(med[V_AVX2]), MVPS(best[V_AVX2]) * 72e-3, MVPS(best[V_AVX2]) / naive);
-    printf("  portable C path, packed     [portable] %7.1f (%6.1f)  %5.1f GB/s  %.1fx naive  (a tenth of the mesh)\n",
+               MVPS(best[V_AVX2]), MVPS(med[V_AVX2]), MVPS(best[V_AVX2]) * 72e-3,
+               MVPS(best[V_AVX2]) / naive);
+    printf("  portable C path, packed     [portable] %7.1f (%6.1f)  %5.1f GB/s  %.1fx naive  (a "
+           "tenth of the mesh)\n",
            MVPS(best[V_PORTABLE]), MVPS(med[V_PORTABLE]), MVPS(best[V_PORTABLE]) * 72e-3,
            MVPS(best[V_PORTABLE]) / naive);
-    printf("  naive 4x4 + inverse-transpose          %7.1f (%6.1f)  baseline\n", naive, MVPS(med[V_NAIVE]));
-    printf("  (GB/s counts the 48 bytes read and 24 written per vertex; max difference skr vs naive %.2g)\n",
+    printf("  naive 4x4 + inverse-transpose          %7.1f (%6.1f)  baseline\n", naive,
+           MVPS(med[V_NAIVE]));
+    printf("  (GB/s counts the 48 bytes read and 24 written per vertex; max difference skr vs "
+           "naive %.2g)\n",
            err);
 #undef MVPS
 
@@ -404,8 +416,10 @@ static void bench_load(const char *path, const char *what)
         printf("load: %s: %s\n", path, skr_result_str(r));
     } else {
         printf("load %s (%s, %zu bytes), best of %d:\n", what, path, size, REPS);
-        printf("  skr_pack_load_memory %9.1f us  (%.0f MB/s of file)\n", best_mem * 1e6, size / best_mem * 1e-6);
-        printf("  skr_pack_load_file   %9.1f us  (includes the read; file in the page cache)\n", best_file * 1e6);
+        printf("  skr_pack_load_memory %9.1f us  (%.0f MB/s of file)\n", best_mem * 1e6,
+               size / best_mem * 1e-6);
+        printf("  skr_pack_load_file   %9.1f us  (includes the read; file in the page cache)\n",
+               best_file * 1e6);
     }
     free(data);
 }
@@ -428,7 +442,8 @@ static int first_frame(const char *path, double *seconds)
     int ok = local && model && palette;
     if (ok && jc) {
         if (pack->clip_count) {
-            const skr_sample_job sample = {pack, &pack->clips[0], 0.0f, SKR_WRAP_DEFAULT, local, jc};
+            const skr_sample_job sample = {pack, &pack->clips[0], 0.0f, SKR_WRAP_DEFAULT, local,
+                                           jc};
             ok = skr_sample_job_run(&sample) == SKR_OK;
         } else {
             ok = skr_pack_bind_pose(pack, local, jc) == SKR_OK;
@@ -493,10 +508,12 @@ static void bench_first_frame(const char *path)
         read_best = fmin(read_best, t1 - t0);
     }
     printf("load to first frame (%s: skr_pack_load_file, first clip sampled at t = 0, model and\n"
-           "  palette jobs, every mesh CPU-skinned into new buffers), %d repetitions:\n", path, REPS);
+           "  palette jobs, every mesh CPU-skinned into new buffers), %d repetitions:\n",
+           path, REPS);
     printf("  best %.3f ms, median %.3f ms  target <= 20 ms: %.3fx of the target (%.0fx under)\n",
            best * 1e3, med * 1e3, med / 20e-3, 20e-3 / med);
-    printf("  baseline: reading the file's bytes alone %.3f ms (best); load to first frame is %.1fx that\n",
+    printf("  baseline: reading the file's bytes alone %.3f ms (best); load to first frame is "
+           "%.1fx that\n",
            read_best * 1e3, best / read_best);
 }
 

@@ -41,17 +41,17 @@ extern "C" {
 #define SKP_VERSION_MINOR 0
 
 /* Section tags are four ASCII characters read as a little-endian uint32. */
-#define SKP_TAG(a, b, c, d) \
-    ((uint32_t)(uint8_t)(a) | ((uint32_t)(uint8_t)(b) << 8) | \
-     ((uint32_t)(uint8_t)(c) << 16) | ((uint32_t)(uint8_t)(d) << 24))
+#define SKP_TAG(a, b, c, d)                                                                        \
+    ((uint32_t)(uint8_t)(a) | ((uint32_t)(uint8_t)(b) << 8) | ((uint32_t)(uint8_t)(c) << 16) |     \
+     ((uint32_t)(uint8_t)(d) << 24))
 
-#define SKP_TAG_STRINGS   SKP_TAG('S', 'T', 'R', 'S')
-#define SKP_TAG_META      SKP_TAG('M', 'E', 'T', 'A')
-#define SKP_TAG_SKELETON  SKP_TAG('S', 'K', 'E', 'L')
-#define SKP_TAG_MESHES    SKP_TAG('M', 'E', 'S', 'H')
+#define SKP_TAG_STRINGS SKP_TAG('S', 'T', 'R', 'S')
+#define SKP_TAG_META SKP_TAG('M', 'E', 'T', 'A')
+#define SKP_TAG_SKELETON SKP_TAG('S', 'K', 'E', 'L')
+#define SKP_TAG_MESHES SKP_TAG('M', 'E', 'S', 'H')
 #define SKP_TAG_MATERIALS SKP_TAG('M', 'A', 'T', 'L')
-#define SKP_TAG_TEXTURES  SKP_TAG('T', 'E', 'X', 'S')
-#define SKP_TAG_CLIPS     SKP_TAG('C', 'L', 'I', 'P')
+#define SKP_TAG_TEXTURES SKP_TAG('T', 'E', 'X', 'S')
+#define SKP_TAG_CLIPS SKP_TAG('C', 'L', 'I', 'P')
 
 /* Section and blob alignment, in bytes, within the file and within a
  * decompressed payload. */
@@ -63,22 +63,22 @@ extern "C" {
 /* ---- hard limits ---------------------------------------------------------
  * A reader refuses a file that exceeds any of these before it allocates;
  * a writer refuses to produce one. */
-#define SKP_MAX_SECTIONS        64u
-#define SKP_MAX_SECTION_BYTES   (1u << 30)  /* raw or stored size of one section */
-#define SKP_MAX_STRING_BYTES    (16u << 20) /* whole string table */
-#define SKP_MAX_JOINTS          4096u
-#define SKP_MAX_MESHES          1024u
-#define SKP_MAX_VERTICES        (1u << 24)  /* per mesh */
-#define SKP_MAX_INDICES         (3u << 24)  /* per mesh */
-#define SKP_MAX_MATERIALS       1024u
-#define SKP_MAX_TEXTURES        256u
-#define SKP_MAX_TEXTURE_BYTES   (64u << 20) /* one embedded image */
-#define SKP_MAX_TEXTURE_SIZE    16384u      /* width or height in pixels */
-#define SKP_MAX_CLIPS           4096u
-#define SKP_MAX_TRACKS          (1u << 20)  /* all clips together */
-#define SKP_MAX_FRAMES          (1u << 20)  /* per clip */
-#define SKP_MAX_META            256u
-#define SKP_MAX_INFLUENCES      4u          /* joint influences per vertex */
+#define SKP_MAX_SECTIONS 64u
+#define SKP_MAX_SECTION_BYTES (1u << 30) /* raw or stored size of one section */
+#define SKP_MAX_STRING_BYTES (16u << 20) /* whole string table */
+#define SKP_MAX_JOINTS 4096u
+#define SKP_MAX_MESHES 1024u
+#define SKP_MAX_VERTICES (1u << 24) /* per mesh */
+#define SKP_MAX_INDICES (3u << 24)  /* per mesh */
+#define SKP_MAX_MATERIALS 1024u
+#define SKP_MAX_TEXTURES 256u
+#define SKP_MAX_TEXTURE_BYTES (64u << 20) /* one embedded image */
+#define SKP_MAX_TEXTURE_SIZE 16384u       /* width or height in pixels */
+#define SKP_MAX_CLIPS 4096u
+#define SKP_MAX_TRACKS (1u << 20) /* all clips together */
+#define SKP_MAX_FRAMES (1u << 20) /* per clip */
+#define SKP_MAX_META 256u
+#define SKP_MAX_INFLUENCES 4u /* joint influences per vertex */
 
 /* ---- file header and section table ------------------------------------- */
 
@@ -94,20 +94,20 @@ typedef struct skp_file_header {
 
 enum skp_encoding {
     SKP_ENCODING_INVALID = 0,
-    SKP_ENCODING_RAW = 1,  /* stored bytes are the payload */
-    SKP_ENCODING_ZSTD = 2  /* stored bytes are one zstd frame holding the payload */
+    SKP_ENCODING_RAW = 1, /* stored bytes are the payload */
+    SKP_ENCODING_ZSTD = 2 /* stored bytes are one zstd frame holding the payload */
 };
 
 typedef struct skp_section_entry {
-    uint32_t tag;          /* SKP_TAG_* */
-    uint32_t encoding;     /* enum skp_encoding */
-    uint64_t offset;       /* from the start of the file; multiple of SKP_ALIGN */
-    uint64_t stored_size;  /* bytes in the file */
-    uint64_t raw_size;     /* bytes of the payload after decoding */
-    uint32_t checksum;     /* CRC-32 of the stored bytes */
-    uint32_t item_count;   /* records in the section (see each section) */
-    uint32_t aux_count;    /* secondary records (tracks for CLIP), else 0 */
-    uint32_t reserved;     /* 0 */
+    uint32_t tag;         /* SKP_TAG_* */
+    uint32_t encoding;    /* enum skp_encoding */
+    uint64_t offset;      /* from the start of the file; multiple of SKP_ALIGN */
+    uint64_t stored_size; /* bytes in the file */
+    uint64_t raw_size;    /* bytes of the payload after decoding */
+    uint32_t checksum;    /* CRC-32 of the stored bytes */
+    uint32_t item_count;  /* records in the section (see each section) */
+    uint32_t aux_count;   /* secondary records (tracks for CLIP), else 0 */
+    uint32_t reserved;    /* 0 */
 } skp_section_entry;
 
 /* ---- payloads ------------------------------------------------------------
@@ -137,12 +137,12 @@ typedef struct skp_meta {
 
 /* SKEL: joints in topological order (a parent comes before its children). */
 typedef struct skp_joint {
-    uint32_t name;           /* string offset, unique in the skeleton */
-    int32_t parent;          /* -1 for a root, else < this joint's index */
-    float translation[3];    /* bind pose, local to the parent */
-    float rotation[4];       /* bind pose, unit quaternion x, y, z, w */
-    float scale[3];          /* bind pose */
-    float inverse_bind[16];  /* column-major; model space -> joint space; row 3 is 0 0 0 1 */
+    uint32_t name;          /* string offset, unique in the skeleton */
+    int32_t parent;         /* -1 for a root, else < this joint's index */
+    float translation[3];   /* bind pose, local to the parent */
+    float rotation[4];      /* bind pose, unit quaternion x, y, z, w */
+    float scale[3];         /* bind pose */
+    float inverse_bind[16]; /* column-major; model space -> joint space; row 3 is 0 0 0 1 */
 } skp_joint;
 
 /* MESH: triangle lists. Each stream is a blob of vertex_count elements. */
@@ -151,29 +151,29 @@ enum skp_mesh_flags {
 };
 
 typedef struct skp_mesh {
-    uint32_t name;           /* string offset */
-    uint32_t material;       /* index into MATL, or SKP_NONE */
-    uint32_t vertex_count;   /* 1 .. SKP_MAX_VERTICES */
-    uint32_t index_count;    /* multiple of 3, 3 .. SKP_MAX_INDICES */
-    uint32_t flags;          /* enum skp_mesh_flags */
-    uint32_t positions;      /* blob: float[3] per vertex, bind pose, model space */
-    uint32_t normals;        /* blob: float[3] per vertex, unit length */
-    uint32_t uvs;            /* blob: float[2] per vertex, origin top-left (v down) */
-    uint32_t joints;         /* blob: uint16[4] per vertex, indices into SKEL */
-    uint32_t weights;        /* blob: float[4] per vertex, >= 0, sum to 1 (1e-3) */
-    uint32_t indices;        /* blob: uint32 per index, each < vertex_count */
-    uint32_t reserved;       /* 0 */
-    float bounds_min[3];     /* of positions */
+    uint32_t name;         /* string offset */
+    uint32_t material;     /* index into MATL, or SKP_NONE */
+    uint32_t vertex_count; /* 1 .. SKP_MAX_VERTICES */
+    uint32_t index_count;  /* multiple of 3, 3 .. SKP_MAX_INDICES */
+    uint32_t flags;        /* enum skp_mesh_flags */
+    uint32_t positions;    /* blob: float[3] per vertex, bind pose, model space */
+    uint32_t normals;      /* blob: float[3] per vertex, unit length */
+    uint32_t uvs;          /* blob: float[2] per vertex, origin top-left (v down) */
+    uint32_t joints;       /* blob: uint16[4] per vertex, indices into SKEL */
+    uint32_t weights;      /* blob: float[4] per vertex, >= 0, sum to 1 (1e-3) */
+    uint32_t indices;      /* blob: uint32 per index, each < vertex_count */
+    uint32_t reserved;     /* 0 */
+    float bounds_min[3];   /* of positions */
     float bounds_max[3];
 } skp_mesh;
 
 /* MATL */
 typedef struct skp_material {
-    uint32_t name;       /* string offset */
-    uint32_t texture;    /* diffuse texture, index into TEXS, or SKP_NONE */
-    float diffuse[4];    /* linear RGBA, each 0..1 */
-    uint32_t flags;      /* 0 */
-    uint32_t reserved;   /* 0 */
+    uint32_t name;     /* string offset */
+    uint32_t texture;  /* diffuse texture, index into TEXS, or SKP_NONE */
+    float diffuse[4];  /* linear RGBA, each 0..1 */
+    uint32_t flags;    /* 0 */
+    uint32_t reserved; /* 0 */
 } skp_material;
 
 /* TEXS: images embedded as the original file bytes. */
@@ -185,14 +185,14 @@ enum skp_image_format {
 };
 
 typedef struct skp_texture {
-    uint32_t name;      /* string offset: the path as written in the source file */
-    uint32_t format;    /* enum skp_image_format */
-    uint32_t width;     /* 1 .. SKP_MAX_TEXTURE_SIZE, as decoded at bake time */
+    uint32_t name;   /* string offset: the path as written in the source file */
+    uint32_t format; /* enum skp_image_format */
+    uint32_t width;  /* 1 .. SKP_MAX_TEXTURE_SIZE, as decoded at bake time */
     uint32_t height;
-    uint32_t channels;  /* 1 .. 4, as stored in the image */
-    uint32_t data;      /* blob: the image file's bytes */
-    uint32_t size;      /* bytes in the blob, 1 .. SKP_MAX_TEXTURE_BYTES */
-    uint32_t reserved;  /* 0 */
+    uint32_t channels; /* 1 .. 4, as stored in the image */
+    uint32_t data;     /* blob: the image file's bytes */
+    uint32_t size;     /* bytes in the blob, 1 .. SKP_MAX_TEXTURE_BYTES */
+    uint32_t reserved; /* 0 */
 } skp_texture;
 
 /* CLIP: records are clips, auxiliary records are tracks. A clip's tracks are
@@ -205,14 +205,14 @@ enum skp_clip_flags {
 };
 
 typedef struct skp_clip {
-    uint32_t name;         /* string offset, unique among clips */
-    float duration;        /* seconds, >= 0, finite */
-    float sample_rate;     /* samples per second, > 0, finite */
-    uint32_t frame_count;  /* 1 .. SKP_MAX_FRAMES */
-    uint32_t first_track;  /* index into the track records */
+    uint32_t name;        /* string offset, unique among clips */
+    float duration;       /* seconds, >= 0, finite */
+    float sample_rate;    /* samples per second, > 0, finite */
+    uint32_t frame_count; /* 1 .. SKP_MAX_FRAMES */
+    uint32_t first_track; /* index into the track records */
     uint32_t track_count;
-    uint32_t root_joint;   /* joint whose translation is root motion, or SKP_NONE */
-    uint32_t flags;        /* enum skp_clip_flags */
+    uint32_t root_joint; /* joint whose translation is root motion, or SKP_NONE */
+    uint32_t flags;      /* enum skp_clip_flags */
 } skp_clip;
 
 enum skp_track_kind {
@@ -229,10 +229,10 @@ enum skp_track_encoding {
 };
 
 typedef struct skp_track {
-    uint16_t joint;    /* index into SKEL */
-    uint8_t kind;      /* enum skp_track_kind */
-    uint8_t encoding;  /* enum skp_track_encoding */
-    uint32_t data;     /* blob: float values, see kind and encoding */
+    uint16_t joint;   /* index into SKEL */
+    uint8_t kind;     /* enum skp_track_kind */
+    uint8_t encoding; /* enum skp_track_encoding */
+    uint32_t data;    /* blob: float values, see kind and encoding */
 } skp_track;
 
 /* ---- record sizes are part of the format -------------------------------- */

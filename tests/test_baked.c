@@ -63,8 +63,8 @@ static void check_pack(const char *dir, const expected_pack *e)
         const skr_clip *c = &pack->clips[i];
         printf("  clip %s: %.3f s, %u frames at %.3f Hz\n", c->name, c->duration, c->frame_count,
                c->sample_rate);
-        CHECK(strcmp(c->name, e->clips[i].name) == 0, "clip %u is '%s', expected '%s'", i,
-              c->name, e->clips[i].name);
+        CHECK(strcmp(c->name, e->clips[i].name) == 0, "clip %u is '%s', expected '%s'", i, c->name,
+              e->clips[i].name);
         CHECK(fabsf(c->duration - e->clips[i].duration) < 1e-3f, "clip '%s' lasts %.4f s, not %.4f",
               c->name, c->duration, e->clips[i].duration);
         CHECK(skr_pack_find_clip(pack, e->clips[i].name) == (int32_t)i, "find_clip('%s')",

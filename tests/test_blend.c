@@ -125,7 +125,8 @@ static void test_one_layer(void)
     for (int j = 0; j < J; ++j) {
         ok &= near3(out[j].translation, pose_b[j].translation[0], pose_b[j].translation[1],
                     pose_b[j].translation[2], 1e-6f);
-        ok &= near3(out[j].scale, pose_b[j].scale[0], pose_b[j].scale[1], pose_b[j].scale[2], 1e-6f);
+        ok &=
+            near3(out[j].scale, pose_b[j].scale[0], pose_b[j].scale[1], pose_b[j].scale[2], 1e-6f);
         for (int k = 0; k < 4; ++k)
             ok &= near(out[j].rotation[k], pose_b[j].rotation[k], 1e-6f);
     }
@@ -137,7 +138,8 @@ static void test_one_layer(void)
     layer.pose = copy;
     job.output = copy;
     CHECK(skr_blend_job_run(&job) == SKR_OK, "in-place one layer failed");
-    CHECK(near3(copy[2].translation, 2.0f, 4.0f, -6.0f, 1e-6f), "in-place one layer changed the pose");
+    CHECK(near3(copy[2].translation, 2.0f, 4.0f, -6.0f, 1e-6f),
+          "in-place one layer changed the pose");
     printf("one layer: the pose is copied (also in place)\n");
 }
 
@@ -152,11 +154,13 @@ static void test_zero_weight(void)
     CHECK(near3(out[1].translation, 0.25f * 2.0f + 0.75f * 7.0f, 0.25f * 4.0f + 0.75f * 8.0f,
                 0.25f * -6.0f + 0.75f * 9.0f, 1e-5f),
           "threshold 1, weight 0.25: expected a quarter of b and three quarters of the rest pose");
-    CHECK(near3(out[0].scale, 0.25f * 3.0f + 0.75f, 0.25f * 3.0f + 0.75f, 0.25f * 3.0f + 0.75f, 1e-5f),
+    CHECK(near3(out[0].scale, 0.25f * 3.0f + 0.75f, 0.25f * 3.0f + 0.75f, 0.25f * 3.0f + 0.75f,
+                1e-5f),
           "threshold scale");
     /* above the threshold the rest pose plays no part */
     skr_transform plain[J];
-    CHECK(blend2(0.5f, 0.5f, NULL, NULL, 0.5f, out) == SKR_OK && blend2(0.5f, 0.5f, NULL, NULL, 0.0f, plain) == SKR_OK,
+    CHECK(blend2(0.5f, 0.5f, NULL, NULL, 0.5f, out) == SKR_OK &&
+              blend2(0.5f, 0.5f, NULL, NULL, 0.0f, plain) == SKR_OK,
           "threshold below total failed");
     CHECK(memcmp(out, plain, sizeof(out)) == 0, "threshold below the total changed the result");
     printf("zero total weight gives the rest pose; threshold fades into it\n");
@@ -168,24 +172,28 @@ static void test_masks(void)
     const float mask_b[J] = {0.0f, 1.0f, 0.0f};
     skr_transform out[J];
     CHECK(blend2(1.0f, 1.0f, NULL, mask_b, 0.0f, out) == SKR_OK, "mask blend failed");
-    CHECK(near3(out[0].translation, 0.0f, 0.0f, 0.0f, 1e-6f), "masked-out joint 0 should be pose a");
+    CHECK(near3(out[0].translation, 0.0f, 0.0f, 0.0f, 1e-6f),
+          "masked-out joint 0 should be pose a");
     CHECK(near3(out[1].translation, 1.0f, 2.0f, -3.0f, 1e-6f), "joint 1 should be 50/50");
     CHECK(near3(out[2].scale, 1.0f, 1.0f, 1.0f, 1e-6f), "masked-out joint 2 should be pose a");
 
     /* partial mask value scales the layer weight */
     const float mask_half[J] = {0.5f, 0.5f, 0.5f};
     CHECK(blend2(1.0f, 2.0f, NULL, mask_half, 0.0f, out) == SKR_OK, "partial mask failed");
-    CHECK(near3(out[0].translation, 1.0f, 2.0f, -3.0f, 1e-6f), "mask 0.5 on weight 2 equals weight 1");
+    CHECK(near3(out[0].translation, 1.0f, 2.0f, -3.0f, 1e-6f),
+          "mask 0.5 on weight 2 equals weight 1");
 
     /* both masked out on joint 2 -> rest pose there only */
     const float mask_a[J] = {1.0f, 1.0f, 0.0f};
     CHECK(blend2(1.0f, 1.0f, mask_a, mask_b, 0.0f, out) == SKR_OK, "masks to zero failed");
-    CHECK(memcmp(&out[2], &rest[2], sizeof(skr_transform)) == 0, "joint with no weight takes the rest pose");
+    CHECK(memcmp(&out[2], &rest[2], sizeof(skr_transform)) == 0,
+          "joint with no weight takes the rest pose");
     CHECK(near3(out[1].translation, 1.0f, 2.0f, -3.0f, 1e-6f), "joint 1 still blends");
 
     /* reference rotation is the first layer that contributes: with a masked
      * out on joint 0, b alone decides it even if a is opposite */
-    CHECK(blend2(1.0f, 1.0f, (const float[J]){0.0f, 1.0f, 1.0f}, NULL, 0.0f, out) == SKR_OK, "mask ref failed");
+    CHECK(blend2(1.0f, 1.0f, (const float[J]){0.0f, 1.0f, 1.0f}, NULL, 0.0f, out) == SKR_OK,
+          "mask ref failed");
     CHECK(quat_same(out[0].rotation, pose_b[0].rotation, 1e-6f),
           "masked-out layer must not affect joint 0");
     printf("per-joint masks: masked joints ignore the layer, 0.5 halves it, all-zero gives rest\n");
@@ -204,15 +212,15 @@ static void test_validation(void)
     CHECK(skr_blend_job_validate(&good) == SKR_OK, "valid blend rejected");
 
     int cases = 0;
-#define REJECT(what, edit)                                                                    \
-    do {                                                                                      \
-        skr_blend_layer bl[2] = {layers[0], layers[1]};                                       \
-        skr_blend_job bad = good;                                                             \
-        bad.layers = bl;                                                                      \
-        edit;                                                                                 \
-        CHECK(skr_blend_job_validate(&bad) == SKR_ERR_INVALID_ARGUMENT, "%s accepted", what); \
-        CHECK(skr_blend_job_run(&bad) == SKR_ERR_INVALID_ARGUMENT, "%s: run accepted", what); \
-        ++cases;                                                                              \
+#define REJECT(what, edit)                                                                         \
+    do {                                                                                           \
+        skr_blend_layer bl[2] = {layers[0], layers[1]};                                            \
+        skr_blend_job bad = good;                                                                  \
+        bad.layers = bl;                                                                           \
+        edit;                                                                                      \
+        CHECK(skr_blend_job_validate(&bad) == SKR_ERR_INVALID_ARGUMENT, "%s accepted", what);      \
+        CHECK(skr_blend_job_run(&bad) == SKR_ERR_INVALID_ARGUMENT, "%s: run accepted", what);      \
+        ++cases;                                                                                   \
     } while (0)
     REJECT("NULL layers", bad.layers = NULL);
     REJECT("layer_count 0", bad.layer_count = 0);
@@ -231,7 +239,8 @@ static void test_validation(void)
     CHECK(skr_blend_job_validate(NULL) == SKR_ERR_INVALID_ARGUMENT, "NULL job accepted");
     CHECK(skr_blend_job_run(NULL) == SKR_ERR_INVALID_ARGUMENT, "NULL job run accepted");
     CHECK(memcmp(&out[0], &before, sizeof(before)) == 0, "a rejected blend wrote its output");
-    printf("blend validation: %d invalid jobs rejected by validate and run, output untouched\n", cases + 1);
+    printf("blend validation: %d invalid jobs rejected by validate and run, output untouched\n",
+           cases + 1);
 }
 
 int main(void)

@@ -274,11 +274,10 @@ static int test_tiny(void)
         CHECK(cap.count[SKC_MSG_NO_TICKS_PER_SECOND] == 2,
               "tiny: both animations lack ticks per second: SKC_MSG_NO_TICKS_PER_SECOND x2");
         CHECK(m.anim_count == 2 && strcmp(m.anims[0].name, "Wave") == 0 &&
-                  strcmp(m.anims[1].name, "Wave.1") == 0 &&
-                  cap.count[SKC_MSG_DUPLICATE_CLIP] == 1,
+                  strcmp(m.anims[1].name, "Wave.1") == 0 && cap.count[SKC_MSG_DUPLICATE_CLIP] == 1,
               "tiny: the second 'Wave' animation becomes 'Wave.1'");
-        CHECK(m.anim_count == 2 && fabs(m.anims[0].duration - 40.0 / SKC_DEFAULT_TICKS_PER_SECOND) <
-                                       1e-9 &&
+        CHECK(m.anim_count == 2 &&
+                  fabs(m.anims[0].duration - 40.0 / SKC_DEFAULT_TICKS_PER_SECOND) < 1e-9 &&
                   m.anims[0].ticks_per_second == SKC_DEFAULT_TICKS_PER_SECOND &&
                   m.anims[0].source_ticks_per_second == 0.0,
               "tiny: 40 ticks at the default %g ticks/s last %g s", SKC_DEFAULT_TICKS_PER_SECOND,
@@ -311,14 +310,12 @@ static int test_tiny(void)
         if (sk && sk->texture < m.texture_count) {
             const skc_texture *t = &m.textures[sk->texture];
             CHECK((strcmp(t->name, "textures\\SKIN.PNG") == 0 ||
-               strcmp(t->name, "TEXTURES/Skin.png") == 0) &&
-                  t->format == SKP_IMAGE_PNG &&
-                      t->width == 4 && t->height == 2 && t->channels == 3 &&
-                      t->resolved_path && strstr(t->resolved_path, "skin.png"),
+                   strcmp(t->name, "TEXTURES/Skin.png") == 0) &&
+                      t->format == SKP_IMAGE_PNG && t->width == 4 && t->height == 2 &&
+                      t->channels == 3 && t->resolved_path && strstr(t->resolved_path, "skin.png"),
                   "tiny: the texture is named by the first path written ('%s'), PNG 4x2x3, "
                   "found at %s",
-                  t->name,
-                  t->resolved_path ? t->resolved_path : "(none)");
+                  t->name, t->resolved_path ? t->resolved_path : "(none)");
         }
         CHECK(fc && fc->texture != SKP_NONE && fc->texture < m.texture_count &&
                   m.textures[fc->texture].width == 3,
@@ -358,8 +355,10 @@ static int test_tiny(void)
         CHECK(stick_ok, "tiny: the rigid mesh is moved to model space and bound to its "
                         "node 'Prop' (under 'Dup.1')");
         CHECK(weights_ok(&m), "tiny: every vertex has 4 weights summing to 1");
-        CHECK(bind_error(&m) < 1e-5, "tiny: bind pose times inverse bind is the identity "
-                                     "(%g)", bind_error(&m));
+        CHECK(bind_error(&m) < 1e-5,
+              "tiny: bind pose times inverse bind is the identity "
+              "(%g)",
+              bind_error(&m));
         const skc_clip *w = find_clip(&m, "Wave");
         CHECK(w && w->frame_count == 61 && fabsf(w->sample_rate - 30.0f) < 1e-4f,
               "tiny: 'Wave' (2 s, keys 10+ ticks apart) resamples at 30 Hz, 61 frames");
@@ -398,8 +397,7 @@ static int test_tiny(void)
     rc = skc_import_file(p, NULL, &m, &log);
     CHECK(rc == -1 && cap.count[SKC_MSG_FILE_UNSUPPORTED] == 1 &&
               strncmp(cap.last_error, "cannot import: ", 15) == 0 && strlen(cap.last_error) > 16,
-          "bad: garbage is SKC_MSG_FILE_UNSUPPORTED with assimp's reason (%s)",
-          cap.last_error);
+          "bad: garbage is SKC_MSG_FILE_UNSUPPORTED with assimp's reason (%s)", cap.last_error);
     memset(&cap, 0, sizeof(cap));
     join(p, sizeof(p), dir, "empty.fbx");
     write_text(p, "");
@@ -419,8 +417,7 @@ static int test_tiny(void)
     rc = skc_import_file(p, NULL, &m, &log);
     CHECK(rc == -1 && cap.count[SKC_MSG_BAD_NUMBER] == 1 && strstr(cap.last_error, "Hip") &&
               strstr(cap.last_error, "key 1"),
-          "bad: a NaN rotation key is SKC_MSG_BAD_NUMBER naming node and key (%s)",
-          cap.last_error);
+          "bad: a NaN rotation key is SKC_MSG_BAD_NUMBER naming node and key (%s)", cap.last_error);
     memset(&cap, 0, sizeof(cap));
     desc.ticks_per_second = -3.0;
     rc = skc_import_file(model, &desc, &m, &log);
@@ -428,8 +425,7 @@ static int test_tiny(void)
           "bad: negative ticks_per_second is SKC_MSG_BAD_RATE");
 
     /* Clean up the temporary directory. */
-    const char *files[] = {"tiny.x", "face.PNG", "broken.png", "garbage.x", "empty.fbx",
-                           "nan.x"};
+    const char *files[] = {"tiny.x", "face.PNG", "broken.png", "garbage.x", "empty.fbx", "nan.x"};
     for (size_t i = 0; i < sizeof(files) / sizeof(files[0]); ++i) {
         join(p, sizeof(p), dir, files[i]);
         remove(p);
@@ -509,8 +505,8 @@ static int test_sample(void)
                   cap.count[SKC_MSG_TEXTURE_UNDECODABLE] == 0,
               "sample: %s finds and decodes all %zu textures", names[i], m.texture_count);
         if (bvh) {
-            CHECK(m.mesh_count == 0 && m.clip_count >= 1,
-                  "sample: %s is motion only (%zu clips)", names[i], m.clip_count);
+            CHECK(m.mesh_count == 0 && m.clip_count >= 1, "sample: %s is motion only (%zu clips)",
+                  names[i], m.clip_count);
         } else {
             CHECK(m.mesh_count >= 1 && weights_ok(&m),
                   "sample: %s has %zu meshes with valid weights", names[i], m.mesh_count);
@@ -552,8 +548,7 @@ static int test_armypilot(void)
     CHECK(m.anim_count == 20 && m.clip_count == 20, "ArmyPilot.x: 20 animations (%zu)",
           m.anim_count);
     CHECK(m.texture_count == 3 && cap.count[SKC_MSG_TEXTURE_MISSING] == 0,
-          "ArmyPilot.x: 3 textures found from C:/Users/.../soldier/*.png (%zu)",
-          m.texture_count);
+          "ArmyPilot.x: 3 textures found from C:/Users/.../soldier/*.png (%zu)", m.texture_count);
     CHECK(cap.count[SKC_MSG_MESH_PLACED_BY_BONES] == 3,
           "ArmyPilot.x: its 3 meshes are placed by their bones' offsets, not by 'Pelvis', one "
           "SKC_MSG_MESH_PLACED_BY_BONES note each (%d)",
@@ -566,11 +561,11 @@ static int test_armypilot(void)
     CHECK(named, "ArmyPilot.x: textures keep their Windows paths as names, PNG format");
     const int32_t r0 = skc_model_find_joint(&m, "RootFrame");
     const int32_t r1 = skc_model_find_joint(&m, "RootFrame.1");
-    CHECK(r0 == 0 && r1 == 1 && m.joints[1].parent == 0 &&
-              cap.count[SKC_MSG_DUPLICATE_NODE] == 1,
+    CHECK(r0 == 0 && r1 == 1 && m.joints[1].parent == 0 && cap.count[SKC_MSG_DUPLICATE_NODE] == 1,
           "ArmyPilot.x: the inner 'RootFrame' becomes 'RootFrame.1' (child of the first)");
-    CHECK(m.joint_count == 66 && parents_first(&m), "ArmyPilot.x: 66 joints, parents first "
-                                                    "(%zu)",
+    CHECK(m.joint_count == 66 && parents_first(&m),
+          "ArmyPilot.x: 66 joints, parents first "
+          "(%zu)",
           m.joint_count);
     CHECK(m.mesh_count == 3 && weights_ok(&m), "ArmyPilot.x: 3 meshes, valid weights");
     CHECK(bind_error(&m) < 1e-3, "ArmyPilot.x: bind pose times inverse bind = identity (%g)",
@@ -579,8 +574,7 @@ static int test_armypilot(void)
     for (uint32_t v = 0; v < m.meshes[0].vertex_count; ++v) {
         top = fmaxf(top, m.meshes[0].positions[v * 3 + 1]);
     }
-    CHECK(top > 150.0f, "ArmyPilot.x: the head mesh stands upright in model space (top y %g)",
-          top);
+    CHECK(top > 150.0f, "ArmyPilot.x: the head mesh stands upright in model space (top y %g)", top);
     const skc_clip *run = find_clip(&m, "Run_Forwards");
     CHECK(run && run->frame_count == 69 && fabsf(run->sample_rate - 30.0f) < 1e-4f &&
               fabsf(run->duration - 68.0f / 30.0f) < 1e-5f,
@@ -712,8 +706,8 @@ static int test_bvh(void)
     CHECK(!endsite && m.joint_count == 21, "avatar_walk.bvh: 21 joints, no EndSite_* (%zu)",
           m.joint_count);
     const skc_clip *c = m.clip_count ? &m.clips[0] : NULL;
-    CHECK(m.anim_count == 1 && m.anims[0].ticks_per_second == 15.0 && c &&
-              c->frame_count == 27 && fabsf(c->sample_rate - 30.0f) < 1e-3f,
+    CHECK(m.anim_count == 1 && m.anims[0].ticks_per_second == 15.0 && c && c->frame_count == 27 &&
+              fabsf(c->sample_rate - 30.0f) < 1e-3f,
           "avatar_walk.bvh: 15 fps (14.9999 snapped), 13 frames -> 27 samples at 30 Hz");
     CHECK(c && c->root_joint == 0 && strcmp(m.joints[0].name, "hip") == 0,
           "avatar_walk.bvh: root motion on 'hip'");

@@ -88,8 +88,8 @@ static void run_case(const char *what, enum expect expect, const char *blame, co
     if (r.status == 1) {
         char prefix[1024];
         snprintf(prefix, sizeof prefix, "skelconv: error: %s", blame);
-        CHECK(strstr(r.err, prefix) != NULL, "stderr does not start an error with '%s': %s",
-              prefix, r.err);
+        CHECK(strstr(r.err, prefix) != NULL, "stderr does not start an error with '%s': %s", prefix,
+              r.err);
         if (must_say)
             CHECK(strstr(r.err, must_say) != NULL, "stderr does not say '%s'", must_say);
     }
@@ -112,8 +112,7 @@ static void run_case(const char *what, enum expect expect, const char *blame, co
         skr_pack_free(pack);
     }
     if (bakes)
-        CHECK(spawn_count_entries(g_work, ".tmp-") == 0, "a temporary file was left in %s",
-              g_work);
+        CHECK(spawn_count_entries(g_work, ".tmp-") == 0, "a temporary file was left in %s", g_work);
     spawn_result_free(&r);
 }
 

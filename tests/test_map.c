@@ -71,8 +71,8 @@ static void dump_log(void)
 {
     for (int i = 0; i < cap.count; ++i) {
         printf("      [%d %s] %s: %s\n", (int)cap.items[i].id,
-               cap.items[i].level == SKC_LEVEL_ERROR ? "error" : "warning",
-               cap.items[i].file, cap.items[i].text);
+               cap.items[i].level == SKC_LEVEL_ERROR ? "error" : "warning", cap.items[i].file,
+               cap.items[i].text);
     }
 }
 
@@ -83,13 +83,12 @@ static skc_map *parse(const char *text)
 }
 
 /* Parse text expecting failure with id, message containing `needle`. */
-static void expect_parse_error(const char *what, const char *text, skc_msg id,
-                               const char *needle)
+static void expect_parse_error(const char *what, const char *text, skc_msg id, const char *needle)
 {
     skc_map *map = parse(text);
     const logged *l = find_msg(id);
-    CHECK(map == NULL && l && l->level == SKC_LEVEL_ERROR &&
-              strcmp(l->file, "test.json") == 0 && strstr(l->text, needle),
+    CHECK(map == NULL && l && l->level == SKC_LEVEL_ERROR && strcmp(l->file, "test.json") == 0 &&
+              strstr(l->text, needle),
           "%s: error %d naming test.json and \"%s\"", what, (int)id, needle);
     if (!l || !strstr(l->text, needle)) {
         dump_log();
@@ -99,8 +98,7 @@ static void expect_parse_error(const char *what, const char *text, skc_msg id,
 
 /* ---- synthetic models ----------------------------------------------------- */
 
-static void add_joint(skc_model *m, const char *name, int parent, float x, float y,
-                      float z)
+static void add_joint(skc_model *m, const char *name, int parent, float x, float y, float z)
 {
     m->joints = realloc(m->joints, (m->joint_count + 1) * sizeof(*m->joints));
     skc_joint *j = &m->joints[m->joint_count++];
@@ -115,8 +113,8 @@ static void add_joint(skc_model *m, const char *name, int parent, float x, float
 }
 
 /* An anim with a two-key rotation channel on each listed joint. */
-static void add_anim(skc_model *m, const char *name, double duration,
-                     const int *joints, size_t joint_count)
+static void add_anim(skc_model *m, const char *name, double duration, const int *joints,
+                     size_t joint_count)
 {
     m->anims = realloc(m->anims, (m->anim_count + 1) * sizeof(*m->anims));
     skc_anim *a = &m->anims[m->anim_count++];
@@ -168,8 +166,7 @@ static void make_source(skc_model *m, int anims)
     }
 }
 
-static int validate(const char *text, const skc_model *t, const skc_model *s,
-                    skc_map **out)
+static int validate(const char *text, const skc_model *t, const skc_model *s, skc_map **out)
 {
     skc_map *map = parse(text);
     if (!map) {
@@ -182,15 +179,14 @@ static int validate(const char *text, const skc_model *t, const skc_model *s,
     return rc;
 }
 
-static void expect_validate_error(const char *what, const char *text,
-                                  const skc_model *t, const skc_model *s, skc_msg id,
-                                  const char *needle)
+static void expect_validate_error(const char *what, const char *text, const skc_model *t,
+                                  const skc_model *s, skc_msg id, const char *needle)
 {
     skc_map *map = NULL;
     int rc = validate(text, t, s, &map);
     const logged *l = find_msg(id);
-    CHECK(rc == -1 && l && l->level == SKC_LEVEL_ERROR &&
-              strcmp(l->file, "test.json") == 0 && strstr(l->text, needle),
+    CHECK(rc == -1 && l && l->level == SKC_LEVEL_ERROR && strcmp(l->file, "test.json") == 0 &&
+              strstr(l->text, needle),
           "%s: error %d naming \"%s\"", what, (int)id, needle);
     if (!l || !strstr(l->text, needle)) {
         dump_log();
@@ -314,21 +310,21 @@ static void test_parse_errors(void)
                        SKC_MSG_MAP_SYNTAX, "line 3, column 14");
     expect_parse_error("truncated JSON", "{\n  \"bones\": {\n", SKC_MSG_MAP_SYNTAX,
                        "line 3, column 1");
-    expect_parse_error("text after the value", "{}\n{}", SKC_MSG_MAP_SYNTAX,
-                       "line 2, column 1");
+    expect_parse_error("text after the value", "{}\n{}", SKC_MSG_MAP_SYNTAX, "line 2, column 1");
     expect_parse_error("not an object", "[1, 2]", SKC_MSG_MAP_TYPE, "a map is a JSON object");
     expect_parse_error("empty file", "", SKC_MSG_MAP_SYNTAX, "line 1, column 1");
     expect_parse_error("unknown top-level key", "{\"bnoes\": {}}", SKC_MSG_MAP_UNKNOWN_KEY,
                        "bnoes: unknown key");
-    expect_parse_error("unknown bone key", "{\"bones\": {\"a\": {\"source\": \"b\", "
-                                           "\"tranlsation\": \"all\"}}}",
+    expect_parse_error("unknown bone key",
+                       "{\"bones\": {\"a\": {\"source\": \"b\", "
+                       "\"tranlsation\": \"all\"}}}",
                        SKC_MSG_MAP_UNKNOWN_KEY, "bones.a.tranlsation: unknown key");
     expect_parse_error("unknown clip key", "{\"clips\": [{\"lop\": true}]}",
                        SKC_MSG_MAP_UNKNOWN_KEY, "clips[0].lop: unknown key");
-    expect_parse_error("bone of the wrong type", "{\"bones\": {\"lThigh\": 5}}",
-                       SKC_MSG_MAP_TYPE, "bones.lThigh: expected a string or object");
-    expect_parse_error("bone object without source", "{\"bones\": {\"a\": {}}}",
-                       SKC_MSG_MAP_TYPE, "bones.a: missing \"source\"");
+    expect_parse_error("bone of the wrong type", "{\"bones\": {\"lThigh\": 5}}", SKC_MSG_MAP_TYPE,
+                       "bones.lThigh: expected a string or object");
+    expect_parse_error("bone object without source", "{\"bones\": {\"a\": {}}}", SKC_MSG_MAP_TYPE,
+                       "bones.a: missing \"source\"");
     expect_parse_error("bones not an object", "{\"bones\": [\"a\"]}", SKC_MSG_MAP_TYPE,
                        "bones: expected an object");
     expect_parse_error("clips not an array", "{\"clips\": {}}", SKC_MSG_MAP_TYPE,
@@ -346,9 +342,8 @@ static void test_parse_errors(void)
     expect_parse_error("offset with a string",
                        "{\"bones\": {\"a\": {\"source\": \"b\", \"offset\": [1, \"x\", 2]}}}",
                        SKC_MSG_MAP_TYPE, "bones.a.offset[1]: expected a number");
-    expect_parse_error("target bone mapped twice",
-                       "{\"bones\": {\"a\": \"b\", \"a\": \"c\"}}", SKC_MSG_MAP_DUPLICATE_BONE,
-                       "bones.a: target bone mapped twice");
+    expect_parse_error("target bone mapped twice", "{\"bones\": {\"a\": \"b\", \"a\": \"c\"}}",
+                       SKC_MSG_MAP_DUPLICATE_BONE, "bones.a: target bone mapped twice");
     expect_parse_error("key given twice", "{\"up\": \"y\", \"up\": \"z\"}",
                        SKC_MSG_MAP_DUPLICATE_KEY, "up: key given twice");
     expect_parse_error("newer version", "{\"version\": 2}", SKC_MSG_MAP_BAD_VALUE,
@@ -359,8 +354,8 @@ static void test_parse_errors(void)
                        "height_ratio: expected a number or \"auto\"");
     expect_parse_error("end before start", "{\"clips\": [{\"start\": 1, \"end\": 0.5}]}",
                        SKC_MSG_MAP_BAD_VALUE, "clips[0].end: must be greater than start");
-    expect_parse_error("negative start", "{\"clips\": [{\"start\": -1}]}",
-                       SKC_MSG_MAP_BAD_VALUE, "clips[0].start: must be >= 0");
+    expect_parse_error("negative start", "{\"clips\": [{\"start\": -1}]}", SKC_MSG_MAP_BAD_VALUE,
+                       "clips[0].start: must be >= 0");
     expect_parse_error("loop not a boolean", "{\"clips\": [{\"loop\": 1}]}", SKC_MSG_MAP_TYPE,
                        "clips[0].loop: expected true or false");
     expect_parse_error("anim index fractional", "{\"clips\": [{\"anim\": 1.5}]}",
@@ -369,10 +364,10 @@ static void test_parse_errors(void)
                        SKC_MSG_MAP_TYPE, "clips[0].anim: expected an anim name or index");
     expect_parse_error("zero direction", "{\"clips\": [{\"direction\": [0, 0, 0]}]}",
                        SKC_MSG_MAP_BAD_VALUE, "clips[0].direction: must not be zero");
-    expect_parse_error("negative speed", "{\"clips\": [{\"speed\": -1}]}",
-                       SKC_MSG_MAP_BAD_VALUE, "clips[0].speed: must be >= 0");
-    expect_parse_error("empty source name", "{\"bones\": {\"a\": \"\"}}",
-                       SKC_MSG_MAP_BAD_VALUE, "bones.a: must not be empty");
+    expect_parse_error("negative speed", "{\"clips\": [{\"speed\": -1}]}", SKC_MSG_MAP_BAD_VALUE,
+                       "clips[0].speed: must be >= 0");
+    expect_parse_error("empty source name", "{\"bones\": {\"a\": \"\"}}", SKC_MSG_MAP_BAD_VALUE,
+                       "bones.a: must not be empty");
     expect_parse_error("unknown up", "{\"up\": \"w\"}", SKC_MSG_MAP_BAD_VALUE,
                        "up: \"w\" is not one of");
     expect_parse_error("root of the wrong type", "{\"root\": 3}", SKC_MSG_MAP_TYPE,
@@ -386,8 +381,8 @@ static void test_parse_errors(void)
     for (int i = 0; i < cap.count; ++i) {
         n += cap.items[i].level == SKC_LEVEL_ERROR;
     }
-    CHECK(!map && n == 3 && logger.error_count == 3,
-          "three mistakes give three errors (got %d)", n);
+    CHECK(!map && n == 3 && logger.error_count == 3, "three mistakes give three errors (got %d)",
+          n);
     skc_map_free(map);
 
     reset_log();
@@ -475,8 +470,7 @@ static void test_validate(void)
           "auto root among unrelated mapped bones: spine (1 mapped below) over lThigh");
     skc_map_free(map);
 
-    rc = validate("{\"auto_match\": true, \"bones\": {\"hip\": \"Hips\"}}", &target,
-                  &source, &map);
+    rc = validate("{\"auto_match\": true, \"bones\": {\"hip\": \"Hips\"}}", &target, &source, &map);
     CHECK(rc == 0 && map->bone_count == 1, "auto_match with no same names adds nothing");
     skc_map_free(map);
 
@@ -514,17 +508,17 @@ static void test_validate(void)
                           &target, &source, SKC_MSG_MAP_UNKNOWN_BONE,
                           "the target has no bone \"xyzzy\"");
     expect_validate_error("source bone mapped twice",
-                          "{\"bones\": {\"hip\": \"Hips\", \"Root\": \"Hips\"}}", &target,
-                          &source, SKC_MSG_MAP_DUPLICATE_BONE,
+                          "{\"bones\": {\"hip\": \"Hips\", \"Root\": \"Hips\"}}", &target, &source,
+                          SKC_MSG_MAP_DUPLICATE_BONE,
                           "bones.Root: source bone \"Hips\" is already mapped to \"hip\"");
     expect_validate_error("root.source disagrees",
                           "{\"root\": {\"target\": \"hip\", \"source\": \"Spine\"},"
                           " \"bones\": {\"hip\": \"Hips\"}}",
                           &target, &source, SKC_MSG_MAP_DUPLICATE_BONE,
                           "root.source: \"Spine\" but bones.hip maps \"Hips\"");
-    expect_validate_error("root not mapped", "{\"root\": \"spine\", \"bones\": {\"hip\": \"Hips\"}}",
-                          &target, &source, SKC_MSG_MAP_UNKNOWN_BONE,
-                          "root: \"spine\" is not mapped");
+    expect_validate_error("root not mapped",
+                          "{\"root\": \"spine\", \"bones\": {\"hip\": \"Hips\"}}", &target, &source,
+                          SKC_MSG_MAP_UNKNOWN_BONE, "root: \"spine\" is not mapped");
     expect_validate_error("nothing mapped", "{}", &target, &source, SKC_MSG_MAP_NO_MATCH,
                           "bones: no target bone is mapped");
     expect_validate_error("unknown anim name",
@@ -532,10 +526,9 @@ static void test_validate(void)
                           &target, &source, SKC_MSG_MAP_UNKNOWN_CLIP,
                           "clips[0].anim: the motion file has no anim \"wlak\" (it has: 0 "
                           "\"walk_take\")");
-    expect_validate_error("anim index out of range",
-                          "{\"bones\": {\"hip\": \"Hips\"}, \"clips\": [{\"anim\": 3}]}",
-                          &target, &source2, SKC_MSG_MAP_UNKNOWN_CLIP,
-                          "clips[0].anim: anim index 3 is out of range");
+    expect_validate_error(
+        "anim index out of range", "{\"bones\": {\"hip\": \"Hips\"}, \"clips\": [{\"anim\": 3}]}",
+        &target, &source2, SKC_MSG_MAP_UNKNOWN_CLIP, "clips[0].anim: anim index 3 is out of range");
     expect_validate_error("several anims, none chosen",
                           "{\"bones\": {\"hip\": \"Hips\"}, \"clips\": [{\"name\": \"w\"}]}",
                           &target, &source2, SKC_MSG_MAP_UNKNOWN_CLIP,
@@ -549,8 +542,8 @@ static void test_validate(void)
                           "{\"bones\": {\"hip\": \"Hips\"}, \"clips\": [{\"name\": \"idle\"}]}",
                           &target, &source, SKC_MSG_DUPLICATE_CLIP,
                           "clips[0].name: the target already has a clip \"idle\"");
-    expect_validate_error("no clips, and the source anim's name is taken",
-                          "{\"auto_match\": true}", &target, &target, SKC_MSG_DUPLICATE_CLIP,
+    expect_validate_error("no clips, and the source anim's name is taken", "{\"auto_match\": true}",
+                          &target, &target, SKC_MSG_DUPLICATE_CLIP,
                           "the target already has a clip \"idle\" (name the output");
     expect_validate_error("one name produced twice",
                           "{\"bones\": {\"hip\": \"Hips\"}, \"clips\": [{\"name\": \"a\", "
@@ -566,8 +559,8 @@ static void test_validate(void)
     rc = validate("{\"bones\": {\"hip\": \"Hips\"}, \"clips\": [{\"anim\": \"run_take\"}, "
                   "{\"anim\": 0, \"name\": \"w2\"}]}",
                   &target, &source2, &map);
-    CHECK(rc == 0 && map->clips[0].source_anim == 1 && strcmp(map->clips[0].name, "run_take") == 0 &&
-              map->clips[1].source_anim == 0,
+    CHECK(rc == 0 && map->clips[0].source_anim == 1 &&
+              strcmp(map->clips[0].name, "run_take") == 0 && map->clips[1].source_anim == 0,
           "anims chosen by name and by index");
     skc_map_free(map);
 

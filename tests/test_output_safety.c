@@ -245,8 +245,8 @@ static void test_failed_bake_keeps_old(const char *good_input, const char *motio
 
     /* And a bake that succeeds replaces it whole, again with nothing left. */
     {
-        char *argv[] = {unconst(g_skelconv), unconst(good_input), (char *)"-q", (char *)"-o", out,
-                        NULL};
+        char *argv[] = {
+            unconst(g_skelconv), unconst(good_input), (char *)"-q", (char *)"-o", out, NULL};
         skr_pack *pack = NULL;
         r = spawn_run_timeout(argv, TIMEOUT_S);
         printf("  %-46s -> %s\n", "good model -o existing.pack",

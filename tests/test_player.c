@@ -36,12 +36,13 @@ typedef struct joint_line {
 static uint32_t parse_joints(const char *out, joint_line *joints, uint32_t count)
 {
     uint32_t parsed = 0;
-    for (const char *line = out; line && *line; line = strchr(line, '\n') ? strchr(line, '\n') + 1 : NULL) {
+    for (const char *line = out; line && *line;
+         line = strchr(line, '\n') ? strchr(line, '\n') + 1 : NULL) {
         unsigned j = 0;
         char name[256];
         float w[3], p[2];
-        if (sscanf(line, "joint %u %255s world %f %f %f pixel %f %f", &j, name, &w[0], &w[1],
-                   &w[2], &p[0], &p[1]) == 7 &&
+        if (sscanf(line, "joint %u %255s world %f %f %f pixel %f %f", &j, name, &w[0], &w[1], &w[2],
+                   &p[0], &p[1]) == 7 &&
             j < count) {
             memcpy(joints[j].world, w, sizeof(w));
             memcpy(joints[j].pixel, p, sizeof(p));
@@ -95,8 +96,11 @@ static void check_travel(const tp_context *ctx, const skr_pack *pack, const char
     skr_transform *bind = calloc(pack->joint_count, sizeof(skr_transform));
     float *bind_model = calloc((size_t)pack->joint_count * 16, sizeof(float));
     skr_pack_bind_pose(pack, bind, pack->joint_count);
-    const skr_model_job bj = {.pack = pack, .local = bind, .local_count = pack->joint_count,
-                              .output = bind_model, .output_count = pack->joint_count};
+    const skr_model_job bj = {.pack = pack,
+                              .local = bind,
+                              .local_count = pack->joint_count,
+                              .output = bind_model,
+                              .output_count = pack->joint_count};
     skr_model_job_run(&bj);
     for (uint32_t c = 0; c < pack->clip_count && c < 4; ++c) {
         const skr_clip *cl = &pack->clips[c];
@@ -127,10 +131,10 @@ static void check_travel(const tp_context *ctx, const skr_pack *pack, const char
         char index[16], dur[32];
         snprintf(index, sizeof(index), "%u", c);
         snprintf(dur, sizeof(dur), "%.6f", cl->duration);
-        const char *a0[] = {"--clip", index, "--time", "0", "--speed", "0.9", "--print-joints",
-                            NULL};
-        const char *a1[] = {"--clip", index, "--time", dur, "--speed", "0.9", "--print-joints",
-                            NULL};
+        const char *a0[] = {"--clip",  index, "--time",         "0",
+                            "--speed", "0.9", "--print-joints", NULL};
+        const char *a1[] = {"--clip",  index, "--time",         dur,
+                            "--speed", "0.9", "--print-joints", NULL};
         spawn_result r0, r1;
         char *shot = tp_path(ctx->work, "travel.png");
         const int s0 = tp_shot(ctx, pack_path, shot, a0, &r0);
@@ -145,8 +149,8 @@ static void check_travel(const tp_context *ctx, const skr_pack *pack, const char
         const double moved = sqrt(dx * dx + dz * dz);
         TP_CHECK(s0 == 0 && s1 == 0 && j0[root].valid && j1[root].valid &&
                      (fabs(moved - expect) < 0.02 * expect + 1e-4),
-                 "clip %u '%s' (%s) moves the character %.4g over one cycle; expected %.4g",
-                 c, cl->name, travels ? "root motion" : "in place, --speed 0.9", moved, expect);
+                 "clip %u '%s' (%s) moves the character %.4g over one cycle; expected %.4g", c,
+                 cl->name, travels ? "root motion" : "in place, --speed 0.9", moved, expect);
         free(j0);
         free(j1);
         free(shot);
@@ -205,9 +209,8 @@ static void check_character(const tp_context *ctx, const char *pack_path)
 
     tp_image im = tp_load(base), em = tp_load(empty), lt = tp_load(later), cp = tp_load(cpu),
              ns = tp_load(noshadow), sk = tp_load(skeleton), wf = tp_load(wire);
-    const int sized = tp_same_size(&im, &em) && tp_same_size(&im, &lt) &&
-                      tp_same_size(&im, &cp) && tp_same_size(&im, &ns) &&
-                      tp_same_size(&im, &sk) && tp_same_size(&im, &wf);
+    const int sized = tp_same_size(&im, &em) && tp_same_size(&im, &lt) && tp_same_size(&im, &cp) &&
+                      tp_same_size(&im, &ns) && tp_same_size(&im, &sk) && tp_same_size(&im, &wf);
     TP_CHECK(sized && im.w == 640 && im.h == 480, "images are 640x480 PNGs");
     if (sized) {
         const size_t n = (size_t)im.w * im.h;
@@ -215,8 +218,8 @@ static void check_character(const tp_context *ctx, const char *pack_path)
 
         const size_t covered = tp_diff_mask(&ns, &em, 24, mask);
         const double share = (double)covered / (double)n;
-        TP_CHECK(share > 0.03 && share < 0.6,
-                 "character covers %.1f%% of the image (3..60%%)", 100.0 * share);
+        TP_CHECK(share > 0.03 && share < 0.6, "character covers %.1f%% of the image (3..60%%)",
+                 100.0 * share);
 
         const size_t moved = tp_diff_mask(&im, &lt, 24, NULL);
         TP_CHECK(moved > n / 200, "frames at %s s and %s s differ in %zu pixels", t1, t2, moved);
@@ -229,15 +232,15 @@ static void check_character(const tp_context *ctx, const char *pack_path)
             big += d > 40;
         }
         TP_CHECK(big <= n / 2000 && sum / (double)n < 0.5,
-                 "CPU and GPU skinning agree: %zu pixels off by > 40, mean difference %.3f",
-                 big, sum / (double)n);
+                 "CPU and GPU skinning agree: %zu pixels off by > 40, mean difference %.3f", big,
+                 sum / (double)n);
 
         /* Texture colours on the character's interior pixels. */
         int textured = 0;
         for (uint32_t m = 0; m < pack->mesh_count; ++m) {
             const uint32_t mat = pack->meshes[m].material;
-            textured |= mat < pack->material_count &&
-                        pack->materials[mat].texture < pack->texture_count;
+            textured |=
+                mat < pack->material_count && pack->materials[mat].texture < pack->texture_count;
         }
         tp_erode(mask, core, im.w, im.h);
         if (textured) {
@@ -321,11 +324,17 @@ static void check_character(const tp_context *ctx, const char *pack_path)
         /* The printed pose is the runtime's pose: same joint distances. */
         skr_transform *local = calloc(pack->joint_count, sizeof(skr_transform));
         float *model = calloc((size_t)pack->joint_count * 16, sizeof(float));
-        const skr_sample_job sj = {.pack = pack, .clip = clip, .time = (float)atof(t1),
-                                   .wrap = SKR_WRAP_LOOP, .output = local,
+        const skr_sample_job sj = {.pack = pack,
+                                   .clip = clip,
+                                   .time = (float)atof(t1),
+                                   .wrap = SKR_WRAP_LOOP,
+                                   .output = local,
                                    .output_count = pack->joint_count};
-        const skr_model_job mj = {.pack = pack, .local = local, .local_count = pack->joint_count,
-                                  .output = model, .output_count = pack->joint_count};
+        const skr_model_job mj = {.pack = pack,
+                                  .local = local,
+                                  .local_count = pack->joint_count,
+                                  .output = model,
+                                  .output_count = pack->joint_count};
         double worst = 0.0;
         if (skr_sample_job_run(&sj) == SKR_OK && skr_model_job_run(&mj) == SKR_OK) {
             for (uint32_t a = 0; a < pack->joint_count; ++a) {
@@ -371,8 +380,8 @@ static void check_character(const tp_context *ctx, const char *pack_path)
 
     /* Contact sheet: a 2x2 grid of 160x120 cells that are not all alike. */
     char *sheet = tp_path(ctx->work, "sheet.png");
-    const char *a_sheet[] = {ctx->player, pack_path, "--contact-sheet", sheet, "--frames", "4",
-                             "--size", "160x120", NULL};
+    const char *a_sheet[] = {ctx->player, pack_path, "--contact-sheet", sheet, "--frames",
+                             "4",         "--size",  "160x120",         NULL};
     spawn_result rs = tp_run(a_sheet);
     tp_image sh = tp_load(sheet);
     TP_CHECK(rs.status == 0 && sh.rgb && sh.w == 320 && sh.h == 240,
@@ -391,8 +400,8 @@ static void check_character(const tp_context *ctx, const char *pack_path)
     spawn_result_free(&rs);
     free(sheet);
 
-    const char *a_smoke[] = {ctx->player, pack_path, "--frames", "12", "--cpu-skinning",
-                             "--skeleton", NULL};
+    const char *a_smoke[] = {ctx->player,      pack_path,    "--frames", "12",
+                             "--cpu-skinning", "--skeleton", NULL};
     spawn_result sm = tp_run(a_smoke);
     TP_CHECK(sm.status == 0 && strstr(sm.out, "12 frames drawn"),
              "smoke mode draws 12 frames (CPU skinning, skeleton)");
@@ -401,14 +410,21 @@ static void check_character(const tp_context *ctx, const char *pack_path)
     /* --bench-frames (the bench target's player figures): times frames and
      * prints them, in both skinning modes */
     for (int cpu_mode = 0; cpu_mode < 2; ++cpu_mode) {
-        const char *a_bench[] = {ctx->player, pack_path, "--bench-frames", "5", "--size",
-                                 "160x120", cpu_mode ? "--cpu-skinning" : NULL, NULL};
+        const char *a_bench[] = {ctx->player,
+                                 pack_path,
+                                 "--bench-frames",
+                                 "5",
+                                 "--size",
+                                 "160x120",
+                                 cpu_mode ? "--cpu-skinning" : NULL,
+                                 NULL};
         spawn_result bm = tp_run(a_bench);
-        TP_CHECK(bm.status == 0 && strstr(bm.out, "5 frames") && strstr(bm.out, "frame time:  mean ") &&
-                     strstr(bm.out, "start-up to first frame: ") && strstr(bm.out, "GL renderer: ") &&
-                     strstr(bm.out, cpu_mode ? "CPU (skr_skin_job) skinning" : "GPU skinning"),
-                 "--bench-frames 5%s prints the frame time and start-up time",
-                 cpu_mode ? " --cpu-skinning" : "");
+        TP_CHECK(
+            bm.status == 0 && strstr(bm.out, "5 frames") && strstr(bm.out, "frame time:  mean ") &&
+                strstr(bm.out, "start-up to first frame: ") && strstr(bm.out, "GL renderer: ") &&
+                strstr(bm.out, cpu_mode ? "CPU (skr_skin_job) skinning" : "GPU skinning"),
+            "--bench-frames 5%s prints the frame time and start-up time",
+            cpu_mode ? " --cpu-skinning" : "");
         spawn_result_free(&bm);
     }
 

@@ -33,11 +33,33 @@ int main(int argc, char **argv)
     const char *help[] = {player, "--help", NULL};
     spawn_result r = tp_run(help);
     TP_CHECK(r.status == 0, "--help exits 0");
-    static const char *const listed[] = {
-        "--clip", "--time", "--speed", "--camera", "--cpu-skinning", "--no-shadow",
-        "--skeleton", "--wireframe", "--up", "--size", "--screenshot", "--contact-sheet",
-        "--frames", "--bench-frames", "--no-model", "--print-joints", "UP / DOWN", "LEFT / RIGHT",
-        "SPACE / X", "1 .. 9", "P ", "+ / -", "S ", "B ", "W ", "C ", "ESC"};
+    static const char *const listed[] = {"--clip",
+                                         "--time",
+                                         "--speed",
+                                         "--camera",
+                                         "--cpu-skinning",
+                                         "--no-shadow",
+                                         "--skeleton",
+                                         "--wireframe",
+                                         "--up",
+                                         "--size",
+                                         "--screenshot",
+                                         "--contact-sheet",
+                                         "--frames",
+                                         "--bench-frames",
+                                         "--no-model",
+                                         "--print-joints",
+                                         "UP / DOWN",
+                                         "LEFT / RIGHT",
+                                         "SPACE / X",
+                                         "1 .. 9",
+                                         "P ",
+                                         "+ / -",
+                                         "S ",
+                                         "B ",
+                                         "W ",
+                                         "C ",
+                                         "ESC"};
     int missing = 0;
     for (size_t i = 0; i < sizeof(listed) / sizeof(listed[0]); ++i)
         if (!strstr(r.out, listed[i])) {
@@ -89,8 +111,8 @@ int main(int argc, char **argv)
     expect_error("bad --camera", a8, 2, "--camera wants YAW,PITCH,DIST");
     const char *a9[] = {player, garbage, "--time", "soon", NULL};
     expect_error("bad --time", a9, 2, "--time wants seconds");
-    const char *a10[] = {player, garbage, "--screenshot", "a.png", "--contact-sheet", "b.png",
-                         NULL};
+    const char *a10[] = {player,  garbage, "--screenshot", "a.png", "--contact-sheet",
+                         "b.png", NULL};
     expect_error("two outputs", a10, 2, "not both");
     const char *a12[] = {player, garbage, "--bench-frames", "0", NULL};
     expect_error("bad --bench-frames", a12, 2, "--bench-frames wants a count");

@@ -21,17 +21,17 @@
 
 static int tp_failures = 0;
 
-#define TP_CHECK(cond, ...)                 \
-    do {                                    \
-        if (cond) {                         \
-            printf("ok: ");                 \
-        } else {                            \
-            printf("FAIL: ");               \
-            ++tp_failures;                  \
-        }                                   \
-        printf(__VA_ARGS__);                \
-        printf("\n");                       \
-        fflush(stdout);                     \
+#define TP_CHECK(cond, ...)                                                                        \
+    do {                                                                                           \
+        if (cond) {                                                                                \
+            printf("ok: ");                                                                        \
+        } else {                                                                                   \
+            printf("FAIL: ");                                                                      \
+            ++tp_failures;                                                                         \
+        }                                                                                          \
+        printf(__VA_ARGS__);                                                                       \
+        printf("\n");                                                                              \
+        fflush(stdout);                                                                            \
     } while (0)
 
 typedef struct tp_image {
@@ -257,12 +257,16 @@ static inline void tp_palette_add_textures(tp_palette *pal, const skr_pack *pack
             for (int y = 0; y < nh; ++y)
                 for (int x = 0; x < nw; ++x)
                     for (int i = 0; i < 3; ++i) {
-                        const int x0 = 2 * x < w ? 2 * x : w - 1, x1 = 2 * x + 1 < w ? 2 * x + 1 : x0;
-                        const int y0 = 2 * y < h ? 2 * y : h - 1, y1 = 2 * y + 1 < h ? 2 * y + 1 : y0;
-                        next[3 * ((size_t)y * nw + x) + i] = (unsigned char)(
-                            (level[3 * ((size_t)y0 * w + x0) + i] + level[3 * ((size_t)y0 * w + x1) + i] +
-                             level[3 * ((size_t)y1 * w + x0) + i] + level[3 * ((size_t)y1 * w + x1) + i]) /
-                            4);
+                        const int x0 = 2 * x < w ? 2 * x : w - 1,
+                                  x1 = 2 * x + 1 < w ? 2 * x + 1 : x0;
+                        const int y0 = 2 * y < h ? 2 * y : h - 1,
+                                  y1 = 2 * y + 1 < h ? 2 * y + 1 : y0;
+                        next[3 * ((size_t)y * nw + x) + i] =
+                            (unsigned char)((level[3 * ((size_t)y0 * w + x0) + i] +
+                                             level[3 * ((size_t)y0 * w + x1) + i] +
+                                             level[3 * ((size_t)y1 * w + x0) + i] +
+                                             level[3 * ((size_t)y1 * w + x1) + i]) /
+                                            4);
                     }
             free(level);
             level = next;
@@ -290,8 +294,7 @@ static inline double tp_palette_fill(const tp_palette *pal)
  * palette; *judged receives how many were judged and *distinct how many
  * different bins they span. */
 static inline double tp_palette_share(const tp_palette *pal, const tp_image *im,
-                                      const unsigned char *mask, size_t *judged,
-                                      size_t *distinct)
+                                      const unsigned char *mask, size_t *judged, size_t *distinct)
 {
     static unsigned char seen[(TP_BINS + 1) * (TP_BINS + 1)];
     memset(seen, 0, sizeof(seen));
@@ -316,8 +319,7 @@ static inline double tp_palette_share(const tp_palette *pal, const tp_image *im,
  * texture's texels) and how many of them appear on at least 0.3% of the
  * masked pixels: a flat-coloured, untextured character shows one at most. */
 static inline void tp_main_colours(const skr_pack *pack, const tp_image *im,
-                                   const unsigned char *mask, size_t *main_count,
-                                   size_t *shown)
+                                   const unsigned char *mask, size_t *main_count, size_t *shown)
 {
     enum { nb = (TP_BINS + 1) * (TP_BINS + 1) };
     static size_t tex_hist[nb], img_hist[nb];

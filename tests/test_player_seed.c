@@ -9,10 +9,10 @@
 #include "test_player_common.h"
 
 typedef struct seed_case {
-    const char *source;   /* under SKELCONV_SEED_DIR */
+    const char *source; /* under SKELCONV_SEED_DIR */
     const char *name;
-    uint32_t textures;    /* expected to decode */
-    int grey;             /* untextured: the character should stay grey */
+    uint32_t textures; /* expected to decode */
+    int grey;          /* untextured: the character should stay grey */
 } seed_case;
 
 static void check_seed(const tp_context *ctx, const char *seed_dir, const seed_case *c)
@@ -53,10 +53,9 @@ static void check_seed(const tp_context *ctx, const char *seed_dir, const seed_c
     spawn_result_free(&r);
     const char *no_model[] = {"--no-model", NULL};
     const char *no_shadow[] = {"--no-shadow", NULL};
-    TP_CHECK(tp_shot(ctx, pack_path, empty, no_model, NULL) == 0, "%s: floor-only render",
+    TP_CHECK(tp_shot(ctx, pack_path, empty, no_model, NULL) == 0, "%s: floor-only render", c->name);
+    TP_CHECK(tp_shot(ctx, pack_path, noshadow, no_shadow, NULL) == 0, "%s: render without shadow",
              c->name);
-    TP_CHECK(tp_shot(ctx, pack_path, noshadow, no_shadow, NULL) == 0,
-             "%s: render without shadow", c->name);
 
     tp_image im = tp_load(shot), em = tp_load(empty), ns = tp_load(noshadow);
     if (tp_same_size(&im, &em) && tp_same_size(&im, &ns)) {
@@ -64,8 +63,8 @@ static void check_seed(const tp_context *ctx, const char *seed_dir, const seed_c
         unsigned char *mask = malloc(n), *core = malloc(n);
         const size_t covered = tp_diff_mask(&ns, &em, 24, mask);
         const double share = (double)covered / (double)n;
-        TP_CHECK(share > 0.02 && share < 0.6, "%s covers %.1f%% of the image (2..60%%)",
-                 c->name, 100.0 * share);
+        TP_CHECK(share > 0.02 && share < 0.6, "%s covers %.1f%% of the image (2..60%%)", c->name,
+                 100.0 * share);
         tp_erode(mask, core, im.w, im.h);
         if (c->textures > 0) {
             tp_palette pal;
@@ -80,8 +79,8 @@ static void check_seed(const tp_context *ctx, const char *seed_dir, const seed_c
             size_t main_count = 0, shown = 0;
             tp_main_colours(pack, &ns, core, &main_count, &shown);
             TP_CHECK(main_count >= 1 && shown * 2 >= main_count,
-                     "%s: %zu of the textures' %zu main colours show on the character",
-                     c->name, shown, main_count);
+                     "%s: %zu of the textures' %zu main colours show on the character", c->name,
+                     shown, main_count);
         }
         if (c->grey) {
             size_t grey = 0, judged = 0;
@@ -89,8 +88,10 @@ static void check_seed(const tp_context *ctx, const char *seed_dir, const seed_c
                 if (!core[i])
                     continue;
                 const unsigned char *p = ns.rgb + 3 * i;
-                const int lo = p[0] < p[1] ? (p[0] < p[2] ? p[0] : p[2]) : (p[1] < p[2] ? p[1] : p[2]);
-                const int hi = p[0] > p[1] ? (p[0] > p[2] ? p[0] : p[2]) : (p[1] > p[2] ? p[1] : p[2]);
+                const int lo =
+                    p[0] < p[1] ? (p[0] < p[2] ? p[0] : p[2]) : (p[1] < p[2] ? p[1] : p[2]);
+                const int hi =
+                    p[0] > p[1] ? (p[0] > p[2] ? p[0] : p[2]) : (p[1] > p[2] ? p[1] : p[2]);
                 ++judged;
                 grey += hi - lo <= 12;
             }

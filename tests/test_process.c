@@ -33,8 +33,7 @@ static void add_joints(skc_model *m)
 }
 
 /* A mesh of vertex_count vertices in a fan of triangles, normals +Z. */
-static skc_mesh *add_mesh(skc_model *m, const char *name, uint32_t vertex_count,
-                          int32_t node_joint)
+static skc_mesh *add_mesh(skc_model *m, const char *name, uint32_t vertex_count, int32_t node_joint)
 {
     m->meshes = realloc(m->meshes, (m->mesh_count + 1) * sizeof(skc_mesh));
     skc_mesh *mesh = &m->meshes[m->mesh_count++];
@@ -181,10 +180,10 @@ static void test_rigid_and_cleanup(void)
     capture cap = {{0}};
     skc_logger log = {capture_fn, &cap};
     skc_mesh *rigid = add_mesh(&m, "prop", 4, 3);
-    rigid->normals[0 * 3 + 2] = 0.0f;          /* zero normal */
-    rigid->normals[1 * 3 + 2] = 5.0f;          /* not unit */
-    add_mesh(&m, "nothing", 2, 3);             /* no triangle */
-    add_mesh(&m, "prop2", 3, -1);              /* rigid, node unknown */
+    rigid->normals[0 * 3 + 2] = 0.0f; /* zero normal */
+    rigid->normals[1 * 3 + 2] = 5.0f; /* not unit */
+    add_mesh(&m, "nothing", 2, 3);    /* no triangle */
+    add_mesh(&m, "prop2", 3, -1);     /* rigid, node unknown */
     float *ib = m.joints[2].inverse_bind;
     ib[3] = 1e-7f;
     ib[7] = -2e-8f;
@@ -195,8 +194,7 @@ static void test_rigid_and_cleanup(void)
     CHECK(rc == 0, "process: rigid model processed (rc %d)", rc);
     CHECK(m.mesh_count == 2 && strcmp(m.meshes[0].name, "prop") == 0 &&
               strcmp(m.meshes[1].name, "prop2") == 0,
-          "process: the mesh without triangles is dropped, order kept (%zu left)",
-          m.mesh_count);
+          "process: the mesh without triangles is dropped, order kept (%zu left)", m.mesh_count);
     CHECK(cap.count[SKC_MSG_MESH_EMPTY] == 1, "process: SKC_MSG_MESH_EMPTY warned once");
     CHECK(cap.count[SKC_MSG_RIGID_MESH] == 2, "process: SKC_MSG_RIGID_MESH per rigid mesh");
     const skc_mesh *p = &m.meshes[0];
@@ -211,8 +209,8 @@ static void test_rigid_and_cleanup(void)
     CHECK(m.meshes[1].joints[0] == 0 && m.meshes[1].weights[0] == 1.0f,
           "process: a rigid mesh with no node joint is bound to joint 0");
     const float *n0 = &p->normals[0];
-    CHECK(fabsf(n0[2]) > 0.99f && fabsf(sqrtf(n0[0] * n0[0] + n0[1] * n0[1] + n0[2] * n0[2]) -
-                                        1.0f) < 1e-6f,
+    CHECK(fabsf(n0[2]) > 0.99f &&
+              fabsf(sqrtf(n0[0] * n0[0] + n0[1] * n0[1] + n0[2] * n0[2]) - 1.0f) < 1e-6f,
           "process: a zero normal is rebuilt from the faces (%g %g %g)", n0[0], n0[1], n0[2]);
     CHECK(p->normals[3 * 1 + 2] == 1.0f, "process: a normal of length 5 is renormalised");
     CHECK(ib[3] == 0.0f && ib[7] == 0.0f && ib[11] == 0.0f && ib[15] == 1.0f && ib[12] == 4.0f,

@@ -39,8 +39,7 @@ static void model_init(skc_model *m)
     }
 }
 
-static skc_anim *model_add_anim(skc_model *m, const char *name, double duration,
-                                size_t channels)
+static skc_anim *model_add_anim(skc_model *m, const char *name, double duration, size_t channels)
 {
     m->anims = realloc(m->anims, (m->anim_count + 1) * sizeof(skc_anim));
     skc_anim *a = &m->anims[m->anim_count++];
@@ -134,8 +133,10 @@ static void test_sample_key4(void)
     skc_sample_key4(k, 2, 0.5, o);
     const float q45[4] = {0, (float)sin(TEST_PI / 8.0), 0, (float)cos(TEST_PI / 8.0)};
     const float angle = skr_quat_angle(o, q45);
-    CHECK(angle < 1e-3f, "key4: slerp takes the shortest arc when keys are q and -q "
-                         "(%.6f rad from 45 degrees)", angle);
+    CHECK(angle < 1e-3f,
+          "key4: slerp takes the shortest arc when keys are q and -q "
+          "(%.6f rad from 45 degrees)",
+          angle);
     float len = sqrtf(o[0] * o[0] + o[1] * o[1] + o[2] * o[2] + o[3] * o[3]);
     CHECK(near_d(len, 1.0, 1e-5), "key4: the slerped quaternion is unit length (%g)", len);
     skc_sample_key4(k, 2, 1.0, o);
@@ -203,8 +204,7 @@ static void test_default_rate(void)
     a.channels = ch;
     a.channel_count = 4;
     r = skc_resample_default_rate(&a);
-    CHECK(r == 30.0, "rate: a few 0.1-tick keys in one channel do not raise a 30 Hz clip (%g)",
-          r);
+    CHECK(r == 30.0, "rate: a few 0.1-tick keys in one channel do not raise a 30 Hz clip (%g)", r);
     for (int i = 0; i < 4; ++i) {
         free(ch[i].rotation);
         free(ch[i].translation);
@@ -276,8 +276,7 @@ static void test_resample_clip(void)
     if (k->track_count == 4) {
         const skc_track *r0 = &k->tracks[0], *t2 = &k->tracks[1], *s2 = &k->tracks[2],
                         *r3 = &k->tracks[3];
-        CHECK(r0->joint == 0 && r0->kind == SKP_TRACK_ROTATION &&
-                  r0->encoding == SKP_TRACK_UNIFORM,
+        CHECK(r0->joint == 0 && r0->kind == SKP_TRACK_ROTATION && r0->encoding == SKP_TRACK_UNIFORM,
               "resample: moving rotation is SKP_TRACK_UNIFORM");
         CHECK(t2->joint == 2 && t2->kind == SKP_TRACK_TRANSLATION &&
                   t2->encoding == SKP_TRACK_UNIFORM,

@@ -48,7 +48,9 @@ static void capture_fn(void *user, skc_level level, skc_msg id, const char *file
     }
     if (!c->quiet) {
         printf("      [%d %s] %s: %s\n", (int)id,
-               level == SKC_LEVEL_ERROR ? "error" : level == SKC_LEVEL_WARNING ? "warning" : "info",
+               level == SKC_LEVEL_ERROR     ? "error"
+               : level == SKC_LEVEL_WARNING ? "warning"
+                                            : "info",
                file, message);
     }
 }
@@ -134,8 +136,8 @@ static skc_channel *channel_for(skc_anim *a, int joint)
 }
 
 /* n rotation keys at times[i]: a turn of degrees[i] about axis. */
-static void add_rot_keys(skc_anim *a, int joint, size_t n, const double *times, float ax,
-                         float ay, float az, const double *degrees)
+static void add_rot_keys(skc_anim *a, int joint, size_t n, const double *times, float ax, float ay,
+                         float az, const double *degrees)
 {
     skc_channel *ch = channel_for(a, joint);
     ch->rotation = malloc(n * sizeof(*ch->rotation));
@@ -209,8 +211,8 @@ static void origin(float out[3], const float m[16])
 }
 
 /* Angle in degrees between the segments a->b of two poses. */
-static double segment_angle(const float (*g1)[16], int a1, int b1, const float (*g2)[16],
-                            int a2, int b2, const float rot2[4])
+static double segment_angle(const float (*g1)[16], int a1, int b1, const float (*g2)[16], int a2,
+                            int b2, const float rot2[4])
 {
     float pa[3], pb[3], qa[3], qb[3], d1[3], d2r[3], d2[3];
     origin(pa, g1[a1]);
@@ -229,8 +231,10 @@ static double segment_angle(const float (*g1)[16], int a1, int b1, const float (
     double l1 = sqrt(d1[0] * d1[0] + d1[1] * d1[1] + d1[2] * d1[2]);
     double l2 = sqrt(d2[0] * d2[0] + d2[1] * d2[1] + d2[2] * d2[2]);
     double c = (d1[0] * d2[0] + d1[1] * d2[1] + d1[2] * d2[2]) / (l1 * l2);
-    if (c > 1.0) c = 1.0;
-    if (c < -1.0) c = -1.0;
+    if (c > 1.0)
+        c = 1.0;
+    if (c < -1.0)
+        c = -1.0;
     return acos(c) * 180.0 / PI;
 }
 
@@ -318,7 +322,7 @@ static void add_biped_motion(skc_model *m, const char *name, float unit)
         pos[i][1] = (1.0f - 0.02f * (float)(i % 2)) * unit;
         pos[i][2] = 0.5f * (float)t[i] * unit;
     }
-    add_pos_keys(a, 0, 5, t, (const float (*)[3])pos);
+    add_pos_keys(a, 0, 5, t, (const float(*)[3])pos);
 }
 
 /* The same body as a differently built rig: bones point along their local
@@ -380,8 +384,10 @@ static void test_identity(void)
                 local_at(&tgt, out, j, t, tt, tr, ts);
                 double ang = skr_quat_angle(sr, tr) * 180.0 / PI;
                 double dt = fabs(st[0] - tt[0]) + fabs(st[1] - tt[1]) + fabs(st[2] - tt[2]);
-                if (ang > worst_r) worst_r = ang;
-                if (dt > worst_t) worst_t = dt;
+                if (ang > worst_r)
+                    worst_r = ang;
+                if (dt > worst_t)
+                    worst_t = dt;
             }
         }
         CHECK(worst_r < 0.01 && worst_t < 1e-5,
@@ -416,24 +422,29 @@ static void test_tpose_to_apose(void)
             globals_at(&src, &src.anims[0], t, gs);
             globals_at(&tgt, out, t, gt);
             double a;
-            a = segment_angle((const float (*)[16])gs, 3, 4, (const float (*)[16])gt, 4, 5, NULL);
-            if (a > worst_arm) worst_arm = a;
-            a = segment_angle((const float (*)[16])gs, 4, 5, (const float (*)[16])gt, 5, 6, NULL);
-            if (a > worst_fore) worst_fore = a;
-            a = segment_angle((const float (*)[16])gs, 7, 8, (const float (*)[16])gt, 7, 8, NULL);
-            if (a > worst_leg) worst_leg = a;
-            a = segment_angle((const float (*)[16])gs, 8, 9, (const float (*)[16])gt, 8, 9, NULL);
-            if (a > worst_shin) worst_shin = a;
-            a = segment_angle((const float (*)[16])gs, 1, 2, (const float (*)[16])gt, 2, 3, NULL);
-            if (a > worst_spine) worst_spine = a;
+            a = segment_angle((const float(*)[16])gs, 3, 4, (const float(*)[16])gt, 4, 5, NULL);
+            if (a > worst_arm)
+                worst_arm = a;
+            a = segment_angle((const float(*)[16])gs, 4, 5, (const float(*)[16])gt, 5, 6, NULL);
+            if (a > worst_fore)
+                worst_fore = a;
+            a = segment_angle((const float(*)[16])gs, 7, 8, (const float(*)[16])gt, 7, 8, NULL);
+            if (a > worst_leg)
+                worst_leg = a;
+            a = segment_angle((const float(*)[16])gs, 8, 9, (const float(*)[16])gt, 8, 9, NULL);
+            if (a > worst_shin)
+                worst_shin = a;
+            a = segment_angle((const float(*)[16])gs, 1, 2, (const float(*)[16])gt, 2, 3, NULL);
+            if (a > worst_spine)
+                worst_spine = a;
         }
         /* At t = 1 the source arm is 80 degrees below horizontal. */
         globals_at(&tgt, out, 1.0, gt);
         float p0[3], p1[3];
         origin(p0, gt[4]);
         origin(p1, gt[5]);
-        lowered = atan2(-(p1[1] - p0[1]),
-                        sqrt((p1[0] - p0[0]) * (p1[0] - p0[0]) + (p1[2] - p0[2]) * (p1[2] - p0[2]))) *
+        lowered = atan2(-(p1[1] - p0[1]), sqrt((p1[0] - p0[0]) * (p1[0] - p0[0]) +
+                                               (p1[2] - p0[2]) * (p1[2] - p0[2]))) *
                   180.0 / PI;
         CHECK(worst_arm < 1.0, "upper arm follows the source arm: worst angle %.4f deg", worst_arm);
         CHECK(worst_fore < 1.0, "forearm (elbow bend) follows: worst angle %.4f deg", worst_fore);
@@ -465,7 +476,7 @@ static void test_tpose_to_apose(void)
         float gs[10][16], gt[10][16];
         globals_at(&src, &src.anims[0], 0.5, gs);
         globals_at(&tgt2, out, 0.5, gt);
-        double a = segment_angle((const float (*)[16])gs, 3, 4, (const float (*)[16])gt, 4, 5, NULL);
+        double a = segment_angle((const float(*)[16])gs, 3, 4, (const float(*)[16])gt, 4, 5, NULL);
         CHECK(fabs(a - 45.0) < 1.0, "rest \"delta\" keeps the A-pose offset: arm off by %.2f deg",
               a);
     } else {
@@ -503,7 +514,7 @@ static void test_translation_modes(void)
 {
     printf("-- translation modes none / first / all / scaled (source cm, target m)\n");
     skc_model src, tgt;
-    make_biped(&src, 100.0f);          /* centimetres: hips 100 above the origin */
+    make_biped(&src, 100.0f); /* centimetres: hips 100 above the origin */
     add_biped_motion(&src, "take", 100.0f);
     reset_log();
 
@@ -534,12 +545,15 @@ static void test_translation_modes(void)
                 local_at(&tgt, out, j, t, tt, tr, ts);
                 for (int k = 0; k < 3; ++k) {
                     double d = fabs(st[k] * 0.01 - tt[k]);
-                    if (d > worst) worst = d;
+                    if (d > worst)
+                        worst = d;
                 }
             }
         }
-        CHECK(worst < 1e-5, "all + unit_scale 0.01: every local translation is the source's / "
-                            "100 (worst %.2g m)", worst);
+        CHECK(worst < 1e-5,
+              "all + unit_scale 0.01: every local translation is the source's / "
+              "100 (worst %.2g m)",
+              worst);
     } else {
         CHECK(0, "all ran");
     }
@@ -585,7 +599,8 @@ static void test_translation_modes(void)
         for (double t = 0; t <= 1.0001; t += 0.25) {
             globals_at(&src, &src.anims[0], t, g0);
             for (int j = 0; j < 10; ++j) {
-                if (g0[j][13] < ground_s) ground_s = g0[j][13];
+                if (g0[j][13] < ground_s)
+                    ground_s = g0[j][13];
             }
         }
         double expect_y = 0.0 + 0.005 * (100.0 - ground_s);
@@ -604,10 +619,11 @@ static void test_translation_modes(void)
 
     /* scaled, explicit ratio; and a non-root bone scaled */
     make_biped(&tgt, 0.5f);
-    out = run_map("{\"auto_match\": true, \"height_ratio\": 0.01,"
-                  " \"bones\": {\"LeftArm\": {\"source\": \"LeftArm\", \"translation\": \"scaled\"}},"
-                  " \"clips\": [{\"name\": \"s2\"}]}",
-                  &tgt, &src, "s2", NULL);
+    out =
+        run_map("{\"auto_match\": true, \"height_ratio\": 0.01,"
+                " \"bones\": {\"LeftArm\": {\"source\": \"LeftArm\", \"translation\": \"scaled\"}},"
+                " \"clips\": [{\"name\": \"s2\"}]}",
+                &tgt, &src, "s2", NULL);
     if (out) {
         float g[10][16], p[3], tr[3], r[4], s[3];
         globals_at(&tgt, out, 1.0, g);
@@ -645,10 +661,11 @@ static void test_base_clip(void)
     add_rot_keys(idle, 1, 3, it, 0, 0, 1, rock);
     add_rot_keys(idle, 2, 3, it, 1, 0, 0, rock);
     reset_log();
-    const skc_anim *out = run_map(
-        "{\"bones\": {\"Hips\": \"Hips\", \"LeftArm\": \"LeftArm\", \"LeftForeArm\": \"LeftForeArm\"},"
-        " \"clips\": [{\"name\": \"wave\", \"anim\": \"long\", \"base\": \"idle\"}]}",
-        &tgt, &src, "wave", NULL);
+    const skc_anim *out =
+        run_map("{\"bones\": {\"Hips\": \"Hips\", \"LeftArm\": \"LeftArm\", \"LeftForeArm\": "
+                "\"LeftForeArm\"},"
+                " \"clips\": [{\"name\": \"wave\", \"anim\": \"long\", \"base\": \"idle\"}]}",
+                &tgt, &src, "wave", NULL);
     CHECK(out != NULL, "retarget with base ran");
     if (!out) {
         skc_model_free(&src);
@@ -665,7 +682,8 @@ static void test_base_clip(void)
         float expect[4];
         skc_sample_key4(idle->channels[1].rotation, 3, fmod(tt, 1.0), expect);
         double d = skr_quat_angle(expect, neck->rotation[i].value) * 180.0 / PI;
-        if (d > worst) worst = d;
+        if (d > worst)
+            worst = d;
         checked++;
     }
     CHECK(neck && checked == 21 && worst < 0.01,
@@ -679,11 +697,14 @@ static void test_base_clip(void)
     for (int i = 0; i < 21; ++i) {
         globals_at(&src, a, t[i], gs);
         globals_at(&tgt, out, t[i], gt);
-        double d = segment_angle((const float (*)[16])gs, 3, 4, (const float (*)[16])gt, 3, 4, NULL);
-        if (d > worst_arm) worst_arm = d;
+        double d = segment_angle((const float(*)[16])gs, 3, 4, (const float(*)[16])gt, 3, 4, NULL);
+        if (d > worst_arm)
+            worst_arm = d;
     }
-    CHECK(worst_arm < 1.0, "the mapped arm under the base-driven spine keeps the source's "
-                           "model-space direction (worst %.4f deg)", worst_arm);
+    CHECK(worst_arm < 1.0,
+          "the mapped arm under the base-driven spine keeps the source's "
+          "model-space direction (worst %.4f deg)",
+          worst_arm);
     skc_model_free(&src);
     skc_model_free(&tgt);
 }
@@ -745,8 +766,8 @@ static void test_root_motion_and_speed(void)
         clips.clips[1].flags = 0;
         reset_log();
         int rc = skc_retarget_apply(&clips, &res, "out.skp", &logger);
-        CHECK(rc == 0 && clips.clips[1].root_joint == 0 &&
-                  (clips.clips[1].flags & SKP_CLIP_LOOP) && clips.clips[0].root_joint == 5,
+        CHECK(rc == 0 && clips.clips[1].root_joint == 0 && (clips.clips[1].flags & SKP_CLIP_LOOP) &&
+                  clips.clips[0].root_joint == 5,
               "apply: walk gets root joint 0 and the loop flag; other clips untouched");
         free(res.clips[0].name);
         res.clips[0].name = skc_strdup("gone");
@@ -761,9 +782,10 @@ static void test_root_motion_and_speed(void)
 
     /* No loop, and translation none on the root: nothing travels. */
     reset_log();
-    out = run_map("{\"auto_match\": true, \"bones\": {\"Hips\": {\"source\": \"Hips\","
-                  " \"translation\": \"none\"}}, \"clips\": [{\"name\": \"still\", \"loop\": false}]}",
-                  &tgt, &src, "still", &res);
+    out = run_map(
+        "{\"auto_match\": true, \"bones\": {\"Hips\": {\"source\": \"Hips\","
+        " \"translation\": \"none\"}}, \"clips\": [{\"name\": \"still\", \"loop\": false}]}",
+        &tgt, &src, "still", &res);
     CHECK(out && res.clip_count == 1 && res.clips[0].root_joint == SKP_NONE &&
               res.clips[0].loop == 0,
           "root translation none: no root joint; loop false is passed on");
@@ -825,18 +847,20 @@ static void test_zup_source(void)
         for (double t = 0; t <= 1.0001; t += 0.25) {
             globals_at(&zsrc, za, t, gs);
             globals_at(&tgt, out, t, gt);
-            double d = segment_angle((const float (*)[16])gt, 4, 5, (const float (*)[16])gs, 4,
-                                     5, c);
-            if (d > worst) worst = d;
-            d = segment_angle((const float (*)[16])gt, 8, 9, (const float (*)[16])gs, 9, 10, c);
-            if (d > worst) worst = d;
+            double d = segment_angle((const float(*)[16])gt, 4, 5, (const float(*)[16])gs, 4, 5, c);
+            if (d > worst)
+                worst = d;
+            d = segment_angle((const float(*)[16])gt, 8, 9, (const float(*)[16])gs, 9, 10, c);
+            if (d > worst)
+                worst = d;
         }
         CHECK(worst < 1.0, "arm and shin directions match after the axis change (worst %.4f deg)",
               worst);
         globals_at(&tgt, out, 1.0, gt);
         CHECK(fabsf(gt[1][14] - 0.45f) < 1e-3f && fabsf(gt[1][13] - 0.9f) < 0.05f,
               "the source's travel (along its -y) arrives as +z travel scaled by the height "
-              "ratio 0.9, hips upright (z %.4f, y %.4f)", gt[1][14], gt[1][13]);
+              "ratio 0.9, hips upright (z %.4f, y %.4f)",
+              gt[1][14], gt[1][13]);
     }
     skc_model_free(&src);
     skc_model_free(&zsrc);
@@ -946,8 +970,7 @@ static void test_sample_assets(void)
     snprintf(anim_path, sizeof(anim_path), "%s/assets/sample/sample_walk.bvh", root ? root : ".");
     snprintf(map_path, sizeof(map_path), "%s/assets/maps/sample.json", root ? root : ".");
     if (!file_exists(model_path) || !file_exists(anim_path) || !file_exists(map_path)) {
-        printf("SKIP: (this part only) %s, %s or %s is missing\n", model_path, anim_path,
-               map_path);
+        printf("SKIP: (this part only) %s, %s or %s is missing\n", model_path, anim_path, map_path);
         return;
     }
     skc_model tgt, src;
@@ -968,8 +991,8 @@ static void test_sample_assets(void)
         if (rc == 0) {
             const skc_anim *out = &tgt.anims[before];
             const skc_anim *sa = &src.anims[map->clips[0].source_anim];
-            float (*gs)[16] = malloc(src.joint_count * sizeof(*gs));
-            float (*gt)[16] = malloc(tgt.joint_count * sizeof(*gt));
+            float(*gs)[16] = malloc(src.joint_count * sizeof(*gs));
+            float(*gt)[16] = malloc(tgt.joint_count * sizeof(*gt));
             double worst = 0;
             int pairs = 0;
             double start = map->clips[0].has_start ? map->clips[0].start : 0.0;
@@ -986,7 +1009,8 @@ static void test_sample_assets(void)
                             for (size_t e = 0; e < map->bone_count; ++e) {
                                 mapped |= map->bones[e].target_joint == p;
                             }
-                            if (mapped) break;
+                            if (mapped)
+                                break;
                             p = tgt.joints[p].parent;
                         }
                         if (p == tj) {
@@ -999,18 +1023,18 @@ static void test_sample_assets(void)
                     if (n != 1 || has_offset || (rest && rest != SKC_MAP_REST_ALIGN)) {
                         continue;
                     }
-                    double d = segment_angle((const float (*)[16])gt, tj,
-                                             map->bones[child].target_joint,
-                                             (const float (*)[16])gs, map->bones[b].source_joint,
-                                             map->bones[child].source_joint,
-                                             map->source_rotation);
-                    if (d > worst) worst = d;
+                    double d =
+                        segment_angle((const float(*)[16])gt, tj, map->bones[child].target_joint,
+                                      (const float(*)[16])gs, map->bones[b].source_joint,
+                                      map->bones[child].source_joint, map->source_rotation);
+                    if (d > worst)
+                        worst = d;
                     pairs++;
                 }
             }
             CHECK(pairs > 0 && worst < 1.0,
-                  "every aimed bone points where the BVH's does (%d checks, worst %.4f deg)",
-                  pairs, worst);
+                  "every aimed bone points where the BVH's does (%d checks, worst %.4f deg)", pairs,
+                  worst);
             /* The walk's root motion, scaled by hip height (90 cm of leg in
              * the BVH, 0.90 m in sample.x), and feet that reach the floor. */
             int pelvis = skc_model_find_joint(&tgt, "pelvis");
@@ -1020,12 +1044,18 @@ static void test_sample_assets(void)
             if (pelvis >= 0 && foot_l >= 0 && foot_r >= 0) {
                 for (int i = 0; i <= 64; ++i) {
                     globals_at(&tgt, out, out->duration * i / 64.0, gt);
-                    if (gt[pelvis][14] < zmin) zmin = gt[pelvis][14];
-                    if (gt[pelvis][14] > zmax) zmax = gt[pelvis][14];
-                    if (gt[pelvis][13] < ymin) ymin = gt[pelvis][13];
-                    if (gt[pelvis][13] > ymax) ymax = gt[pelvis][13];
-                    if (gt[foot_l][13] < fmin) fmin = gt[foot_l][13];
-                    if (gt[foot_r][13] < fmin) fmin = gt[foot_r][13];
+                    if (gt[pelvis][14] < zmin)
+                        zmin = gt[pelvis][14];
+                    if (gt[pelvis][14] > zmax)
+                        zmax = gt[pelvis][14];
+                    if (gt[pelvis][13] < ymin)
+                        ymin = gt[pelvis][13];
+                    if (gt[pelvis][13] > ymax)
+                        ymax = gt[pelvis][13];
+                    if (gt[foot_l][13] < fmin)
+                        fmin = gt[foot_l][13];
+                    if (gt[foot_r][13] < fmin)
+                        fmin = gt[foot_r][13];
                 }
             }
             double speed = (zmax - zmin) / out->duration;
@@ -1095,31 +1125,36 @@ static void test_seed_dwarf(void)
         const skc_anim *base = &tgt.anims[0];
         int hipL = skc_model_find_joint(&tgt, "lhip"), kneeL = skc_model_find_joint(&tgt, "lknee");
         int ankL = skc_model_find_joint(&tgt, "lankle"), hipR = skc_model_find_joint(&tgt, "rhip");
-        int kneeR = skc_model_find_joint(&tgt, "rknee"), ankR = skc_model_find_joint(&tgt, "rankle");
+        int kneeR = skc_model_find_joint(&tgt, "rknee"),
+            ankR = skc_model_find_joint(&tgt, "rankle");
         int sThL = skc_model_find_joint(&src, "lThigh"), sShL = skc_model_find_joint(&src, "lShin");
         int sFtL = skc_model_find_joint(&src, "lFoot"), sThR = skc_model_find_joint(&src, "rThigh");
         int sShR = skc_model_find_joint(&src, "rShin"), sFtR = skc_model_find_joint(&src, "rFoot");
         int head = skc_model_find_joint(&tgt, "head");
         int middle = skc_model_find_joint(&tgt, "middle");
-        float (*gs)[16] = malloc(src.joint_count * sizeof(*gs));
-        float (*gt)[16] = malloc(tgt.joint_count * sizeof(*gt));
+        float(*gs)[16] = malloc(src.joint_count * sizeof(*gs));
+        float(*gt)[16] = malloc(tgt.joint_count * sizeof(*gt));
         double worst = 0, worst_head = 0;
         for (int i = 0; i <= 8; ++i) {
             double t = out->duration * i / 8.0;
             globals_at(&src, sa, t, gs);
             globals_at(&tgt, out, t, gt);
-            const int pairs[4][4] = {{hipR, kneeR, sThL, sShL}, {kneeR, ankR, sShL, sFtL},
-                                     {hipL, kneeL, sThR, sShR}, {kneeL, ankL, sShR, sFtR}};
+            const int pairs[4][4] = {{hipR, kneeR, sThL, sShL},
+                                     {kneeR, ankR, sShL, sFtL},
+                                     {hipL, kneeL, sThR, sShR},
+                                     {kneeL, ankL, sShR, sFtR}};
             for (int k = 0; k < 4; ++k) {
-                double d = segment_angle((const float (*)[16])gt, pairs[k][0], pairs[k][1],
-                                         (const float (*)[16])gs, pairs[k][2], pairs[k][3], NULL);
-                if (d > worst) worst = d;
+                double d = segment_angle((const float(*)[16])gt, pairs[k][0], pairs[k][1],
+                                         (const float(*)[16])gs, pairs[k][2], pairs[k][3], NULL);
+                if (d > worst)
+                    worst = d;
             }
             float t1[3], r1[4], s1[3], t2[3], r2[4], s2[3];
             local_at(&tgt, out, (size_t)head, t, t1, r1, s1);
             local_at(&tgt, base, (size_t)head, fmod(t, base->duration), t2, r2, s2);
             double d = skr_quat_angle(r1, r2) * 180.0 / PI;
-            if (d > worst_head) worst_head = d;
+            if (d > worst_head)
+                worst_head = d;
         }
         CHECK(worst < 1.0, "both thighs and shins point where the BVH's do (worst %.4f deg)",
               worst);
@@ -1132,7 +1167,8 @@ static void test_seed_dwarf(void)
             double t = hc->rotation[i].time;
             local_at(&tgt, base, (size_t)head, fmod(t, base->duration), t2, r2, s2);
             double d = skr_quat_angle(hc->rotation[i].value, r2) * 180.0 / PI;
-            if (d > worst_key) worst_key = d;
+            if (d > worst_key)
+                worst_key = d;
         }
         CHECK(hc && worst_key < 0.01 && worst_head < 1.0,
               "the head keeps AnimationSet0's motion: %.5f deg at the %zu keys, %.3f between",

@@ -13,11 +13,7 @@
 /* walk: 1 s at 4 samples/s. The root starts at (0.5, 1, 0.3), moves +x at
  * 2 units/s and bobs in y between 1.0 and 1.1. */
 static const float walk_root[5 * 3] = {
-    0.5f, 1.0f, 0.3f,
-    1.0f, 1.1f, 0.3f,
-    1.5f, 1.0f, 0.3f,
-    2.0f, 1.1f, 0.3f,
-    2.5f, 1.0f, 0.3f,
+    0.5f, 1.0f, 0.3f, 1.0f, 1.1f, 0.3f, 1.5f, 1.0f, 0.3f, 2.0f, 1.1f, 0.3f, 2.5f, 1.0f, 0.3f,
 };
 static const float walk_spine_rot[4] = {0.0f, 0.0f, 0.0f, 1.0f};
 static const float still_root[3] = {4.0f, 5.0f, 6.0f};
@@ -52,7 +48,8 @@ static void build_pack(void)
 
     memset(clips, 0, sizeof(clips));
     clips[CLIP_WALK] = (skr_clip){"walk", 1.0f, 4.0f, 5, SKP_CLIP_LOOP, 0, 2, walk_tracks};
-    clips[CLIP_NO_ROOT] = (skr_clip){"idle", 1.0f, 4.0f, 5, SKP_CLIP_LOOP, SKP_NONE, 1, walk_tracks + 1};
+    clips[CLIP_NO_ROOT] =
+        (skr_clip){"idle", 1.0f, 4.0f, 5, SKP_CLIP_LOOP, SKP_NONE, 1, walk_tracks + 1};
     clips[CLIP_NO_TRACK] = (skr_clip){"wave", 1.0f, 4.0f, 5, SKP_CLIP_LOOP, 0, 1, walk_tracks + 1};
     clips[CLIP_CONSTANT] = (skr_clip){"stand", 2.0f, 4.0f, 9, SKP_CLIP_LOOP, 0, 1, &constant_track};
     clips[CLIP_EMPTY] = (skr_clip){"pose", 0.0f, 30.0f, 1, 0, 0, 1, walk_tracks};
@@ -73,13 +70,15 @@ static void test_sample(void)
     float p[3];
     CHECK(skr_root_motion_sample(&pack, walk, 0.0f, p) == SKR_OK && near3(p, 0.5f, 1.0f, 0.3f, TOL),
           "P(0) = (%g %g %g)", p[0], p[1], p[2]);
-    CHECK(skr_root_motion_sample(&pack, walk, 0.125f, p) == SKR_OK && near3(p, 0.75f, 1.05f, 0.3f, TOL),
+    CHECK(skr_root_motion_sample(&pack, walk, 0.125f, p) == SKR_OK &&
+              near3(p, 0.75f, 1.05f, 0.3f, TOL),
           "P(0.125) between frames 0 and 1 = (%g %g %g)", p[0], p[1], p[2]);
     CHECK(skr_root_motion_sample(&pack, walk, 1.0f, p) == SKR_OK && near3(p, 2.5f, 1.0f, 0.3f, TOL),
           "P(1) = (%g %g %g)", p[0], p[1], p[2]);
     CHECK(skr_root_motion_sample(&pack, walk, 7.0f, p) == SKR_OK && near3(p, 2.5f, 1.0f, 0.3f, TOL),
           "P(7) clamps to P(duration)");
-    CHECK(skr_root_motion_sample(&pack, walk, -3.0f, p) == SKR_OK && near3(p, 0.5f, 1.0f, 0.3f, TOL),
+    CHECK(skr_root_motion_sample(&pack, walk, -3.0f, p) == SKR_OK &&
+              near3(p, 0.5f, 1.0f, 0.3f, TOL),
           "P(-3) clamps to P(0)");
     CHECK(skr_root_motion_sample(&pack, &clips[CLIP_NO_TRACK], 0.5f, p) == SKR_OK &&
               near3(p, 0.0f, 1.0f, 0.0f, TOL),
@@ -95,26 +94,32 @@ static void test_sample(void)
         skr_transform pose[2];
         skr_sample_job sj = {&pack, walk, t, SKR_WRAP_CLAMP, pose, 2};
         float q[3];
-        if (skr_sample_job_run(&sj) != SKR_OK || skr_root_motion_sample(&pack, walk, t, q) != SKR_OK ||
+        if (skr_sample_job_run(&sj) != SKR_OK ||
+            skr_root_motion_sample(&pack, walk, t, q) != SKR_OK ||
             !near3(q, pose[0].translation[0], pose[0].translation[1], pose[0].translation[2], TOL))
             agree = 0;
     }
     CHECK(agree, "skr_root_motion_sample disagrees with skr_sample_job");
-    printf("sample: frames, interpolation, clamping, constant and missing tracks; matches skr_sample_job\n");
+    printf("sample: frames, interpolation, clamping, constant and missing tracks; matches "
+           "skr_sample_job\n");
 }
 
 static void test_velocity(void)
 {
     float v[3];
-    CHECK(skr_root_motion_velocity(&pack, walk, NULL, v) == SKR_OK && near3(v, 2.0f, 0.0f, 0.0f, TOL),
+    CHECK(skr_root_motion_velocity(&pack, walk, NULL, v) == SKR_OK &&
+              near3(v, 2.0f, 0.0f, 0.0f, TOL),
           "velocity (%g %g %g), expected (2 0 0)", v[0], v[1], v[2]);
-    CHECK(skr_root_motion_velocity(&pack, walk, up_y, v) == SKR_OK && near3(v, 2.0f, 0.0f, 0.0f, TOL),
+    CHECK(skr_root_motion_velocity(&pack, walk, up_y, v) == SKR_OK &&
+              near3(v, 2.0f, 0.0f, 0.0f, TOL),
           "horizontal velocity with y up");
     const float up_x[3] = {3.0f, 0.0f, 0.0f}; /* not unit length on purpose */
-    CHECK(skr_root_motion_velocity(&pack, walk, up_x, v) == SKR_OK && near3(v, 0.0f, 0.0f, 0.0f, TOL),
+    CHECK(skr_root_motion_velocity(&pack, walk, up_x, v) == SKR_OK &&
+              near3(v, 0.0f, 0.0f, 0.0f, TOL),
           "with x up the walk has no horizontal velocity, got (%g %g %g)", v[0], v[1], v[2]);
     const float up_diag[3] = {1.0f, 1.0f, 0.0f};
-    CHECK(skr_root_motion_velocity(&pack, walk, up_diag, v) == SKR_OK && near3(v, 1.0f, -1.0f, 0.0f, TOL),
+    CHECK(skr_root_motion_velocity(&pack, walk, up_diag, v) == SKR_OK &&
+              near3(v, 1.0f, -1.0f, 0.0f, TOL),
           "diagonal up removes half of x");
     CHECK(skr_root_motion_velocity(&pack, &clips[CLIP_NO_TRACK], up_y, v) == SKR_OK &&
               near3(v, 0.0f, 0.0f, 0.0f, 0.0f),
@@ -122,7 +127,8 @@ static void test_velocity(void)
     CHECK(skr_root_motion_velocity(&pack, &clips[CLIP_EMPTY], NULL, v) == SKR_OK &&
               near3(v, 0.0f, 0.0f, 0.0f, 0.0f),
           "duration 0: no velocity");
-    printf("velocity: 2 units/s along x; horizontal part for y, x and diagonal up; still clips 0\n");
+    printf(
+        "velocity: 2 units/s along x; horizontal part for y, x and diagonal up; still clips 0\n");
 }
 
 static void test_delta(void)
@@ -157,11 +163,13 @@ static void test_delta(void)
     /* a long play time stays precise: frame deltas still sum to the travel */
     float sum = 0.0f, t = 1000.0f;
     for (int i = 0; i < 60; ++i, t += 1.0f / 60.0f) {
-        CHECK(skr_root_motion_delta(&pack, walk, t, t + 1.0f / 60.0f, SKR_WRAP_LOOP, d) == SKR_OK, "frame delta");
+        CHECK(skr_root_motion_delta(&pack, walk, t, t + 1.0f / 60.0f, SKR_WRAP_LOOP, d) == SKR_OK,
+              "frame delta");
         sum += d[0];
     }
     CHECK(fabsf(sum - 2.0f) < 1e-3f, "60 frame deltas at t=1000 s sum to %g, expected 2", sum);
-    CHECK(skr_root_motion_delta(&pack, &clips[CLIP_EMPTY], 0.0f, 5.0f, SKR_WRAP_LOOP, d) == SKR_OK &&
+    CHECK(skr_root_motion_delta(&pack, &clips[CLIP_EMPTY], 0.0f, 5.0f, SKR_WRAP_LOOP, d) ==
+                  SKR_OK &&
               near3(d, 0.0f, 0.0f, 0.0f, 0.0f),
           "duration 0 never moves");
     printf("delta: inside, across the loop wrap (+ whole-cycle displacement), 3 cycles, backwards, "
@@ -191,7 +199,8 @@ static void test_extract(void)
     const float up_z[3] = {0.0f, 0.0f, 2.0f};
     CHECK(skr_root_motion_extract(&pack, walk, up_z, pose, 2) == SKR_OK &&
               near3(pose[0].translation, 0.5f, 1.0f, 7.0f, TOL),
-          "z-up extraction (%g %g %g)", pose[0].translation[0], pose[0].translation[1], pose[0].translation[2]);
+          "z-up extraction (%g %g %g)", pose[0].translation[0], pose[0].translation[1],
+          pose[0].translation[2]);
 
     /* over a whole loop, extracted pose plus accumulated delta = unrolled motion */
     float pos[3] = {0, 0, 0}, prev = 0.0f;
@@ -226,26 +235,29 @@ static void test_validation(void)
     skr_pack small = pack;
     small.joint_count = 0;
     int cases = 0;
-#define REJECT(what, call)                                                   \
-    do {                                                                     \
-        CHECK((call) == SKR_ERR_INVALID_ARGUMENT, "%s accepted", what);      \
-        ++cases;                                                             \
+#define REJECT(what, call)                                                                         \
+    do {                                                                                           \
+        CHECK((call) == SKR_ERR_INVALID_ARGUMENT, "%s accepted", what);                            \
+        ++cases;                                                                                   \
     } while (0)
     REJECT("sample: NULL pack", skr_root_motion_sample(NULL, walk, 0.0f, out));
     REJECT("sample: NULL clip", skr_root_motion_sample(&pack, NULL, 0.0f, out));
     REJECT("sample: NULL out", skr_root_motion_sample(&pack, walk, 0.0f, NULL));
     REJECT("sample: clip not in pack", skr_root_motion_sample(&pack, &copy, 0.0f, out));
     REJECT("sample: misaligned clip pointer",
-           skr_root_motion_sample(&pack, (const skr_clip *)(const void *)((const char *)walk + 4), 0.0f, out));
+           skr_root_motion_sample(&pack, (const skr_clip *)(const void *)((const char *)walk + 4),
+                                  0.0f, out));
     REJECT("sample: no root joint", skr_root_motion_sample(&pack, &clips[CLIP_NO_ROOT], 0.0f, out));
     REJECT("sample: root joint out of range", skr_root_motion_sample(&small, walk, 0.0f, out));
     REJECT("sample: NaN time", skr_root_motion_sample(&pack, walk, NAN, out));
     REJECT("sample: infinite time", skr_root_motion_sample(&pack, walk, INFINITY, out));
     REJECT("delta: NULL out", skr_root_motion_delta(&pack, walk, 0.0f, 1.0f, SKR_WRAP_LOOP, NULL));
     REJECT("delta: NaN t0", skr_root_motion_delta(&pack, walk, NAN, 1.0f, SKR_WRAP_LOOP, d));
-    REJECT("delta: infinite t1", skr_root_motion_delta(&pack, walk, 0.0f, -INFINITY, SKR_WRAP_LOOP, d));
+    REJECT("delta: infinite t1",
+           skr_root_motion_delta(&pack, walk, 0.0f, -INFINITY, SKR_WRAP_LOOP, d));
     REJECT("delta: bad wrap", skr_root_motion_delta(&pack, walk, 0.0f, 1.0f, (skr_wrap)3, d));
-    REJECT("delta: no root joint", skr_root_motion_delta(&pack, &clips[CLIP_NO_ROOT], 0.0f, 1.0f, SKR_WRAP_LOOP, d));
+    REJECT("delta: no root joint",
+           skr_root_motion_delta(&pack, &clips[CLIP_NO_ROOT], 0.0f, 1.0f, SKR_WRAP_LOOP, d));
     REJECT("velocity: NULL out", skr_root_motion_velocity(&pack, walk, up_y, NULL));
     REJECT("velocity: zero up", skr_root_motion_velocity(&pack, walk, zero_up, d));
     REJECT("velocity: NaN up", skr_root_motion_velocity(&pack, walk, nan_up, d));
@@ -254,7 +266,8 @@ static void test_validation(void)
     REJECT("extract: pose_count too small", skr_root_motion_extract(&pack, walk, up_y, pose, 0));
     REJECT("extract: NULL up", skr_root_motion_extract(&pack, walk, NULL, pose, 2));
     REJECT("extract: zero up", skr_root_motion_extract(&pack, walk, zero_up, pose, 2));
-    REJECT("extract: no root joint", skr_root_motion_extract(&pack, &clips[CLIP_NO_ROOT], up_y, pose, 2));
+    REJECT("extract: no root joint",
+           skr_root_motion_extract(&pack, &clips[CLIP_NO_ROOT], up_y, pose, 2));
 #undef REJECT
     CHECK(near3(out, 42, 42, 42, 0) && near3(d, 42, 42, 42, 0), "a rejected call wrote its output");
     printf("root motion validation: %d invalid calls rejected, outputs untouched\n", cases);

@@ -104,8 +104,8 @@ static void check_meta(const char *label, const cJSON *doc, const char *key, con
 
 /* --pose CLIP@T gives the same model-space position for joint as the
  * runtime: the CLI and the library agree on the retargeted motion. */
-static void check_pose_cli(const char *label, const char *pack, const skr_pack *p,
-                           const char *clip, float t, const char *joint, const float want[3]);
+static void check_pose_cli(const char *label, const char *pack, const skr_pack *p, const char *clip,
+                           float t, const char *joint, const float want[3]);
 
 /* ---- poses --------------------------------------------------------------- */
 
@@ -337,16 +337,15 @@ static void facing(poser *ps, int ankle, int toe, float out[3])
 
 typedef struct clip_expect {
     const char *name;
-    int travel;          /* 1 along facing, -1 against it, 0 none, 2 across (sideways) */
-    const char *limb;    /* a joint that must move relative to the root, or NULL */
+    int travel;       /* 1 along facing, -1 against it, 0 none, 2 across (sideways) */
+    const char *limb; /* a joint that must move relative to the root, or NULL */
 } clip_expect;
 
 /* The checks every character gets, clip by clip. */
 /* foot_names: the first contact_count plant on the floor (toes). */
 static void check_motion(const char *label, const skr_pack *p, const char *root_name,
                          const char *const *foot_names, int foot_count, int contact_count,
-                         const float face[3],
-                         const clip_expect *clips, int clip_count)
+                         const float face[3], const clip_expect *clips, int clip_count)
 {
     poser ps;
     if (poser_init(&ps, p) != 0) {
@@ -392,10 +391,9 @@ static void check_motion(const char *label, const skr_pack *p, const char *root_
                   (double)v[0], (double)v[1], (double)v[2]);
         } else {
             CHECK(rel > 0.2f && along * (float)e->travel > 0.8f * speed,
-                  "%s: %s: should travel %s: velocity %.3g %.3g %.3g, facing %.2f %.2f %.2f",
-                  label, e->name, e->travel > 0 ? "forwards" : "backwards", (double)v[0],
-                  (double)v[1], (double)v[2], (double)face[0], (double)face[1],
-                  (double)face[2]);
+                  "%s: %s: should travel %s: velocity %.3g %.3g %.3g, facing %.2f %.2f %.2f", label,
+                  e->name, e->travel > 0 ? "forwards" : "backwards", (double)v[0], (double)v[1],
+                  (double)v[2], (double)face[0], (double)face[1], (double)face[2]);
         }
         if (e->travel != 0) {
             float slide = stance_slide(&ps, clip, feet, contact_count, height);
@@ -405,7 +403,9 @@ static void check_motion(const char *label, const skr_pack *p, const char *root_
             printf("%s: %s: travels %.3g units/s (%.2f heights/s) %s, planted foot slides "
                    "%.3g/s, lowest foot %.3g (bind %.3g)\n",
                    label, e->name, (double)speed, (double)rel,
-                   e->travel == 2 ? "sideways" : e->travel > 0 ? "forwards" : "backwards",
+                   e->travel == 2  ? "sideways"
+                   : e->travel > 0 ? "forwards"
+                                   : "backwards",
                    (double)slide, (double)low, (double)bind_low);
         } else {
             printf("%s: %s: stays in place (%.3g units/s), lowest foot %.3g (bind %.3g)\n", label,
@@ -425,14 +425,13 @@ static void check_motion(const char *label, const skr_pack *p, const char *root_
     poser_free(&ps);
 }
 
-static void check_pose_cli(const char *label, const char *pack, const skr_pack *p,
-                           const char *clip, float t, const char *joint, const float want[3])
+static void check_pose_cli(const char *label, const char *pack, const skr_pack *p, const char *clip,
+                           float t, const char *joint, const float want[3])
 {
     (void)p;
     char arg[256];
     snprintf(arg, sizeof(arg), "%s@%g", clip, (double)t);
-    char *argv[] = {(char *)(uintptr_t)exe, "--dump", (char *)(uintptr_t)pack, "--pose", arg,
-                    NULL};
+    char *argv[] = {(char *)(uintptr_t)exe, "--dump", (char *)(uintptr_t)pack, "--pose", arg, NULL};
     spawn_result r = spawn_run(argv);
     cJSON *doc = r.status == 0 ? cJSON_Parse(r.out) : NULL;
     CHECK(doc != NULL, "%s: --pose %s failed (%d): %s", label, arg, r.status, r.err);
@@ -599,7 +598,8 @@ static void check_errors(const char *src)
         expect_error("a map for the model's own clips naming a clip it lacks", args, 1, needles);
     }
     {
-        write_text(bad, "{\"bones\": {\"pelvis\": \"Hips\"}, \"clips\": [{\"speed\": \"fast\"}]}\n");
+        write_text(bad,
+                   "{\"bones\": {\"pelvis\": \"Hips\"}, \"clips\": [{\"speed\": \"fast\"}]}\n");
         const char *args[] = {model, "--anim", walk, "--map", bad, "-o", out, NULL};
         const char *needles[] = {bad, "clips[0].speed", "\"auto\"", NULL};
         expect_error("a speed that is neither a number nor \"auto\"", args, 1, needles);
@@ -637,7 +637,8 @@ static void check_errors(const char *src)
             CHECK(fabsf(v[0] - 0.5f) < 1e-3f && fabsf(v[2]) < 1e-3f,
                   "own map: wave travels %g %g %g, expected 0.5 0 0", (double)v[0], (double)v[1],
                   (double)v[2]);
-            CHECK(!(wave->flags & SKP_CLIP_LOOP), "own map: \"loop\": false did not clear the flag");
+            CHECK(!(wave->flags & SKP_CLIP_LOOP),
+                  "own map: \"loop\": false did not clear the flag");
             printf("own map: wave travels %.3g %.3g %.3g units/s and does not loop\n", (double)v[0],
                    (double)v[1], (double)v[2]);
         }
@@ -676,11 +677,13 @@ static void check_pilot(const char *src, const char *seed_dir)
     }
     cJSON *doc = dump_json(out);
     if (doc) {
-        const char *names[] = {"Run_Forwards", "Run_backwards", "Aim_Running", "Run_Firing",
-                               "Walk", "Walk_Aiming", "Walk_Firing", "Walk_Backwards", "Jump",
-                               "Idle", "Idle_Firing", "Idle_Aim", "Idle_Reload", "Strafe_Left",
-                               "Left_Fire", "Strafe_Right", "Right_FIre", "Stand_Aim_Down",
-                               "Stand_Aim_Up", "Standing_2", NULL};
+        const char *names[] = {"Run_Forwards", "Run_backwards",  "Aim_Running",
+                               "Run_Firing",   "Walk",           "Walk_Aiming",
+                               "Walk_Firing",  "Walk_Backwards", "Jump",
+                               "Idle",         "Idle_Firing",    "Idle_Aim",
+                               "Idle_Reload",  "Strafe_Left",    "Left_Fire",
+                               "Strafe_Right", "Right_FIre",     "Stand_Aim_Down",
+                               "Stand_Aim_Up", "Standing_2",     NULL};
         check_clip_names(label, doc, names);
         check_meta(label, doc, "option", "map=armypilot.json");
         cJSON_Delete(doc);
@@ -700,14 +703,22 @@ static void check_pilot(const char *src, const char *seed_dir)
     }
     const char *feet[] = {"LLegToe1", "RLegToe1", "LLegAnkle", "RLegAnkle"};
     const clip_expect clips[] = {
-        {"Run_Forwards", 1, "LLegAnkle"}, {"Run_backwards", -1, NULL}, {"Walk", 1, "RLegAnkle"},
-        {"Walk_Backwards", -1, "LLegAnkle"}, {"Strafe_Left", 2, NULL}, {"Strafe_Right", 2, NULL},
-        {"Idle", 0, NULL},                {"Jump", 0, NULL},
+        {"Run_Forwards", 1, "LLegAnkle"},
+        {"Run_backwards", -1, NULL},
+        {"Walk", 1, "RLegAnkle"},
+        {"Walk_Backwards", -1, "LLegAnkle"},
+        {"Strafe_Left", 2, NULL},
+        {"Strafe_Right", 2, NULL},
+        {"Idle", 0, NULL},
+        {"Jump", 0, NULL},
     };
-    check_motion(label, p, "Pelvis", feet, 4, 2, face, clips, (int)(sizeof(clips) / sizeof(clips[0])));
+    check_motion(label, p, "Pelvis", feet, 4, 2, face, clips,
+                 (int)(sizeof(clips) / sizeof(clips[0])));
     /* Opposite ways, and the strafes opposite each other. */
-    const skr_clip *fwd = clip_of(label, p, "Run_Forwards"), *back = clip_of(label, p, "Walk_Backwards");
-    const skr_clip *left = clip_of(label, p, "Strafe_Left"), *right = clip_of(label, p, "Strafe_Right");
+    const skr_clip *fwd = clip_of(label, p, "Run_Forwards"),
+                   *back = clip_of(label, p, "Walk_Backwards");
+    const skr_clip *left = clip_of(label, p, "Strafe_Left"),
+                   *right = clip_of(label, p, "Strafe_Right");
     if (fwd && back && left && right) {
         float a[3], b[3], l[3], r[3];
         velocity(label, p, fwd, a);
@@ -716,8 +727,9 @@ static void check_pilot(const char *src, const char *seed_dir)
         velocity(label, p, right, r);
         CHECK(dot3(a, b) < -0.8f * len3(a) * len3(b),
               "%s: Run_Forwards (%.3g %.3g %.3g) and Walk_Backwards (%.3g %.3g %.3g) should move "
-              "in opposite directions", label, (double)a[0], (double)a[1], (double)a[2],
-              (double)b[0], (double)b[1], (double)b[2]);
+              "in opposite directions",
+              label, (double)a[0], (double)a[1], (double)a[2], (double)b[0], (double)b[1],
+              (double)b[2]);
         CHECK(dot3(l, r) < -0.8f * len3(l) * len3(r), "%s: the strafes should be opposite", label);
         printf("%s: Run_Forwards and Walk_Backwards travel opposite ways; so do the strafes\n",
                label);
@@ -841,8 +853,8 @@ static void check_dwarf(const char *src, const char *seed_dir, const char *map_n
             }
             CHECK(most > 0.05f * height, "%s: %s moves as with dwarf.json (differs by %.3g)", label,
                   arm, (double)most);
-            printf("%s: walk: %s differs from dwarf.json's (idle) arm by up to %.3g\n", label,
-                   arm, (double)most);
+            printf("%s: walk: %s differs from dwarf.json's (idle) arm by up to %.3g\n", label, arm,
+                   (double)most);
         }
         if (have_a) {
             poser_free(&a);

@@ -17,14 +17,14 @@ static int failures;
 /* The implementation every skinning run below uses. */
 static skr_skin_impl impl = SKR_SKIN_IMPL_AUTO;
 
-#define CHECK(cond, ...)                                   \
-    do {                                                   \
-        if (!(cond)) {                                     \
-            printf("FAIL %s:%d: ", __FILE__, __LINE__);   \
-            printf(__VA_ARGS__);                           \
-            printf("\n");                                  \
-            ++failures;                                    \
-        }                                                  \
+#define CHECK(cond, ...)                                                                           \
+    do {                                                                                           \
+        if (!(cond)) {                                                                             \
+            printf("FAIL %s:%d: ", __FILE__, __LINE__);                                            \
+            printf(__VA_ARGS__);                                                                   \
+            printf("\n");                                                                          \
+            ++failures;                                                                            \
+        }                                                                                          \
     } while (0)
 
 static uint32_t rng_state = 0x12345678u;
@@ -60,8 +60,8 @@ static int ref_invert(double out[16], const double m[16])
              m[8] * m[3] * m[13] - m[12] * m[1] * m[11] + m[12] * m[3] * m[9];
     inv[13] = m[0] * m[9] * m[14] - m[0] * m[10] * m[13] - m[8] * m[1] * m[14] +
               m[8] * m[2] * m[13] + m[12] * m[1] * m[10] - m[12] * m[2] * m[9];
-    inv[2] = m[1] * m[6] * m[15] - m[1] * m[7] * m[14] - m[5] * m[2] * m[15] +
-             m[5] * m[3] * m[14] + m[13] * m[2] * m[7] - m[13] * m[3] * m[6];
+    inv[2] = m[1] * m[6] * m[15] - m[1] * m[7] * m[14] - m[5] * m[2] * m[15] + m[5] * m[3] * m[14] +
+             m[13] * m[2] * m[7] - m[13] * m[3] * m[6];
     inv[6] = -m[0] * m[6] * m[15] + m[0] * m[7] * m[14] + m[4] * m[2] * m[15] -
              m[4] * m[3] * m[14] - m[12] * m[2] * m[7] + m[12] * m[3] * m[6];
     inv[10] = m[0] * m[5] * m[15] - m[0] * m[7] * m[13] - m[4] * m[1] * m[15] +
@@ -70,12 +70,12 @@ static int ref_invert(double out[16], const double m[16])
               m[4] * m[2] * m[13] - m[12] * m[1] * m[6] + m[12] * m[2] * m[5];
     inv[3] = -m[1] * m[6] * m[11] + m[1] * m[7] * m[10] + m[5] * m[2] * m[11] -
              m[5] * m[3] * m[10] - m[9] * m[2] * m[7] + m[9] * m[3] * m[6];
-    inv[7] = m[0] * m[6] * m[11] - m[0] * m[7] * m[10] - m[4] * m[2] * m[11] +
-             m[4] * m[3] * m[10] + m[8] * m[2] * m[7] - m[8] * m[3] * m[6];
-    inv[11] = -m[0] * m[5] * m[11] + m[0] * m[7] * m[9] + m[4] * m[1] * m[11] -
-              m[4] * m[3] * m[9] - m[8] * m[1] * m[7] + m[8] * m[3] * m[5];
-    inv[15] = m[0] * m[5] * m[10] - m[0] * m[6] * m[9] - m[4] * m[1] * m[10] +
-              m[4] * m[2] * m[9] + m[8] * m[1] * m[6] - m[8] * m[2] * m[5];
+    inv[7] = m[0] * m[6] * m[11] - m[0] * m[7] * m[10] - m[4] * m[2] * m[11] + m[4] * m[3] * m[10] +
+             m[8] * m[2] * m[7] - m[8] * m[3] * m[6];
+    inv[11] = -m[0] * m[5] * m[11] + m[0] * m[7] * m[9] + m[4] * m[1] * m[11] - m[4] * m[3] * m[9] -
+              m[8] * m[1] * m[7] + m[8] * m[3] * m[5];
+    inv[15] = m[0] * m[5] * m[10] - m[0] * m[6] * m[9] - m[4] * m[1] * m[10] + m[4] * m[2] * m[9] +
+              m[8] * m[1] * m[6] - m[8] * m[2] * m[5];
     double det = m[0] * inv[0] + m[1] * inv[4] + m[2] * inv[8] + m[3] * inv[12];
     if (fabs(det) < 1e-12)
         return 0;
@@ -85,8 +85,8 @@ static int ref_invert(double out[16], const double m[16])
 }
 
 /* Skin one vertex the obvious way. Returns 0 if the matrix is singular. */
-static int ref_skin(const float *palette, const uint16_t j[4], const float w[4],
-                    const float p[3], const float n[3], double op[3], double on[3])
+static int ref_skin(const float *palette, const uint16_t j[4], const float w[4], const float p[3],
+                    const float n[3], double op[3], double on[3])
 {
     double m[16] = {0};
     for (int k = 0; k < 4; ++k)
@@ -117,9 +117,15 @@ static int ref_skin(const float *palette, const uint16_t j[4], const float w[4],
 static void quat_to_mat3(double m[9], const double q[4])
 {
     double x = q[0], y = q[1], z = q[2], w = q[3];
-    m[0] = 1 - 2 * (y * y + z * z); m[1] = 2 * (x * y + z * w); m[2] = 2 * (x * z - y * w);
-    m[3] = 2 * (x * y - z * w); m[4] = 1 - 2 * (x * x + z * z); m[5] = 2 * (y * z + x * w);
-    m[6] = 2 * (x * z + y * w); m[7] = 2 * (y * z - x * w); m[8] = 1 - 2 * (x * x + y * y);
+    m[0] = 1 - 2 * (y * y + z * z);
+    m[1] = 2 * (x * y + z * w);
+    m[2] = 2 * (x * z - y * w);
+    m[3] = 2 * (x * y - z * w);
+    m[4] = 1 - 2 * (x * x + z * z);
+    m[5] = 2 * (y * z + x * w);
+    m[6] = 2 * (x * z + y * w);
+    m[7] = 2 * (y * z - x * w);
+    m[8] = 1 - 2 * (x * x + y * y);
 }
 
 /* Rotations within about 50 degrees of each other (neighbouring bones), so
@@ -319,8 +325,8 @@ static void run_layout(const layout *lay, const float *palette, uint32_t n)
                 if (e > max_nrm_err)
                     max_nrm_err = e;
                 if (!(e < 1e-4) && bad++ < 5)
-                    CHECK(0, "%s n=%u [%s] vertex %u normal[%d] %.7g, reference %.7g", lay->name,
-                          n, skr_skin_impl_name(impl), i, k, gn[k], rn[k]);
+                    CHECK(0, "%s n=%u [%s] vertex %u normal[%d] %.7g, reference %.7g", lay->name, n,
+                          skr_skin_impl_name(impl), i, k, gn[k], rn[k]);
             }
         }
         if (lay->interleaved_out) {
@@ -381,7 +387,8 @@ static void test_random_layouts(void)
     };
     /* counts around the 8- and 16-vertex batches of the vector paths, and
      * around 256, where the AVX-512 path starts aligning its stores */
-    static const uint32_t counts[] = {1, 2, 7, 8, 9, 15, 16, 17, 31, 32, 33, 255, 256, 257, 1000, 4099};
+    static const uint32_t counts[] = {1,  2,  7,  8,   9,   15,  16,   17,
+                                      31, 32, 33, 255, 256, 257, 1000, 4099};
     int runs = 0;
     for (size_t l = 0; l < sizeof(layouts) / sizeof(layouts[0]); ++l)
         for (size_t c = 0; c < sizeof(counts) / sizeof(counts[0]); ++c) {
@@ -499,21 +506,28 @@ static void test_palette_job(void)
 
     skr_palette_job bad = job;
     bad.pack = NULL;
-    CHECK(skr_palette_job_validate(&bad) == SKR_ERR_INVALID_ARGUMENT, "palette: NULL pack accepted");
+    CHECK(skr_palette_job_validate(&bad) == SKR_ERR_INVALID_ARGUMENT,
+          "palette: NULL pack accepted");
     bad = job;
     bad.model = NULL;
-    CHECK(skr_palette_job_validate(&bad) == SKR_ERR_INVALID_ARGUMENT, "palette: NULL model accepted");
+    CHECK(skr_palette_job_validate(&bad) == SKR_ERR_INVALID_ARGUMENT,
+          "palette: NULL model accepted");
     bad = job;
     bad.output = NULL;
-    CHECK(skr_palette_job_validate(&bad) == SKR_ERR_INVALID_ARGUMENT, "palette: NULL output accepted");
+    CHECK(skr_palette_job_validate(&bad) == SKR_ERR_INVALID_ARGUMENT,
+          "palette: NULL output accepted");
     bad = job;
     bad.model_count = 1;
-    CHECK(skr_palette_job_validate(&bad) == SKR_ERR_INVALID_ARGUMENT, "palette: short model accepted");
+    CHECK(skr_palette_job_validate(&bad) == SKR_ERR_INVALID_ARGUMENT,
+          "palette: short model accepted");
     bad = job;
     bad.output_count = 1;
-    CHECK(skr_palette_job_validate(&bad) == SKR_ERR_INVALID_ARGUMENT, "palette: short output accepted");
+    CHECK(skr_palette_job_validate(&bad) == SKR_ERR_INVALID_ARGUMENT,
+          "palette: short output accepted");
     CHECK(skr_palette_job_validate(NULL) == SKR_ERR_INVALID_ARGUMENT, "palette: NULL job accepted");
-    printf("palette job: model * inverse_bind for 2 joints (error %.2g); 6 invalid inputs rejected\n", err);
+    printf(
+        "palette job: model * inverse_bind for 2 joints (error %.2g); 6 invalid inputs rejected\n",
+        err);
 }
 
 static void test_validation(void)
@@ -536,13 +550,13 @@ static void test_validation(void)
     CHECK(skr_skin_job_validate(&good) == SKR_OK, "valid job rejected");
 
     int cases = 0;
-#define REJECT(what, edit)                                                               \
-    do {                                                                                 \
-        skr_skin_job bad = good;                                                         \
-        edit;                                                                            \
-        CHECK(skr_skin_job_validate(&bad) == SKR_ERR_INVALID_ARGUMENT, "%s accepted", what); \
-        CHECK(skr_skin_job_run(&bad) == SKR_ERR_INVALID_ARGUMENT, "%s: run accepted", what); \
-        ++cases;                                                                         \
+#define REJECT(what, edit)                                                                         \
+    do {                                                                                           \
+        skr_skin_job bad = good;                                                                   \
+        edit;                                                                                      \
+        CHECK(skr_skin_job_validate(&bad) == SKR_ERR_INVALID_ARGUMENT, "%s accepted", what);       \
+        CHECK(skr_skin_job_run(&bad) == SKR_ERR_INVALID_ARGUMENT, "%s: run accepted", what);       \
+        ++cases;                                                                                   \
     } while (0)
     REJECT("NULL palette", bad.palette = NULL);
     REJECT("palette_count 0", bad.palette_count = 0);
@@ -561,11 +575,14 @@ static void test_validation(void)
     REJECT("in_normals stride 4", bad.in_normals_stride = 4);
     REJECT("out_positions stride 11", bad.out_positions_stride = 11);
     REJECT("out_normals stride 10", bad.out_normals_stride = 10);
-    REJECT("misaligned palette", bad.palette = (const float *)(const void *)((const char *)palette + 1));
+    REJECT("misaligned palette",
+           bad.palette = (const float *)(const void *)((const char *)palette + 1));
     REJECT("misaligned joints", bad.joints = (const uint16_t *)(const void *)((const char *)j + 1));
     REJECT("misaligned weights", bad.weights = (const float *)(const void *)((const char *)w + 2));
-    REJECT("misaligned in_positions", bad.in_positions = (const float *)(const void *)((const char *)pos + 1));
-    REJECT("misaligned in_normals", bad.in_normals = (const float *)(const void *)((const char *)nrm + 3));
+    REJECT("misaligned in_positions",
+           bad.in_positions = (const float *)(const void *)((const char *)pos + 1));
+    REJECT("misaligned in_normals",
+           bad.in_normals = (const float *)(const void *)((const char *)nrm + 3));
     REJECT("misaligned out_positions", bad.out_positions = (float *)(void *)((char *)op + 2));
     REJECT("misaligned out_normals", bad.out_normals = (float *)(void *)((char *)on + 1));
 #undef REJECT
@@ -603,7 +620,8 @@ static void test_validation(void)
 
 int main(void)
 {
-    CHECK(skr_skin_impl_available(skr_skin_impl_best()) && skr_skin_impl_best() != SKR_SKIN_IMPL_AUTO,
+    CHECK(skr_skin_impl_available(skr_skin_impl_best()) &&
+              skr_skin_impl_best() != SKR_SKIN_IMPL_AUTO,
           "best implementation %s not available", skr_skin_impl_name(skr_skin_impl_best()));
     int tested = 0;
     for (int i = 0; i < SKR_SKIN_IMPL_COUNT; ++i) {

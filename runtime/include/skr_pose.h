@@ -41,10 +41,10 @@ extern "C" {
 /* One input of a blend. The effective weight of joint j is
  * weight * (joint_weights ? joint_weights[j] : 1). */
 typedef struct skr_blend_layer {
-    const skr_transform *pose;   /* joint_count local transforms */
-    float weight;                /* >= 0 and finite */
-    const float *joint_weights;  /* optional mask: joint_count values, each >= 0
-                                    and finite; NULL means 1 for every joint */
+    const skr_transform *pose;  /* joint_count local transforms */
+    float weight;               /* >= 0 and finite */
+    const float *joint_weights; /* optional mask: joint_count values, each >= 0
+                                   and finite; NULL means 1 for every joint */
 } skr_blend_layer;
 
 /* Blend layers of local poses, joint by joint.
@@ -94,9 +94,9 @@ skr_result skr_blend_job_run(const skr_blend_job *job);
  * NULL; model_count or output_count < pack->joint_count. */
 typedef struct skr_palette_job {
     const skr_pack *pack;
-    const float *model;       /* 16 * model_count floats */
+    const float *model; /* 16 * model_count floats */
     uint32_t model_count;
-    float *output;            /* caller-owned, 16 * output_count floats */
+    float *output; /* caller-owned, 16 * output_count floats */
     uint32_t output_count;
 } skr_palette_job;
 
@@ -138,21 +138,21 @@ skr_result skr_palette_job_run(const skr_palette_job *job);
  * scalar size; palette not aligned to 4 bytes. */
 typedef struct skr_skin_job {
     uint32_t vertex_count;
-    const float *palette;        /* 16 floats per joint, column-major */
-    uint32_t palette_count;      /* > 0; see above */
+    const float *palette;   /* 16 floats per joint, column-major */
+    uint32_t palette_count; /* > 0; see above */
 
-    const uint16_t *joints;      /* 4 per vertex */
+    const uint16_t *joints; /* 4 per vertex */
     size_t joints_stride;
-    const float *weights;        /* 4 per vertex */
+    const float *weights; /* 4 per vertex */
     size_t weights_stride;
-    const float *in_positions;   /* 3 per vertex */
+    const float *in_positions; /* 3 per vertex */
     size_t in_positions_stride;
-    const float *in_normals;     /* 3 per vertex, optional */
+    const float *in_normals; /* 3 per vertex, optional */
     size_t in_normals_stride;
 
-    float *out_positions;        /* caller-owned, 3 per vertex */
+    float *out_positions; /* caller-owned, 3 per vertex */
     size_t out_positions_stride;
-    float *out_normals;          /* caller-owned, 3 per vertex, optional */
+    float *out_normals; /* caller-owned, 3 per vertex, optional */
     size_t out_normals_stride;
 } skr_skin_job;
 
@@ -177,8 +177,8 @@ skr_result skr_skin_job_run(const skr_skin_job *job);
  * of zero length or not finite. Outputs are written only on success. */
 
 /* P(time), with time clamped to [0, duration]. */
-skr_result skr_root_motion_sample(const skr_pack *pack, const skr_clip *clip,
-                                  float time, float out[3]);
+skr_result skr_root_motion_sample(const skr_pack *pack, const skr_clip *clip, float time,
+                                  float out[3]);
 
 /* Displacement P(t1) - P(t0) under wrap (SKR_WRAP_DEFAULT: loop if the clip
  * has SKP_CLIP_LOOP). With looping, times outside [0, duration] unroll as
@@ -187,16 +187,15 @@ skr_result skr_root_motion_sample(const skr_pack *pack, const skr_clip *clip,
  * the negated motion. With clamping, both times are clamped first. A clip
  * of duration 0 never moves. A player adds the delta between its previous
  * and current clip time to the character's position each frame. */
-skr_result skr_root_motion_delta(const skr_pack *pack, const skr_clip *clip,
-                                 float t0, float t1, skr_wrap wrap,
-                                 float out[3]);
+skr_result skr_root_motion_delta(const skr_pack *pack, const skr_clip *clip, float t0, float t1,
+                                 skr_wrap wrap, float out[3]);
 
 /* Average velocity over one cycle, (P(duration) - P(0)) / duration, in
  * units per second (0 for a clip of duration 0). If up is not NULL only the
  * horizontal part is returned: the velocity minus its component along up
  * (up need not be unit length). */
-skr_result skr_root_motion_velocity(const skr_pack *pack, const skr_clip *clip,
-                                    const float up[3], float out[3]);
+skr_result skr_root_motion_velocity(const skr_pack *pack, const skr_clip *clip, const float up[3],
+                                    float out[3]);
 
 /* Remove the clip's horizontal travel from a sampled pose, so the character
  * stays in place while the player moves it by skr_root_motion_delta (and
@@ -205,9 +204,8 @@ skr_result skr_root_motion_velocity(const skr_pack *pack, const skr_clip *clip,
  * part (bobbing, crouching) is kept. pose holds pose_count transforms,
  * usually from skr_sample_job for this clip.
  * Also rejects pose NULL, pose_count <= root_joint and up NULL. */
-skr_result skr_root_motion_extract(const skr_pack *pack, const skr_clip *clip,
-                                   const float up[3], skr_transform *pose,
-                                   uint32_t pose_count);
+skr_result skr_root_motion_extract(const skr_pack *pack, const skr_clip *clip, const float up[3],
+                                   skr_transform *pose, uint32_t pose_count);
 
 #ifdef __cplusplus
 }

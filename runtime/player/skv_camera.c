@@ -86,13 +86,13 @@ float skv_camera_fit_distance(float radius, float fov_y)
     return 1.05f * radius / sinf(fov_y * skv_pi / 360.0f);
 }
 
-int skv_camera_project(const float view_proj[16], const float p[3], int width,
-                       int height, float out[3])
+int skv_camera_project(const float view_proj[16], const float p[3], int width, int height,
+                       float out[3])
 {
     float clip[4];
     for (int r = 0; r < 4; ++r)
-        clip[r] = view_proj[r] * p[0] + view_proj[4 + r] * p[1] +
-                  view_proj[8 + r] * p[2] + view_proj[12 + r];
+        clip[r] = view_proj[r] * p[0] + view_proj[4 + r] * p[1] + view_proj[8 + r] * p[2] +
+                  view_proj[12 + r];
     if (clip[3] <= 1e-6f)
         return 0;
     out[0] = (clip[0] / clip[3] * 0.5f + 0.5f) * (float)width;

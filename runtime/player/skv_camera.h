@@ -11,12 +11,12 @@
 #define SKV_CAMERA_H
 
 typedef struct skv_camera {
-    float yaw;        /* degrees */
-    float pitch;      /* degrees, clamped to (-89, 89) */
-    float distance;   /* world units, > 0 */
-    float target[3];  /* world point looked at */
-    float fov_y;      /* vertical field of view, degrees */
-    float near_z;     /* clip planes, world units */
+    float yaw;       /* degrees */
+    float pitch;     /* degrees, clamped to (-89, 89) */
+    float distance;  /* world units, > 0 */
+    float target[3]; /* world point looked at */
+    float fov_y;     /* vertical field of view, degrees */
+    float near_z;    /* clip planes, world units */
     float far_z;
 } skv_camera;
 
@@ -34,7 +34,7 @@ float skv_camera_fit_distance(float radius, float fov_y);
 /* Project a world point with view_proj into pixel coordinates of a
  * width x height image, origin top-left, y down. Returns 1 and writes out
  * (x, y, depth in 0..1) when the point is in front of the eye, else 0. */
-int skv_camera_project(const float view_proj[16], const float p[3], int width,
-                       int height, float out[3]);
+int skv_camera_project(const float view_proj[16], const float p[3], int width, int height,
+                       float out[3]);
 
 #endif /* SKV_CAMERA_H */

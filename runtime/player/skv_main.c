@@ -37,11 +37,11 @@ typedef struct skv_options {
     const char *screenshot;
     const char *contact_sheet;
     const char *clip;
-    int frames;             /* contact-sheet cells, or smoke-mode frames */
-    int bench_frames;       /* --bench-frames: timed frames, 0 if not benchmarking */
-    double start_s;         /* skv_now_s() when main() began, */
-    double loaded_s;        /* when the pack was loaded and the scene set up, */
-    double ready_s;         /* when GL and the renderer were ready */
+    int frames;       /* contact-sheet cells, or smoke-mode frames */
+    int bench_frames; /* --bench-frames: timed frames, 0 if not benchmarking */
+    double start_s;   /* skv_now_s() when main() began, */
+    double loaded_s;  /* when the pack was loaded and the scene set up, */
+    double ready_s;   /* when GL and the renderer were ready */
     double time;
     int width, height;      /* 0: mode default */
     float yaw, pitch, dist; /* --camera */
@@ -61,60 +61,59 @@ typedef struct skv_app {
 
 static void skv_usage(FILE *f)
 {
-    fprintf(f,
-            "usage: player PACK [options]\n"
-            "\n"
-            "Plays a skelconv pack: its meshes skinned and textured, standing on a\n"
-            "checkered floor with planar shadows, or its skeleton for motion-only packs.\n"
-            "\n"
-            "options:\n"
-            "  --clip NAME|INDEX       clip to start with (by name, or 0-based index)\n"
-            "  --time SECONDS          clip time to start at (default 0)\n"
-            "  --speed M_PER_S         walking speed for clips without root travel, in\n"
-            "                          metres per second (the character is taken as 1.8 m\n"
-            "                          tall); default 0: such clips stay in place\n"
-            "  --camera YAW,PITCH,DIST camera around the character: YAW degrees from its\n"
-            "                          front, PITCH degrees above, DIST as a multiple of the\n"
-            "                          automatic framing distance (default 30,15,1)\n"
-            "  --cpu-skinning          skin on the CPU (skr_skin_job) instead of the GPU\n"
-            "  --no-shadow             start with shadows off\n"
-            "  --skeleton              start with the skeleton overlay on\n"
-            "  --wireframe             start in wireframe\n"
-            "  --up y|z                the model's up axis (default: guessed from bounds)\n"
-            "  --size WxH              window or image size (default 1280x720 window,\n"
-            "                          640x480 screenshot, 320x240 per contact-sheet cell)\n"
-            "  -h, --help              this text\n"
-            "\n"
-            "headless (no window shown; needs a display, e.g. xvfb-run):\n"
-            "  --screenshot OUT.png    render one frame at --time and write a PNG\n"
-            "  --contact-sheet OUT.png render --frames frames spread over the clip into\n"
-            "                          a grid, left to right, top to bottom\n"
-            "  --frames N              cells of the contact sheet (default 9); without\n"
-            "                          --screenshot/--contact-sheet: smoke mode, render N\n"
-            "                          frames at 30 frames per second offscreen, crossfading\n"
-            "                          to the next clip every second, and exit\n"
-            "  --bench-frames N        time N frames offscreen (update, draw, glFinish; 30\n"
-            "                          frames per second of clip time, no crossfades) and\n"
-            "                          print the mean and median frame time and the time\n"
-            "                          from start-up to the first finished frame; with\n"
-            "                          --cpu-skinning, of CPU skinning\n"
-            "  --no-model              draw the floor only (a reference image)\n"
-            "  --print-joints          with --screenshot: print every joint's world\n"
-            "                          position and pixel position in the image\n"
-            "\n"
-            "keys:\n"
-            "  UP / DOWN     move towards / away from the character\n"
-            "  LEFT / RIGHT  orbit around the character\n"
-            "  SPACE / X     move the camera up / down\n"
-            "  1 .. 9        switch to clip 1 .. 9 (crossfade)\n"
-            "  P             pause / resume\n"
-            "  + / -         playback speed up / down\n"
-            "  S             shadows on / off\n"
-            "  B             skeleton overlay on / off\n"
-            "  W             wireframe on / off\n"
-            "  C             CPU / GPU skinning\n"
-            "  R             reset camera, speed and position\n"
-            "  ESC           quit\n");
+    fprintf(f, "usage: player PACK [options]\n"
+               "\n"
+               "Plays a skelconv pack: its meshes skinned and textured, standing on a\n"
+               "checkered floor with planar shadows, or its skeleton for motion-only packs.\n"
+               "\n"
+               "options:\n"
+               "  --clip NAME|INDEX       clip to start with (by name, or 0-based index)\n"
+               "  --time SECONDS          clip time to start at (default 0)\n"
+               "  --speed M_PER_S         walking speed for clips without root travel, in\n"
+               "                          metres per second (the character is taken as 1.8 m\n"
+               "                          tall); default 0: such clips stay in place\n"
+               "  --camera YAW,PITCH,DIST camera around the character: YAW degrees from its\n"
+               "                          front, PITCH degrees above, DIST as a multiple of the\n"
+               "                          automatic framing distance (default 30,15,1)\n"
+               "  --cpu-skinning          skin on the CPU (skr_skin_job) instead of the GPU\n"
+               "  --no-shadow             start with shadows off\n"
+               "  --skeleton              start with the skeleton overlay on\n"
+               "  --wireframe             start in wireframe\n"
+               "  --up y|z                the model's up axis (default: guessed from bounds)\n"
+               "  --size WxH              window or image size (default 1280x720 window,\n"
+               "                          640x480 screenshot, 320x240 per contact-sheet cell)\n"
+               "  -h, --help              this text\n"
+               "\n"
+               "headless (no window shown; needs a display, e.g. xvfb-run):\n"
+               "  --screenshot OUT.png    render one frame at --time and write a PNG\n"
+               "  --contact-sheet OUT.png render --frames frames spread over the clip into\n"
+               "                          a grid, left to right, top to bottom\n"
+               "  --frames N              cells of the contact sheet (default 9); without\n"
+               "                          --screenshot/--contact-sheet: smoke mode, render N\n"
+               "                          frames at 30 frames per second offscreen, crossfading\n"
+               "                          to the next clip every second, and exit\n"
+               "  --bench-frames N        time N frames offscreen (update, draw, glFinish; 30\n"
+               "                          frames per second of clip time, no crossfades) and\n"
+               "                          print the mean and median frame time and the time\n"
+               "                          from start-up to the first finished frame; with\n"
+               "                          --cpu-skinning, of CPU skinning\n"
+               "  --no-model              draw the floor only (a reference image)\n"
+               "  --print-joints          with --screenshot: print every joint's world\n"
+               "                          position and pixel position in the image\n"
+               "\n"
+               "keys:\n"
+               "  UP / DOWN     move towards / away from the character\n"
+               "  LEFT / RIGHT  orbit around the character\n"
+               "  SPACE / X     move the camera up / down\n"
+               "  1 .. 9        switch to clip 1 .. 9 (crossfade)\n"
+               "  P             pause / resume\n"
+               "  + / -         playback speed up / down\n"
+               "  S             shadows on / off\n"
+               "  B             skeleton overlay on / off\n"
+               "  W             wireframe on / off\n"
+               "  C             CPU / GPU skinning\n"
+               "  R             reset camera, speed and position\n"
+               "  ESC           quit\n");
 }
 
 static int skv_parse_int(const char *s, int *out)
@@ -138,11 +137,11 @@ static int skv_parse_args(int argc, char **argv, skv_options *o)
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-#define SKV_NEED_VALUE()                                                     \
-    if (!v) {                                                                \
-        fprintf(stderr, "player: error: %s needs a value (see --help)\n", a); \
-        return -1;                                                           \
-    }                                                                        \
+#define SKV_NEED_VALUE()                                                                           \
+    if (!v) {                                                                                      \
+        fprintf(stderr, "player: error: %s needs a value (see --help)\n", a);                      \
+        return -1;                                                                                 \
+    }                                                                                              \
     ++i
         if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
             skv_usage(stdout);
@@ -202,8 +201,8 @@ static int skv_parse_args(int argc, char **argv, skv_options *o)
             SKV_NEED_VALUE();
             float y = 0, p = 0, d = 0;
             char tail = 0;
-            if (sscanf(v, "%f,%f,%f%c", &y, &p, &d, &tail) != 3 || !isfinite(y) ||
-                !isfinite(p) || !(d > 0.0f) || !isfinite(d) || p <= -89.0f || p >= 89.0f) {
+            if (sscanf(v, "%f,%f,%f%c", &y, &p, &d, &tail) != 3 || !isfinite(y) || !isfinite(p) ||
+                !(d > 0.0f) || !isfinite(d) || p <= -89.0f || p >= 89.0f) {
                 fprintf(stderr,
                         "player: error: --camera wants YAW,PITCH,DIST (degrees, degrees "
                         "in -89..89, multiple > 0), not '%s'\n",
@@ -241,8 +240,8 @@ static int skv_parse_args(int argc, char **argv, skv_options *o)
         } else if (!o->pack_path) {
             o->pack_path = a;
         } else {
-            fprintf(stderr, "player: error: more than one pack given ('%s', '%s')\n",
-                    o->pack_path, a);
+            fprintf(stderr, "player: error: more than one pack given ('%s', '%s')\n", o->pack_path,
+                    a);
             return -1;
         }
 #undef SKV_NEED_VALUE
@@ -376,8 +375,8 @@ static int skv_target_init(const skv_gl *gl, skv_target *t, int w, int h)
     }
     /* Multisampling smooths silhouettes; without it, draw into the plain
      * target directly. */
-    if (skv_make_fbo(gl, w, h, SKV_MSAA_SAMPLES, &t->msaa_fbo, &t->msaa_color,
-                     &t->msaa_depth) == 0) {
+    if (skv_make_fbo(gl, w, h, SKV_MSAA_SAMPLES, &t->msaa_fbo, &t->msaa_color, &t->msaa_depth) ==
+        0) {
         t->samples = SKV_MSAA_SAMPLES;
     } else {
         const GLuint fbo = t->msaa_fbo;
@@ -479,8 +478,8 @@ static int skv_cmp_double(const void *a, const void *b)
     return x < y ? -1 : x > y;
 }
 
-static int skv_render_frame(skv_renderer *r, skv_scene *scene, const skv_options *o, int w,
-                            int h, skv_camera *cam)
+static int skv_render_frame(skv_renderer *r, skv_scene *scene, const skv_options *o, int w, int h,
+                            skv_camera *cam)
 {
     const skr_result res = skv_scene_update(scene);
     if (res != SKR_OK) {
@@ -507,15 +506,14 @@ static void skv_print_joints(const skv_scene *scene, const skv_camera *cam, int 
         skv_scene_joint_world(scene, j, p);
         const int front = skv_camera_project(vp, p, w, h, px);
         printf("joint %u %s world %.6g %.6g %.6g pixel %.2f %.2f%s\n", j,
-               scene->pack->joints[j].name, p[0], p[1], p[2], px[0], px[1],
-               front ? "" : " behind");
+               scene->pack->joints[j].name, p[0], p[1], p[2], px[0], px[1], front ? "" : " behind");
     }
 }
 
 /* --bench-frames: each frame is posing, drawing and glFinish(), so the
  * figure is the time the frame takes to be finished, not to be queued. */
-static int skv_run_bench(skv_renderer *r, skv_scene *scene, const skv_gl *gl,
-                         const skv_options *o, const skv_target *target)
+static int skv_run_bench(skv_renderer *r, skv_scene *scene, const skv_gl *gl, const skv_options *o,
+                         const skv_target *target)
 {
     const int frames = o->bench_frames;
     double *ms = malloc(sizeof(double) * (size_t)frames);
@@ -554,8 +552,8 @@ static int skv_run_bench(skv_renderer *r, skv_scene *scene, const skv_gl *gl,
             sum += ms[f];
         const double first = ms[0];
         qsort(ms, (size_t)frames, sizeof(double), skv_cmp_double);
-        const double median = frames % 2 ? ms[frames / 2]
-                                         : 0.5 * (ms[frames / 2 - 1] + ms[frames / 2]);
+        const double median =
+            frames % 2 ? ms[frames / 2] : 0.5 * (ms[frames / 2 - 1] + ms[frames / 2]);
         printf("player bench: %s, %dx%d offscreen%s, %s skinning, %d frames\n", o->pack_path,
                target->width, target->height, target->samples ? " (4x MSAA)" : "",
                o->draw.cpu_skinning ? "CPU (skr_skin_job)" : "GPU", frames);
@@ -606,8 +604,7 @@ static int skv_run_headless(skv_renderer *r, skv_scene *scene, const skv_gl *gl,
                pack->joint_count == 1 ? "" : "s");
         if (scene->clip >= 0)
             printf("clip %d '%s' of %u%s\n", scene->clip, pack->clips[scene->clip].name,
-                   pack->clip_count,
-                   skv_scene_clip_travels(scene, scene->clip) ? ", travels" : "");
+                   pack->clip_count, skv_scene_clip_travels(scene, scene->clip) ? ", travels" : "");
         else
             printf("no clips\n");
     }
@@ -849,8 +846,8 @@ int main(int argc, char **argv)
         return 1;
     }
     const int win_w = opt.width ? opt.width : 1280, win_h = opt.height ? opt.height : 720;
-    GLFWwindow *window = skv_open_window(headless ? 64 : win_w, headless ? 64 : win_h,
-                                         !headless, "player");
+    GLFWwindow *window =
+        skv_open_window(headless ? 64 : win_w, headless ? 64 : win_h, !headless, "player");
     if (!window) {
         fprintf(stderr, "player: error: cannot create an OpenGL 3.3 core context (%s)\n",
                 skv_glfw_error());
@@ -872,8 +869,8 @@ int main(int argc, char **argv)
     memset(&renderer, 0, sizeof(renderer));
     if (!status) {
         char err[1200];
-        if (skv_renderer_init(&renderer, &gl, pack, &app.scene, opt.pack_path, err,
-                              sizeof(err)) != 0) {
+        if (skv_renderer_init(&renderer, &gl, pack, &app.scene, opt.pack_path, err, sizeof(err)) !=
+            0) {
             fprintf(stderr, "player: error: %s: %s\n", opt.pack_path, err);
             status = 1;
         }

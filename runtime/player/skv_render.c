@@ -104,8 +104,8 @@ static void skv_upload_mesh(const skv_gl *gl, skv_render_mesh *m, const skr_mesh
     m->buffers[4] = skv_stream(gl, mesh->weights, n * 16, GL_STATIC_DRAW);
     gl->GenBuffers(1, &m->index_buffer);
     gl->BindBuffer(GL_ELEMENT_ARRAY_BUFFER, m->index_buffer);
-    gl->BufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)(mesh->index_count * 4u),
-                   mesh->indices, GL_STATIC_DRAW);
+    gl->BufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)(mesh->index_count * 4u), mesh->indices,
+                   GL_STATIC_DRAW);
     skv_float_attrib(gl, SKV_ATTRIB_POSITION, m->buffers[0], 3, 0, 0);
     skv_float_attrib(gl, SKV_ATTRIB_NORMAL, m->buffers[1], 3, 0, 0);
     skv_mesh_common_attribs(gl, m);
@@ -132,8 +132,9 @@ static GLuint skv_upload_texture(const skv_gl *gl, const skr_texture *tex, const
         return 0;
     stbi_uc *pixels = stbi_load_from_memory(tex->data, (int)tex->size, &w, &h, &comp, 4);
     if (!pixels) {
-        fprintf(stderr, "player: warning: %s: texture %u (%s) does not decode (%s); "
-                        "using the diffuse colour\n",
+        fprintf(stderr,
+                "player: warning: %s: texture %u (%s) does not decode (%s); "
+                "using the diffuse colour\n",
                 label, index, tex->name, stbi_failure_reason());
         return 0;
     }
@@ -234,17 +235,15 @@ int skv_renderer_init(skv_renderer *r, const skv_gl *gl, const skr_pack *pack,
 
     gl->GenVertexArrays(1, &r->bone_vao);
     gl->BindVertexArray(r->bone_vao);
-    r->bone_buffer = skv_stream(gl, NULL,
-                                (size_t)SKV_BONE_VERTICES * SKV_BONE_STRIDE * 4 *
-                                    (pack->joint_count + 1),
-                                GL_STREAM_DRAW);
+    r->bone_buffer = skv_stream(
+        gl, NULL, (size_t)SKV_BONE_VERTICES * SKV_BONE_STRIDE * 4 * (pack->joint_count + 1),
+        GL_STREAM_DRAW);
     skv_float_attrib(gl, SKV_ATTRIB_POSITION, r->bone_buffer, 3, SKV_BONE_STRIDE * 4, 0);
     skv_float_attrib(gl, SKV_ATTRIB_NORMAL, r->bone_buffer, 3, SKV_BONE_STRIDE * 4, 12);
 
     gl->GenVertexArrays(1, &r->line_vao);
     gl->BindVertexArray(r->line_vao);
-    r->line_buffer = skv_stream(gl, NULL, (size_t)9 * 4 * (pack->joint_count + 1),
-                                GL_STREAM_DRAW);
+    r->line_buffer = skv_stream(gl, NULL, (size_t)9 * 4 * (pack->joint_count + 1), GL_STREAM_DRAW);
     skv_float_attrib(gl, SKV_ATTRIB_POSITION, r->line_buffer, 3, 0, 0);
     gl->BindVertexArray(0);
 
@@ -444,8 +443,7 @@ skr_result skv_renderer_draw(skv_renderer *r, const skv_scene *scene, const skv_
     const skv_gl *gl = r->gl;
     const skr_pack *pack = r->pack;
     float view_proj[16];
-    skv_camera_view_projection(camera, height > 0 ? (float)width / (float)height : 1.0f,
-                               view_proj);
+    skv_camera_view_projection(camera, height > 0 ? (float)width / (float)height : 1.0f, view_proj);
 
     gl->Viewport(0, 0, width, height);
     gl->ClearColor(0.62f, 0.70f, 0.80f, 1.0f);
@@ -547,8 +545,7 @@ skr_result skv_renderer_draw(skv_renderer *r, const skv_scene *scene, const skv_
         for (uint32_t j = 0; j < scene->joint_count; ++j)
             memcpy(lines + 3 * (n + j), scene->model + 16 * (size_t)j + 12, 12);
         gl->BindBuffer(GL_ARRAY_BUFFER, r->line_buffer);
-        gl->BufferSubData(GL_ARRAY_BUFFER, 0, (GLsizeiptr)((n + scene->joint_count) * 12u),
-                          lines);
+        gl->BufferSubData(GL_ARRAY_BUFFER, 0, (GLsizeiptr)((n + scene->joint_count) * 12u), lines);
         gl->UseProgram(r->line_program);
         gl->UniformMatrix4fv(r->line_u.view_proj, 1, GL_FALSE, view_proj);
         gl->UniformMatrix4fv(r->line_u.world, 1, GL_FALSE, scene->world);

@@ -18,17 +18,17 @@
 #include "skv_scene.h"
 
 typedef struct skv_draw_options {
-    int cpu_skinning;  /* skin with skr_skin_job and upload, instead of in the shader */
-    int shadow;        /* planar shadows on the floor */
-    int skeleton;      /* bone lines drawn over everything */
-    int wireframe;     /* character as lines */
-    int hide_model;    /* floor only (for reference images) */
+    int cpu_skinning; /* skin with skr_skin_job and upload, instead of in the shader */
+    int shadow;       /* planar shadows on the floor */
+    int skeleton;     /* bone lines drawn over everything */
+    int wireframe;    /* character as lines */
+    int hide_model;   /* floor only (for reference images) */
 } skv_draw_options;
 
 typedef struct skv_render_mesh {
-    GLuint vao;          /* bind-pose streams, skinned in the shader */
-    GLuint cpu_vao;      /* CPU-skinned positions and normals; 0 until used */
-    GLuint buffers[5];   /* positions, normals, uvs, joints, weights */
+    GLuint vao;        /* bind-pose streams, skinned in the shader */
+    GLuint cpu_vao;    /* CPU-skinned positions and normals; 0 until used */
+    GLuint buffers[5]; /* positions, normals, uvs, joints, weights */
     GLuint cpu_buffers[2];
     GLuint index_buffer;
 } skv_render_mesh;
@@ -38,8 +38,8 @@ typedef struct skv_renderer {
     const skr_pack *pack;
     GLuint mesh_program, floor_program, line_program;
     struct {
-        GLint view_proj, world, world_normal, skinning, palette, color, textured,
-            lit, texture, light_dir, ambient;
+        GLint view_proj, world, world_normal, skinning, palette, color, textured, lit, texture,
+            light_dir, ambient;
     } mesh_u;
     struct {
         GLint view_proj, tile, color_a, color_b;
@@ -48,15 +48,15 @@ typedef struct skv_renderer {
         GLint view_proj, world, point_size, color;
     } line_u;
     skv_render_mesh *meshes;
-    GLuint *textures;        /* per pack texture; 0 where decoding failed */
+    GLuint *textures; /* per pack texture; 0 where decoding failed */
     uint32_t textures_decoded;
     GLuint palette_buffer, palette_texture;
     GLuint floor_vao, floor_buffer;
     GLuint bone_vao, bone_buffer;
     GLuint line_vao, line_buffer;
-    float *scratch;          /* CPU skinning and bone geometry */
+    float *scratch; /* CPU skinning and bone geometry */
     size_t scratch_floats;
-    float light_dir[3];      /* world, towards the light, unit */
+    float light_dir[3]; /* world, towards the light, unit */
 } skv_renderer;
 
 /* Compile the programs and upload the pack's meshes and textures. Textures
@@ -64,14 +64,12 @@ typedef struct skv_renderer {
  * and drawn with the material's diffuse colour. Returns 0, or -1 with a
  * message in err. */
 int skv_renderer_init(skv_renderer *r, const skv_gl *gl, const skr_pack *pack,
-                      const skv_scene *scene, const char *label, char *err,
-                      size_t err_size);
+                      const skv_scene *scene, const char *label, char *err, size_t err_size);
 void skv_renderer_free(skv_renderer *r);
 
 /* Draw one frame of scene seen by camera into a width x height viewport.
  * Returns SKR_OK, or a runtime job's error (CPU skinning). */
-skr_result skv_renderer_draw(skv_renderer *r, const skv_scene *scene,
-                             const skv_camera *camera, int width, int height,
-                             const skv_draw_options *options);
+skr_result skv_renderer_draw(skv_renderer *r, const skv_scene *scene, const skv_camera *camera,
+                             int width, int height, const skv_draw_options *options);
 
 #endif /* SKV_RENDER_H */

@@ -52,8 +52,8 @@ static void skv_root_up(const skv_scene *scene, const skr_clip *clip, float out[
 }
 
 /* A root-space vector (root parent space) to upright space. */
-static void skv_root_to_upright(const skv_scene *scene, const skr_clip *clip,
-                                const float v[3], float out[3])
+static void skv_root_to_upright(const skv_scene *scene, const skr_clip *clip, const float v[3],
+                                float out[3])
 {
     const int32_t parent = scene->pack->joints[clip->root_joint].parent;
     float m[3];
@@ -82,13 +82,15 @@ int skv_scene_clip_travels(const skv_scene *scene, int clip)
 
 /* Sample clip at time into out, with the horizontal root travel removed
  * when the clip travels (the scene moves the character instead). */
-static skr_result skv_sample_clip(const skv_scene *scene, int clip, double time,
-                                  skr_transform *out)
+static skr_result skv_sample_clip(const skv_scene *scene, int clip, double time, skr_transform *out)
 {
     const skr_clip *c = &scene->pack->clips[clip];
-    const skr_sample_job job = {
-        .pack = scene->pack, .clip = c, .time = (float)time,
-        .wrap = SKR_WRAP_LOOP, .output = out, .output_count = scene->joint_count};
+    const skr_sample_job job = {.pack = scene->pack,
+                                .clip = c,
+                                .time = (float)time,
+                                .wrap = SKR_WRAP_LOOP,
+                                .output = out,
+                                .output_count = scene->joint_count};
     skr_result r = skr_sample_job_run(&job);
     if (r == SKR_OK && skv_scene_clip_travels(scene, clip)) {
         float up[3];
@@ -98,12 +100,13 @@ static skr_result skv_sample_clip(const skv_scene *scene, int clip, double time,
     return r;
 }
 
-static skr_result skv_model_pose(const skv_scene *scene, const skr_transform *local,
-                                 float *model)
+static skr_result skv_model_pose(const skv_scene *scene, const skr_transform *local, float *model)
 {
-    const skr_model_job job = {
-        .pack = scene->pack, .local = local, .local_count = scene->joint_count,
-        .output = model, .output_count = scene->joint_count};
+    const skr_model_job job = {.pack = scene->pack,
+                               .local = local,
+                               .local_count = scene->joint_count,
+                               .output = model,
+                               .output_count = scene->joint_count};
     return skr_model_job_run(&job);
 }
 
@@ -201,8 +204,8 @@ int skv_scene_init(skv_scene *scene, const skr_pack *pack, const skv_scene_desc 
     scene->model = calloc(n * 16, sizeof(float));
     scene->palette = calloc(n * 16, sizeof(float));
     scene->bind_model = calloc(n * 16, sizeof(float));
-    if (!scene->bind || !scene->local || !scene->fade_local || !scene->model ||
-        !scene->palette || !scene->bind_model) {
+    if (!scene->bind || !scene->local || !scene->fade_local || !scene->model || !scene->palette ||
+        !scene->bind_model) {
         skv_scene_free(scene);
         return -1;
     }
@@ -303,15 +306,13 @@ void skv_scene_play(skv_scene *scene, int clip, int fade)
 }
 
 /* Horizontal world motion of clip between clip times t0 and t1. */
-static void skv_clip_motion(const skv_scene *scene, int clip, double t0, double t1,
-                            float out[3])
+static void skv_clip_motion(const skv_scene *scene, int clip, double t0, double t1, float out[3])
 {
     const skr_clip *c = &scene->pack->clips[clip];
     out[0] = out[1] = out[2] = 0.0f;
     if (skv_scene_clip_travels(scene, clip)) {
         float d[3];
-        if (skr_root_motion_delta(scene->pack, c, (float)t0, (float)t1, SKR_WRAP_LOOP, d) ==
-            SKR_OK)
+        if (skr_root_motion_delta(scene->pack, c, (float)t0, (float)t1, SKR_WRAP_LOOP, d) == SKR_OK)
             skv_root_to_upright(scene, c, d, out);
         out[1] = 0.0f;
     } else if (scene->speed_units > 0.0f) {
@@ -382,22 +383,24 @@ skr_result skv_scene_update(skv_scene *scene)
             float w = scene->fade_elapsed / scene->fade_seconds;
             if (w > 1.0f)
                 w = 1.0f;
-            const skr_blend_layer layers[2] = {
-                {.pose = scene->fade_local, .weight = 1.0f - w},
-                {.pose = scene->local, .weight = w}};
-            const skr_blend_job blend = {
-                .layers = layers, .layer_count = 2, .rest_pose = scene->bind,
-                .joint_count = scene->joint_count, .output = scene->local};
+            const skr_blend_layer layers[2] = {{.pose = scene->fade_local, .weight = 1.0f - w},
+                                               {.pose = scene->local, .weight = w}};
+            const skr_blend_job blend = {.layers = layers,
+                                         .layer_count = 2,
+                                         .rest_pose = scene->bind,
+                                         .joint_count = scene->joint_count,
+                                         .output = scene->local};
             if (r == SKR_OK)
                 r = skr_blend_job_run(&blend);
         }
         if (r == SKR_OK)
             r = skv_model_pose(scene, scene->local, scene->model);
         if (r == SKR_OK) {
-            const skr_palette_job palette = {
-                .pack = scene->pack, .model = scene->model,
-                .model_count = scene->joint_count, .output = scene->palette,
-                .output_count = scene->joint_count};
+            const skr_palette_job palette = {.pack = scene->pack,
+                                             .model = scene->model,
+                                             .model_count = scene->joint_count,
+                                             .output = scene->palette,
+                                             .output_count = scene->joint_count};
             r = skr_palette_job_run(&palette);
         }
     }
@@ -437,11 +440,14 @@ skr_result skv_scene_skin(const skv_scene *scene, uint32_t mesh_index, float *po
         memcpy(normals, mesh->normals, sizeof(float) * 3 * mesh->vertex_count);
         return SKR_OK;
     }
-    const skr_skin_job job = {
-        .vertex_count = mesh->vertex_count,
-        .palette = scene->palette, .palette_count = scene->joint_count,
-        .joints = mesh->joints, .weights = mesh->weights,
-        .in_positions = mesh->positions, .in_normals = mesh->normals,
-        .out_positions = positions, .out_normals = normals};
+    const skr_skin_job job = {.vertex_count = mesh->vertex_count,
+                              .palette = scene->palette,
+                              .palette_count = scene->joint_count,
+                              .joints = mesh->joints,
+                              .weights = mesh->weights,
+                              .in_positions = mesh->positions,
+                              .in_normals = mesh->normals,
+                              .out_positions = positions,
+                              .out_normals = normals};
     return skr_skin_job_run(&job);
 }

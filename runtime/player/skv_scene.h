@@ -27,7 +27,7 @@
  *   fade_seconds 0 -> 0.25 s crossfade between clips (negative: no fade)
  *   up_axis      0 -> guessed from the bounds: 1 is Y up, 2 is Z up */
 typedef struct skv_scene_desc {
-    float speed;         /* metres per second for clips without travel */
+    float speed; /* metres per second for clips without travel */
     float fade_seconds;
     int up_axis;
 } skv_scene_desc;
@@ -35,42 +35,42 @@ typedef struct skv_scene_desc {
 typedef struct skv_scene {
     const skr_pack *pack;
     uint32_t joint_count;
-    int z_up;                 /* 1 when the model's up axis is +Z */
-    float model_up[3];        /* the up axis in model space */
-    float upright[16];        /* model -> upright */
-    float bounds_min[3];      /* upright bind-pose bounds of meshes or joints */
+    int z_up;            /* 1 when the model's up axis is +Z */
+    float model_up[3];   /* the up axis in model space */
+    float upright[16];   /* model -> upright */
+    float bounds_min[3]; /* upright bind-pose bounds of meshes or joints */
     float bounds_max[3];
-    float height;             /* bounds extent along up, > 0 */
-    float radius;             /* half the bounds diagonal, > 0 */
-    float metres_per_unit;    /* estimated from height (a 1.8 m character) */
-    float floor_half;         /* floor covers [-floor_half, floor_half]^2 in world x/z */
-    float tile;               /* checker tile size */
-    float forward[3];         /* upright heading for --speed on in-place clips */
-    float speed_units;        /* desc.speed in model units per second */
+    float height;          /* bounds extent along up, > 0 */
+    float radius;          /* half the bounds diagonal, > 0 */
+    float metres_per_unit; /* estimated from height (a 1.8 m character) */
+    float floor_half;      /* floor covers [-floor_half, floor_half]^2 in world x/z */
+    float tile;            /* checker tile size */
+    float forward[3];      /* upright heading for --speed on in-place clips */
+    float speed_units;     /* desc.speed in model units per second */
     float fade_seconds;
 
     /* playback */
-    int clip;                 /* index, or -1 when the pack has no clips */
-    double time;              /* seconds within [0, duration] */
-    int fade_clip;            /* clip being faded out, or -1 */
+    int clip;      /* index, or -1 when the pack has no clips */
+    double time;   /* seconds within [0, duration] */
+    int fade_clip; /* clip being faded out, or -1 */
     double fade_time;
     float fade_elapsed;
-    float playback_speed;     /* 1 = real time */
+    float playback_speed; /* 1 = real time */
     int paused;
 
     /* placement */
-    float origin[3];          /* upright point placed at the world position */
-    float position[3];        /* world x/z of the character (y = 0) */
+    float origin[3];   /* upright point placed at the world position */
+    float position[3]; /* world x/z of the character (y = 0) */
 
     /* pose outputs, joint_count entries each */
     skr_transform *bind;
     skr_transform *local;
     skr_transform *fade_local;
-    float *model;             /* 16 floats per joint, model space */
-    float *palette;           /* 16 floats per joint: model * inverse bind */
-    float *bind_model;        /* model matrices of the bind pose */
-    float world[16];          /* model -> world for the current frame */
-    float focus[3];           /* world point the camera follows */
+    float *model;      /* 16 floats per joint, model space */
+    float *palette;    /* 16 floats per joint: model * inverse bind */
+    float *bind_model; /* model matrices of the bind pose */
+    float world[16];   /* model -> world for the current frame */
+    float focus[3];    /* world point the camera follows */
 } skv_scene;
 
 /* Set up the scene for pack (which must outlive it): bounds, up axis, floor
@@ -96,8 +96,8 @@ int skv_scene_clip_travels(const skv_scene *scene, int clip);
 
 /* CPU-skin mesh mesh_index of the pack with the current palette into
  * positions and normals (3 floats per vertex each). */
-skr_result skv_scene_skin(const skv_scene *scene, uint32_t mesh_index,
-                          float *positions, float *normals);
+skr_result skv_scene_skin(const skv_scene *scene, uint32_t mesh_index, float *positions,
+                          float *normals);
 
 /* World position of joint j in the current pose. */
 void skv_scene_joint_world(const skv_scene *scene, uint32_t j, float out[3]);

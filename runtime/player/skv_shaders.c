@@ -61,15 +61,14 @@ const char *const skv_mesh_fs =
     "    frag_color = vec4(albedo * light, 1.0);\n"
     "}\n";
 
-const char *const skv_floor_vs =
-    "#version 330 core\n"
-    "layout(location = 0) in vec3 a_position;\n"
-    "uniform mat4 u_view_proj;\n"
-    "out vec3 v_world;\n"
-    "void main() {\n"
-    "    v_world = a_position;\n"
-    "    gl_Position = u_view_proj * vec4(a_position, 1.0);\n"
-    "}\n";
+const char *const skv_floor_vs = "#version 330 core\n"
+                                 "layout(location = 0) in vec3 a_position;\n"
+                                 "uniform mat4 u_view_proj;\n"
+                                 "out vec3 v_world;\n"
+                                 "void main() {\n"
+                                 "    v_world = a_position;\n"
+                                 "    gl_Position = u_view_proj * vec4(a_position, 1.0);\n"
+                                 "}\n";
 
 const char *const skv_floor_fs =
     "#version 330 core\n"
@@ -94,8 +93,7 @@ const char *const skv_line_vs =
     "    gl_PointSize = u_point_size;\n"
     "}\n";
 
-const char *const skv_line_fs =
-    "#version 330 core\n"
-    "uniform vec4 u_color;\n"
-    "out vec4 frag_color;\n"
-    "void main() { frag_color = u_color; }\n";
+const char *const skv_line_fs = "#version 330 core\n"
+                                "uniform vec4 u_color;\n"
+                                "out vec4 frag_color;\n"
+                                "void main() { frag_color = u_color; }\n";

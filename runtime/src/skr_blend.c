@@ -10,8 +10,8 @@ static int weight_ok(float w)
 
 skr_result skr_blend_job_validate(const skr_blend_job *job)
 {
-    if (!job || !job->layers || job->layer_count == 0 || !job->rest_pose ||
-        !job->output || job->joint_count == 0 || !weight_ok(job->threshold))
+    if (!job || !job->layers || job->layer_count == 0 || !job->rest_pose || !job->output ||
+        job->joint_count == 0 || !weight_ok(job->threshold))
         return SKR_ERR_INVALID_ARGUMENT;
     for (uint32_t i = 0; i < job->layer_count; ++i) {
         const skr_blend_layer *layer = &job->layers[i];
@@ -29,7 +29,7 @@ skr_result skr_blend_job_validate(const skr_blend_job *job)
 /* Running weighted sums for one joint. */
 typedef struct blend_acc {
     float t[3], q[4], s[3];
-    const float *ref;  /* reference rotation for the hemisphere test */
+    const float *ref; /* reference rotation for the hemisphere test */
 } blend_acc;
 
 static void acc_add(blend_acc *acc, const skr_transform *x, float w)
@@ -83,8 +83,8 @@ skr_result skr_blend_job_run(const skr_blend_job *job)
             if (rest_weight > 0.0f)
                 acc_add(&acc, &job->rest_pose[j], rest_weight / sum);
 
-            float len2 = acc.q[0] * acc.q[0] + acc.q[1] * acc.q[1] +
-                         acc.q[2] * acc.q[2] + acc.q[3] * acc.q[3];
+            float len2 = acc.q[0] * acc.q[0] + acc.q[1] * acc.q[1] + acc.q[2] * acc.q[2] +
+                         acc.q[3] * acc.q[3];
             for (int k = 0; k < 3; ++k) {
                 out.translation[k] = acc.t[k];
                 out.scale[k] = acc.s[k];

@@ -79,8 +79,8 @@ static void root_at(const skr_pack *pack, const skr_clip *clip, float time, floa
         out[k] = (float)((double)v0[k] + ((double)v1[k] - (double)v0[k]) * (double)a);
 }
 
-skr_result skr_root_motion_sample(const skr_pack *pack, const skr_clip *clip,
-                                  float time, float out[3])
+skr_result skr_root_motion_sample(const skr_pack *pack, const skr_clip *clip, float time,
+                                  float out[3])
 {
     skr_result r = check_clip(pack, clip);
     if (r != SKR_OK)
@@ -110,8 +110,8 @@ static void root_unrolled(const skr_pack *pack, const skr_clip *clip, double t,
         out[k] = p[k] + cycles * cycle[k];
 }
 
-skr_result skr_root_motion_delta(const skr_pack *pack, const skr_clip *clip,
-                                 float t0, float t1, skr_wrap wrap, float out[3])
+skr_result skr_root_motion_delta(const skr_pack *pack, const skr_clip *clip, float t0, float t1,
+                                 skr_wrap wrap, float out[3])
 {
     skr_result r = check_clip(pack, clip);
     if (r != SKR_OK)
@@ -147,8 +147,8 @@ skr_result skr_root_motion_delta(const skr_pack *pack, const skr_clip *clip,
     return SKR_OK;
 }
 
-skr_result skr_root_motion_velocity(const skr_pack *pack, const skr_clip *clip,
-                                    const float up[3], float out[3])
+skr_result skr_root_motion_velocity(const skr_pack *pack, const skr_clip *clip, const float up[3],
+                                    float out[3])
 {
     skr_result r = check_clip(pack, clip);
     if (r != SKR_OK)
@@ -171,9 +171,8 @@ skr_result skr_root_motion_velocity(const skr_pack *pack, const skr_clip *clip,
     return SKR_OK;
 }
 
-skr_result skr_root_motion_extract(const skr_pack *pack, const skr_clip *clip,
-                                   const float up[3], skr_transform *pose,
-                                   uint32_t pose_count)
+skr_result skr_root_motion_extract(const skr_pack *pack, const skr_clip *clip, const float up[3],
+                                   skr_transform *pose, uint32_t pose_count)
 {
     skr_result r = check_clip(pack, clip);
     if (r != SKR_OK)

@@ -48,8 +48,7 @@
 skr_result skr_palette_job_validate(const skr_palette_job *job)
 {
     if (!job || !job->pack || !job->model || !job->output ||
-        job->model_count < job->pack->joint_count ||
-        job->output_count < job->pack->joint_count)
+        job->model_count < job->pack->joint_count || job->output_count < job->pack->joint_count)
         return SKR_ERR_INVALID_ARGUMENT;
     return SKR_OK;
 }
@@ -96,14 +95,12 @@ typedef struct skin_streams {
 
 static skr_result skin_resolve(const skr_skin_job *job, skin_streams *s)
 {
-    if (!job || !job->palette || job->palette_count == 0 || !job->joints ||
-        !job->weights || !job->in_positions || !job->out_positions ||
-        !job->in_normals != !job->out_normals)
+    if (!job || !job->palette || job->palette_count == 0 || !job->joints || !job->weights ||
+        !job->in_positions || !job->out_positions || !job->in_normals != !job->out_normals)
         return SKR_ERR_INVALID_ARGUMENT;
-    if (!aligned(job->palette, 4) || !aligned(job->joints, 2) ||
-        !aligned(job->weights, 4) || !aligned(job->in_positions, 4) ||
-        !aligned(job->out_positions, 4) || !aligned(job->in_normals, 4) ||
-        !aligned(job->out_normals, 4))
+    if (!aligned(job->palette, 4) || !aligned(job->joints, 2) || !aligned(job->weights, 4) ||
+        !aligned(job->in_positions, 4) || !aligned(job->out_positions, 4) ||
+        !aligned(job->in_normals, 4) || !aligned(job->out_normals, 4))
         return SKR_ERR_INVALID_ARGUMENT;
     if (!stride_ok(job->joints_stride, 8, 2, &s->joints_stride) ||
         !stride_ok(job->weights_stride, 16, 4, &s->weights_stride) ||
@@ -132,8 +129,7 @@ skr_result skr_skin_job_validate(const skr_skin_job *job)
 /* ---- skinning: portable C ----------------------------------------------- */
 
 /* Blended upper 3x4 of the palette matrices: m[col * 3 + row]. */
-static void blend_matrix(float m[12], const float *palette, const uint16_t *jv,
-                         const float *wv)
+static void blend_matrix(float m[12], const float *palette, const uint16_t *jv, const float *wv)
 {
     const float *p0 = palette + 16 * (size_t)jv[0];
     const float *p1 = palette + 16 * (size_t)jv[1];
@@ -167,9 +163,12 @@ static void skin_range_c(const skin_streams *s, size_t begin, size_t end)
         float *on = (float *)(void *)(s->out_nrm + i * s->out_nrm_stride);
         /* columns a, b, c; cofactor columns b x c, c x a, a x b */
         const float *a = m, *b = m + 3, *c = m + 6;
-        float r0[3] = {b[1] * c[2] - b[2] * c[1], b[2] * c[0] - b[0] * c[2], b[0] * c[1] - b[1] * c[0]};
-        float r1[3] = {c[1] * a[2] - c[2] * a[1], c[2] * a[0] - c[0] * a[2], c[0] * a[1] - c[1] * a[0]};
-        float r2[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+        float r0[3] = {b[1] * c[2] - b[2] * c[1], b[2] * c[0] - b[0] * c[2],
+                       b[0] * c[1] - b[1] * c[0]};
+        float r1[3] = {c[1] * a[2] - c[2] * a[1], c[2] * a[0] - c[0] * a[2],
+                       c[0] * a[1] - c[1] * a[0]};
+        float r2[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                       a[0] * b[1] - a[1] * b[0]};
         float det = a[0] * r0[0] + a[1] * r0[1] + a[2] * r0[2];
         float v[3];
         for (int k = 0; k < 3; ++k)
@@ -220,8 +219,8 @@ SKR_AVX2_FN static inline void transpose_8x6(const __m256 r[8], __m256 out[6])
 /* Eight float3 at base + v * stride to SoA x, y, z. Each load takes 16
  * bytes; the caller guarantees a next vertex follows, so the extra 4 bytes
  * lie inside the caller's buffer (and are discarded). */
-SKR_AVX2_FN static inline void load_float3x8(const unsigned char *base, size_t stride,
-                                             __m256 *x, __m256 *y, __m256 *z)
+SKR_AVX2_FN static inline void load_float3x8(const unsigned char *base, size_t stride, __m256 *x,
+                                             __m256 *y, __m256 *z)
 {
     __m256 a[4];
     SKR_UNROLL8
@@ -244,8 +243,8 @@ SKR_AVX2_FN static inline void load_float3x8(const unsigned char *base, size_t s
  * the next vertex's x, which is written afterwards (the caller guarantees a
  * next vertex); otherwise 8 + 4 bytes, touching nothing else in an
  * interleaved buffer. */
-SKR_AVX2_FN static inline void store_float3x8(unsigned char *base, size_t stride,
-                                              __m256 x, __m256 y, __m256 z)
+SKR_AVX2_FN static inline void store_float3x8(unsigned char *base, size_t stride, __m256 x,
+                                              __m256 y, __m256 z)
 {
     __m256 u0 = _mm256_unpacklo_ps(x, y);
     __m256 u1 = _mm256_unpackhi_ps(x, y);
@@ -262,7 +261,8 @@ SKR_AVX2_FN static inline void store_float3x8(unsigned char *base, size_t stride
             _mm_storeu_ps((float *)(void *)(base + (size_t)v * 12), _mm256_castps256_ps128(o[v]));
         SKR_UNROLL8
         for (int v = 0; v < 4; ++v)
-            _mm_storeu_ps((float *)(void *)(base + (size_t)(v + 4) * 12), _mm256_extractf128_ps(o[v], 1));
+            _mm_storeu_ps((float *)(void *)(base + (size_t)(v + 4) * 12),
+                          _mm256_extractf128_ps(o[v], 1));
     } else {
         SKR_UNROLL8
         for (int v = 0; v < 8; ++v) {
@@ -287,8 +287,10 @@ SKR_AVX2_FN static void skin_range_avx2(const skin_streams *s, size_t begin, siz
         __m256 lo[8], hi[8];
         SKR_UNROLL8
         for (int v = 0; v < 8; ++v) {
-            const uint16_t *jv = (const uint16_t *)(const void *)(s->joints + (i + v) * s->joints_stride);
-            const float *wv = (const float *)(const void *)(s->weights + (i + v) * s->weights_stride);
+            const uint16_t *jv =
+                (const uint16_t *)(const void *)(s->joints + (i + v) * s->joints_stride);
+            const float *wv =
+                (const float *)(const void *)(s->weights + (i + v) * s->weights_stride);
             const float *p0 = s->palette + 16 * (size_t)jv[0];
             const float *p1 = s->palette + 16 * (size_t)jv[1];
             const float *p2 = s->palette + 16 * (size_t)jv[2];
@@ -317,9 +319,12 @@ SKR_AVX2_FN static void skin_range_avx2(const skin_streams *s, size_t begin, siz
 
         __m256 px, py, pz;
         load_float3x8(s->in_pos + i * s->in_pos_stride, s->in_pos_stride, &px, &py, &pz);
-        __m256 ox = _mm256_fmadd_ps(ax, px, _mm256_fmadd_ps(bx, py, _mm256_fmadd_ps(cx, pz, ct[3])));
-        __m256 oy = _mm256_fmadd_ps(ay, px, _mm256_fmadd_ps(by, py, _mm256_fmadd_ps(cy, pz, ct[4])));
-        __m256 oz = _mm256_fmadd_ps(az, px, _mm256_fmadd_ps(bz, py, _mm256_fmadd_ps(cz, pz, ct[5])));
+        __m256 ox =
+            _mm256_fmadd_ps(ax, px, _mm256_fmadd_ps(bx, py, _mm256_fmadd_ps(cx, pz, ct[3])));
+        __m256 oy =
+            _mm256_fmadd_ps(ay, px, _mm256_fmadd_ps(by, py, _mm256_fmadd_ps(cy, pz, ct[4])));
+        __m256 oz =
+            _mm256_fmadd_ps(az, px, _mm256_fmadd_ps(bz, py, _mm256_fmadd_ps(cz, pz, ct[5])));
         store_float3x8(s->out_pos + i * s->out_pos_stride, s->out_pos_stride, ox, oy, oz);
 
         if (!s->in_nrm)
@@ -343,11 +348,12 @@ SKR_AVX2_FN static void skin_range_avx2(const skin_streams *s, size_t begin, siz
         __m256 len2 = _mm256_fmadd_ps(vx, vx, _mm256_fmadd_ps(vy, vy, _mm256_mul_ps(vz, vz)));
         /* rsqrt (12 bits) and one Newton step (about 23 bits) */
         __m256 e = _mm256_rsqrt_ps(len2);
-        e = _mm256_mul_ps(e, _mm256_fnmadd_ps(_mm256_mul_ps(half, len2), _mm256_mul_ps(e, e), three_halves));
+        e = _mm256_mul_ps(
+            e, _mm256_fnmadd_ps(_mm256_mul_ps(half, len2), _mm256_mul_ps(e, e), three_halves));
         e = _mm256_and_ps(e, _mm256_cmp_ps(len2, zero, _CMP_GT_OQ));
         e = _mm256_xor_ps(e, _mm256_and_ps(det, sign_mask));
-        store_float3x8(s->out_nrm + i * s->out_nrm_stride, s->out_nrm_stride,
-                       _mm256_mul_ps(vx, e), _mm256_mul_ps(vy, e), _mm256_mul_ps(vz, e));
+        store_float3x8(s->out_nrm + i * s->out_nrm_stride, s->out_nrm_stride, _mm256_mul_ps(vx, e),
+                       _mm256_mul_ps(vy, e), _mm256_mul_ps(vz, e));
     }
 }
 
@@ -523,8 +529,8 @@ SKR_AVX512_INLINE void store_float3x16(unsigned char *base, size_t stride, __m51
  * the AVX2 path's arithmetic. palette is s->palette or a 64-byte aligned
  * copy of it (see skr_skin_job_run_impl). */
 SKR_AVX512_INLINE void skin_range_avx512_strides(const skin_streams *s, const float *palette,
-                                                 size_t begin, size_t end,
-                                                 size_t joints_stride, size_t weights_stride)
+                                                 size_t begin, size_t end, size_t joints_stride,
+                                                 size_t weights_stride)
 {
     const __m512i sign_mask = _mm512_set1_epi32((int32_t)0x80000000u);
     const __m512 half = _mm512_set1_ps(0.5f);
@@ -556,10 +562,14 @@ SKR_AVX512_INLINE void skin_range_avx512_strides(const skin_streams *s, const fl
         for (int v = 0; v < 16; ++v) {
             const uint16_t *jv = (const uint16_t *)(const void *)(jb + (size_t)v * joints_stride);
             const float *wv = (const float *)(const void *)(wb + (size_t)v * weights_stride);
-            __m512 acc = _mm512_mul_ps(_mm512_set1_ps(wv[0]), _mm512_loadu_ps(palette + 16 * (size_t)jv[0]));
-            acc = _mm512_fmadd_ps(_mm512_set1_ps(wv[1]), _mm512_loadu_ps(palette + 16 * (size_t)jv[1]), acc);
-            acc = _mm512_fmadd_ps(_mm512_set1_ps(wv[2]), _mm512_loadu_ps(palette + 16 * (size_t)jv[2]), acc);
-            acc = _mm512_fmadd_ps(_mm512_set1_ps(wv[3]), _mm512_loadu_ps(palette + 16 * (size_t)jv[3]), acc);
+            __m512 acc =
+                _mm512_mul_ps(_mm512_set1_ps(wv[0]), _mm512_loadu_ps(palette + 16 * (size_t)jv[0]));
+            acc = _mm512_fmadd_ps(_mm512_set1_ps(wv[1]),
+                                  _mm512_loadu_ps(palette + 16 * (size_t)jv[1]), acc);
+            acc = _mm512_fmadd_ps(_mm512_set1_ps(wv[2]),
+                                  _mm512_loadu_ps(palette + 16 * (size_t)jv[2]), acc);
+            acc = _mm512_fmadd_ps(_mm512_set1_ps(wv[3]),
+                                  _mm512_loadu_ps(palette + 16 * (size_t)jv[3]), acc);
             m[v] = acc;
         }
         __m512 c[12];
@@ -570,9 +580,12 @@ SKR_AVX512_INLINE void skin_range_avx512_strides(const skin_streams *s, const fl
 
         __m512 px, py, pz;
         load_float3x16(s->in_pos + i * s->in_pos_stride, s->in_pos_stride, &px, &py, &pz);
-        const __m512 ox = _mm512_fmadd_ps(ax, px, _mm512_fmadd_ps(bx, py, _mm512_fmadd_ps(cx, pz, c[3])));
-        const __m512 oy = _mm512_fmadd_ps(ay, px, _mm512_fmadd_ps(by, py, _mm512_fmadd_ps(cy, pz, c[7])));
-        const __m512 oz = _mm512_fmadd_ps(az, px, _mm512_fmadd_ps(bz, py, _mm512_fmadd_ps(cz, pz, c[11])));
+        const __m512 ox =
+            _mm512_fmadd_ps(ax, px, _mm512_fmadd_ps(bx, py, _mm512_fmadd_ps(cx, pz, c[3])));
+        const __m512 oy =
+            _mm512_fmadd_ps(ay, px, _mm512_fmadd_ps(by, py, _mm512_fmadd_ps(cy, pz, c[7])));
+        const __m512 oz =
+            _mm512_fmadd_ps(az, px, _mm512_fmadd_ps(bz, py, _mm512_fmadd_ps(cz, pz, c[11])));
         store_float3x16(s->out_pos + i * s->out_pos_stride, s->out_pos_stride, ox, oy, oz);
 
         if (!s->in_nrm)
@@ -588,7 +601,8 @@ SKR_AVX512_INLINE void skin_range_avx512_strides(const skin_streams *s, const fl
         const __m512 r2x = _mm512_fmsub_ps(ay, bz, _mm512_mul_ps(az, by));
         const __m512 r2y = _mm512_fmsub_ps(az, bx, _mm512_mul_ps(ax, bz));
         const __m512 r2z = _mm512_fmsub_ps(ax, by, _mm512_mul_ps(ay, bx));
-        const __m512 det = _mm512_fmadd_ps(cx, r2x, _mm512_fmadd_ps(cy, r2y, _mm512_mul_ps(cz, r2z)));
+        const __m512 det =
+            _mm512_fmadd_ps(cx, r2x, _mm512_fmadd_ps(cy, r2y, _mm512_mul_ps(cz, r2z)));
         const __m512 vx = _mm512_fmadd_ps(r2x, nz, _mm512_fmsub_ps(cy, dz, _mm512_mul_ps(cz, dy)));
         const __m512 vy = _mm512_fmadd_ps(r2y, nz, _mm512_fmsub_ps(cz, dx, _mm512_mul_ps(cx, dz)));
         const __m512 vz = _mm512_fmadd_ps(r2z, nz, _mm512_fmsub_ps(cx, dy, _mm512_mul_ps(cy, dx)));
@@ -596,13 +610,14 @@ SKR_AVX512_INLINE void skin_range_avx512_strides(const skin_streams *s, const fl
         /* rsqrt14 (14 bits) and one Newton step (about 27 bits); zero
          * where len2 is not > 0, and the sign of det */
         __m512 e = _mm512_rsqrt14_ps(len2);
-        e = _mm512_maskz_mul_ps(_mm512_cmp_ps_mask(len2, zero, _CMP_GT_OQ), e,
-                                _mm512_fnmadd_ps(_mm512_mul_ps(half, len2), _mm512_mul_ps(e, e), three_halves));
+        e = _mm512_maskz_mul_ps(
+            _mm512_cmp_ps_mask(len2, zero, _CMP_GT_OQ), e,
+            _mm512_fnmadd_ps(_mm512_mul_ps(half, len2), _mm512_mul_ps(e, e), three_halves));
         /* e ^ (det & sign_mask) in one instruction */
-        e = _mm512_castsi512_ps(_mm512_ternarylogic_epi32(_mm512_castps_si512(e),
-                                                          _mm512_castps_si512(det), sign_mask, 0x78));
-        store_float3x16(s->out_nrm + i * s->out_nrm_stride, s->out_nrm_stride,
-                        _mm512_mul_ps(vx, e), _mm512_mul_ps(vy, e), _mm512_mul_ps(vz, e));
+        e = _mm512_castsi512_ps(_mm512_ternarylogic_epi32(
+            _mm512_castps_si512(e), _mm512_castps_si512(det), sign_mask, 0x78));
+        store_float3x16(s->out_nrm + i * s->out_nrm_stride, s->out_nrm_stride, _mm512_mul_ps(vx, e),
+                        _mm512_mul_ps(vy, e), _mm512_mul_ps(vz, e));
     }
 }
 
@@ -620,8 +635,7 @@ SKR_AVX512_FN static void skin_range_avx512(const skin_streams *s, const float *
 
 static int have_avx512(void)
 {
-    return have_avx2() && __builtin_cpu_supports("avx512f") &&
-           __builtin_cpu_supports("avx512vl");
+    return have_avx2() && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
 }
 #endif /* SKR_SKIN_AVX2 */
 

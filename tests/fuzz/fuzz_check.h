@@ -30,7 +30,7 @@ extern const char *const fuzz_target_name;
 #define FUZZ_CHECK(cond)                                                                           \
     do {                                                                                           \
         if (!(cond)) {                                                                             \
-            fprintf(stderr, "%s:%d: %s: contract broken: %s\n", __FILE__, __LINE__,               \
+            fprintf(stderr, "%s:%d: %s: contract broken: %s\n", __FILE__, __LINE__,                \
                     fuzz_target_name, #cond);                                                      \
             abort();                                                                               \
         }                                                                                          \

@@ -225,8 +225,8 @@ static void fuzz_check_between(const skr_clip *clip, const skr_track *track, con
             hi = v > hi ? v : hi;
         }
         {
-            const double mag = fabs((double)lo) > fabs((double)hi) ? fabs((double)lo)
-                                                                   : fabs((double)hi);
+            const double mag =
+                fabs((double)lo) > fabs((double)hi) ? fabs((double)lo) : fabs((double)hi);
             const double tol = 4.0 * FLT_EPSILON * mag;
             const int ok = isfinite(got[k]) && got[k] >= lo - tol && got[k] <= hi + tol;
             if (!ok)
@@ -239,15 +239,14 @@ static void fuzz_check_between(const skr_clip *clip, const skr_track *track, con
     }
 }
 
-static void fuzz_check_pose(const skr_pack *pack, const skr_clip *clip,
-                            const skr_transform *pose)
+static void fuzz_check_pose(const skr_pack *pack, const skr_clip *clip, const skr_transform *pose)
 {
     uint32_t j;
     for (j = 0; j < pack->joint_count; ++j) {
         const skr_joint *bind = &pack->joints[j];
         const skr_track *rt = fuzz_find_track(clip, j, SKP_TRACK_ROTATION);
-        fuzz_check_between(clip, fuzz_find_track(clip, j, SKP_TRACK_TRANSLATION),
-                           bind->translation, pose[j].translation, 3);
+        fuzz_check_between(clip, fuzz_find_track(clip, j, SKP_TRACK_TRANSLATION), bind->translation,
+                           pose[j].translation, 3);
         fuzz_check_between(clip, fuzz_find_track(clip, j, SKP_TRACK_SCALE), bind->scale,
                            pose[j].scale, 3);
         FUZZ_CHECK(fuzz_finite(pose[j].rotation, 4));
@@ -264,8 +263,7 @@ static void fuzz_check_pose(const skr_pack *pack, const skr_clip *clip,
 
 /* ---- using a loaded pack ------------------------------------------------ */
 
-static void fuzz_skin(const skr_pack *pack, const skr_transform *pose, float *model,
-                      float *palette)
+static void fuzz_skin(const skr_pack *pack, const skr_transform *pose, float *model, float *palette)
 {
     skr_model_job mj;
     skr_palette_job pj;
@@ -387,9 +385,8 @@ static void fuzz_use(const skr_pack *pack)
         const float d = clip->duration;
         /* 1 / a denormal rate is infinite; such a clip has one frame. */
         const float step = isfinite(1.0f / clip->sample_rate) ? 1.0f / clip->sample_rate : 0.0f;
-        float times[] = {0.0f,      -1.0f,   -d - 0.25f, 0.5f * d,     d,
-                         d + 1.0f,  1e6f,    -1e6f,      0.37f * d,    step,
-                         1.5f * step, d - step, 3.0e38f, -3.0e38f,     1e-30f};
+        float times[] = {0.0f,      -1.0f, -d - 0.25f,  0.5f * d, d,       d + 1.0f, 1e6f,  -1e6f,
+                         0.37f * d, step,  1.5f * step, d - step, 3.0e38f, -3.0e38f, 1e-30f};
         const int time_count = (int)(sizeof times / sizeof times[0]);
         skr_sample_job job;
         int i, w;

@@ -96,8 +96,8 @@ static void rt_unit(rt_src *s, float *v, int n)
 /* "PREFIX<index>-<suffix>": unique per index, suffix ASCII or UTF-8. */
 static char *rt_name(rt_src *s, const char *prefix, size_t index)
 {
-    static const char *const pieces[] = {"a", "Z", "_", " ", ".", "\xc3\xa9", "\xe2\x82\xac",
-                                         "\xf0\x9f\xa6\xb4", "Hips", ":"};
+    static const char *const pieces[] = {
+        "a", "Z", "_", " ", ".", "\xc3\xa9", "\xe2\x82\xac", "\xf0\x9f\xa6\xb4", "Hips", ":"};
     char buf[96];
     int len = snprintf(buf, sizeof buf, "%s%zu-", prefix, index);
     const int count = rt_u8(s) % 4;
@@ -202,8 +202,8 @@ static void rt_make(rt_src *s, skc_model *m)
         uint32_t v;
 
         me->name = rt_name(s, "mesh", i);
-        me->material = (m->material_count && (rt_u8(s) & 3)) ? rt_u8(s) % m->material_count
-                                                             : SKP_NONE;
+        me->material =
+            (m->material_count && (rt_u8(s) & 3)) ? rt_u8(s) % m->material_count : SKP_NONE;
         me->vertex_count = vc;
         me->index_count = ic;
         me->node_joint = -1;
@@ -232,8 +232,7 @@ static void rt_make(rt_src *s, skc_model *m)
             }
             for (k = 0; k < 4; ++k) {
                 me->weights[v * 4 + k] = raw[k] / sum;
-                me->joints[v * 4 + k] =
-                    raw[k] > 0.0f ? (uint16_t)(rt_u8(s) % m->joint_count) : 0;
+                me->joints[v * 4 + k] = raw[k] > 0.0f ? (uint16_t)(rt_u8(s) % m->joint_count) : 0;
             }
         }
         for (k = 0; k < ic; ++k)

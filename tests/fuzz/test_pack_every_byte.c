@@ -116,7 +116,7 @@ static int expected(const layout *l, size_t pos, const uint8_t *changed, skr_res
 
 static const char *region_name(enum region r)
 {
-    static const char *const names[] = {"magic",   "major version", "section count",
+    static const char *const names[] = {"magic",        "major version", "section count",
                                         "header/table", "section bytes", "padding"};
     return names[r];
 }
@@ -194,8 +194,8 @@ static void test_every_prefix(const uint8_t *file, size_t size)
         free(prefix);
     }
     CHECK(wrong == 0);
-    printf("  %zu truncated prefixes (every length 0 .. %zu), %zu not TRUNCATED\n", size,
-           size - 1, wrong);
+    printf("  %zu truncated prefixes (every length 0 .. %zu), %zu not TRUNCATED\n", size, size - 1,
+           wrong);
 }
 
 static void fix_table_checksum(uint8_t *file)
@@ -224,8 +224,7 @@ static uint8_t *with_unknown_section(const uint8_t *file, size_t size, size_t *o
     end = size + sizeof(skp_section_entry);
     new_size = end + (sizeof payload + 15) / 16 * 16;
     out = (uint8_t *)calloc(1, new_size);
-    memcpy(out + l.table_end + sizeof(skp_section_entry), file + l.table_end,
-           size - l.table_end);
+    memcpy(out + l.table_end + sizeof(skp_section_entry), file + l.table_end, size - l.table_end);
     for (i = 0; i < l.h.section_count; ++i)
         l.e[i].offset += sizeof(skp_section_entry);
     memset(&extra, 0, sizeof extra);

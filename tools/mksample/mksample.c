@@ -324,12 +324,19 @@ static void joint_position(float out[3], const skeleton *sk, int joint)
 
 #define TEX_SIZE 256
 
-enum band_id { BAND_HEAD, BAND_TORSO, BAND_SLEEVE, BAND_HAND, BAND_TROUSERS, BAND_SHOE, BAND_COUNT };
+enum band_id {
+    BAND_HEAD,
+    BAND_TORSO,
+    BAND_SLEEVE,
+    BAND_HAND,
+    BAND_TROUSERS,
+    BAND_SHOE,
+    BAND_COUNT
+};
 
 static const float k_band_v[BAND_COUNT][2] = {
-    [BAND_HEAD] = {0.00f, 0.25f},     [BAND_TORSO] = {0.25f, 0.50f},
-    [BAND_SLEEVE] = {0.50f, 0.64f},   [BAND_HAND] = {0.64f, 0.72f},
-    [BAND_TROUSERS] = {0.72f, 0.92f}, [BAND_SHOE] = {0.92f, 1.00f},
+    [BAND_HEAD] = {0.00f, 0.25f}, [BAND_TORSO] = {0.25f, 0.50f},    [BAND_SLEEVE] = {0.50f, 0.64f},
+    [BAND_HAND] = {0.64f, 0.72f}, [BAND_TROUSERS] = {0.72f, 0.92f}, [BAND_SHOE] = {0.92f, 1.00f},
 };
 
 /* Two texels at each end of a band are left as margin, so that neither
@@ -355,8 +362,14 @@ static float band_f(int band, float v)
 #define TORSO_Y_TOP 1.505f
 #define TORSO_Y_BOTTOM 0.86f
 
-static float head_f(float y) { return (HEAD_Y_TOP - y) / (HEAD_Y_TOP - HEAD_Y_BOTTOM); }
-static float torso_f(float y) { return (TORSO_Y_TOP - y) / (TORSO_Y_TOP - TORSO_Y_BOTTOM); }
+static float head_f(float y)
+{
+    return (HEAD_Y_TOP - y) / (HEAD_Y_TOP - HEAD_Y_BOTTOM);
+}
+static float torso_f(float y)
+{
+    return (TORSO_Y_TOP - y) / (TORSO_Y_TOP - TORSO_Y_BOTTOM);
+}
 
 /* ======================================================================
  * mesh builder
@@ -591,15 +604,18 @@ static void build_torso(mesh *m, const skeleton *sk)
 {
     /* y, half width, half depth, centre z */
     static const height_ring rings_def[] = {
-        {0.86f, 0.130f, 0.090f, 0.0f},   {0.90f, 0.155f, 0.100f, 0.0f},
-        {0.96f, 0.160f, 0.100f, 0.0f},   {1.02f, 0.150f, 0.092f, 0.0f},
-        {1.08f, 0.142f, 0.088f, 0.0f},   {1.14f, 0.145f, 0.092f, 0.005f},
-        {1.21f, 0.155f, 0.100f, 0.01f},  {1.28f, 0.165f, 0.105f, 0.01f},
-        {1.35f, 0.175f, 0.105f, 0.01f},  {1.41f, 0.180f, 0.100f, 0.0f},
-        {1.46f, 0.165f, 0.085f, 0.0f},   {1.49f, 0.110f, 0.065f, 0.0f},
+        {0.86f, 0.130f, 0.090f, 0.0f},  {0.90f, 0.155f, 0.100f, 0.0f},
+        {0.96f, 0.160f, 0.100f, 0.0f},  {1.02f, 0.150f, 0.092f, 0.0f},
+        {1.08f, 0.142f, 0.088f, 0.0f},  {1.14f, 0.145f, 0.092f, 0.005f},
+        {1.21f, 0.155f, 0.100f, 0.01f}, {1.28f, 0.165f, 0.105f, 0.01f},
+        {1.35f, 0.175f, 0.105f, 0.01f}, {1.41f, 0.180f, 0.100f, 0.0f},
+        {1.46f, 0.165f, 0.085f, 0.0f},  {1.49f, 0.110f, 0.065f, 0.0f},
     };
     const int n = (int)(sizeof rings_def / sizeof rings_def[0]);
-    const chain c = {3, {J_PELVIS, J_SPINE, J_CHEST}, {sk->global[J_SPINE][13], sk->global[J_CHEST][13]}, {0.05f, 0.07f}};
+    const chain c = {3,
+                     {J_PELVIS, J_SPINE, J_CHEST},
+                     {sk->global[J_SPINE][13], sk->global[J_CHEST][13]},
+                     {0.05f, 0.07f}};
     ring rings[16];
     for (int i = 0; i < n; ++i) {
         ring *r = &rings[i];
@@ -618,14 +634,17 @@ static void build_torso(mesh *m, const skeleton *sk)
 static void build_head(mesh *m, const skeleton *sk)
 {
     static const height_ring rings_def[] = {
-        {1.46f, 0.050f, 0.050f, 0.0f},   {1.50f, 0.050f, 0.052f, 0.0f},
-        {1.56f, 0.052f, 0.055f, 0.005f}, {1.60f, 0.065f, 0.075f, 0.015f},
-        {1.63f, 0.080f, 0.095f, 0.015f}, {1.68f, 0.092f, 0.105f, 0.015f},
-        {1.73f, 0.092f, 0.105f, 0.012f}, {1.77f, 0.080f, 0.090f, 0.010f},
+        {1.46f, 0.050f, 0.050f, 0.0f},    {1.50f, 0.050f, 0.052f, 0.0f},
+        {1.56f, 0.052f, 0.055f, 0.005f},  {1.60f, 0.065f, 0.075f, 0.015f},
+        {1.63f, 0.080f, 0.095f, 0.015f},  {1.68f, 0.092f, 0.105f, 0.015f},
+        {1.73f, 0.092f, 0.105f, 0.012f},  {1.77f, 0.080f, 0.090f, 0.010f},
         {1.795f, 0.050f, 0.060f, 0.008f},
     };
     const int n = (int)(sizeof rings_def / sizeof rings_def[0]);
-    const chain c = {3, {J_CHEST, J_NECK, J_HEAD}, {sk->global[J_NECK][13], sk->global[J_HEAD][13]}, {0.03f, 0.04f}};
+    const chain c = {3,
+                     {J_CHEST, J_NECK, J_HEAD},
+                     {sk->global[J_NECK][13], sk->global[J_HEAD][13]},
+                     {0.03f, 0.04f}};
     ring rings[16];
     for (int i = 0; i < n; ++i) {
         ring *r = &rings[i];
@@ -713,7 +732,8 @@ static void build_limb(mesh *m, const float points[][3], int point_count, const 
     mesh_add_tube(m, rings, count, 0.01f, 0.012f, 0.0f);
 }
 
-static void build_arm(mesh *m, const skeleton *sk, int clavicle, int upperarm, int forearm, int hand)
+static void build_arm(mesh *m, const skeleton *sk, int clavicle, int upperarm, int forearm,
+                      int hand)
 {
     static const limb_ring defs[] = {
         {0, -0.25f, 0.055f, 0.055f, BAND_SLEEVE}, {0, 0.00f, 0.058f, 0.055f, BAND_SLEEVE},
@@ -922,12 +942,24 @@ static void texture_paint(uint8_t *pixels)
             const float u = ((float)px + 0.5f) / TEX_SIZE;
             rgb c;
             switch (band) {
-            case BAND_HEAD: c = paint_head(u, f); break;
-            case BAND_TORSO: c = paint_torso(u, f); break;
-            case BAND_SLEEVE: c = paint_sleeve(u, f); break;
-            case BAND_HAND: c = k_skin; break;
-            case BAND_TROUSERS: c = paint_trousers(u, f); break;
-            default: c = paint_shoe(u, f); break;
+            case BAND_HEAD:
+                c = paint_head(u, f);
+                break;
+            case BAND_TORSO:
+                c = paint_torso(u, f);
+                break;
+            case BAND_SLEEVE:
+                c = paint_sleeve(u, f);
+                break;
+            case BAND_HAND:
+                c = k_skin;
+                break;
+            case BAND_TROUSERS:
+                c = paint_trousers(u, f);
+                break;
+            default:
+                c = paint_shoe(u, f);
+                break;
             }
             uint8_t *out = &pixels[(py * TEX_SIZE + px) * 3];
             out[0] = c.r;
@@ -966,37 +998,48 @@ typedef struct pos_key {
 
 #define KEYS(name) name, (int)(sizeof name / sizeof name[0])
 
-static const rot_key k_pelvis_rot[] = {{0, 0, 0, 0}, {11, 0, 3, 0}, {26, 0, -2, 0}, {43, 0, 3, 0}, {60, 0, 0, 0}};
-static const rot_key k_spine_rot[] = {{0, 0, 0, 0}, {13, 2, 0, -1}, {30, -1, 0, 1.5f}, {47, 2, 0, -1}, {60, 0, 0, 0}};
-static const rot_key k_chest_rot[] = {{0, 0, 0, 0}, {10, -2.5f, -4, 0}, {24, 1.5f, -6, 0}, {37, -2.5f, -6, 0},
-                                      {51, 1, -2, 0}, {60, 0, 0, 0}};
+static const rot_key k_pelvis_rot[] = {
+    {0, 0, 0, 0}, {11, 0, 3, 0}, {26, 0, -2, 0}, {43, 0, 3, 0}, {60, 0, 0, 0}};
+static const rot_key k_spine_rot[] = {
+    {0, 0, 0, 0}, {13, 2, 0, -1}, {30, -1, 0, 1.5f}, {47, 2, 0, -1}, {60, 0, 0, 0}};
+static const rot_key k_chest_rot[] = {{0, 0, 0, 0},       {10, -2.5f, -4, 0}, {24, 1.5f, -6, 0},
+                                      {37, -2.5f, -6, 0}, {51, 1, -2, 0},     {60, 0, 0, 0}};
 static const rot_key k_neck_rot[] = {{0, 0, 0, 0}, {22, 4, -8, 0}, {40, 0, -10, 0}, {60, 0, 0, 0}};
-static const rot_key k_head_rot[] = {{0, 0, 0, 0},     {9, 0, -10, 0},  {20, -6, -28, 4}, {34, 4, -30, -4},
-                                     {40, -2, -22, 0}, {53, 3, 8, 0},   {60, 0, 0, 0}};
-static const rot_key k_clavicle_r_rot[] = {{0, 0, 0, 0}, {13, 0, 0, -12}, {47, 0, 0, -12}, {60, 0, 0, 0}};
+static const rot_key k_head_rot[] = {{0, 0, 0, 0},     {9, 0, -10, 0},   {20, -6, -28, 4},
+                                     {34, 4, -30, -4}, {40, -2, -22, 0}, {53, 3, 8, 0},
+                                     {60, 0, 0, 0}};
+static const rot_key k_clavicle_r_rot[] = {
+    {0, 0, 0, 0}, {13, 0, 0, -12}, {47, 0, 0, -12}, {60, 0, 0, 0}};
 static const rot_key k_upperarm_r_rot[] = {{0, 0, 0, 0},     {5, 0, 8, -15},  {13, 0, 20, -58},
                                            {47, 0, 20, -58}, {54, 0, 8, -20}, {60, 0, 0, 0}};
-static const rot_key k_forearm_r_rot[] = {{0, 0, 0, 0},    {5, 0, 0, -20},   {13, 0, 0, -85}, {20, 0, 0, -55},
-                                          {27, 0, 0, -100}, {34, 0, 0, -55}, {40, 0, 0, -100}, {47, 0, 0, -75},
-                                          {54, 0, 0, -30},  {60, 0, 0, 0}};
-static const rot_key k_hand_r_rot[] = {{0, 0, 0, 0},   {13, 0, 0, -10}, {20, 0, 0, 15}, {27, 0, 0, -20},
-                                       {34, 0, 0, 15}, {40, 0, 0, -20}, {47, 0, 0, 0},  {60, 0, 0, 0}};
-static const rot_key k_upperarm_l_rot[] = {{0, 0, 0, 0}, {17, 0, -4, 3}, {38, 0, 3, -2}, {60, 0, 0, 0}};
+static const rot_key k_forearm_r_rot[] = {
+    {0, 0, 0, 0},    {5, 0, 0, -20},   {13, 0, 0, -85}, {20, 0, 0, -55}, {27, 0, 0, -100},
+    {34, 0, 0, -55}, {40, 0, 0, -100}, {47, 0, 0, -75}, {54, 0, 0, -30}, {60, 0, 0, 0}};
+static const rot_key k_hand_r_rot[] = {{0, 0, 0, 0},    {13, 0, 0, -10}, {20, 0, 0, 15},
+                                       {27, 0, 0, -20}, {34, 0, 0, 15},  {40, 0, 0, -20},
+                                       {47, 0, 0, 0},   {60, 0, 0, 0}};
+static const rot_key k_upperarm_l_rot[] = {
+    {0, 0, 0, 0}, {17, 0, -4, 3}, {38, 0, 3, -2}, {60, 0, 0, 0}};
 static const rot_key k_forearm_l_rot[] = {{0, 0, 0, 0}, {25, 0, -12, 0}, {60, 0, 0, 0}};
 
 static const rot_track k_wave_rot[] = {
-    {J_PELVIS, KEYS(k_pelvis_rot)},         {J_SPINE, KEYS(k_spine_rot)},
-    {J_CHEST, KEYS(k_chest_rot)},           {J_NECK, KEYS(k_neck_rot)},
-    {J_HEAD, KEYS(k_head_rot)},             {J_CLAVICLE_R, KEYS(k_clavicle_r_rot)},
-    {J_UPPERARM_R, KEYS(k_upperarm_r_rot)}, {J_FOREARM_R, KEYS(k_forearm_r_rot)},
-    {J_HAND_R, KEYS(k_hand_r_rot)},         {J_UPPERARM_L, KEYS(k_upperarm_l_rot)},
+    {J_PELVIS, KEYS(k_pelvis_rot)},
+    {J_SPINE, KEYS(k_spine_rot)},
+    {J_CHEST, KEYS(k_chest_rot)},
+    {J_NECK, KEYS(k_neck_rot)},
+    {J_HEAD, KEYS(k_head_rot)},
+    {J_CLAVICLE_R, KEYS(k_clavicle_r_rot)},
+    {J_UPPERARM_R, KEYS(k_upperarm_r_rot)},
+    {J_FOREARM_R, KEYS(k_forearm_r_rot)},
+    {J_HAND_R, KEYS(k_hand_r_rot)},
+    {J_UPPERARM_L, KEYS(k_upperarm_l_rot)},
     {J_FOREARM_L, KEYS(k_forearm_l_rot)},
 };
 
 /* A little weight shift and breathing bob on the root. */
-static const pos_key k_pelvis_pos[] = {{0, 0, 0, 0},      {8, 0.005f, -0.006f, 0},  {20, 0.012f, 0, 0},
-                                       {30, 0.008f, -0.008f, 0}, {41, -0.006f, 0, 0}, {52, -0.004f, -0.005f, 0},
-                                       {60, 0, 0, 0}};
+static const pos_key k_pelvis_pos[] = {
+    {0, 0, 0, 0},        {8, 0.005f, -0.006f, 0},   {20, 0.012f, 0, 0}, {30, 0.008f, -0.008f, 0},
+    {41, -0.006f, 0, 0}, {52, -0.004f, -0.005f, 0}, {60, 0, 0, 0}};
 
 /* ======================================================================
  * .x writer
@@ -1070,7 +1113,8 @@ static void x_write_mesh(FILE *f, const mesh *m, const skeleton *sk)
     fprintf(f, "      %d;\n", m->tri_count);
     for (int t = 0; t < m->tri_count; ++t) {
         const int *idx = &m->indices[t * 3];
-        fprintf(f, "      3;%d,%d,%d;%s\n", idx[0], idx[2], idx[1], t + 1 < m->tri_count ? "," : ";");
+        fprintf(f, "      3;%d,%d,%d;%s\n", idx[0], idx[2], idx[1],
+                t + 1 < m->tri_count ? "," : ";");
     }
 
     fprintf(f, "      MeshNormals {\n        %d;\n", m->vert_count);
@@ -1082,7 +1126,8 @@ static void x_write_mesh(FILE *f, const mesh *m, const skeleton *sk)
     fprintf(f, "        %d;\n", m->tri_count);
     for (int t = 0; t < m->tri_count; ++t) {
         const int *idx = &m->indices[t * 3];
-        fprintf(f, "        3;%d,%d,%d;%s\n", idx[0], idx[2], idx[1], t + 1 < m->tri_count ? "," : ";");
+        fprintf(f, "        3;%d,%d,%d;%s\n", idx[0], idx[2], idx[1],
+                t + 1 < m->tri_count ? "," : ";");
     }
     fprintf(f, "      }\n");
 
@@ -1124,8 +1169,8 @@ static void x_write_mesh(FILE *f, const mesh *m, const skeleton *sk)
         if (distinct > max_per_face)
             max_per_face = distinct;
     }
-    fprintf(f, "      XSkinMeshHeader {\n        %d;\n        %d;\n        %d;\n      }\n", max_per_vertex,
-            max_per_face, JOINT_COUNT);
+    fprintf(f, "      XSkinMeshHeader {\n        %d;\n        %d;\n        %d;\n      }\n",
+            max_per_vertex, max_per_face, JOINT_COUNT);
 
     for (int j = 0; j < JOINT_COUNT; ++j) {
         int count = 0;
@@ -1211,7 +1256,8 @@ static void x_write(FILE *f, const mesh *m, const skeleton *sk)
     fputs("xof 0303txt 0032\n", f);
     fputs("// sample.x - the skelconv project's own sample character, written by\n"
           "// tools/mksample (CC0-1.0). Left-handed, Y up, metres. Joints, skin and\n"
-          "// the \"wave\" clip are computed, not modelled; see assets/sample/README.md.\n\n", f);
+          "// the \"wave\" clip are computed, not modelled; see assets/sample/README.md.\n\n",
+          f);
     fprintf(f, "AnimTicksPerSecond {\n  %d;\n}\n\n", WAVE_TICKS_PER_SECOND);
     fputs("Frame sample_root {\n  FrameTransformMatrix {\n", f);
     float identity[16];
@@ -1254,7 +1300,7 @@ enum bvh_joint_id {
 typedef struct bvh_joint_def {
     const char *name;
     int parent;
-    float offset[3];   /* cm, rest pose (T-pose), rotations all identity */
+    float offset[3]; /* cm, rest pose (T-pose), rotations all identity */
     int has_end_site;
     float end_site[3]; /* cm */
 } bvh_joint_def;
@@ -1287,14 +1333,14 @@ static const bvh_joint_def k_bvh[BVH_JOINT_COUNT] = {
 #define WALK_RATE 60
 #define WALK_CYCLE_S 1.1f
 #define WALK_CYCLES 2
-#define WALK_SPEED 130.0f     /* cm/s */
-#define WALK_HEEL_AHEAD 36.0f /* heel ahead of the hips at heel strike, cm */
-#define WALK_FLAT_AT 0.08f    /* the foot is flat from here ... */
-#define WALK_HEEL_OFF 0.38f   /* ... until the heel lifts ... */
-#define WALK_TOE_OFF 0.62f    /* ... and the toe leaves the ground */
-#define WALK_STRIKE_PITCH 15.0f /* toes up at heel strike, degrees */
+#define WALK_SPEED 130.0f        /* cm/s */
+#define WALK_HEEL_AHEAD 36.0f    /* heel ahead of the hips at heel strike, cm */
+#define WALK_FLAT_AT 0.08f       /* the foot is flat from here ... */
+#define WALK_HEEL_OFF 0.38f      /* ... until the heel lifts ... */
+#define WALK_TOE_OFF 0.62f       /* ... and the toe leaves the ground */
+#define WALK_STRIKE_PITCH 15.0f  /* toes up at heel strike, degrees */
 #define WALK_TOE_OFF_PITCH 35.0f /* heel up at toe off, degrees */
-#define WALK_LIFT 7.0f        /* extra ankle lift in mid-swing, cm */
+#define WALK_LIFT 7.0f           /* extra ankle lift in mid-swing, cm */
 #define WALK_HIP_HEIGHT 91.0f
 #define WALK_HIP_BOB 2.5f
 
@@ -1315,8 +1361,8 @@ static void foot_rotation(float out[4], float pitch_deg)
 }
 
 /* Ankle from a fixed contact point of the foot. */
-static void foot_from_contact(foot_pose *out, const float contact[3], const float contact_from_ankle[3],
-                              float pitch_deg)
+static void foot_from_contact(foot_pose *out, const float contact[3],
+                              const float contact_from_ankle[3], float pitch_deg)
 {
     float r[3];
     foot_rotation(out->rotation, pitch_deg);
@@ -1357,7 +1403,8 @@ static void walk_foot(foot_pose *out, float t, float phase_offset, float lateral
     const float e = smoothstep01(s);
     v3_lerp(out->ankle, from.ankle, to.ankle, e);
     out->ankle[1] += WALK_LIFT * sinf(PI_F * s);
-    foot_rotation(out->rotation, -WALK_TOE_OFF_PITCH + (WALK_STRIKE_PITCH + WALK_TOE_OFF_PITCH) * e);
+    foot_rotation(out->rotation,
+                  -WALK_TOE_OFF_PITCH + (WALK_STRIKE_PITCH + WALK_TOE_OFF_PITCH) * e);
 }
 
 typedef struct bvh_frame {
@@ -1422,7 +1469,8 @@ static float solve_leg(bvh_frame *fr, int hip, int knee, int ankle, const foot_p
     dist = clampf(dist, fabsf(l1 - l2) + 1.0f, reach * 0.9995f);
     const float roll = atan2f(d[0], -d[1]);
     const float pitch = atan2f(d[2], sqrtf(d[0] * d[0] + d[1] * d[1]));
-    const float thigh_off = acosf(clampf((l1 * l1 + dist * dist - l2 * l2) / (2 * l1 * dist), -1, 1));
+    const float thigh_off =
+        acosf(clampf((l1 * l1 + dist * dist - l2 * l2) / (2 * l1 * dist), -1, 1));
     const float inner = acosf(clampf((l1 * l1 + l2 * l2 - dist * dist) / (2 * l1 * l2), -1, 1));
 
     float qz[4], qx[4];
@@ -1440,7 +1488,8 @@ static float solve_leg(bvh_frame *fr, int hip, int knee, int ankle, const foot_p
 
 /* An arm hanging 8 degrees out from the body, swung forward by swing_deg,
  * the elbow bent forward by a further bend_deg. side is +1 left, -1 right. */
-static void solve_arm(bvh_frame *fr, int shoulder, int elbow, float side, float swing_deg, float bend_deg)
+static void solve_arm(bvh_frame *fr, int shoulder, int elbow, float side, float swing_deg,
+                      float bend_deg)
 {
     float down[4], swing[4], upper[4], fore[4];
     quat_axis_angle(down, 0, 0, 1, DEG(-82.0f * side));
@@ -1512,7 +1561,8 @@ static void bvh_write_joint(FILE *f, int joint, int depth)
         fputc(i < 2 ? ' ' : '\n', f);
     }
     if (d->parent < 0)
-        fprintf(f, "%s  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n", indent);
+        fprintf(f, "%s  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n",
+                indent);
     else
         fprintf(f, "%s  CHANNELS 3 Zrotation Xrotation Yrotation\n", indent);
     for (int c = 0; c < BVH_JOINT_COUNT; ++c)
@@ -1587,8 +1637,8 @@ int main(int argc, char **argv)
     FILE *f = open_output(dir, "sample.x", path, sizeof path);
     x_write(f, &m, &sk);
     close_output(f, path);
-    printf("%s: %d joints, %d vertices, %d triangles, clip \"wave\" %d ticks at %d/s\n", path, JOINT_COUNT,
-           m.vert_count, m.tri_count, WAVE_LAST_TICK, WAVE_TICKS_PER_SECOND);
+    printf("%s: %d joints, %d vertices, %d triangles, clip \"wave\" %d ticks at %d/s\n", path,
+           JOINT_COUNT, m.vert_count, m.tri_count, WAVE_LAST_TICK, WAVE_TICKS_PER_SECOND);
 
     uint8_t *pixels = xrealloc(NULL, TEX_SIZE * TEX_SIZE * 3);
     texture_paint(pixels);
@@ -1603,7 +1653,8 @@ int main(int argc, char **argv)
     f = open_output(dir, "sample_walk.bvh", path, sizeof path);
     const int frames = bvh_write(f);
     close_output(f, path);
-    printf("%s: %d joints, %d frames at %d Hz, centimetres\n", path, BVH_JOINT_COUNT, frames, WALK_RATE);
+    printf("%s: %d joints, %d frames at %d Hz, centimetres\n", path, BVH_JOINT_COUNT, frames,
+           WALK_RATE);
 
     free(m.verts);
     free(m.indices);

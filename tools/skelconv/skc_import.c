@@ -48,28 +48,28 @@
 
 typedef struct imp_node {
     const struct aiNode *ai;
-    int32_t parent;      /* index into the node table, -1 for the root */
-    char *name;          /* unique: later duplicates get ".1", ".2", ... */
-    float global[16];    /* bind pose, model space */
+    int32_t parent;   /* index into the node table, -1 for the root */
+    char *name;       /* unique: later duplicates get ".1", ".2", ... */
+    float global[16]; /* bind pose, model space */
     int keep;
-    int32_t joint;       /* index into model->joints, or -1 */
+    int32_t joint; /* index into model->joints, or -1 */
 } imp_node;
 
 typedef struct imp_tex_key {
-    char *real_path;     /* canonical path of a file, or NULL */
-    int embedded;        /* index into scene->mTextures, or -1 */
+    char *real_path; /* canonical path of a file, or NULL */
+    int embedded;    /* index into scene->mTextures, or -1 */
 } imp_tex_key;
 
 typedef struct imp_ctx {
     const char *path;
-    char *dir;           /* the model's directory, no trailing slash */
+    char *dir; /* the model's directory, no trailing slash */
     skc_logger *log;
     const struct aiScene *scene;
     double ticks_per_second; /* from the desc, 0 if not given */
     imp_node *nodes;
     size_t node_count;
     size_t node_cap;
-    int *skip_mesh;      /* per scene mesh: 1 if not converted */
+    int *skip_mesh;         /* per scene mesh: 1 if not converted */
     uint32_t *material_map; /* scene material -> model material, or SKP_NONE */
     imp_tex_key *tex_keys;  /* parallel to model->textures */
     skc_model *model;
@@ -168,8 +168,7 @@ static char *find_entry_ci(const char *dir, const char *name, int want_dir)
 {
     char *exact = path_join(dir, name);
     struct stat st;
-    if (exact && stat(exact, &st) == 0 &&
-        (want_dir ? S_ISDIR(st.st_mode) : S_ISREG(st.st_mode))) {
+    if (exact && stat(exact, &st) == 0 && (want_dir ? S_ISDIR(st.st_mode) : S_ISREG(st.st_mode))) {
         return exact;
     }
     free(exact);
@@ -246,8 +245,7 @@ static const char *base_name(const char *p)
     return slash ? slash + 1 : p;
 }
 
-static int read_file(const char *path, uint8_t **out, size_t *size, size_t limit,
-                     int *too_large)
+static int read_file(const char *path, uint8_t **out, size_t *size, size_t limit, int *too_large)
 {
     *too_large = 0;
     FILE *f = fopen(path, "rb");
@@ -409,8 +407,8 @@ static int mesh_triangle_count(const struct aiMesh *m)
 static int is_skeleton_mesh(const struct aiScene *s, unsigned index)
 {
     const struct aiMesh *m = s->mMeshes[index];
-    if (s->mNumMeshes != 1 || m->mName.length != 0 || m->mTextureCoords[0] ||
-        m->mColors[0] || m->mMaterialIndex >= s->mNumMaterials) {
+    if (s->mNumMeshes != 1 || m->mName.length != 0 || m->mTextureCoords[0] || m->mColors[0] ||
+        m->mMaterialIndex >= s->mNumMaterials) {
         return 0;
     }
     const struct aiNode *root = s->mRootNode;
@@ -481,8 +479,7 @@ static int build_skeleton(imp_ctx *c)
     }
     if (count > SKP_MAX_JOINTS) {
         skc_log(c->log, SKC_LEVEL_ERROR, SKC_MSG_TOO_MANY_JOINTS, c->path,
-                "the skeleton has %zu joints; a pack holds at most %u", count,
-                SKP_MAX_JOINTS);
+                "the skeleton has %zu joints; a pack holds at most %u", count, SKP_MAX_JOINTS);
         return -1;
     }
     skc_model *model = c->model;
@@ -513,8 +510,7 @@ static int build_skeleton(imp_ctx *c)
         skr_mat4_to_trs(local, j->translation, j->rotation, j->scale);
         if (!skr_mat4_invert(j->inverse_bind, n->global)) {
             skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_BAD_NUMBER, c->path,
-                    "node '%s': bind transform is singular; its inverse bind is identity",
-                    n->name);
+                    "node '%s': bind transform is singular; its inverse bind is identity", n->name);
         }
         j->has_inverse_bind = 0;
     }
@@ -563,30 +559,30 @@ static int texture_validate(imp_ctx *c, skc_texture *t, const char *mat_name)
 {
     if (t->size == 0 || t->size > SKP_MAX_TEXTURE_BYTES || t->size > (size_t)INT32_MAX) {
         skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_TEXTURE_TOO_LARGE, c->path,
-                "material '%s': texture '%s' is %zu bytes; a pack holds 1 to %u",
-                mat_name, t->name, t->size, SKP_MAX_TEXTURE_BYTES);
+                "material '%s': texture '%s' is %zu bytes; a pack holds 1 to %u", mat_name, t->name,
+                t->size, SKP_MAX_TEXTURE_BYTES);
         return -1;
     }
     int w = 0, h = 0, comp = 0;
     if (!stbi_info_from_memory(t->data, (int)t->size, &w, &h, &comp)) {
         skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_TEXTURE_UNDECODABLE, c->path,
-                "material '%s': texture '%s' (%s) cannot be decoded: %s", mat_name,
-                t->name, t->resolved_path ? t->resolved_path : "embedded",
+                "material '%s': texture '%s' (%s) cannot be decoded: %s", mat_name, t->name,
+                t->resolved_path ? t->resolved_path : "embedded",
                 stbi_failure_reason() ? stbi_failure_reason() : "unknown format");
         return -1;
     }
     if (w < 1 || h < 1 || w > (int)SKP_MAX_TEXTURE_SIZE || h > (int)SKP_MAX_TEXTURE_SIZE) {
         skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_TEXTURE_TOO_LARGE, c->path,
-                "material '%s': texture '%s' is %dx%d pixels; a pack holds at most %u",
-                mat_name, t->name, w, h, SKP_MAX_TEXTURE_SIZE);
+                "material '%s': texture '%s' is %dx%d pixels; a pack holds at most %u", mat_name,
+                t->name, w, h, SKP_MAX_TEXTURE_SIZE);
         return -1;
     }
     int dw = 0, dh = 0, dc = 0;
     unsigned char *pixels = stbi_load_from_memory(t->data, (int)t->size, &dw, &dh, &dc, 0);
     if (!pixels) {
         skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_TEXTURE_UNDECODABLE, c->path,
-                "material '%s': texture '%s' (%s) cannot be decoded: %s", mat_name,
-                t->name, t->resolved_path ? t->resolved_path : "embedded",
+                "material '%s': texture '%s' (%s) cannot be decoded: %s", mat_name, t->name,
+                t->resolved_path ? t->resolved_path : "embedded",
                 stbi_failure_reason() ? stbi_failure_reason() : "corrupt data");
         return -1;
     }
@@ -651,8 +647,8 @@ static int embedded_bytes(imp_ctx *c, const struct aiTexture *t, uint8_t **out, 
         rgba[i * 4 + 3] = t->pcData[i].a;
     }
     png_buf buf = {0};
-    int ok = stbi_write_png_to_func(png_write_cb, &buf, (int)t->mWidth, (int)t->mHeight, 4,
-                                    rgba, (int)t->mWidth * 4);
+    int ok = stbi_write_png_to_func(png_write_cb, &buf, (int)t->mWidth, (int)t->mHeight, 4, rgba,
+                                    (int)t->mWidth * 4);
     free(rgba);
     if (!ok || buf.failed) {
         free(buf.data);
@@ -665,8 +661,7 @@ static int embedded_bytes(imp_ctx *c, const struct aiTexture *t, uint8_t **out, 
 
 /* The texture index for a material's diffuse path, adding the texture when
  * it is new; SKP_NONE (after a warning) when it cannot be used. */
-static int resolve_texture(imp_ctx *c, const char *written, const char *mat_name,
-                           uint32_t *out)
+static int resolve_texture(imp_ctx *c, const char *written, const char *mat_name, uint32_t *out)
 {
     skc_model *model = c->model;
     *out = SKP_NONE;
@@ -735,8 +730,8 @@ static int resolve_texture(imp_ctx *c, const char *written, const char *mat_name
     }
     if (model->texture_count >= SKP_MAX_TEXTURES) {
         skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_TEXTURE_TOO_LARGE, c->path,
-                "material '%s': texture '%s' skipped: a pack holds at most %u textures",
-                mat_name, written, SKP_MAX_TEXTURES);
+                "material '%s': texture '%s' skipped: a pack holds at most %u textures", mat_name,
+                written, SKP_MAX_TEXTURES);
         free(found);
         free(real);
         return 0;
@@ -760,12 +755,12 @@ static int resolve_texture(imp_ctx *c, const char *written, const char *mat_name
         got = read_file(t.resolved_path, &t.data, &t.size, SKP_MAX_TEXTURE_BYTES, &too_large);
         if (got != 0 && too_large) {
             skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_TEXTURE_TOO_LARGE, c->path,
-                    "material '%s': texture '%s' (%s) is larger than %u bytes", mat_name,
-                    written, t.resolved_path, SKP_MAX_TEXTURE_BYTES);
+                    "material '%s': texture '%s' (%s) is larger than %u bytes", mat_name, written,
+                    t.resolved_path, SKP_MAX_TEXTURE_BYTES);
         } else if (got != 0) {
             skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_TEXTURE_MISSING, c->path,
-                    "material '%s': texture '%s' found at '%s' but cannot be read: %s",
-                    mat_name, written, t.resolved_path, strerror(errno));
+                    "material '%s': texture '%s' found at '%s' but cannot be read: %s", mat_name,
+                    written, t.resolved_path, strerror(errno));
         }
     }
     if (got == 0 && emb >= 0 && !t.data) {
@@ -786,8 +781,8 @@ static int resolve_texture(imp_ctx *c, const char *written, const char *mat_name
     free(found);
 
     skc_texture *grown = realloc(model->textures, (model->texture_count + 1) * sizeof(*grown));
-    imp_tex_key *keys = grown ? realloc(c->tex_keys, (model->texture_count + 1) * sizeof(*keys))
-                              : NULL;
+    imp_tex_key *keys =
+        grown ? realloc(c->tex_keys, (model->texture_count + 1) * sizeof(*keys)) : NULL;
     if (grown) {
         model->textures = grown;
     }
@@ -851,8 +846,8 @@ static int convert_material(imp_ctx *c, unsigned index)
     for (int i = 0; i < 4; ++i) {
         if (!isfinite(rgba[i])) {
             skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_BAD_NUMBER, c->path,
-                    "material '%s': diffuse colour component %d is not finite; using 1",
-                    mat->name, i);
+                    "material '%s': diffuse colour component %d is not finite; using 1", mat->name,
+                    i);
             mat->diffuse[i] = 1.0f;
         } else {
             mat->diffuse[i] = clamp01(rgba[i]);
@@ -962,8 +957,8 @@ static int convert_mesh(imp_ctx *c, const imp_node *node, unsigned index)
     }
     if ((size_t)tris * 3 > SKP_MAX_INDICES) {
         skc_log(c->log, SKC_LEVEL_ERROR, SKC_MSG_TOO_MANY_VERTICES, c->path,
-                "mesh '%s': %d triangles; a pack mesh holds at most %u indices", mesh_name,
-                tris, SKP_MAX_INDICES);
+                "mesh '%s': %d triangles; a pack mesh holds at most %u indices", mesh_name, tris,
+                SKP_MAX_INDICES);
         return -1;
     }
     if (tris == 0 || nv == 0) {
@@ -981,9 +976,8 @@ static int convert_mesh(imp_ctx *c, const imp_node *node, unsigned index)
     skc_mesh *m = &model->meshes[model->mesh_count++];
     memset(m, 0, sizeof(*m));
     m->node_joint = node->joint;
-    m->material = am->mMaterialIndex < c->scene->mNumMaterials
-                      ? c->material_map[am->mMaterialIndex]
-                      : SKP_NONE;
+    m->material = am->mMaterialIndex < c->scene->mNumMaterials ? c->material_map[am->mMaterialIndex]
+                                                               : SKP_NONE;
     m->vertex_count = nv;
     m->index_count = (uint32_t)tris * 3;
     m->name = skc_strdup(mesh_name);
@@ -1040,8 +1034,7 @@ static int convert_mesh(imp_ctx *c, const imp_node *node, unsigned index)
             m->uvs[v * 2 + 1] = am->mTextureCoords[0][v].y;
             if (!isfinite(m->uvs[v * 2]) || !isfinite(m->uvs[v * 2 + 1])) {
                 skc_log(c->log, SKC_LEVEL_ERROR, SKC_MSG_BAD_NUMBER, c->path,
-                        "mesh '%s': vertex %u texture coordinate is NaN or infinite",
-                        mesh_name, v);
+                        "mesh '%s': vertex %u texture coordinate is NaN or infinite", mesh_name, v);
                 return -1;
             }
         }
@@ -1049,8 +1042,7 @@ static int convert_mesh(imp_ctx *c, const imp_node *node, unsigned index)
 
     /* A mirroring transform turns the winding around; undo that so front
      * faces stay front faces. */
-    const float det = g[0] * (g[5] * g[10] - g[9] * g[6]) -
-                      g[4] * (g[1] * g[10] - g[9] * g[2]) +
+    const float det = g[0] * (g[5] * g[10] - g[9] * g[6]) - g[4] * (g[1] * g[10] - g[9] * g[2]) +
                       g[8] * (g[1] * g[6] - g[5] * g[2]);
     uint32_t k = 0;
     for (unsigned f = 0; f < am->mNumFaces; ++f) {
@@ -1089,8 +1081,8 @@ static int convert_mesh(imp_ctx *c, const imp_node *node, unsigned index)
         int32_t bn = find_node(c, bone->mName.data);
         if (bn < 0 || c->nodes[bn].joint < 0) {
             skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_BONE_WITHOUT_NODE, c->path,
-                    "mesh '%s': bone '%s' names no node; its %u weights are ignored",
-                    mesh_name, bone->mName.data, bone->mNumWeights);
+                    "mesh '%s': bone '%s' names no node; its %u weights are ignored", mesh_name,
+                    bone->mName.data, bone->mNumWeights);
             continue;
         }
         skc_joint *j = &model->joints[c->nodes[bn].joint];
@@ -1102,8 +1094,8 @@ static int convert_mesh(imp_ctx *c, const imp_node *node, unsigned index)
             mat_from_ai(offset, &bone->mOffsetMatrix);
             if (!mat_finite(offset)) {
                 skc_log(c->log, SKC_LEVEL_ERROR, SKC_MSG_BAD_NUMBER, c->path,
-                        "mesh '%s': bone '%s' offset matrix has a NaN or infinite value",
-                        mesh_name, bone->mName.data);
+                        "mesh '%s': bone '%s' offset matrix has a NaN or infinite value", mesh_name,
+                        bone->mName.data);
                 return -1;
             }
             if (identity) {
@@ -1153,8 +1145,8 @@ static int key_cmp4(const void *a, const void *b)
 /* Keys whose times are not ascending are sorted stably (an insertion sort,
  * since qsort is not stable and files are nearly sorted); keys at an equal
  * time keep the first. Returns the new count. */
-static size_t keys_fix3(imp_ctx *c, skc_key3 *k, size_t n, const char *anim,
-                        const char *node, const char *kind)
+static size_t keys_fix3(imp_ctx *c, skc_key3 *k, size_t n, const char *anim, const char *node,
+                        const char *kind)
 {
     int unsorted = 0;
     for (size_t i = 1; i < n; ++i) {
@@ -1177,14 +1169,13 @@ static size_t keys_fix3(imp_ctx *c, skc_key3 *k, size_t n, const char *anim,
     }
     if (unsorted || out != n) {
         skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_KEYS_UNSORTED, c->path,
-                "animation '%s', node '%s': %s keys %s%zu duplicate times dropped", anim,
-                node, kind, unsorted ? "were out of order (sorted); " : "", n - out);
+                "animation '%s', node '%s': %s keys %s%zu duplicate times dropped", anim, node,
+                kind, unsorted ? "were out of order (sorted); " : "", n - out);
     }
     return out;
 }
 
-static size_t keys_fix4(imp_ctx *c, skc_key4 *k, size_t n, const char *anim,
-                        const char *node)
+static size_t keys_fix4(imp_ctx *c, skc_key4 *k, size_t n, const char *anim, const char *node)
 {
     int unsorted = 0;
     for (size_t i = 1; i < n; ++i) {
@@ -1207,8 +1198,8 @@ static size_t keys_fix4(imp_ctx *c, skc_key4 *k, size_t n, const char *anim,
     }
     if (unsorted || out != n) {
         skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_KEYS_UNSORTED, c->path,
-                "animation '%s', node '%s': rotation keys %s%zu duplicate times dropped",
-                anim, node, unsorted ? "were out of order (sorted); " : "", n - out);
+                "animation '%s', node '%s': rotation keys %s%zu duplicate times dropped", anim,
+                node, unsorted ? "were out of order (sorted); " : "", n - out);
     }
     return out;
 }
@@ -1235,8 +1226,8 @@ static int vec_keys(imp_ctx *c, const struct aiVectorKey *src, unsigned n, doubl
         if (!isfinite(k[i].time) || !isfinite(k[i].value[0]) || !isfinite(k[i].value[1]) ||
             !isfinite(k[i].value[2])) {
             skc_log(c->log, SKC_LEVEL_ERROR, SKC_MSG_BAD_NUMBER, c->path,
-                    "animation '%s', node '%s': %s key %u has a NaN or infinite value", anim,
-                    node, kind, i);
+                    "animation '%s', node '%s': %s key %u has a NaN or infinite value", anim, node,
+                    kind, i);
             free(k);
             return -1;
         }
@@ -1267,8 +1258,8 @@ static int quat_keys(imp_ctx *c, const struct aiQuatKey *src, unsigned n, double
         if (!isfinite(k[i].time) || !isfinite(q[0]) || !isfinite(q[1]) || !isfinite(q[2]) ||
             !isfinite(q[3])) {
             skc_log(c->log, SKC_LEVEL_ERROR, SKC_MSG_BAD_NUMBER, c->path,
-                    "animation '%s', node '%s': rotation key %u has a NaN or infinite value",
-                    anim, node, i);
+                    "animation '%s', node '%s': rotation key %u has a NaN or infinite value", anim,
+                    node, i);
             free(k);
             return -1;
         }
@@ -1329,8 +1320,8 @@ static int convert_anim(imp_ctx *c, unsigned index)
         }
         if (name) {
             skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_DUPLICATE_CLIP, c->path,
-                    "animation %u is named '%s' like an earlier one; renamed '%s'", index,
-                    orig, name);
+                    "animation %u is named '%s' like an earlier one; renamed '%s'", index, orig,
+                    name);
         }
     } else {
         name = skc_strdup(orig);
@@ -1400,8 +1391,8 @@ static int convert_anim(imp_ctx *c, unsigned index)
                      &ch->translation_count, a->name, nn, "translation") != 0 ||
             quat_keys(c, na->mRotationKeys, na->mNumRotationKeys, tps, &ch->rotation,
                       &ch->rotation_count, a->name, nn) != 0 ||
-            vec_keys(c, na->mScalingKeys, na->mNumScalingKeys, tps, &ch->scale,
-                     &ch->scale_count, a->name, nn, "scale") != 0) {
+            vec_keys(c, na->mScalingKeys, na->mNumScalingKeys, tps, &ch->scale, &ch->scale_count,
+                     a->name, nn, "scale") != 0) {
             return -1;
         }
         if (ch->translation_count && ch->translation[ch->translation_count - 1].time > last) {
@@ -1545,8 +1536,7 @@ static int import_scene(imp_ctx *c)
         const struct aiNode *n = c->nodes[i].ai;
         for (unsigned k = 0; k < n->mNumMeshes; ++k) {
             unsigned mi = n->mMeshes[k];
-            if (mi < s->mNumMeshes && !c->skip_mesh[mi] &&
-                convert_mesh(c, &c->nodes[i], mi) != 0) {
+            if (mi < s->mNumMeshes && !c->skip_mesh[mi] && convert_mesh(c, &c->nodes[i], mi) != 0) {
                 return -1;
             }
         }
@@ -1573,8 +1563,7 @@ static int import_scene(imp_ctx *c)
     return 0;
 }
 
-int skc_import_file(const char *path, const skc_import_desc *desc, skc_model *out,
-                    skc_logger *log)
+int skc_import_file(const char *path, const skc_import_desc *desc, skc_model *out, skc_logger *log)
 {
     skc_import_desc d = {0};
     if (desc) {

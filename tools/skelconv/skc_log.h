@@ -29,8 +29,8 @@ typedef enum skc_msg {
     /* 100: files and input */
     SKC_MSG_FILE_NOT_FOUND = 100,
     SKC_MSG_FILE_UNREADABLE = 101,
-    SKC_MSG_FILE_UNSUPPORTED = 102,  /* assimp could not import it */
-    SKC_MSG_FILE_EMPTY = 103,        /* nothing to convert: no mesh, no motion */
+    SKC_MSG_FILE_UNSUPPORTED = 102, /* assimp could not import it */
+    SKC_MSG_FILE_EMPTY = 103,       /* nothing to convert: no mesh, no motion */
     SKC_MSG_IS_DIRECTORY = 104,
     /* 200: skeleton */
     SKC_MSG_BONE_WITHOUT_NODE = 200, /* an aiBone names a node that is missing */
@@ -39,14 +39,14 @@ typedef enum skc_msg {
     SKC_MSG_CHANNEL_WITHOUT_NODE = 203,
     SKC_MSG_DUPLICATE_CHANNEL = 204, /* two channels of one anim on one node; first used */
     /* 300: meshes */
-    SKC_MSG_WEIGHTS_DROPPED = 300,   /* a vertex had more than 4 influences */
-    SKC_MSG_WEIGHTS_ZERO = 301,      /* a vertex had no usable weight; bound to its node */
-    SKC_MSG_RIGID_MESH = 302,        /* a mesh without bones was bound to its node */
+    SKC_MSG_WEIGHTS_DROPPED = 300, /* a vertex had more than 4 influences */
+    SKC_MSG_WEIGHTS_ZERO = 301,    /* a vertex had no usable weight; bound to its node */
+    SKC_MSG_RIGID_MESH = 302,      /* a mesh without bones was bound to its node */
     SKC_MSG_NORMALS_GENERATED = 303,
     SKC_MSG_TOO_MANY_VERTICES = 304,
-    SKC_MSG_MESH_EMPTY = 305,        /* a mesh with no triangles was dropped */
-    SKC_MSG_BAD_NUMBER = 306,        /* NaN or infinite value in the source */
-    SKC_MSG_MESH_PLACED_BY_BONES = 307, /* note: bones' offsets, not the mesh node, place a mesh */
+    SKC_MSG_MESH_EMPTY = 305,            /* a mesh with no triangles was dropped */
+    SKC_MSG_BAD_NUMBER = 306,            /* NaN or infinite value in the source */
+    SKC_MSG_MESH_PLACED_BY_BONES = 307,  /* note: bones' offsets, not the mesh node, place a mesh */
     SKC_MSG_SKELETON_MESH_DROPPED = 308, /* note: assimp's stand-in stick figure left out */
     /* 400: materials and textures */
     SKC_MSG_TEXTURE_MISSING = 400,
@@ -63,45 +63,45 @@ typedef enum skc_msg {
     SKC_MSG_LIMIT_EXCEEDED = 601,    /* a count or size above an SKP_MAX_* limit */
     SKC_MSG_SELF_CHECK_FAILED = 602, /* the written pack did not read back */
     SKC_MSG_OUT_OF_MEMORY = 603,
-    SKC_MSG_INVALID_MODEL = 604,     /* the writer refuses a model that breaks a pack rule
-                                        other than a limit (names, order, ranges, numbers) */
+    SKC_MSG_INVALID_MODEL = 604, /* the writer refuses a model that breaks a pack rule
+                                    other than a limit (names, order, ranges, numbers) */
     /* 700: packs given to --dump */
     SKC_MSG_PACK_INVALID = 700,
     SKC_MSG_CLIP_NOT_FOUND = 701,
     /* 800: command line */
     SKC_MSG_USAGE = 800,
     /* 900: retarget maps (skc_map.c, skc_retarget.c) */
-    SKC_MSG_MAP_SYNTAX = 900,        /* not JSON; the message gives line and column */
-    SKC_MSG_MAP_TYPE = 901,          /* a key holds the wrong kind of value */
-    SKC_MSG_MAP_UNKNOWN_KEY = 902,   /* a key the schema does not have (a typo?) */
-    SKC_MSG_MAP_UNKNOWN_BONE = 903,  /* a bone the named side's skeleton lacks */
-    SKC_MSG_MAP_DUPLICATE_BONE = 904,/* a target or source bone mapped twice */
-    SKC_MSG_MAP_UNUSED_BONE = 905,   /* animated source bones nothing uses (warning) */
-    SKC_MSG_MAP_UNKNOWN_CLIP = 906,  /* a source anim or base clip that does not exist */
+    SKC_MSG_MAP_SYNTAX = 900,             /* not JSON; the message gives line and column */
+    SKC_MSG_MAP_TYPE = 901,               /* a key holds the wrong kind of value */
+    SKC_MSG_MAP_UNKNOWN_KEY = 902,        /* a key the schema does not have (a typo?) */
+    SKC_MSG_MAP_UNKNOWN_BONE = 903,       /* a bone the named side's skeleton lacks */
+    SKC_MSG_MAP_DUPLICATE_BONE = 904,     /* a target or source bone mapped twice */
+    SKC_MSG_MAP_UNUSED_BONE = 905,        /* animated source bones nothing uses (warning) */
+    SKC_MSG_MAP_UNKNOWN_CLIP = 906,       /* a source anim or base clip that does not exist */
     SKC_MSG_ANIM_UNMATCHED_CHANNEL = 907, /* a source channel with no target joint (warning) */
-    SKC_MSG_MAP_BAD_VALUE = 908,     /* right type, value out of range */
-    SKC_MSG_MAP_NO_MATCH = 909,      /* nothing in the motion drives the target */
-    SKC_MSG_MAP_DUPLICATE_KEY = 910, /* a JSON object gives the same key twice */
-    SKC_MSG_MAP_SPEED_MEASURED = 911,/* note: "speed": "auto" measured from the feet */
+    SKC_MSG_MAP_BAD_VALUE = 908,          /* right type, value out of range */
+    SKC_MSG_MAP_NO_MATCH = 909,           /* nothing in the motion drives the target */
+    SKC_MSG_MAP_DUPLICATE_KEY = 910,      /* a JSON object gives the same key twice */
+    SKC_MSG_MAP_SPEED_MEASURED = 911,     /* note: "speed": "auto" measured from the feet */
     /* 1000: verification (skc_verify.c, skelconv --verify) */
     SKC_MSG_VERIFY_FAILED = 1000,    /* an error exceeds its tolerance, or clips are unverified */
     SKC_MSG_VERIFY_NO_SOURCE = 1001, /* warning: a pack clip none of the sources explains */
-    SKC_MSG_VERIFY_CLIP_MISSING = 1002, /* a source animation (or map clip) the pack lacks */
-    SKC_MSG_VERIFY_JOINT_MISSING = 1003, /* warning: a pack joint that is not a source node */
-    SKC_MSG_VERIFY_OTHER_SOURCE = 1004, /* warning: META source names another file */
+    SKC_MSG_VERIFY_CLIP_MISSING = 1002,   /* a source animation (or map clip) the pack lacks */
+    SKC_MSG_VERIFY_JOINT_MISSING = 1003,  /* warning: a pack joint that is not a source node */
+    SKC_MSG_VERIFY_OTHER_SOURCE = 1004,   /* warning: META source names another file */
     SKC_MSG_VERIFY_TRAVEL_MISMATCH = 1005 /* warning: META clip.NAME.speed / direction
                                              disagree with the --map's travel */
 } skc_msg;
 
-typedef void (*skc_log_fn)(void *user, skc_level level, skc_msg id,
-                           const char *file, const char *message);
+typedef void (*skc_log_fn)(void *user, skc_level level, skc_msg id, const char *file,
+                           const char *message);
 
 typedef struct skc_logger {
-    skc_log_fn fn;        /* NULL: messages are only counted */
+    skc_log_fn fn; /* NULL: messages are only counted */
     void *user;
-    int error_count;      /* incremented by skc_log */
+    int error_count; /* incremented by skc_log */
     int warning_count;
-    int strict;           /* warnings count as errors (--strict) */
+    int strict; /* warnings count as errors (--strict) */
 } skc_logger;
 
 /* Format and deliver a message. With strict set, a warning is delivered as

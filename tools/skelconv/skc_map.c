@@ -29,8 +29,8 @@ typedef struct map_parser {
 #if defined(__GNUC__)
 __attribute__((format(printf, 4, 5)))
 #endif
-static void map_error(map_parser *p, skc_msg id, const char *path,
-                      const char *fmt, ...)
+static void
+map_error(map_parser *p, skc_msg id, const char *path, const char *fmt, ...)
 {
     char text[768];
     va_list args;
@@ -61,12 +61,18 @@ void skc_map_euler_to_quat(float out[4], const float degrees[3])
 
 static const char *json_kind(const cJSON *item)
 {
-    if (cJSON_IsString(item)) return "a string";
-    if (cJSON_IsNumber(item)) return "a number";
-    if (cJSON_IsBool(item)) return "a boolean";
-    if (cJSON_IsNull(item)) return "null";
-    if (cJSON_IsArray(item)) return "an array";
-    if (cJSON_IsObject(item)) return "an object";
+    if (cJSON_IsString(item))
+        return "a string";
+    if (cJSON_IsNumber(item))
+        return "a number";
+    if (cJSON_IsBool(item))
+        return "a boolean";
+    if (cJSON_IsNull(item))
+        return "null";
+    if (cJSON_IsArray(item))
+        return "an array";
+    if (cJSON_IsObject(item))
+        return "an object";
     return "an unknown value";
 }
 
@@ -96,8 +102,8 @@ static void check_keys(map_parser *p, const cJSON *object, const char *path,
             char list[384] = "";
             size_t used = 0;
             for (size_t i = 0; allowed[i]; ++i) {
-                int n = snprintf(list + used, sizeof(list) - used, "%s%s",
-                                 i ? ", " : "", allowed[i]);
+                int n =
+                    snprintf(list + used, sizeof(list) - used, "%s%s", i ? ", " : "", allowed[i]);
                 if (n < 0 || (size_t)n >= sizeof(list) - used) {
                     break;
                 }
@@ -116,12 +122,10 @@ static void check_keys(map_parser *p, const cJSON *object, const char *path,
     }
 }
 
-static int get_string(map_parser *p, const cJSON *item, const char *path,
-                      char **out)
+static int get_string(map_parser *p, const cJSON *item, const char *path, char **out)
 {
     if (!cJSON_IsString(item) || !item->valuestring) {
-        map_error(p, SKC_MSG_MAP_TYPE, path, "expected a string, got %s",
-                  json_kind(item));
+        map_error(p, SKC_MSG_MAP_TYPE, path, "expected a string, got %s", json_kind(item));
         return -1;
     }
     if (!item->valuestring[0]) {
@@ -137,12 +141,10 @@ static int get_string(map_parser *p, const cJSON *item, const char *path,
     return 0;
 }
 
-static int get_number(map_parser *p, const cJSON *item, const char *path,
-                      double *out)
+static int get_number(map_parser *p, const cJSON *item, const char *path, double *out)
 {
     if (!cJSON_IsNumber(item)) {
-        map_error(p, SKC_MSG_MAP_TYPE, path, "expected a number, got %s",
-                  json_kind(item));
+        map_error(p, SKC_MSG_MAP_TYPE, path, "expected a number, got %s", json_kind(item));
         return -1;
     }
     if (!isfinite(item->valuedouble)) {
@@ -156,20 +158,18 @@ static int get_number(map_parser *p, const cJSON *item, const char *path,
 static int get_bool(map_parser *p, const cJSON *item, const char *path, int *out)
 {
     if (!cJSON_IsBool(item)) {
-        map_error(p, SKC_MSG_MAP_TYPE, path, "expected true or false, got %s",
-                  json_kind(item));
+        map_error(p, SKC_MSG_MAP_TYPE, path, "expected true or false, got %s", json_kind(item));
         return -1;
     }
     *out = cJSON_IsTrue(item) ? 1 : 0;
     return 0;
 }
 
-static int get_vec3(map_parser *p, const cJSON *item, const char *path,
-                    float out[3])
+static int get_vec3(map_parser *p, const cJSON *item, const char *path, float out[3])
 {
     if (!cJSON_IsArray(item) || cJSON_GetArraySize(item) != 3) {
-        map_error(p, SKC_MSG_MAP_TYPE, path,
-                  "expected an array of 3 numbers, got %s", json_kind(item));
+        map_error(p, SKC_MSG_MAP_TYPE, path, "expected an array of 3 numbers, got %s",
+                  json_kind(item));
         return -1;
     }
     float got[3] = {0.0f, 0.0f, 0.0f};
@@ -187,8 +187,8 @@ static int get_vec3(map_parser *p, const cJSON *item, const char *path,
     return 0;
 }
 
-static int get_enum(map_parser *p, const cJSON *item, const char *path,
-                    const char *const *names, int *out)
+static int get_enum(map_parser *p, const cJSON *item, const char *path, const char *const *names,
+                    int *out)
 {
     if (cJSON_IsString(item) && item->valuestring) {
         for (int i = 0; names[i]; ++i) {
@@ -201,19 +201,17 @@ static int get_enum(map_parser *p, const cJSON *item, const char *path,
     char list[256] = "";
     size_t used = 0;
     for (int i = 0; names[i]; ++i) {
-        int n = snprintf(list + used, sizeof(list) - used, "%s\"%s\"",
-                         i ? ", " : "", names[i]);
+        int n = snprintf(list + used, sizeof(list) - used, "%s\"%s\"", i ? ", " : "", names[i]);
         if (n < 0 || (size_t)n >= sizeof(list) - used) {
             break;
         }
         used += (size_t)n;
     }
     if (!cJSON_IsString(item)) {
-        map_error(p, SKC_MSG_MAP_TYPE, path, "expected one of %s, got %s", list,
-                  json_kind(item));
+        map_error(p, SKC_MSG_MAP_TYPE, path, "expected one of %s, got %s", list, json_kind(item));
     } else {
-        map_error(p, SKC_MSG_MAP_BAD_VALUE, path,
-                  "\"%s\" is not one of %s", item->valuestring, list);
+        map_error(p, SKC_MSG_MAP_BAD_VALUE, path, "\"%s\" is not one of %s", item->valuestring,
+                  list);
     }
     return -1;
 }
@@ -240,8 +238,7 @@ static void parse_bone(map_parser *p, skc_map *map, const cJSON *item)
     }
     for (size_t i = 0; i < map->bone_count; ++i) {
         if (strcmp(map->bones[i].target, item->string) == 0) {
-            map_error(p, SKC_MSG_MAP_DUPLICATE_BONE, where,
-                      "target bone mapped twice");
+            map_error(p, SKC_MSG_MAP_DUPLICATE_BONE, where, "target bone mapped twice");
             return;
         }
     }
@@ -286,8 +283,8 @@ static void parse_bone(map_parser *p, skc_map *map, const cJSON *item)
             return;
         }
     } else {
-        map_error(p, SKC_MSG_MAP_TYPE, where,
-                  "expected a string or object, got %s", json_kind(item));
+        map_error(p, SKC_MSG_MAP_TYPE, where, "expected a string or object, got %s",
+                  json_kind(item));
         return;
     }
 
@@ -344,13 +341,12 @@ static void parse_clip(map_parser *p, skc_map *map, const cJSON *item, int index
     char where[64];
     snprintf(where, sizeof(where), "clips[%d]", index);
     if (!cJSON_IsObject(item)) {
-        map_error(p, SKC_MSG_MAP_TYPE, where, "expected an object, got %s",
-                  json_kind(item));
+        map_error(p, SKC_MSG_MAP_TYPE, where, "expected an object, got %s", json_kind(item));
         return;
     }
-    static const char *const keys[] = {"name", "anim", "start", "end", "loop",
-                                       "base", "base_start", "base_end", "speed",
-                                       "direction", NULL};
+    static const char *const keys[] = {"name",  "anim",      "start",      "end",
+                                       "loop",  "base",      "base_start", "base_end",
+                                       "speed", "direction", NULL};
     check_keys(p, item, where, keys);
 
     skc_map_clip clip;
@@ -380,8 +376,8 @@ static void parse_clip(map_parser *p, skc_map *map, const cJSON *item, int index
         } else if (cJSON_IsString(v)) {
             get_string(p, v, sub, &clip.anim_name);
         } else {
-            map_error(p, SKC_MSG_MAP_TYPE, sub,
-                      "expected an anim name or index, got %s", json_kind(v));
+            map_error(p, SKC_MSG_MAP_TYPE, sub, "expected an anim name or index, got %s",
+                      json_kind(v));
         }
     }
     if ((v = cJSON_GetObjectItemCaseSensitive(item, "start")) != NULL) {
@@ -398,8 +394,8 @@ static void parse_clip(map_parser *p, skc_map *map, const cJSON *item, int index
         if (get_number(p, v, sub, &clip.end) == 0) {
             clip.has_end = 1;
             if (clip.has_start && clip.end <= clip.start) {
-                map_error(p, SKC_MSG_MAP_BAD_VALUE, sub,
-                          "must be greater than start (%g)", clip.start);
+                map_error(p, SKC_MSG_MAP_BAD_VALUE, sub, "must be greater than start (%g)",
+                          clip.start);
             }
         }
     }
@@ -510,8 +506,8 @@ static void parse_root(map_parser *p, skc_map *map, const cJSON *v)
         return;
     }
     if (!cJSON_IsObject(v)) {
-        map_error(p, SKC_MSG_MAP_TYPE, "root",
-                  "expected a bone name or an object, got %s", json_kind(v));
+        map_error(p, SKC_MSG_MAP_TYPE, "root", "expected a bone name or an object, got %s",
+                  json_kind(v));
         return;
     }
     static const char *const keys[] = {"target", "source", NULL};
@@ -563,8 +559,8 @@ typedef struct json_scan {
 
 static void scan_ws(json_scan *j)
 {
-    while (j->i < j->n && (j->s[j->i] == ' ' || j->s[j->i] == '\t' ||
-                           j->s[j->i] == '\n' || j->s[j->i] == '\r')) {
+    while (j->i < j->n &&
+           (j->s[j->i] == ' ' || j->s[j->i] == '\t' || j->s[j->i] == '\n' || j->s[j->i] == '\r')) {
         j->i++;
     }
 }
@@ -741,8 +737,7 @@ static int scan_json(const char *text, size_t size, size_t *at, const char **why
     return 1;
 }
 
-static void line_column(const char *text, size_t size, const char *at,
-                        int *line, int *column)
+static void line_column(const char *text, size_t size, const char *at, int *line, int *column)
 {
     size_t end = at && at >= text ? (size_t)(at - text) : 0;
     if (end > size) {
@@ -760,8 +755,7 @@ static void line_column(const char *text, size_t size, const char *at,
     }
 }
 
-skc_map *skc_map_parse(const char *text, size_t size, const char *name,
-                       skc_logger *log)
+skc_map *skc_map_parse(const char *text, size_t size, const char *name, skc_logger *log)
 {
     map_parser p = {name ? name : "", log, 0};
     const char *end = NULL;
@@ -772,8 +766,8 @@ skc_map *skc_map_parse(const char *text, size_t size, const char *name,
     if (root && end) {
         /* cJSON accepts text after the value; a map file may not have any. */
         size_t off = (size_t)(end - text);
-        while (off < size && (text[off] == ' ' || text[off] == '\t' ||
-                              text[off] == '\n' || text[off] == '\r')) {
+        while (off < size &&
+               (text[off] == ' ' || text[off] == '\t' || text[off] == '\n' || text[off] == '\r')) {
             off++;
         }
         if (off < size) {
@@ -799,18 +793,16 @@ skc_map *skc_map_parse(const char *text, size_t size, const char *name,
         }
         near[n] = '\0';
         if (n) {
-            map_error(&p, SKC_MSG_MAP_SYNTAX, NULL, "line %d, column %d: %s at \"%s\"",
-                      line, column, why, near);
+            map_error(&p, SKC_MSG_MAP_SYNTAX, NULL, "line %d, column %d: %s at \"%s\"", line,
+                      column, why, near);
         } else {
-            map_error(&p, SKC_MSG_MAP_SYNTAX, NULL, "line %d, column %d: %s", line, column,
-                      why);
+            map_error(&p, SKC_MSG_MAP_SYNTAX, NULL, "line %d, column %d: %s", line, column, why);
         }
         cJSON_Delete(root);
         return NULL;
     }
     if (!cJSON_IsObject(root)) {
-        map_error(&p, SKC_MSG_MAP_TYPE, NULL,
-                  "a map is a JSON object, got %s", json_kind(root));
+        map_error(&p, SKC_MSG_MAP_TYPE, NULL, "a map is a JSON object, got %s", json_kind(root));
         cJSON_Delete(root);
         return NULL;
     }
@@ -823,8 +815,10 @@ skc_map *skc_map_parse(const char *text, size_t size, const char *name,
     }
 
     static const char *const keys[] = {
-        "version", "root", "auto_match", "rest", "translation", "unit_scale",
-        "height_ratio", "source_rotation", "up", "feet", "bones", "clips", NULL};
+        "version",     "root",       "auto_match",   "rest",
+        "translation", "unit_scale", "height_ratio", "source_rotation",
+        "up",          "feet",       "bones",        "clips",
+        NULL};
     check_keys(&p, root, "", keys);
 
     const cJSON *v;
@@ -832,8 +826,7 @@ skc_map *skc_map_parse(const char *text, size_t size, const char *name,
         double version = 0.0;
         if (get_number(&p, v, "version", &version) == 0 && version != SKC_MAP_VERSION) {
             map_error(&p, SKC_MSG_MAP_BAD_VALUE, "version",
-                      "this skelconv reads map version %d, not %g",
-                      SKC_MAP_VERSION, version);
+                      "this skelconv reads map version %d, not %g", SKC_MAP_VERSION, version);
         }
     }
     if ((v = cJSON_GetObjectItemCaseSensitive(root, "root")) != NULL) {
@@ -855,8 +848,7 @@ skc_map *skc_map_parse(const char *text, size_t size, const char *name,
         }
     }
     if ((v = cJSON_GetObjectItemCaseSensitive(root, "unit_scale")) != NULL) {
-        if (get_number(&p, v, "unit_scale", &map->unit_scale) == 0 &&
-            !(map->unit_scale > 0.0)) {
+        if (get_number(&p, v, "unit_scale", &map->unit_scale) == 0 && !(map->unit_scale > 0.0)) {
             map_error(&p, SKC_MSG_MAP_BAD_VALUE, "unit_scale", "must be > 0");
         }
     }
@@ -872,8 +864,8 @@ skc_map *skc_map_parse(const char *text, size_t size, const char *name,
                 }
             }
         } else {
-            map_error(&p, SKC_MSG_MAP_TYPE, "height_ratio",
-                      "expected a number or \"auto\", got %s", json_kind(v));
+            map_error(&p, SKC_MSG_MAP_TYPE, "height_ratio", "expected a number or \"auto\", got %s",
+                      json_kind(v));
         }
     }
     if ((v = cJSON_GetObjectItemCaseSensitive(root, "source_rotation")) != NULL) {
@@ -891,8 +883,7 @@ skc_map *skc_map_parse(const char *text, size_t size, const char *name,
     if ((v = cJSON_GetObjectItemCaseSensitive(root, "bones")) != NULL) {
         if (!cJSON_IsObject(v)) {
             map_error(&p, SKC_MSG_MAP_TYPE, "bones",
-                      "expected an object of target bone: source bone, got %s",
-                      json_kind(v));
+                      "expected an object of target bone: source bone, got %s", json_kind(v));
         } else {
             for (const cJSON *b = v->child; b; b = b->next) {
                 parse_bone(&p, map, b);
@@ -901,8 +892,7 @@ skc_map *skc_map_parse(const char *text, size_t size, const char *name,
     }
     if ((v = cJSON_GetObjectItemCaseSensitive(root, "clips")) != NULL) {
         if (!cJSON_IsArray(v)) {
-            map_error(&p, SKC_MSG_MAP_TYPE, "clips", "expected an array, got %s",
-                      json_kind(v));
+            map_error(&p, SKC_MSG_MAP_TYPE, "clips", "expected an array, got %s", json_kind(v));
         } else {
             int i = 0;
             for (const cJSON *c = v->child; c; c = c->next, ++i) {
@@ -1020,8 +1010,10 @@ static int edit_distance(const char *a, const char *b)
             int up = row[j];
             int cost = tolower((unsigned char)a[i - 1]) != tolower((unsigned char)b[j - 1]);
             int best = diag + cost;
-            if (row[j - 1] + 1 < best) best = row[j - 1] + 1;
-            if (up + 1 < best) best = up + 1;
+            if (row[j - 1] + 1 < best)
+                best = row[j - 1] + 1;
+            if (up + 1 < best)
+                best = up + 1;
             row[j] = best;
             diag = up;
         }
@@ -1037,8 +1029,7 @@ static int contains_nocase(const char *hay, const char *needle)
     }
     for (const char *h = hay; *h; ++h) {
         size_t i = 0;
-        while (i < n && h[i] &&
-               tolower((unsigned char)h[i]) == tolower((unsigned char)needle[i])) {
+        while (i < n && h[i] && tolower((unsigned char)h[i]) == tolower((unsigned char)needle[i])) {
             i++;
         }
         if (i == n) {
@@ -1050,8 +1041,7 @@ static int contains_nocase(const char *hay, const char *needle)
 
 /* Up to three joint names close to `name` (edit distance, or one name inside
  * the other), as `, did you mean "a", "b"?`, or "" when none is close. */
-static void close_names(char *out, size_t size, const skc_model *model,
-                        const char *name)
+static void close_names(char *out, size_t size, const skc_model *model, const char *name)
 {
     int best[3] = {-1, -1, -1};
     int score[3] = {1 << 30, 1 << 30, 1 << 30};
@@ -1124,8 +1114,8 @@ static void anim_names(char *out, size_t size, const skc_model *model)
     size_t used = 0;
     out[0] = '\0';
     for (size_t i = 0; i < model->anim_count && used < size; ++i) {
-        int n = snprintf(out + used, size - used, "%s%zu \"%s\"", i ? ", " : "",
-                         i, model->anims[i].name ? model->anims[i].name : "");
+        int n = snprintf(out + used, size - used, "%s%zu \"%s\"", i ? ", " : "", i,
+                         model->anims[i].name ? model->anims[i].name : "");
         if (n < 0) {
             break;
         }
@@ -1170,20 +1160,20 @@ static int validate_bones(map_parser *p, skc_map *map, const skc_model *target,
         b->target_joint = skc_model_find_joint(target, b->target);
         if (b->target_joint < 0) {
             close_names(hint, sizeof(hint), target, b->target);
-            map_error(p, SKC_MSG_MAP_UNKNOWN_BONE, where,
-                      "the target has no bone \"%s\"%s", b->target, hint);
+            map_error(p, SKC_MSG_MAP_UNKNOWN_BONE, where, "the target has no bone \"%s\"%s",
+                      b->target, hint);
         }
         b->source_joint = skc_model_find_joint(source, b->source);
         if (b->source_joint < 0) {
             close_names(hint, sizeof(hint), source, b->source);
-            map_error(p, SKC_MSG_MAP_UNKNOWN_BONE, where,
-                      "the source has no bone \"%s\"%s", b->source, hint);
+            map_error(p, SKC_MSG_MAP_UNKNOWN_BONE, where, "the source has no bone \"%s\"%s",
+                      b->source, hint);
         }
         for (size_t k = 0; k < i; ++k) {
             if (b->source_joint >= 0 && map->bones[k].source_joint == b->source_joint) {
                 map_error(p, SKC_MSG_MAP_DUPLICATE_BONE, where,
-                          "source bone \"%s\" is already mapped to \"%s\"",
-                          b->source, map->bones[k].target);
+                          "source bone \"%s\" is already mapped to \"%s\"", b->source,
+                          map->bones[k].target);
                 break;
             }
         }
@@ -1200,8 +1190,8 @@ static int validate_root(map_parser *p, skc_map *map, const skc_model *target,
         int tj = skc_model_find_joint(target, map->target_root);
         if (tj < 0) {
             close_names(hint, sizeof(hint), target, map->target_root);
-            map_error(p, SKC_MSG_MAP_UNKNOWN_BONE, where,
-                      "the target has no bone \"%s\"%s", map->target_root, hint);
+            map_error(p, SKC_MSG_MAP_UNKNOWN_BONE, where, "the target has no bone \"%s\"%s",
+                      map->target_root, hint);
             return -1;
         }
         int found = -1;
@@ -1220,8 +1210,8 @@ static int validate_root(map_parser *p, skc_map *map, const skc_model *target,
             }
             if (found >= 0 && map->bones[found].source_joint != sj) {
                 map_error(p, SKC_MSG_MAP_DUPLICATE_BONE, "root.source",
-                          "\"%s\" but bones.%s maps \"%s\"", map->source_root,
-                          map->target_root, map->bones[found].source);
+                          "\"%s\" but bones.%s maps \"%s\"", map->source_root, map->target_root,
+                          map->bones[found].source);
                 return -1;
             }
             if (found < 0) {
@@ -1242,8 +1232,7 @@ static int validate_root(map_parser *p, skc_map *map, const skc_model *target,
             }
         } else if (found < 0) {
             map_error(p, SKC_MSG_MAP_UNKNOWN_BONE, where,
-                      "\"%s\" is not mapped in \"bones\" (or give root.source)",
-                      map->target_root);
+                      "\"%s\" is not mapped in \"bones\" (or give root.source)", map->target_root);
             return -1;
         }
         map->target_root_joint = tj;
@@ -1251,8 +1240,8 @@ static int validate_root(map_parser *p, skc_map *map, const skc_model *target,
         int sj = skc_model_find_joint(source, map->source_root);
         if (sj < 0) {
             close_names(hint, sizeof(hint), source, map->source_root);
-            map_error(p, SKC_MSG_MAP_UNKNOWN_BONE, "root.source",
-                      "the source has no bone \"%s\"%s", map->source_root, hint);
+            map_error(p, SKC_MSG_MAP_UNKNOWN_BONE, "root.source", "the source has no bone \"%s\"%s",
+                      map->source_root, hint);
             return -1;
         }
         for (size_t i = 0; i < map->bone_count; ++i) {
@@ -1262,8 +1251,7 @@ static int validate_root(map_parser *p, skc_map *map, const skc_model *target,
         }
         if (map->target_root_joint < 0) {
             map_error(p, SKC_MSG_MAP_UNKNOWN_BONE, "root.source",
-                      "\"%s\" is not mapped in \"bones\" (give root.target)",
-                      map->source_root);
+                      "\"%s\" is not mapped in \"bones\" (give root.target)", map->source_root);
             return -1;
         }
     } else {
@@ -1276,8 +1264,10 @@ static int validate_root(map_parser *p, skc_map *map, const skc_model *target,
             int covered = 0, count = 0;
             for (size_t k = 0; k < map->bone_count; ++k) {
                 int other = map->bones[k].target_joint;
-                if (is_ancestor(target, other, tj)) covered = 1;
-                if (is_ancestor(target, tj, other)) count++;
+                if (is_ancestor(target, other, tj))
+                    covered = 1;
+                if (is_ancestor(target, tj, other))
+                    count++;
             }
             if (covered) {
                 continue;
@@ -1336,8 +1326,7 @@ static int validate_clips(map_parser *p, skc_map *map, const skc_model *target,
     if (map->clip_count == 0) {
         /* No "clips": one clip per source anim, under its own name. */
         if (source->anim_count == 0) {
-            map_error(p, SKC_MSG_MAP_UNKNOWN_CLIP, NULL,
-                      "the motion file has no animation");
+            map_error(p, SKC_MSG_MAP_UNKNOWN_CLIP, NULL, "the motion file has no animation");
             return -1;
         }
         map->clips = calloc(source->anim_count, sizeof(*map->clips));
@@ -1366,8 +1355,7 @@ static int validate_clips(map_parser *p, skc_map *map, const skc_model *target,
             if (c->source_anim < 0) {
                 anim_names(names, sizeof(names), source);
                 map_error(p, SKC_MSG_MAP_UNKNOWN_CLIP, sub,
-                          "the motion file has no anim \"%s\" (it has: %s)",
-                          c->anim_name, names);
+                          "the motion file has no anim \"%s\" (it has: %s)", c->anim_name, names);
                 continue;
             }
         } else if (c->anim_index >= 0) {
@@ -1375,8 +1363,8 @@ static int validate_clips(map_parser *p, skc_map *map, const skc_model *target,
             if ((size_t)c->anim_index >= source->anim_count) {
                 anim_names(names, sizeof(names), source);
                 map_error(p, SKC_MSG_MAP_UNKNOWN_CLIP, sub,
-                          "anim index %d is out of range (the motion file has: %s)",
-                          c->anim_index, names);
+                          "anim index %d is out of range (the motion file has: %s)", c->anim_index,
+                          names);
                 continue;
             }
             c->source_anim = c->anim_index;
@@ -1408,15 +1396,13 @@ static int validate_clips(map_parser *p, skc_map *map, const skc_model *target,
         double duration = a->duration;
         if (c->has_start && c->start > duration + 1e-9) {
             snprintf(sub, sizeof(sub), "%s.start", where);
-            map_error(p, SKC_MSG_MAP_BAD_VALUE, sub,
-                      "%g is after the end of anim \"%s\" (%g s)", c->start,
-                      a->name ? a->name : "", duration);
+            map_error(p, SKC_MSG_MAP_BAD_VALUE, sub, "%g is after the end of anim \"%s\" (%g s)",
+                      c->start, a->name ? a->name : "", duration);
         }
         if (c->has_end && c->end > duration + 1e-6) {
             snprintf(sub, sizeof(sub), "%s.end", where);
-            map_error(p, SKC_MSG_MAP_BAD_VALUE, sub,
-                      "%g is after the end of anim \"%s\" (%g s)", c->end,
-                      a->name ? a->name : "", duration);
+            map_error(p, SKC_MSG_MAP_BAD_VALUE, sub, "%g is after the end of anim \"%s\" (%g s)",
+                      c->end, a->name ? a->name : "", duration);
         }
         if (c->has_end && !c->has_start && c->end <= 0.0) {
             snprintf(sub, sizeof(sub), "%s.end", where);
@@ -1429,13 +1415,12 @@ static int validate_clips(map_parser *p, skc_map *map, const skc_model *target,
             if (c->base_anim < 0) {
                 anim_names(names, sizeof(names), target);
                 map_error(p, SKC_MSG_MAP_UNKNOWN_CLIP, sub,
-                          "the target has no clip \"%s\" (it has: %s)", c->base,
-                          names);
+                          "the target has no clip \"%s\" (it has: %s)", c->base, names);
             } else {
                 double bd = target->anims[c->base_anim].duration;
                 const char *late = c->has_base_start && c->base_start > bd + 1e-6 ? "base_start"
-                                   : c->has_base_end && c->base_end > bd + 1e-6  ? "base_end"
-                                                                                 : NULL;
+                                   : c->has_base_end && c->base_end > bd + 1e-6   ? "base_end"
+                                                                                  : NULL;
                 if (late) {
                     snprintf(sub, sizeof(sub), "%s.%s", where, late);
                     map_error(p, SKC_MSG_MAP_BAD_VALUE, sub,
@@ -1454,8 +1439,7 @@ static int validate_clips(map_parser *p, skc_map *map, const skc_model *target,
         for (size_t k = 0; k < i; ++k) {
             if (map->clips[k].name && strcmp(map->clips[k].name, c->name) == 0) {
                 map_error(p, SKC_MSG_DUPLICATE_CLIP, sub,
-                          "clip \"%s\" is produced twice (also by clips[%zu])",
-                          c->name, k);
+                          "clip \"%s\" is produced twice (also by clips[%zu])", c->name, k);
             }
         }
     }
@@ -1500,8 +1484,7 @@ static void warn_unused(map_parser *p, const skc_map *map, const skc_model *sour
         }
         count++;
         if (used + 64 < sizeof(list)) {
-            int n = snprintf(list + used, sizeof(list) - used, "%s\"%s\"",
-                             count > 1 ? ", " : "",
+            int n = snprintf(list + used, sizeof(list) - used, "%s\"%s\"", count > 1 ? ", " : "",
                              source->joints[j].name ? source->joints[j].name : "");
             if (n > 0) {
                 used += (size_t)n;
@@ -1517,8 +1500,8 @@ static void warn_unused(map_parser *p, const skc_map *map, const skc_model *sour
     }
 }
 
-int skc_map_validate(skc_map *map, const skc_model *target,
-                     const skc_model *source, skc_logger *log)
+int skc_map_validate(skc_map *map, const skc_model *target, const skc_model *source,
+                     skc_logger *log)
 {
     map_parser p = {map && map->path ? map->path : "", log, 0};
     if (!map || !target || !source) {
@@ -1537,8 +1520,7 @@ int skc_map_validate(skc_map *map, const skc_model *target,
             }
             int taken = 0;
             for (size_t b = 0; b < map->bone_count && !taken; ++b) {
-                taken = map->bones[b].target_joint == (int)tj ||
-                        map->bones[b].source_joint == sj;
+                taken = map->bones[b].target_joint == (int)tj || map->bones[b].source_joint == sj;
             }
             if (taken) {
                 continue;
@@ -1555,8 +1537,7 @@ int skc_map_validate(skc_map *map, const skc_model *target,
         return -1;
     }
     if (map->bone_count == 0) {
-        map_error(&p, SKC_MSG_MAP_NO_MATCH, "bones",
-                  "no target bone is mapped to a source bone");
+        map_error(&p, SKC_MSG_MAP_NO_MATCH, "bones", "no target bone is mapped to a source bone");
         return -1;
     }
     if (validate_feet(&p, map, target) != 0) {
@@ -1623,7 +1604,8 @@ int skc_map_validate_own(skc_map *map, const skc_model *model, skc_logger *log)
         c->base_anim = -1;
         /* "anim" picks the clip and "name" renames it; "name" alone picks. */
         const char *pick = c->anim_name ? c->anim_name : c->anim_index < 0 ? c->name : NULL;
-        snprintf(sub, sizeof(sub), "%s.%s", where, c->anim_name || c->anim_index >= 0 ? "anim" : "name");
+        snprintf(sub, sizeof(sub), "%s.%s", where,
+                 c->anim_name || c->anim_index >= 0 ? "anim" : "name");
         if (pick) {
             c->source_anim = find_anim(model, pick);
         } else if (c->anim_index >= 0) {
@@ -1634,8 +1616,8 @@ int skc_map_validate_own(skc_map *map, const skc_model *model, skc_logger *log)
         if (c->source_anim < 0) {
             anim_names(names, sizeof(names), model);
             if (pick) {
-                map_error(&p, SKC_MSG_MAP_UNKNOWN_CLIP, sub, "the model has no clip \"%s\" (it has: %s)",
-                          pick, names);
+                map_error(&p, SKC_MSG_MAP_UNKNOWN_CLIP, sub,
+                          "the model has no clip \"%s\" (it has: %s)", pick, names);
             } else if (c->anim_index >= 0) {
                 map_error(&p, SKC_MSG_MAP_UNKNOWN_CLIP, sub,
                           "anim index %d is out of range (the model has: %s)", c->anim_index,
@@ -1643,7 +1625,8 @@ int skc_map_validate_own(skc_map *map, const skc_model *model, skc_logger *log)
             } else {
                 map_error(&p, SKC_MSG_MAP_UNKNOWN_CLIP, where,
                           "the model has several clips; choose one with \"anim\" or \"name\" "
-                          "(it has: %s)", names);
+                          "(it has: %s)",
+                          names);
             }
             continue;
         }
@@ -1661,7 +1644,8 @@ int skc_map_validate_own(skc_map *map, const skc_model *model, skc_logger *log)
                           model->anims[c->source_anim].name, k);
             }
         }
-        const char *own = model->anims[c->source_anim].name ? model->anims[c->source_anim].name : "";
+        const char *own =
+            model->anims[c->source_anim].name ? model->anims[c->source_anim].name : "";
         if (!c->name) {
             c->name = skc_strdup(own);
             if (!c->name) {

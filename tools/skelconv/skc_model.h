@@ -25,12 +25,12 @@ extern "C" {
 
 typedef struct skc_joint {
     char *name;
-    int32_t parent;          /* -1 for a root, else < this joint's index */
-    float translation[3];    /* bind pose, local */
-    float rotation[4];       /* x y z w */
+    int32_t parent;       /* -1 for a root, else < this joint's index */
+    float translation[3]; /* bind pose, local */
+    float rotation[4];    /* x y z w */
     float scale[3];
-    float inverse_bind[16];  /* column-major, model -> joint space */
-    int has_inverse_bind;    /* 1 if a source bone gave inverse_bind */
+    float inverse_bind[16]; /* column-major, model -> joint space */
+    int has_inverse_bind;   /* 1 if a source bone gave inverse_bind */
 } skc_joint;
 
 /* One raw skin influence, as the source gives it. */
@@ -42,19 +42,19 @@ typedef struct skc_influence {
 
 typedef struct skc_mesh {
     char *name;
-    uint32_t material;       /* index into model->materials, or SKP_NONE */
+    uint32_t material; /* index into model->materials, or SKP_NONE */
     uint32_t vertex_count;
-    uint32_t index_count;    /* multiple of 3 */
-    float *positions;        /* 3 per vertex, bind pose, model space */
-    float *normals;          /* 3 per vertex */
-    float *uvs;              /* 2 per vertex, v down (top-left origin); NULL if none */
+    uint32_t index_count; /* multiple of 3 */
+    float *positions;     /* 3 per vertex, bind pose, model space */
+    float *normals;       /* 3 per vertex */
+    float *uvs;           /* 2 per vertex, v down (top-left origin); NULL if none */
     uint32_t *indices;
 
     /* From the importer: raw influences, any number per vertex, and the
      * joint of the node the mesh hangs from (used when it has no bones). */
     skc_influence *influences;
     size_t influence_count;
-    int32_t node_joint;      /* -1 if unknown */
+    int32_t node_joint; /* -1 if unknown */
 
     /* From skc_process: exactly 4 per vertex, weights summing to 1. */
     uint16_t *joints;
@@ -64,15 +64,15 @@ typedef struct skc_mesh {
 typedef struct skc_material {
     char *name;
     float diffuse[4];
-    uint32_t texture;        /* index into model->textures, or SKP_NONE */
+    uint32_t texture; /* index into model->textures, or SKP_NONE */
 } skc_material;
 
 typedef struct skc_texture {
-    char *name;              /* path as written in the source */
-    char *resolved_path;     /* where it was found; NULL for an embedded one */
-    uint32_t format;         /* enum skp_image_format */
+    char *name;          /* path as written in the source */
+    char *resolved_path; /* where it was found; NULL for an embedded one */
+    uint32_t format;     /* enum skp_image_format */
     uint32_t width, height, channels;
-    uint8_t *data;           /* the image file's bytes */
+    uint8_t *data; /* the image file's bytes */
     size_t size;
 } skc_texture;
 
@@ -84,7 +84,7 @@ typedef struct skc_key3 {
 
 typedef struct skc_key4 {
     double time;
-    float value[4];          /* quaternion x y z w */
+    float value[4]; /* quaternion x y z w */
 } skc_key4;
 
 typedef struct skc_channel {
@@ -100,9 +100,9 @@ typedef struct skc_channel {
 /* An animation as the source has it: non-uniform keys. */
 typedef struct skc_anim {
     char *name;
-    double duration;         /* seconds */
+    double duration;                /* seconds */
     double source_ticks_per_second; /* as the file said (0 if it said none) */
-    double ticks_per_second; /* what was used to convert ticks to seconds */
+    double ticks_per_second;        /* what was used to convert ticks to seconds */
     skc_channel *channels;
     size_t channel_count;
 } skc_anim;
@@ -110,9 +110,9 @@ typedef struct skc_anim {
 /* A clip ready for the pack: uniformly sampled tracks. */
 typedef struct skc_track {
     uint16_t joint;
-    uint8_t kind;            /* enum skp_track_kind */
-    uint8_t encoding;        /* enum skp_track_encoding */
-    float *values;           /* 1 or frame_count values of 3 or 4 floats */
+    uint8_t kind;     /* enum skp_track_kind */
+    uint8_t encoding; /* enum skp_track_encoding */
+    float *values;    /* 1 or frame_count values of 3 or 4 floats */
 } skc_track;
 
 typedef struct skc_clip {
@@ -120,9 +120,9 @@ typedef struct skc_clip {
     float duration;
     float sample_rate;
     uint32_t frame_count;
-    uint32_t flags;          /* enum skp_clip_flags */
-    uint32_t root_joint;     /* or SKP_NONE */
-    skc_track *tracks;       /* sorted by joint, then kind */
+    uint32_t flags;      /* enum skp_clip_flags */
+    uint32_t root_joint; /* or SKP_NONE */
+    skc_track *tracks;   /* sorted by joint, then kind */
     size_t track_count;
 } skc_clip;
 

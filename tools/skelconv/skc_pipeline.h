@@ -34,22 +34,20 @@ typedef struct skc_import_desc {
     double ticks_per_second; /* 0: the file's, or SKC_DEFAULT_TICKS_PER_SECOND if it has none */
 } skc_import_desc;
 
-int skc_import_file(const char *path, const skc_import_desc *desc,
-                    skc_model *out, skc_logger *log);
+int skc_import_file(const char *path, const skc_import_desc *desc, skc_model *out, skc_logger *log);
 
 typedef struct skc_process_desc {
-    int reserved;            /* no settings yet */
+    int reserved; /* no settings yet */
 } skc_process_desc;
 
-int skc_process(skc_model *model, const skc_process_desc *desc,
-                const char *file, skc_logger *log);
+int skc_process(skc_model *model, const skc_process_desc *desc, const char *file, skc_logger *log);
 
 typedef struct skc_resample_desc {
-    double rate;             /* 0: keep the source's accuracy (see formats/pack.md) */
+    double rate; /* 0: keep the source's accuracy (see formats/pack.md) */
 } skc_resample_desc;
 
-int skc_resample(skc_model *model, const skc_resample_desc *desc,
-                 const char *file, skc_logger *log);
+int skc_resample(skc_model *model, const skc_resample_desc *desc, const char *file,
+                 skc_logger *log);
 
 /* Bounds of the default rate and of desc->rate, in Hz. */
 #define SKC_MIN_DEFAULT_RATE 30.0
@@ -76,8 +74,7 @@ void skc_sample_key3(const skc_key3 *keys, size_t count, double t, float out[3])
 void skc_sample_key4(const skc_key4 *keys, size_t count, double t, float out[4]);
 
 /* The pack bytes for model, in memory (*out from malloc). */
-int skc_write_pack_memory(const skc_model *model, uint8_t **out, size_t *size,
-                          skc_logger *log);
+int skc_write_pack_memory(const skc_model *model, uint8_t **out, size_t *size, skc_logger *log);
 /* Write to path through "path.tmp-XXXXXX" and rename; on failure nothing is
  * left behind and an existing file at path is untouched. */
 int skc_write_pack(const skc_model *model, const char *path, skc_logger *log);

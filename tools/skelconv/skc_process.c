@@ -173,8 +173,8 @@ static int process_weights(skc_mesh *m, size_t joint_count, const char *file, sk
     for (size_t i = 0; i < m->influence_count; ++i) {
         if (infs[i].vertex >= nv || infs[i].joint >= joint_count) {
             skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_BAD_NUMBER, file,
-                    "mesh '%s': influence names vertex %u (of %u) and joint %u (of %zu)",
-                    m->name, infs[i].vertex, nv, infs[i].joint, joint_count);
+                    "mesh '%s': influence names vertex %u (of %u) and joint %u (of %zu)", m->name,
+                    infs[i].vertex, nv, infs[i].joint, joint_count);
             free(infs);
             return -1;
         }
@@ -265,8 +265,7 @@ static int process_weights(skc_mesh *m, size_t joint_count, const char *file, sk
 
     if (m->influence_count == 0) {
         skc_log(log, SKC_LEVEL_INFO, SKC_MSG_RIGID_MESH, file,
-                "mesh '%s' has no bone weights; bound rigidly to joint %u", m->name,
-                rigid_joint);
+                "mesh '%s' has no bone weights; bound rigidly to joint %u", m->name, rigid_joint);
     }
     if (zero > 0) {
         skc_log(log, SKC_LEVEL_WARNING, SKC_MSG_WEIGHTS_ZERO, file,
@@ -298,8 +297,8 @@ static int process_mesh(skc_mesh *m, size_t joint_count, const char *file, skc_l
     for (uint32_t i = 0; i < m->index_count; ++i) {
         if (m->indices[i] >= m->vertex_count) {
             skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_BAD_NUMBER, file,
-                    "mesh '%s': index %u is %u, past the %u vertices", m->name, i,
-                    m->indices[i], m->vertex_count);
+                    "mesh '%s': index %u is %u, past the %u vertices", m->name, i, m->indices[i],
+                    m->vertex_count);
             return -1;
         }
     }
@@ -332,8 +331,7 @@ static int process_joints(skc_model *model, const char *file, skc_logger *log)
         size_t bad = 0;
         if (!check_finite(m, 16, &bad)) {
             skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_BAD_NUMBER, file,
-                    "joint '%s': inverse bind matrix element %zu is NaN or infinite", j->name,
-                    bad);
+                    "joint '%s': inverse bind matrix element %zu is NaN or infinite", j->name, bad);
             return -1;
         }
         if (!check_finite(j->translation, 3, &bad) || !check_finite(j->rotation, 4, &bad) ||
@@ -353,8 +351,7 @@ static int process_joints(skc_model *model, const char *file, skc_logger *log)
     return 0;
 }
 
-int skc_process(skc_model *model, const skc_process_desc *desc, const char *file,
-                skc_logger *log)
+int skc_process(skc_model *model, const skc_process_desc *desc, const char *file, skc_logger *log)
 {
     (void)desc; /* no settings yet */
     if (!model) {
@@ -387,9 +384,8 @@ int skc_process(skc_model *model, const skc_process_desc *desc, const char *file
             return -1;
         }
         if (m->material != SKP_NONE && m->material >= model->material_count) {
-            skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_BAD_NUMBER, file,
-                    "mesh '%s': material %u of %zu", m->name, m->material,
-                    model->material_count);
+            skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_BAD_NUMBER, file, "mesh '%s': material %u of %zu",
+                    m->name, m->material, model->material_count);
             return -1;
         }
         if (model->joint_count == 0) {

@@ -119,7 +119,7 @@ static size_t add_gaps(const void *keys, size_t count, size_t stride, double *ga
 /* Rates that source material is usually keyed at; a derived rate within 1%
  * of one of them is taken to be it (a BVH "Frame Time: 0.008333" is 120 Hz,
  * assimp's 14.9999 ticks per second is 15). */
-static const double skc_common_rates[] = {10, 12, 15, 20, 24, 25, 30, 48, 50, 60,
+static const double skc_common_rates[] = {10, 12, 15, 20,  24,  25,  30,  48,  50, 60,
                                           72, 90, 96, 100, 120, 144, 180, 200, 240};
 
 double skc_resample_default_rate(const skc_anim *anim)
@@ -285,8 +285,7 @@ static int make_track(skc_track *tr, const skc_channel *ch, uint8_t kind, uint32
 }
 
 static int resample_anim(const skc_model *model, const skc_anim *a, double wanted,
-                         int32_t model_root, skc_clip *clip, const char *file,
-                         skc_logger *log)
+                         int32_t model_root, skc_clip *clip, const char *file, skc_logger *log)
 {
     const double rate = wanted > 0.0 ? wanted : skc_resample_default_rate(a);
     const double duration = a->duration > 0.0 && isfinite(a->duration) ? a->duration : 0.0;
@@ -375,8 +374,7 @@ static int resample_anim(const skc_model *model, const skc_anim *a, double wante
     return 0;
 }
 
-int skc_resample(skc_model *model, const skc_resample_desc *desc, const char *file,
-                 skc_logger *log)
+int skc_resample(skc_model *model, const skc_resample_desc *desc, const char *file, skc_logger *log)
 {
     if (!model) {
         skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_USAGE, file, "skc_resample: model is required");
@@ -391,8 +389,7 @@ int skc_resample(skc_model *model, const skc_resample_desc *desc, const char *fi
     }
     if (model->anim_count > SKP_MAX_CLIPS) {
         skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_LIMIT_EXCEEDED, file,
-                "%zu animations; a pack holds at most %u clips", model->anim_count,
-                SKP_MAX_CLIPS);
+                "%zu animations; a pack holds at most %u clips", model->anim_count, SKP_MAX_CLIPS);
         return -1;
     }
     for (size_t i = 0; i < model->clip_count; ++i) {
@@ -411,8 +408,7 @@ int skc_resample(skc_model *model, const skc_resample_desc *desc, const char *fi
     }
     const int32_t model_root = model_root_joint(model);
     for (size_t i = 0; i < model->anim_count; ++i) {
-        if (resample_anim(model, &model->anims[i], rate, model_root, &clips[i], file, log) !=
-            0) {
+        if (resample_anim(model, &model->anims[i], rate, model_root, &clips[i], file, log) != 0) {
             for (size_t k = 0; k <= i; ++k) {
                 clip_free(&clips[k]);
             }

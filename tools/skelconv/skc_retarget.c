@@ -73,13 +73,12 @@ static void quat_from_to(float out[4], const float a[3], const float b[3])
         out[3] = 0.0f;
         return;
     }
-    float q[4] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-                  a[0] * b[1] - a[1] * b[0], 1.0f + d};
+    float q[4] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0],
+                  1.0f + d};
     skr_quat_normalize(out, q);
 }
 
-static void quat_mul3(float out[4], const float a[4], const float b[4],
-                      const float c[4])
+static void quat_mul3(float out[4], const float a[4], const float b[4], const float c[4])
 {
     float bc[4];
     skr_quat_mul(bc, b, c);
@@ -89,11 +88,11 @@ static void quat_mul3(float out[4], const float a[4], const float b[4],
 /* ---- poses ------------------------------------------------------------- */
 
 typedef struct pose {
-    float (*t)[3];       /* local */
+    float (*t)[3]; /* local */
     float (*r)[4];
     float (*s)[3];
-    float (*gr)[4];      /* model-space rotation, scale left out */
-    float (*gm)[16];     /* model-space matrix */
+    float (*gr)[4];  /* model-space rotation, scale left out */
+    float (*gm)[16]; /* model-space matrix */
 } pose;
 
 static int pose_alloc(pose *p, size_t n)
@@ -172,9 +171,8 @@ static int *channel_table(const skc_anim *anim, size_t joint_count)
 
 /* The local transform of joint j at time t: the channel's keys where it has
  * them, else bind. */
-static void sample_local(const skc_model *model, const skc_anim *anim,
-                         const int *chan, size_t j, double t, float tr[3],
-                         float r[4], float s[3])
+static void sample_local(const skc_model *model, const skc_anim *anim, const int *chan, size_t j,
+                         double t, float tr[3], float r[4], float s[3])
 {
     const skc_joint *joint = &model->joints[j];
     const skc_channel *ch = anim && chan && chan[j] >= 0 ? &anim->channels[chan[j]] : NULL;
@@ -196,8 +194,8 @@ static void sample_local(const skc_model *model, const skc_anim *anim,
     }
 }
 
-static void pose_sample(pose *p, const skc_model *model, const skc_anim *anim,
-                        const int *chan, double t)
+static void pose_sample(pose *p, const skc_model *model, const skc_anim *anim, const int *chan,
+                        double t)
 {
     for (size_t j = 0; j < model->joint_count; ++j) {
         sample_local(model, anim, chan, j, t, p->t[j], p->r[j], p->s[j]);
@@ -246,9 +244,8 @@ static void anim_free(skc_anim *anim)
 
 /* Move made[0..count) onto model->anims and infos onto result, or free all
  * of it when either allocation fails. */
-static int commit(skc_model *model, skc_anim *made, size_t count,
-                  skc_retarget_result *result, skc_retarget_clip *infos,
-                  const char *file, skc_logger *log)
+static int commit(skc_model *model, skc_anim *made, size_t count, skc_retarget_result *result,
+                  skc_retarget_clip *infos, const char *file, skc_logger *log)
 {
     skc_anim *anims = realloc(model->anims, (model->anim_count + count) * sizeof(*anims));
     if (anims) {
@@ -293,8 +290,7 @@ static int cmp_double(const void *a, const void *b)
 /* Every source key time inside [start, end], plus both ends: the output
  * then has a key wherever the source has one, and the resampler sees the
  * source's own rate. */
-static double *output_times(const skc_anim *anim, double start, double end,
-                            size_t *count)
+static double *output_times(const skc_anim *anim, double start, double end, size_t *count)
 {
     size_t cap = 2;
     for (size_t c = 0; c < anim->channel_count; ++c) {
@@ -356,14 +352,14 @@ typedef struct clip_job {
     const skc_anim *base_anim;
     int *src_chan;
     int *base_chan;
-    int *bone_of;        /* target joint -> map bone, or -1 */
-    float (*align)[4];   /* per target joint */
+    int *bone_of;      /* target joint -> map bone, or -1 */
+    float (*align)[4]; /* per target joint */
     pose src_rest, tgt_rest, src, tgt;
     float c[4], c_inv[4];
     float up[3], up_src[3];
-    double k;            /* height ratio for "scaled" */
-    float ground_t;      /* lowest target rest joint along up, root subtree */
-    float ground_s;      /* lowest source joint along up over the clip */
+    double k;       /* height ratio for "scaled" */
+    float ground_t; /* lowest target rest joint along up, root subtree */
+    float ground_s; /* lowest source joint along up over the clip */
 } clip_job;
 
 static skc_map_translation bone_translation(const clip_job *job, int tj)
@@ -400,8 +396,8 @@ static int in_subtree(const skc_model *model, int root, size_t j)
 
 /* Lowest joint of root's subtree along up (in target orientation for the
  * source, through C). */
-static float lowest(const skc_model *model, const pose *p, int root,
-                    const float c[4], const float up[3])
+static float lowest(const skc_model *model, const pose *p, int root, const float c[4],
+                    const float up[3])
 {
     float low = INFINITY;
     for (size_t j = 0; j < model->joint_count; ++j) {
@@ -422,8 +418,7 @@ static float lowest(const skc_model *model, const pose *p, int root,
 /* Nearest mapped ancestor of target joint j, or -1. */
 static int mapped_ancestor(const clip_job *job, size_t j)
 {
-    for (int k = joint_parent(job->target, j); k >= 0;
-         k = joint_parent(job->target, (size_t)k)) {
+    for (int k = joint_parent(job->target, j); k >= 0; k = joint_parent(job->target, (size_t)k)) {
         if (job->bone_of[k] >= 0) {
             return k;
         }
@@ -508,8 +503,8 @@ static unsigned emit_mask(const clip_job *job, size_t j)
 }
 
 /* local = inverse(parent global) * model-space point (or vector). */
-static void to_local(const clip_job *job, size_t j, const float model[3],
-                     int is_point, float out[3])
+static void to_local(const clip_job *job, size_t j, const float model[3], int is_point,
+                     float out[3])
 {
     int parent = joint_parent(job->target, j);
     if (parent < 0) {
@@ -535,13 +530,13 @@ static void src_pos(const clip_job *job, int sj, float out[3])
 
 typedef struct root_state {
     int have_first;
-    float first_local[3];    /* for "first" */
-    float first_src[3];      /* root source position at the first time */
-    float first_model[3];    /* for speed */
+    float first_local[3]; /* for "first" */
+    float first_src[3];   /* root source position at the first time */
+    float first_model[3]; /* for speed */
 } root_state;
 
-static void root_translation(clip_job *job, size_t j, skc_map_translation mode,
-                             double tt, root_state *rs, float out[3])
+static void root_translation(clip_job *job, size_t j, skc_map_translation mode, double tt,
+                             root_state *rs, float out[3])
 {
     int sj = job->map->bones[job->bone_of[j]].source_joint;
     float p[3], src[3];
@@ -631,8 +626,8 @@ static void root_translation(clip_job *job, size_t j, skc_map_translation mode,
 
 /* Build the target pose at source time t (output time tt). first_t holds
  * per-joint "first" translations: valid once *have_first is set. */
-static void target_pose(clip_job *job, double t, double tt, float (*first_t)[3],
-                        int have_first, root_state *rs)
+static void target_pose(clip_job *job, double t, double tt, float (*first_t)[3], int have_first,
+                        root_state *rs)
 {
     const skc_model *tg = job->target;
     (void)t;
@@ -696,8 +691,8 @@ static void target_pose(clip_job *job, double t, double tt, float (*first_t)[3],
                 src_pos(job, ref, pr);
             }
             v3_sub(d, ps, pr);
-            float factor = mode == SKC_MAP_TRANSLATION_SCALED ? (float)job->k
-                                                              : (float)job->map->unit_scale;
+            float factor =
+                mode == SKC_MAP_TRANSLATION_SCALED ? (float)job->k : (float)job->map->unit_scale;
             v3_scale(d, d, factor);
             to_local(job, j, d, 0, lt);
             if (mode == SKC_MAP_TRANSLATION_FIRST) {
@@ -721,7 +716,7 @@ static int retarget_clip(clip_job *job, skc_anim *out, skc_retarget_clip *info)
     size_t n = 0;
     double *times = output_times(sa, start, end, &n);
     size_t nt = tg->joint_count;
-    float (*first_t)[3] = malloc((nt ? nt : 1) * sizeof(*first_t));
+    float(*first_t)[3] = malloc((nt ? nt : 1) * sizeof(*first_t));
     unsigned *mask = malloc((nt ? nt : 1) * sizeof(*mask));
     int rc = -1;
     memset(out, 0, sizeof(*out));
@@ -740,8 +735,7 @@ static int retarget_clip(clip_job *job, skc_anim *out, skc_retarget_clip *info)
     job->ground_s = INFINITY;
     for (size_t i = 0; i < n; ++i) {
         pose_sample(&job->src, job->source, sa, job->src_chan, times[i]);
-        float low = lowest(job->source, &job->src, job->map->source_root_joint, job->c,
-                           job->up);
+        float low = lowest(job->source, &job->src, job->map->source_root_joint, job->c, job->up);
         if (low < job->ground_s) {
             job->ground_s = low;
         }
@@ -779,10 +773,9 @@ static int retarget_clip(clip_job *job, skc_anim *out, skc_retarget_clip *info)
             ch->scale = malloc(n * sizeof(*ch->scale));
             ch->scale_count = n;
         }
-        if ((ch->translation_count && !ch->translation) ||
-            (ch->rotation_count && !ch->rotation) || (ch->scale_count && !ch->scale)) {
-            skc_log(job->log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, job->file,
-                    "out of memory");
+        if ((ch->translation_count && !ch->translation) || (ch->rotation_count && !ch->rotation) ||
+            (ch->scale_count && !ch->scale)) {
+            skc_log(job->log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, job->file, "out of memory");
             goto done;
         }
     }
@@ -825,10 +818,9 @@ static int retarget_clip(clip_job *job, skc_anim *out, skc_retarget_clip *info)
         goto done;
     }
     info->loop = clip->loop ? 1 : 0;
-    info->root_joint = job->map->target_root_joint >= 0 ? (uint32_t)job->map->target_root_joint
-                                                        : SKP_NONE;
-    if (info->root_joint != SKP_NONE &&
-        !(mask[info->root_joint] & EMIT_T)) {
+    info->root_joint =
+        job->map->target_root_joint >= 0 ? (uint32_t)job->map->target_root_joint : SKP_NONE;
+    if (info->root_joint != SKP_NONE && !(mask[info->root_joint] & EMIT_T)) {
         info->root_joint = SKP_NONE; /* nothing travels */
     }
     info->has_speed = clip->has_speed;
@@ -867,8 +859,7 @@ static int retarget_auto_speed(skc_model *target, const skc_map *map, const skc_
                                skc_logger *log);
 
 int skc_retarget(skc_model *target, const skc_model *source, const skc_map *map,
-                 const char *source_file, skc_retarget_result *result,
-                 skc_logger *log)
+                 const char *source_file, skc_retarget_result *result, skc_logger *log)
 {
     const char *file = source_file ? source_file : "";
     if (!target || !source || !map) {
@@ -1047,9 +1038,8 @@ static int name_taken(const skc_model *model, const skc_anim *made, size_t made_
 
 /* The source anim's name if free, else the motion file's base name, else
  * that with _2, _3, ... (FBX files often all call their take "Take 001"). */
-static char *unique_name(const skc_model *target, const skc_anim *made,
-                         size_t made_count, const char *wanted, const char *file,
-                         size_t index)
+static char *unique_name(const skc_model *target, const skc_anim *made, size_t made_count,
+                         const char *wanted, const char *file, size_t index)
 {
     char buf[256];
     if (wanted && wanted[0] && !name_taken(target, made, made_count, wanted)) {
@@ -1088,9 +1078,8 @@ static int joint_depth(const skc_model *model, size_t j)
     return depth;
 }
 
-int skc_retarget_by_name(skc_model *target, const skc_model *source,
-                         const char *source_file, skc_retarget_result *result,
-                         skc_logger *log)
+int skc_retarget_by_name(skc_model *target, const skc_model *source, const char *source_file,
+                         skc_retarget_result *result, skc_logger *log)
 {
     const char *file = source_file ? source_file : "";
     if (!target || !source) {
@@ -1121,22 +1110,20 @@ int skc_retarget_by_name(skc_model *target, const skc_model *source,
         out->duration = sa->duration;
         out->source_ticks_per_second = sa->source_ticks_per_second;
         out->ticks_per_second = sa->ticks_per_second;
-        out->channels = calloc(sa->channel_count ? sa->channel_count : 1,
-                               sizeof(*out->channels));
+        out->channels = calloc(sa->channel_count ? sa->channel_count : 1, sizeof(*out->channels));
         if (!out->name || !out->channels) {
             skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, file, "out of memory");
             goto done;
         }
         if (sa->name && strcmp(out->name, sa->name) != 0) {
             skc_log(log, SKC_LEVEL_INFO, SKC_MSG_DUPLICATE_CLIP, file,
-                    "anim \"%s\" is named \"%s\": the model already has a clip \"%s\"",
-                    sa->name, out->name, sa->name);
+                    "anim \"%s\" is named \"%s\": the model already has a clip \"%s\"", sa->name,
+                    out->name, sa->name);
         }
         int root = -1, root_depth = 0;
         for (size_t c = 0; c < sa->channel_count; ++c) {
             const skc_channel *sc = &sa->channels[c];
-            const char *jname = sc->joint < source->joint_count &&
-                                        source->joints[sc->joint].name
+            const char *jname = sc->joint < source->joint_count && source->joints[sc->joint].name
                                     ? source->joints[sc->joint].name
                                     : "";
             int tj = skc_model_find_joint(target, jname);
@@ -1159,12 +1146,11 @@ int skc_retarget_by_name(skc_model *target, const skc_model *source,
             }
             skc_channel *ch = &out->channels[out->channel_count++];
             ch->joint = (uint32_t)tj;
-            if (copy_keys((void **)&ch->translation, sc->translation,
-                          sc->translation_count, sizeof(*sc->translation)) ||
+            if (copy_keys((void **)&ch->translation, sc->translation, sc->translation_count,
+                          sizeof(*sc->translation)) ||
                 copy_keys((void **)&ch->rotation, sc->rotation, sc->rotation_count,
                           sizeof(*sc->rotation)) ||
-                copy_keys((void **)&ch->scale, sc->scale, sc->scale_count,
-                          sizeof(*sc->scale))) {
+                copy_keys((void **)&ch->scale, sc->scale, sc->scale_count, sizeof(*sc->scale))) {
                 skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, file, "out of memory");
                 goto done;
             }
@@ -1208,8 +1194,8 @@ done:
     return rc;
 }
 
-int skc_retarget_apply(skc_model *model, const skc_retarget_result *result,
-                       const char *file, skc_logger *log)
+int skc_retarget_apply(skc_model *model, const skc_retarget_result *result, const char *file,
+                       skc_logger *log)
 {
     if (!model || !result) {
         return 0;
@@ -1226,8 +1212,7 @@ int skc_retarget_apply(skc_model *model, const skc_retarget_result *result,
         }
         if (!clip) {
             skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_CLIP_NOT_FOUND, file,
-                    "retargeted clip \"%s\" was not resampled",
-                    info->name ? info->name : "");
+                    "retargeted clip \"%s\" was not resampled", info->name ? info->name : "");
             rc = -1;
             continue;
         }
@@ -1251,7 +1236,7 @@ static int cmp_float(const void *a, const void *b)
     return x < y ? -1 : x > y ? 1 : 0;
 }
 
-#define FOOT_SAMPLE_RATE 60.0   /* samples per second of the measurement */
+#define FOOT_SAMPLE_RATE 60.0       /* samples per second of the measurement */
 #define FOOT_CONTACT_FRACTION 0.03f /* of the skeleton's height: "on the floor" */
 
 /* The velocity (across up) at which the body must travel for anim's feet to
@@ -1264,9 +1249,8 @@ static int cmp_float(const void *a, const void *b)
  * component (robust to heel strike, toe-off and flight). *used receives how
  * many intervals counted; with none the velocity is 0. Returns 0 or -1 for
  * memory. */
-static int measure_foot_velocity(const skc_model *model, const skc_anim *anim,
-                                 const int *feet, size_t foot_count, const float up[3],
-                                 float out[3], size_t *used)
+static int measure_foot_velocity(const skc_model *model, const skc_anim *anim, const int *feet,
+                                 size_t foot_count, const float up[3], float out[3], size_t *used)
 {
     memset(out, 0, sizeof(float) * 3);
     *used = 0;
@@ -1277,7 +1261,7 @@ static int measure_foot_velocity(const skc_model *model, const skc_anim *anim,
     if (n > 100000) {
         n = 100000;
     }
-    float (*pos)[3] = malloc(n * foot_count * sizeof(*pos));
+    float(*pos)[3] = malloc(n * foot_count * sizeof(*pos));
     float *vel = malloc(3 * (n ? n : 1) * sizeof(*vel));
     int *chan = channel_table(anim, model->joint_count);
     pose p;
@@ -1318,8 +1302,8 @@ static int measure_foot_velocity(const skc_model *model, const skc_anim *anim,
         size_t best = 0;
         float best_h = 0.0f;
         for (size_t f = 0; f < foot_count; ++f) {
-            float h = v3_dot(pos[i * foot_count + f], up) +
-                      v3_dot(pos[(i + 1) * foot_count + f], up);
+            float h =
+                v3_dot(pos[i * foot_count + f], up) + v3_dot(pos[(i + 1) * foot_count + f], up);
             if (f == 0 || h < best_h) {
                 best = f;
                 best_h = h;
@@ -1381,8 +1365,8 @@ static void auto_speed(const skc_map_clip *clip, const float vel[3], const float
     }
 }
 
-static int own_add_travel(const skc_model *model, skc_anim *anim, size_t j,
-                          const float dir[3], double speed);
+static int own_add_travel(const skc_model *model, skc_anim *anim, size_t j, const float dir[3],
+                          double speed);
 
 /* "speed": "auto" on a retargeted clip: measure the made anim on the target
  * and add the travel to it. */
@@ -1409,8 +1393,8 @@ static int retarget_auto_speed(skc_model *target, const skc_map *map, const skc_
     info->root_joint = (uint32_t)root;
     skc_log(log, SKC_LEVEL_INFO, SKC_MSG_MAP_SPEED_MEASURED, map->path,
             "clip \"%s\": speed %.4g units/s towards %.3f %.3f %.3f, measured from %zu "
-            "samples with a foot on the floor", clip->name, (double)info->speed,
-            (double)info->direction[0], (double)info->direction[1],
+            "samples with a foot on the floor",
+            clip->name, (double)info->speed, (double)info->direction[0], (double)info->direction[1],
             (double)info->direction[2], used);
     return 0;
 }
@@ -1460,8 +1444,8 @@ static int own_default_root(const skc_model *model)
  * into the parent's frame at each key's time. Keys at 0 and at the end are
  * added so the travel spans the whole clip; between keys it is linear, as
  * the resampler interpolates. */
-static int own_add_travel(const skc_model *model, skc_anim *anim, size_t j,
-                          const float dir[3], double speed)
+static int own_add_travel(const skc_model *model, skc_anim *anim, size_t j, const float dir[3],
+                          double speed)
 {
     int *chan = channel_table(anim, model->joint_count);
     if (!chan) {
@@ -1542,8 +1526,7 @@ int skc_retarget_own(skc_model *model, const skc_map *map, const char *file,
         }
     }
     const size_t count = map->clip_count;
-    const int root = map->target_root_joint >= 0 ? map->target_root_joint
-                                                 : own_default_root(model);
+    const int root = map->target_root_joint >= 0 ? map->target_root_joint : own_default_root(model);
     skc_retarget_clip *infos = calloc(count ? count : 1, sizeof(*infos));
     char **names = calloc(count ? count : 1, sizeof(*names));
     int rc = -1;
@@ -1566,25 +1549,24 @@ int skc_retarget_own(skc_model *model, const skc_map *map, const char *file,
             float vel[3];
             size_t used = 0;
             const skc_anim *anim = &model->anims[c->source_anim];
-            if (measure_foot_velocity(model, anim, map->foot_joints, map->foot_count, map->up,
-                                      vel, &used) != 0) {
+            if (measure_foot_velocity(model, anim, map->foot_joints, map->foot_count, map->up, vel,
+                                      &used) != 0) {
                 goto oom;
             }
             auto_speed(c, vel, map->up, &infos[i]);
             infos[i].root_joint = (uint32_t)root;
             skc_log(log, SKC_LEVEL_INFO, SKC_MSG_MAP_SPEED_MEASURED, where,
                     "clip \"%s\": speed %.4g units/s towards %.3f %.3f %.3f, measured from "
-                    "%zu samples with a foot on the floor", c->name, (double)infos[i].speed,
-                    (double)infos[i].direction[0], (double)infos[i].direction[1],
-                    (double)infos[i].direction[2], used);
+                    "%zu samples with a foot on the floor",
+                    c->name, (double)infos[i].speed, (double)infos[i].direction[0],
+                    (double)infos[i].direction[1], (double)infos[i].direction[2], used);
         } else if (c->has_speed && root >= 0) {
             float dir[3];
             v3_horizontal(dir, c->direction, map->up);
             float len = v3_len(dir);
             if (!(len > 1e-6f)) {
                 skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_MAP_BAD_VALUE, where,
-                        "clips[%zu].direction: points along \"up\"; travel must be across it",
-                        i);
+                        "clips[%zu].direction: points along \"up\"; travel must be across it", i);
                 goto done;
             }
             v3_scale(infos[i].direction, dir, 1.0f / len);
@@ -1606,8 +1588,7 @@ int skc_retarget_own(skc_model *model, const skc_map *map, const char *file,
     for (size_t i = 0; i < count; ++i) {
         skc_anim *anim = &model->anims[map->clips[i].source_anim];
         if (infos[i].has_speed &&
-            own_add_travel(model, anim, (size_t)root, infos[i].direction,
-                           infos[i].speed) != 0) {
+            own_add_travel(model, anim, (size_t)root, infos[i].direction, infos[i].speed) != 0) {
             goto oom;
         }
         if (infos[i].has_speed && add_speed_meta(model, &infos[i]) != 0) {

@@ -58,11 +58,11 @@ extern "C" {
 /* What skc_retarget_apply sets on the clip of the same name. */
 typedef struct skc_retarget_clip {
     char *name;
-    int loop;                /* 1 sets SKP_CLIP_LOOP, 0 clears it, -1 leaves it */
-    uint32_t root_joint;     /* joint carrying the travel, or SKP_NONE (leaves it) */
+    int loop;            /* 1 sets SKP_CLIP_LOOP, 0 clears it, -1 leaves it */
+    uint32_t root_joint; /* joint carrying the travel, or SKP_NONE (leaves it) */
     int has_speed;
-    float speed;             /* target units per second */
-    float direction[3];      /* unit, target model space */
+    float speed;        /* target units per second */
+    float direction[3]; /* unit, target model space */
 } skc_retarget_clip;
 
 typedef struct skc_retarget_result {
@@ -76,9 +76,8 @@ typedef struct skc_retarget_result {
  * success entries are appended to it, on failure it is unchanged.
  * Reports SKC_MSG_TOO_MANY_FRAMES, SKC_MSG_OUT_OF_MEMORY; returns 0 or -1
  * (then target->anims is as before). */
-int skc_retarget(skc_model *target, const skc_model *source,
-                 const skc_map *map, const char *source_file,
-                 skc_retarget_result *result, skc_logger *log);
+int skc_retarget(skc_model *target, const skc_model *source, const skc_map *map,
+                 const char *source_file, skc_retarget_result *result, skc_logger *log);
 
 /* Without a map: each source channel drives the target joint of the same
  * name, its keys copied unchanged (local rotation, translation, scale), one
@@ -88,9 +87,8 @@ int skc_retarget(skc_model *target, const skc_model *source,
  * anims already use is SKC_MSG_DUPLICATE_CLIP (error). The root joint of
  * each result entry is the topmost matched joint with translation keys;
  * loop is left as the resampler decides (-1). Returns 0 or -1. */
-int skc_retarget_by_name(skc_model *target, const skc_model *source,
-                         const char *source_file, skc_retarget_result *result,
-                         skc_logger *log);
+int skc_retarget_by_name(skc_model *target, const skc_model *source, const char *source_file,
+                         skc_retarget_result *result, skc_logger *log);
 
 /* For a map given before any --anim (skelconv MODEL --map MAP.json): set
  * the model's own clips' speed, direction, loop and name. map must have
@@ -113,8 +111,8 @@ int skc_retarget_own(skc_model *model, const skc_map *map, const char *file,
 
 /* After skc_resample: set loop flag and root joint on model->clips named in
  * result. A missing clip is SKC_MSG_CLIP_NOT_FOUND (error). Returns 0 or -1. */
-int skc_retarget_apply(skc_model *model, const skc_retarget_result *result,
-                       const char *file, skc_logger *log);
+int skc_retarget_apply(skc_model *model, const skc_retarget_result *result, const char *file,
+                       skc_logger *log);
 
 void skc_retarget_result_free(skc_retarget_result *result);
 

@@ -69,7 +69,7 @@ typedef struct skc_cli {
     /* --verify (skc_verify.h): after the bake, or of PACK INPUT given as
      * two files without -o. */
     int verify;
-    const char *second_input; /* skelconv --verify PACK INPUT: INPUT */
+    const char *second_input;                            /* skelconv --verify PACK INPUT: INPUT */
     skc_verify_limits tolerance_keys, tolerance_between; /* 0: default */
     int tolerance_given;
     double units_per_metre; /* 0: guessed from the height */
@@ -328,8 +328,8 @@ static int opt_map(skc_cli *cli, const char *flag, const char *value)
                                "give the motion file again for a second map",
                                flag, cli->anims[cli->anim_count - 1].path, *slot, value);
         }
-        return usage_error("%s given twice for the model's own clips ('%s' and '%s')", flag,
-                           *slot, value);
+        return usage_error("%s given twice for the model's own clips ('%s' and '%s')", flag, *slot,
+                           value);
     }
     *slot = value;
     return EXIT_OK;
@@ -462,8 +462,8 @@ static int parse_args(int argc, char **argv, skc_cli *cli)
         if (cli->verify) {
             return usage_error("--dump and --verify cannot be combined");
         }
-        if (cli->output || cli->rate_text || cli->ticks_text || cli->strict ||
-            cli->anim_count || cli->own_map) {
+        if (cli->output || cli->rate_text || cli->ticks_text || cli->strict || cli->anim_count ||
+            cli->own_map) {
             return usage_error("--dump cannot be combined with bake options "
                                "(-o, --anim, --map, --rate, --ticks-per-second, --strict)");
         }
@@ -554,8 +554,8 @@ static int count_matches(const skc_model *model, const skc_model *source, size_t
             }
             seen[j] = 1;
             *total += 1;
-            *matched += source->joints[j].name &&
-                        skc_model_find_joint(model, source->joints[j].name) >= 0;
+            *matched +=
+                source->joints[j].name && skc_model_find_joint(model, source->joints[j].name) >= 0;
         }
     }
     free(seen);
@@ -590,8 +590,7 @@ static int add_motion(skc_model *model, const skc_cli_anim *anim, int quiet,
     }
     const size_t anims_before = model->anim_count;
     if (map) {
-        if (skc_map_validate(map, model, &source, log) != 0 ||
-            log->error_count != errors_before ||
+        if (skc_map_validate(map, model, &source, log) != 0 || log->error_count != errors_before ||
             skc_retarget(model, &source, map, anim->path, result, log) != 0) {
             goto done;
         }
@@ -605,8 +604,8 @@ static int add_motion(skc_model *model, const skc_cli_anim *anim, int quiet,
             goto done;
         }
         if (!quiet) {
-            printf("skelconv: %s: %zu of %zu animated joints match the model by name\n",
-                   anim->path, matched, total);
+            printf("skelconv: %s: %zu of %zu animated joints match the model by name\n", anim->path,
+                   matched, total);
         }
     }
     if (log->error_count != errors_before) {
@@ -660,8 +659,7 @@ static int bake(const skc_cli *cli, skc_logger *log)
         for (int k = 0; k < 2; ++k) {
             if (other[k] && same_file(other[k], cli->output)) {
                 skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_USAGE, cli->output,
-                        "is the %s file; refusing to overwrite it",
-                        k == 0 ? "--anim" : "--map");
+                        "is the %s file; refusing to overwrite it", k == 0 ? "--anim" : "--map");
                 return EXIT_FAIL;
             }
         }
@@ -684,8 +682,7 @@ static int bake(const skc_cli *cli, skc_logger *log)
     if (cli->own_map) {
         own_map = skc_map_load(cli->own_map, log);
         if (!own_map || skc_map_validate_own(own_map, &model, log) != 0 ||
-            skc_retarget_own(&model, own_map, in, &retarget, log) != 0 ||
-            log->error_count) {
+            skc_retarget_own(&model, own_map, in, &retarget, log) != 0 || log->error_count) {
             goto done;
         }
     }
@@ -746,8 +743,8 @@ static int bake(const skc_cli *cli, skc_logger *log)
         long long bytes = stat(cli->output, &st) == 0 ? (long long)st.st_size : -1;
         printf("skelconv: wrote %s: %zu joint%s, %zu mesh%s, %zu texture%s, %zu clip%s, "
                "%lld byte%s\n",
-               cli->output, model.joint_count, model.joint_count == 1 ? "" : "s",
-               model.mesh_count, model.mesh_count == 1 ? "" : "es", model.texture_count,
+               cli->output, model.joint_count, model.joint_count == 1 ? "" : "s", model.mesh_count,
+               model.mesh_count == 1 ? "" : "es", model.texture_count,
                model.texture_count == 1 ? "" : "s", model.clip_count,
                model.clip_count == 1 ? "" : "s", bytes, bytes == 1 ? "" : "s");
     }
@@ -828,8 +825,7 @@ static int verify(const skc_cli *cli, const char *pack, const char *model, skc_l
                 "verification failed: %s%s%s%s%s",
                 tolerance ? "an error exceeds its tolerance" : "",
                 tolerance && (travel || report.unverified_count) ? "; " : "",
-                travel ? "the travel in the pack's META is not the --map's (see the warnings)"
-                       : "",
+                travel ? "the travel in the pack's META is not the --map's (see the warnings)" : "",
                 travel && report.unverified_count ? "; " : "",
                 report.unverified_count ? "clips without a source (see the warnings)" : "");
     }
