@@ -82,6 +82,23 @@ if(SKELCONV_BUILD_PLAYER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/player/C
   add_subdirectory(runtime/player)
 endif()
 
+# ---- formatting ------------------------------------------------------------
+# `cmake --build B --target format` formats the tree; ctest's format_check
+# fails when formatting would change a file.
+find_program(SKELCONV_CLANG_FORMAT NAMES clang-format clang-format-14)
+file(GLOB_RECURSE SKELCONV_FORMAT_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/formats/*.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/runtime/*.c ${CMAKE_CURRENT_SOURCE_DIR}/runtime/*.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.c ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.c ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.c)
+if(SKELCONV_CLANG_FORMAT)
+  add_custom_target(format
+    COMMAND ${SKELCONV_CLANG_FORMAT} -i ${SKELCONV_FORMAT_SOURCES}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+    COMMENT "clang-format the tree")
+endif()
+
 if(SKELCONV_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -9,6 +9,8 @@ skelconv_packages=(
     libassimp-dev libcjson-dev libstb-dev   # converter
     libglfw3-dev libgl-dev libgl1-mesa-dri  # player (Mesa)
     xvfb xauth               # headless rendering and its tests
+    clang-format             # the format target and format_check
+    clang libclang-rt-dev    # the short libFuzzer pass in scripts/test.sh
     valgrind                 # memory checks of skelconv and the player (ctest -L valgrind)
 )
 

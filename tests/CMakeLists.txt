@@ -21,6 +21,13 @@ skelconv_test(test_pack test_pack_builder.c)
 skelconv_test(test_sample test_pack_builder.c)
 # END runtime tests
 
+# ---- formatting: the tree is as clang-format leaves it ----
+if(SKELCONV_CLANG_FORMAT)
+  add_test(NAME format_check
+    COMMAND ${SKELCONV_CLANG_FORMAT} --dry-run -Werror ${SKELCONV_FORMAT_SOURCES}
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+endif()
+
 # ---- golden packs and C++ compatibility of the public headers ----
 skelconv_test(test_baked)
 add_executable(test_headers_cpp test_headers_cpp.cpp)
