@@ -11,6 +11,7 @@ skelconv_packages=(
     xvfb xauth               # headless rendering and its tests
     clang-format             # the format target and format_check
     clang libclang-rt-dev    # the short libFuzzer pass in scripts/test.sh
+    clang-tools              # scan-build: the static analyzer step in scripts/test.sh
     valgrind                 # memory checks of skelconv and the player (ctest -L valgrind)
 )
 

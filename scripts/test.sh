@@ -16,6 +16,18 @@ cmake -S . -B "$build/runtime-only" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSKELCONV
 cmake --build "$build/runtime-only" -j "$jobs"
 (cd "$build/runtime-only" && ctest --output-on-failure -j "$jobs")
 
+# The clang static analyzer over the runtime, converter, player and tools
+# (not the tests), when scan-build is installed: any report fails the run.
+# A Debug build, so the assertions that state invariants the analyzer cannot
+# follow across calls are compiled in; --clean-first, as only the files that
+# get compiled are analysed.
+if command -v scan-build >/dev/null; then
+    scan=(scan-build --status-bugs -o "$build/analyze/reports")
+    "${scan[@]}" cmake -S . -B "$build/analyze" -DCMAKE_BUILD_TYPE=Debug \
+        -DSKELCONV_BUILD_TESTS=OFF >/dev/null
+    "${scan[@]}" cmake --build "$build/analyze" --clean-first -j "$jobs"
+fi
+
 # Everything with AddressSanitizer and UBSan: any report fails the run
 # (exit code 86, which no test or tool uses, so a report in a spawned
 # skelconv is not mistaken for its ordinary exit 1; UBSan does not recover).

@@ -10,6 +10,7 @@
  */
 #define _POSIX_C_SOURCE 200809L /* getpid, clock_gettime */
 
+#include <assert.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -516,6 +517,7 @@ static int skv_run_bench(skv_renderer *r, skv_scene *scene, const skv_gl *gl, co
                          const skv_target *target)
 {
     const int frames = o->bench_frames;
+    assert(frames >= 1); /* skv_parse_args allows 1..100000 */
     double *ms = malloc(sizeof(double) * (size_t)frames);
     if (!ms) {
         fprintf(stderr, "player: error: out of memory\n");

@@ -94,8 +94,11 @@ skr_result skr_blend_job_run(const skr_blend_job *job)
                 for (int k = 0; k < 4; ++k)
                     out.rotation[k] = acc.q[k] * inv;
             } else {
+                /* sum > 0 means some weight was added, so ref is set; the
+                 * rest pose is the fallback should that ever not hold. */
+                const float *ref = acc.ref ? acc.ref : job->rest_pose[j].rotation;
                 for (int k = 0; k < 4; ++k)
-                    out.rotation[k] = acc.ref[k];
+                    out.rotation[k] = ref[k];
             }
         }
         job->output[j] = out;

@@ -15,6 +15,7 @@
  * descriptor arrays and the decoded payloads. */
 #include "skr.h"
 
+#include <assert.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -840,6 +841,7 @@ static skr_result skr_fill(const uint8_t *data, const skr_plan *plan, skr_ctx *c
     uint32_t i;
     int k;
 
+    assert(data); /* skr_scan() accepted it, so it holds at least a header */
     memset(block, 0, (size_t)plan->at_payload[0]);
     for (i = 0; i < plan->section_count; ++i) {
         const skp_section_entry e = skr_read_entry(data, i);

@@ -39,7 +39,7 @@
  * small helpers
  * ====================================================================== */
 
-static void die(const char *fmt, ...)
+_Noreturn static void die(const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);

@@ -750,9 +750,9 @@ static int resolve_texture(imp_ctx *c, const char *written, const char *mat_name
     if (emb >= 0) {
         got = embedded_bytes(c, c->scene->mTextures[emb], &t.data, &t.size);
     } else {
+        got = read_file(found, &t.data, &t.size, SKP_MAX_TEXTURE_BYTES, &too_large);
         t.resolved_path = found;
         found = NULL;
-        got = read_file(t.resolved_path, &t.data, &t.size, SKP_MAX_TEXTURE_BYTES, &too_large);
         if (got != 0 && too_large) {
             skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_TEXTURE_TOO_LARGE, c->path,
                     "material '%s': texture '%s' (%s) is larger than %u bytes", mat_name, written,
@@ -984,11 +984,11 @@ static int convert_mesh(imp_ctx *c, const imp_node *node, unsigned index)
     m->positions = malloc((size_t)nv * 3 * sizeof(float));
     m->normals = malloc((size_t)nv * 3 * sizeof(float));
     m->indices = malloc((size_t)m->index_count * sizeof(uint32_t));
-    if (am->mTextureCoords[0]) {
-        m->uvs = malloc((size_t)nv * 2 * sizeof(float));
-    }
-    if (!m->name || !m->positions || !m->normals || !m->indices ||
-        (am->mTextureCoords[0] && !m->uvs)) {
+    /* uvs is non-NULL exactly when the source has coordinates. */
+    const struct aiVector3D *const tc = am->mTextureCoords[0];
+    float *const uvs = tc ? malloc((size_t)nv * 2 * sizeof(float)) : NULL;
+    m->uvs = uvs;
+    if (!m->name || !m->positions || !m->normals || !m->indices || (tc && !uvs)) {
         oom(c);
         return -1;
     }
@@ -1029,10 +1029,10 @@ static int convert_mesh(imp_ctx *c, const imp_node *node, unsigned index)
             on[1] /= len;
             on[2] /= len;
         }
-        if (m->uvs) {
-            m->uvs[v * 2 + 0] = am->mTextureCoords[0][v].x;
-            m->uvs[v * 2 + 1] = am->mTextureCoords[0][v].y;
-            if (!isfinite(m->uvs[v * 2]) || !isfinite(m->uvs[v * 2 + 1])) {
+        if (uvs) {
+            uvs[v * 2 + 0] = tc[v].x;
+            uvs[v * 2 + 1] = tc[v].y;
+            if (!isfinite(uvs[v * 2]) || !isfinite(uvs[v * 2 + 1])) {
                 skc_log(c->log, SKC_LEVEL_ERROR, SKC_MSG_BAD_NUMBER, c->path,
                         "mesh '%s': vertex %u texture coordinate is NaN or infinite", mesh_name, v);
                 return -1;

@@ -310,26 +310,31 @@ static void parse_feet(map_parser *p, skc_map *map, const cJSON *v)
                   json_kind(v));
         return;
     }
-    size_t n = (size_t)cJSON_GetArraySize(v);
-    map->feet = calloc(n ? n : 1, sizeof(*map->feet));
-    if (!map->feet) {
+    const size_t n = (size_t)cJSON_GetArraySize(v);
+    char **feet = calloc(n ? n : 1, sizeof(*feet));
+    if (!feet) {
         map_error(p, SKC_MSG_OUT_OF_MEMORY, "feet", "out of memory");
         return;
     }
-    int i = 0;
-    for (const cJSON *f = v->child; f; f = f->next, ++i) {
+    /* The map owns the names as they are added (skc_map_free). */
+    map->feet = feet;
+    map->foot_count = 0;
+    size_t count = 0;
+    size_t i = 0;
+    for (const cJSON *f = v->child; f && i < n; f = f->next, ++i) {
         char sub[64];
-        snprintf(sub, sizeof(sub), "feet[%d]", i);
+        snprintf(sub, sizeof(sub), "feet[%zu]", i);
         char *name = NULL;
         if (get_string(p, f, sub, &name) != 0) {
             continue;
         }
-        for (size_t k = 0; k < map->foot_count; ++k) {
-            if (strcmp(map->feet[k], name) == 0) {
+        for (size_t k = 0; k < count; ++k) {
+            if (strcmp(feet[k], name) == 0) {
                 map_error(p, SKC_MSG_MAP_DUPLICATE_BONE, sub, "\"%s\" is listed twice", name);
             }
         }
-        map->feet[map->foot_count++] = name;
+        feet[count++] = name;
+        map->foot_count = count;
     }
     if (map->foot_count == 0 && !p->errors) {
         map_error(p, SKC_MSG_MAP_BAD_VALUE, "feet", "must name at least one joint");

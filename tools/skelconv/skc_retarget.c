@@ -95,6 +95,18 @@ typedef struct pose {
     float (*gm)[16]; /* model-space matrix */
 } pose;
 
+static void pose_free(pose *p)
+{
+    free(p->t);
+    free(p->r);
+    free(p->s);
+    free(p->gr);
+    free(p->gm);
+    *p = (pose){0};
+}
+
+/* On failure nothing stays allocated and *p is all NULL, so pose_free()
+ * is optional after it. */
 static int pose_alloc(pose *p, size_t n)
 {
     memset(p, 0, sizeof(*p));
@@ -104,17 +116,11 @@ static int pose_alloc(pose *p, size_t n)
     p->s = malloc(m * sizeof(*p->s));
     p->gr = malloc(m * sizeof(*p->gr));
     p->gm = malloc(m * sizeof(*p->gm));
-    return p->t && p->r && p->s && p->gr && p->gm ? 0 : -1;
-}
-
-static void pose_free(pose *p)
-{
-    free(p->t);
-    free(p->r);
-    free(p->s);
-    free(p->gr);
-    free(p->gm);
-    memset(p, 0, sizeof(*p));
+    if (p->t && p->r && p->s && p->gr && p->gm) {
+        return 0;
+    }
+    pose_free(p);
+    return -1;
 }
 
 static int joint_parent(const skc_model *model, size_t j)

@@ -655,6 +655,7 @@ static int bake(const skc_cli *cli, skc_logger *log)
         return EXIT_FAIL;
     }
     for (size_t i = 0; i < cli->anim_count; ++i) {
+        assert(cli->anims[i].path); /* opt_anim stores its argument */
         const char *other[2] = {cli->anims[i].path, cli->anims[i].map};
         for (int k = 0; k < 2; ++k) {
             if (other[k] && same_file(other[k], cli->output)) {
