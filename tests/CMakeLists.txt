@@ -173,6 +173,9 @@ if(SKELCONV_BUILD_CONVERTER)
     target_link_libraries(${hostile_test} PRIVATE skr)
     skelconv_warnings(${hostile_test})
     add_dependencies(${hostile_test} skelconv)
+    if(hostile_test STREQUAL test_malformed)
+      target_sources(${hostile_test} PRIVATE test_pack_builder.c)
+    endif()
     add_test(NAME ${hostile_test} COMMAND ${hostile_test} $<TARGET_FILE:skelconv>)
     set_tests_properties(${hostile_test} PROPERTIES
       ENVIRONMENT "SKELCONV_SOURCE_DIR=${CMAKE_SOURCE_DIR}"

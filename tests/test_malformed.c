@@ -22,6 +22,7 @@
 #include <sys/stat.h>
 
 #include "skr.h"
+#include "test_pack_builder.h"
 #include "test_check.h"
 #include "test_spawn.h"
 
@@ -317,17 +318,6 @@ static void test_corpus(const char *dir, const char *sample_x)
 
 /* ---- packs given to --dump ------------------------------------------------ */
 
-static void fix_table_checksum(uint8_t *file)
-{
-    skp_file_header h;
-    memcpy(&h, file, sizeof h);
-    h.table_checksum = 0;
-    memcpy(file, &h, sizeof h);
-    h.table_checksum =
-        skr_crc32(0, file, sizeof h + (size_t)h.section_count * sizeof(skp_section_entry));
-    memcpy(file, &h, sizeof h);
-}
-
 static void test_dump(const char *baked)
 {
     size_t size = 0;
@@ -346,7 +336,7 @@ static void test_dump(const char *baked)
     h.version_major = SKP_VERSION_MAJOR + 1;
     h.version_minor = 4;
     memcpy(pack, &h, sizeof h);
-    fix_table_checksum(pack);
+    tpb_fix_table_checksum(pack);
     write_bytes(path, pack, size);
     snprintf(expect_text, sizeof expect_text, "file is format %u.4, this reader is %u.%u",
              SKP_VERSION_MAJOR + 1, SKP_VERSION_MAJOR, SKP_VERSION_MINOR);

@@ -36,7 +36,8 @@ if(SKELCONV_BUILD_TESTS)
   endforeach()
 
   # Every single-byte change and every truncation of baked/sample.pack.
-  add_executable(test_pack_every_byte ${fuzz_dir}/test_pack_every_byte.c)
+  add_executable(test_pack_every_byte ${fuzz_dir}/test_pack_every_byte.c
+                 ${CMAKE_SOURCE_DIR}/tests/test_pack_builder.c)
   target_link_libraries(test_pack_every_byte PRIVATE skr)
   skelconv_warnings(test_pack_every_byte)
   add_test(NAME test_pack_every_byte COMMAND test_pack_every_byte

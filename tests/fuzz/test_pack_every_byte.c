@@ -17,6 +17,7 @@
 
 #include "../test_check.h"
 #include "skr.h"
+#include "../test_pack_builder.h"
 
 static uint8_t *read_file(const char *path, size_t *size)
 {
@@ -198,17 +199,6 @@ static void test_every_prefix(const uint8_t *file, size_t size)
            wrong);
 }
 
-static void fix_table_checksum(uint8_t *file)
-{
-    skp_file_header h;
-    memcpy(&h, file, sizeof h);
-    h.table_checksum = 0;
-    memcpy(file, &h, sizeof h);
-    h.table_checksum =
-        skr_crc32(0, file, sizeof h + (size_t)h.section_count * sizeof(skp_section_entry));
-    memcpy(file, &h, sizeof h);
-}
-
 /* file with version minor + 1 and a raw section of an unknown tag at the
  * end; the table grows by one entry (48 bytes, a multiple of 16), so every
  * section moves by 48. */
@@ -241,7 +231,7 @@ static uint8_t *with_unknown_section(const uint8_t *file, size_t size, size_t *o
     l.h.file_size = new_size;
     memcpy(out, &l.h, sizeof l.h);
     memcpy(out + sizeof l.h, l.e, l.h.section_count * sizeof l.e[0]);
-    fix_table_checksum(out);
+    tpb_fix_table_checksum(out);
     *out_size = new_size;
     return out;
 }
@@ -290,7 +280,7 @@ static void test_versions(const uint8_t *file, size_t size)
     h.version_major = SKP_VERSION_MAJOR + 1;
     h.version_minor = 3;
     memcpy(newer, &h, sizeof h);
-    fix_table_checksum(newer);
+    tpb_fix_table_checksum(newer);
     memset(&rep, 0, sizeof rep);
     memset(&desc, 0, sizeof desc);
     desc.report = &rep;
