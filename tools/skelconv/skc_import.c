@@ -1717,62 +1717,54 @@ void skc_source_free(skc_source *src)
     free(src);
 }
 
-/* Copies of one kind of keys, stably sorted by time with later keys of an
- * equal time dropped, as the importer reads them (README: "Animations"). */
-static struct aiVectorKey *src_copy_vec(const struct aiVectorKey *k, unsigned n, size_t *count)
+/* A copy of one kind of keys (aiVectorKey or aiQuatKey: both start with
+ * double mTime), stably sorted by time with later keys of an equal time
+ * dropped, as the importer reads them (README: "Animations"). */
+static void *src_copy_keys(const void *keys, unsigned n, size_t key_size, size_t *count)
 {
     *count = 0;
     if (n == 0) {
         return NULL;
     }
-    struct aiVectorKey *out = malloc((size_t)n * sizeof(*out));
+    unsigned char *out = malloc((size_t)n * key_size);
     if (!out) {
         return NULL;
     }
+    const unsigned char *in = keys;
     size_t m = 0;
     for (unsigned i = 0; i < n; ++i) {
+        const unsigned char *key = in + (size_t)i * key_size;
+        double t, prev = 0.0;
+        memcpy(&t, key, sizeof t);
         size_t j = m;
-        while (j > 0 && out[j - 1].mTime > k[i].mTime) {
-            out[j] = out[j - 1];
-            --j;
+        for (; j > 0; --j) {
+            memcpy(&prev, out + (j - 1) * key_size, sizeof prev);
+            if (prev <= t) {
+                break;
+            }
         }
-        if (j > 0 && out[j - 1].mTime == k[i].mTime) {
-            memmove(&out[j], &out[j + 1], (m - j) * sizeof(*out));
+        if (j > 0 && prev == t) {
             continue;
         }
-        out[j] = k[i];
+        memmove(out + (j + 1) * key_size, out + j * key_size, (m - j) * key_size);
+        memcpy(out + j * key_size, key, key_size);
         ++m;
     }
     *count = m;
     return out;
 }
 
+static struct aiVectorKey *src_copy_vec(const struct aiVectorKey *k, unsigned n, size_t *count)
+{
+    return src_copy_keys(k, n, sizeof(*k), count);
+}
+
 static struct aiQuatKey *src_copy_quat(const struct aiQuatKey *k, unsigned n, size_t *count)
 {
-    *count = 0;
-    if (n == 0) {
-        return NULL;
+    struct aiQuatKey *out = src_copy_keys(k, n, sizeof(*k), count);
+    for (size_t i = 0; out && i < *count; ++i) {
+        aiQuaternionNormalize(&out[i].mValue);
     }
-    struct aiQuatKey *out = malloc((size_t)n * sizeof(*out));
-    if (!out) {
-        return NULL;
-    }
-    size_t m = 0;
-    for (unsigned i = 0; i < n; ++i) {
-        size_t j = m;
-        while (j > 0 && out[j - 1].mTime > k[i].mTime) {
-            out[j] = out[j - 1];
-            --j;
-        }
-        if (j > 0 && out[j - 1].mTime == k[i].mTime) {
-            memmove(&out[j], &out[j + 1], (m - j) * sizeof(*out));
-            continue;
-        }
-        out[j] = k[i];
-        aiQuaternionNormalize(&out[j].mValue);
-        ++m;
-    }
-    *count = m;
     return out;
 }
 
