@@ -35,6 +35,10 @@ add_library(skr STATIC
   runtime/src/skr_crc32.c
   runtime/src/skr_math.c
   runtime/src/skr_pack.c
+  runtime/src/skr_payload.c
+  runtime/src/skr_pack_mesh.c
+  runtime/src/skr_pack_clip.c
+  runtime/src/skr_zstd.c
   runtime/src/skr_sample.c
   runtime/src/skr_model.c
   runtime/src/skr_blend.c

@@ -13,15 +13,13 @@
  *         while building the descriptor arrays that point into it.
  * The block holds, each 16-aligned: the skr_pack, the section infos, the
  * descriptor arrays and the decoded payloads. */
-#include "skr.h"
+#include "skr_pack_internal.h"
 
 #include <assert.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-#include <zstd.h>
 
 #if defined(__BYTE_ORDER__) && defined(__ORDER_LITTLE_ENDIAN__) &&                                 \
     __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
@@ -70,28 +68,6 @@ static int skr_known_index(uint32_t tag)
     return -1;
 }
 
-/* Tolerances of the format (formats/pack.md). */
-#define SKR_UNIT_TOLERANCE 1e-3 /* quaternion length, weight sum */
-#define SKR_DURATION_TOLERANCE 1e-4
-
-/* ---- failure reports ---------------------------------------------------- */
-
-typedef struct skr_ctx {
-    skr_load_report *report;
-    uint16_t file_major, file_minor;
-} skr_ctx;
-
-static skr_result skr_fail(const skr_ctx *ctx, skr_result result, uint32_t tag, uint64_t offset)
-{
-    if (ctx->report) {
-        ctx->report->section_tag = tag;
-        ctx->report->offset = offset;
-        ctx->report->file_major = ctx->file_major;
-        ctx->report->file_minor = ctx->file_minor;
-    }
-    return result;
-}
-
 /* ---- pass 1: scan ------------------------------------------------------- */
 
 static uint64_t skr_align16(uint64_t v)
@@ -128,71 +104,6 @@ static uint64_t skr_first_nonzero(const uint8_t *data, uint64_t begin, uint64_t 
             return i;
     }
     return end;
-}
-
-/* The most bytes one zstd frame can decode to, read from its block headers
- * (RFC 8878, section 3.1.1): a raw or RLE block gives exactly its size, a
- * compressed block at most the block maximum, min(window, 128 KiB). A frame
- * header may claim any content size, so without this bound a file of a few
- * hundred bytes could make the reader allocate gigabytes before decoding
- * fails. The frame's structure was already checked by
- * ZSTD_findFrameCompressedSize(); anything unexpected gives 0, which no
- * non-empty payload passes. */
-static uint64_t skr_zstd_bound(const uint8_t *p, uint64_t size)
-{
-    static const uint8_t dict_bytes[4] = {0, 1, 2, 4};
-    static const uint8_t fcs_bytes[4] = {0, 2, 4, 8};
-    uint64_t at = 5, window = 0, block_max, total = 0;
-    uint8_t fhd;
-    unsigned single, fcs_len, i;
-
-    if (size < 5)
-        return 0;
-    fhd = p[4];
-    single = (fhd >> 5) & 1u;
-    fcs_len = fcs_bytes[fhd >> 6];
-    if (single && fcs_len == 0)
-        fcs_len = 1;
-    if (!single) {
-        const uint8_t wd = p[at++];
-        const uint64_t base = (uint64_t)1 << (10 + (wd >> 3));
-        window = base + (base / 8) * (wd & 7u);
-    }
-    at += dict_bytes[fhd & 3u];
-    if (at + fcs_len > size)
-        return 0;
-    if (single) {
-        uint64_t fcs = 0;
-        for (i = 0; i < fcs_len; ++i)
-            fcs |= (uint64_t)p[at + i] << (8 * i);
-        window = fcs_len == 2 ? fcs + 256 : fcs;
-    }
-    at += fcs_len;
-    block_max = window < ((uint64_t)128 << 10) ? window : ((uint64_t)128 << 10);
-    for (;;) {
-        uint32_t header, type, block_size;
-
-        if (at + 3 > size)
-            return 0;
-        header = (uint32_t)p[at] | ((uint32_t)p[at + 1] << 8) | ((uint32_t)p[at + 2] << 16);
-        at += 3;
-        type = (header >> 1) & 3u;
-        block_size = header >> 3;
-        if (type == 0) {
-            total += block_size;
-            at += block_size;
-        } else if (type == 1) {
-            total += block_size;
-            at += 1;
-        } else if (type == 2) {
-            total += block_max;
-            at += block_size;
-        } else {
-            return 0;
-        }
-        if (header & 1u)
-            return total;
-    }
 }
 
 /* Table-level rules for one known section, before anything is allocated. */
@@ -335,17 +246,8 @@ static skr_result skr_scan(const uint8_t *data, size_t size, skr_ctx *ctx, skr_p
         /* One frame, exactly filling the stored bytes, whose header (when it
          * states a size) agrees with raw_size, and whose blocks can produce
          * raw_size bytes: checked before allocating. */
-        {
-            const unsigned long long content =
-                ZSTD_getFrameContentSize(stored, (size_t)e.stored_size);
-            const size_t frame = ZSTD_findFrameCompressedSize(stored, (size_t)e.stored_size);
-
-            if (content == ZSTD_CONTENTSIZE_ERROR ||
-                (content != ZSTD_CONTENTSIZE_UNKNOWN && content != e.raw_size) ||
-                ZSTD_isError(frame) || frame != e.stored_size ||
-                e.raw_size > skr_zstd_bound(stored, e.stored_size))
-                return skr_fail(ctx, SKR_ERR_DECOMPRESS, e.tag, e.offset);
-        }
+        if (!skr_zstd_frame_ok(stored, e.stored_size, e.raw_size))
+            return skr_fail(ctx, SKR_ERR_DECOMPRESS, e.tag, e.offset);
     }
 
     /* The block's layout, from the table's counts alone. */
@@ -379,22 +281,6 @@ static skr_result skr_scan(const uint8_t *data, size_t size, skr_ctx *ctx, skr_p
 }
 
 /* ---- pass 2: payload checks --------------------------------------------- */
-
-typedef struct skr_payload {
-    const uint8_t *data; /* NULL when the section is absent */
-    uint64_t size;
-    uint32_t tag;
-    uint64_t file_offset; /* of the stored bytes */
-    int raw;              /* payload offsets map to file offsets */
-    uint32_t count, record_size, aux_count, aux_record_size;
-    uint64_t records_end;
-} skr_payload;
-
-static skr_result skr_payload_fail(const skr_ctx *ctx, skr_result result, const skr_payload *p,
-                                   uint64_t at)
-{
-    return skr_fail(ctx, result, p->tag, p->file_offset + (p->raw ? at : 0));
-}
 
 static skr_result skr_payload_open(const skr_ctx *ctx, const skr_plan *plan, const uint8_t *block,
                                    int k, skr_payload *p)
@@ -440,72 +326,6 @@ static skr_result skr_payload_open(const skr_ctx *ctx, const skr_plan *plan, con
         return skr_payload_fail(ctx, SKR_ERR_OUT_OF_RANGE, p, 0);
     return SKR_OK;
 }
-
-static uint64_t skr_record_at(const skr_payload *p, uint32_t i)
-{
-    return sizeof(skp_payload_header) + (uint64_t)i * p->record_size;
-}
-
-static uint64_t skr_aux_record_at(const skr_payload *p, uint32_t i)
-{
-    return sizeof(skp_payload_header) + (uint64_t)p->count * p->record_size +
-           (uint64_t)i * p->aux_record_size;
-}
-
-/* Locates a blob of bytes at payload offset offset; field_at is where the
- * reference was read, for the report. */
-static skr_result skr_blob(const skr_ctx *ctx, const skr_payload *p, uint32_t offset,
-                           uint64_t bytes, uint64_t field_at, const void **out)
-{
-    if (offset % SKP_ALIGN != 0)
-        return skr_payload_fail(ctx, SKR_ERR_CORRUPT_SECTION, p, field_at);
-    if (offset < p->records_end || offset > p->size || bytes > p->size - offset)
-        return skr_payload_fail(ctx, SKR_ERR_OUT_OF_RANGE, p, field_at);
-    *out = p->data + offset;
-    return SKR_OK;
-}
-
-static skr_result skr_string(const skr_ctx *ctx, const skr_payload *strs, const skr_payload *p,
-                             uint32_t ref, uint64_t field_at, const char **out)
-{
-    if (ref >= strs->size)
-        return skr_payload_fail(ctx, SKR_ERR_OUT_OF_RANGE, p, field_at);
-    if (ref != 0 && strs->data[ref - 1] != 0)
-        return skr_payload_fail(ctx, SKR_ERR_CORRUPT_SECTION, p, field_at);
-    *out = (const char *)strs->data + ref;
-    return SKR_OK;
-}
-
-static int skr_finite_all(const float *v, uint64_t n)
-{
-    uint64_t i;
-
-    for (i = 0; i < n; ++i) {
-        if (!isfinite(v[i]))
-            return 0;
-    }
-    return 1;
-}
-
-static int skr_unit_quat(const float q[4])
-{
-    const double len =
-        sqrt((double)q[0] * q[0] + (double)q[1] * q[1] + (double)q[2] * q[2] + (double)q[3] * q[3]);
-    return fabs(len - 1.0) <= SKR_UNIT_TOLERANCE;
-}
-
-#define SKR_CHECK(expr)                                                                            \
-    do {                                                                                           \
-        const skr_result r_ = (expr);                                                              \
-        if (r_ != SKR_OK)                                                                          \
-            return r_;                                                                             \
-    } while (0)
-
-#define SKR_REQUIRE(cond, code, p, at)                                                             \
-    do {                                                                                           \
-        if (!(cond))                                                                               \
-            return skr_payload_fail(ctx, (code), (p), (at));                                       \
-    } while (0)
 
 static skr_result skr_check_strings(const skr_ctx *ctx, const skr_payload *strs)
 {
@@ -627,180 +447,12 @@ static skr_result skr_load_materials(const skr_ctx *ctx, const skr_payload *strs
     return SKR_OK;
 }
 
-static skr_result skr_load_meshes(const skr_ctx *ctx, const skr_payload *strs, const skr_payload *p,
-                                  uint32_t material_count, uint32_t joint_count, skr_mesh *out)
-{
-    uint32_t i, v, c;
-
-    for (i = 0; i < p->count; ++i) {
-        const uint64_t at = skr_record_at(p, i);
-        skp_mesh m;
-        skr_mesh *o = &out[i];
-        const void *blob;
-
-        memcpy(&m, p->data + at, sizeof m);
-        SKR_CHECK(skr_string(ctx, strs, p, m.name, at, &o->name));
-        SKR_REQUIRE(m.material == SKP_NONE || m.material < material_count, SKR_ERR_OUT_OF_RANGE, p,
-                    at + 4);
-        SKR_REQUIRE(m.vertex_count >= 1, SKR_ERR_CORRUPT_SECTION, p, at + 8);
-        SKR_REQUIRE(m.vertex_count <= SKP_MAX_VERTICES, SKR_ERR_LIMIT_EXCEEDED, p, at + 8);
-        SKR_REQUIRE(m.index_count >= 3 && m.index_count % 3 == 0, SKR_ERR_CORRUPT_SECTION, p,
-                    at + 12);
-        SKR_REQUIRE(m.index_count <= SKP_MAX_INDICES, SKR_ERR_LIMIT_EXCEEDED, p, at + 12);
-        SKR_REQUIRE((m.flags & ~(uint32_t)SKP_MESH_HAS_UVS) == 0, SKR_ERR_CORRUPT_SECTION, p,
-                    at + 16);
-        SKR_REQUIRE(m.reserved == 0, SKR_ERR_CORRUPT_SECTION, p, at + 44);
-        SKR_REQUIRE(skr_finite_all(m.bounds_min, 3) && skr_finite_all(m.bounds_max, 3),
-                    SKR_ERR_CORRUPT_SECTION, p, at + 48);
-        for (c = 0; c < 3; ++c)
-            SKR_REQUIRE(m.bounds_min[c] <= m.bounds_max[c], SKR_ERR_CORRUPT_SECTION, p, at + 48);
-
-        SKR_CHECK(skr_blob(ctx, p, m.positions, (uint64_t)m.vertex_count * 12, at + 20, &blob));
-        o->positions = (const float *)blob;
-        SKR_CHECK(skr_blob(ctx, p, m.normals, (uint64_t)m.vertex_count * 12, at + 24, &blob));
-        o->normals = (const float *)blob;
-        SKR_CHECK(skr_blob(ctx, p, m.uvs, (uint64_t)m.vertex_count * 8, at + 28, &blob));
-        o->uvs = (const float *)blob;
-        SKR_CHECK(skr_blob(ctx, p, m.joints, (uint64_t)m.vertex_count * 8, at + 32, &blob));
-        o->joints = (const uint16_t *)blob;
-        SKR_CHECK(skr_blob(ctx, p, m.weights, (uint64_t)m.vertex_count * 16, at + 36, &blob));
-        o->weights = (const float *)blob;
-        SKR_CHECK(skr_blob(ctx, p, m.indices, (uint64_t)m.index_count * 4, at + 40, &blob));
-        o->indices = (const uint32_t *)blob;
-
-        SKR_REQUIRE(skr_finite_all(o->positions, (uint64_t)m.vertex_count * 3),
-                    SKR_ERR_CORRUPT_SECTION, p, m.positions);
-        SKR_REQUIRE(skr_finite_all(o->normals, (uint64_t)m.vertex_count * 3),
-                    SKR_ERR_CORRUPT_SECTION, p, m.normals);
-        SKR_REQUIRE(skr_finite_all(o->uvs, (uint64_t)m.vertex_count * 2), SKR_ERR_CORRUPT_SECTION,
-                    p, m.uvs);
-        for (v = 0; v < m.index_count; ++v)
-            SKR_REQUIRE(o->indices[v] < m.vertex_count, SKR_ERR_OUT_OF_RANGE, p,
-                        m.indices + 4 * (uint64_t)v);
-        for (v = 0; v < m.vertex_count; ++v) {
-            const float *w = o->weights + 4 * (size_t)v;
-            double sum = 0.0;
-
-            for (c = 0; c < SKP_MAX_INFLUENCES; ++c) {
-                SKR_REQUIRE(o->joints[4 * (size_t)v + c] < joint_count, SKR_ERR_OUT_OF_RANGE, p,
-                            m.joints + 8 * (uint64_t)v);
-                SKR_REQUIRE(isfinite(w[c]) && w[c] >= 0.0f, SKR_ERR_CORRUPT_SECTION, p,
-                            m.weights + 16 * (uint64_t)v);
-                sum += w[c];
-            }
-            SKR_REQUIRE(fabs(sum - 1.0) <= SKR_UNIT_TOLERANCE, SKR_ERR_CORRUPT_SECTION, p,
-                        m.weights + 16 * (uint64_t)v);
-        }
-        o->material = m.material;
-        o->flags = m.flags;
-        o->vertex_count = m.vertex_count;
-        o->index_count = m.index_count;
-        memcpy(o->bounds_min, m.bounds_min, sizeof o->bounds_min);
-        memcpy(o->bounds_max, m.bounds_max, sizeof o->bounds_max);
-    }
-    return SKR_OK;
-}
-
-static skr_result skr_load_clips(const skr_ctx *ctx, const skr_payload *strs, const skr_payload *p,
-                                 uint32_t joint_count, skr_clip *out, skr_track *tracks)
-{
-    uint32_t i, j;
-
-    /* Track records on their own; their blobs need the owning clip's
-     * frame count, so they are checked per clip below. */
-    for (i = 0; i < p->aux_count; ++i) {
-        const uint64_t at = skr_aux_record_at(p, i);
-        skp_track t;
-
-        memcpy(&t, p->data + at, sizeof t);
-        SKR_REQUIRE(t.joint < joint_count, SKR_ERR_OUT_OF_RANGE, p, at);
-        SKR_REQUIRE(t.kind >= SKP_TRACK_TRANSLATION && t.kind <= SKP_TRACK_SCALE,
-                    SKR_ERR_CORRUPT_SECTION, p, at + 2);
-        SKR_REQUIRE(t.encoding >= SKP_TRACK_CONSTANT && t.encoding <= SKP_TRACK_UNIFORM,
-                    SKR_ERR_CORRUPT_SECTION, p, at + 3);
-        tracks[i].joint = t.joint;
-        tracks[i].kind = t.kind;
-        tracks[i].encoding = t.encoding;
-        tracks[i].values = NULL;
-    }
-
-    for (i = 0; i < p->count; ++i) {
-        const uint64_t at = skr_record_at(p, i);
-        skp_clip c;
-        skr_clip *o = &out[i];
-        double span;
-
-        memcpy(&c, p->data + at, sizeof c);
-        SKR_CHECK(skr_string(ctx, strs, p, c.name, at, &o->name));
-        SKR_REQUIRE(isfinite(c.duration) && c.duration >= 0.0f, SKR_ERR_CORRUPT_SECTION, p, at + 4);
-        SKR_REQUIRE(isfinite(c.sample_rate) && c.sample_rate > 0.0f, SKR_ERR_CORRUPT_SECTION, p,
-                    at + 8);
-        SKR_REQUIRE(c.frame_count >= 1, SKR_ERR_CORRUPT_SECTION, p, at + 12);
-        SKR_REQUIRE(c.frame_count <= SKP_MAX_FRAMES, SKR_ERR_LIMIT_EXCEEDED, p, at + 12);
-        span = (double)(c.frame_count - 1) / (double)c.sample_rate;
-        SKR_REQUIRE(fabs(span - (double)c.duration) <=
-                        SKR_DURATION_TOLERANCE * fmax(1.0, (double)c.duration),
-                    SKR_ERR_CORRUPT_SECTION, p, at + 12);
-        SKR_REQUIRE(c.first_track <= p->aux_count && c.track_count <= p->aux_count - c.first_track,
-                    SKR_ERR_OUT_OF_RANGE, p, at + 16);
-        SKR_REQUIRE(c.root_joint == SKP_NONE || c.root_joint < joint_count, SKR_ERR_OUT_OF_RANGE, p,
-                    at + 24);
-        SKR_REQUIRE((c.flags & ~(uint32_t)SKP_CLIP_LOOP) == 0, SKR_ERR_CORRUPT_SECTION, p, at + 28);
-
-        for (j = 0; j < c.track_count; ++j) {
-            const uint32_t ti = c.first_track + j;
-            const uint64_t tat = skr_aux_record_at(p, ti);
-            skr_track *t = &tracks[ti];
-            const uint64_t comps = t->kind == SKP_TRACK_ROTATION ? 4 : 3;
-            const uint64_t values = t->encoding == SKP_TRACK_CONSTANT ? 1 : c.frame_count;
-            skp_track rec;
-            const void *blob;
-            uint64_t v;
-
-            if (j > 0) {
-                const skr_track *prev = t - 1;
-                SKR_REQUIRE(prev->joint < t->joint ||
-                                (prev->joint == t->joint && prev->kind < t->kind),
-                            SKR_ERR_CORRUPT_SECTION, p, tat);
-            }
-            memcpy(&rec, p->data + tat, sizeof rec);
-            SKR_CHECK(skr_blob(ctx, p, rec.data, values * comps * 4, tat + 4, &blob));
-            t->values = (const float *)blob;
-            SKR_REQUIRE(skr_finite_all(t->values, values * comps), SKR_ERR_CORRUPT_SECTION, p,
-                        rec.data);
-            if (t->kind == SKP_TRACK_ROTATION) {
-                for (v = 0; v < values; ++v)
-                    SKR_REQUIRE(skr_unit_quat(t->values + 4 * v), SKR_ERR_CORRUPT_SECTION, p,
-                                rec.data + 16 * v);
-            }
-        }
-        o->duration = c.duration;
-        o->sample_rate = c.sample_rate;
-        o->frame_count = c.frame_count;
-        o->flags = c.flags;
-        o->root_joint = c.root_joint;
-        o->track_count = c.track_count;
-        o->tracks = tracks + c.first_track;
-    }
-    for (i = 1; i < p->count; ++i) {
-        for (j = 0; j < i; ++j)
-            SKR_REQUIRE(strcmp(out[i].name, out[j].name) != 0, SKR_ERR_CORRUPT_SECTION, p,
-                        skr_record_at(p, i));
-    }
-    return SKR_OK;
-}
-
-/* Decode every known section into the block with one zstd context, made
- * at the first compressed section (a context is about 100 KB to set up;
- * one per section, as ZSTD_decompress() makes, was a third of a small
- * pack's load time). zstd allocates it with malloc: routing it through the
- * pack's allocator (ZSTD_createDCtx_advanced, which Debian's libzstd
- * exports) would break the promise that a loaded pack is exactly one
- * allocation from it. */
+/* Decode every known section into the block (skr_zstd.c for compressed
+ * ones, with one context for them all). */
 static skr_result skr_decode(const uint8_t *data, const skr_plan *plan, const skr_ctx *ctx,
                              uint8_t *block)
 {
-    ZSTD_DCtx *dctx = NULL;
+    skr_zstd_decoder zd = {NULL};
     skr_result r = SKR_OK;
     int k;
 
@@ -814,21 +466,11 @@ static skr_result skr_decode(const uint8_t *data, const skr_plan *plan, const sk
             memcpy(dst, data + e->offset, (size_t)e->raw_size);
             continue;
         }
-        if (!dctx) {
-            dctx = ZSTD_createDCtx();
-            if (!dctx) {
-                r = skr_fail(ctx, SKR_ERR_OUT_OF_MEMORY, e->tag, e->offset);
-                break;
-            }
-        }
-        {
-            const size_t got = ZSTD_decompressDCtx(dctx, dst, (size_t)e->raw_size, data + e->offset,
-                                                   (size_t)e->stored_size);
-            if (ZSTD_isError(got) || got != e->raw_size)
-                r = skr_fail(ctx, SKR_ERR_DECOMPRESS, e->tag, e->offset);
-        }
+        r = skr_zstd_decode(&zd, dst, e->raw_size, data + e->offset, e->stored_size);
+        if (r != SKR_OK)
+            r = skr_fail(ctx, r, e->tag, e->offset);
     }
-    ZSTD_freeDCtx(dctx);
+    skr_zstd_decoder_free(&zd);
     return r;
 }
 
