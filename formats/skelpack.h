@@ -1,5 +1,6 @@
 /*
- * skelpack.h - on-disk layout of a skelconv pack, format version 1.0.
+ * skelpack.h - on-disk layout of a skelconv pack, format version 2.0 (and
+ * what a reader needs to read 1.0).
  *
  * This header is the machine-readable half of formats/pack.md, which is
  * normative: where the two disagree, fix the header. Both the writer
@@ -37,8 +38,12 @@ extern "C" {
 #define SKP_MAGIC "\x89SKPACK\n"
 #define SKP_MAGIC_SIZE 8
 
-#define SKP_VERSION_MAJOR 1
+/* The version a writer writes. A reader reads every major version from
+ * SKP_VERSION_MAJOR_OLDEST to SKP_VERSION_MAJOR; version 1 files use only
+ * the encodings version 1 defined (formats/pack.md, "Compatibility"). */
+#define SKP_VERSION_MAJOR 2
 #define SKP_VERSION_MINOR 0
+#define SKP_VERSION_MAJOR_OLDEST 1
 
 /* Section tags are four ASCII characters read as a little-endian uint32. */
 #define SKP_TAG(a, b, c, d)                                                                        \
@@ -88,7 +93,7 @@ typedef struct skp_file_header {
     uint16_t version_minor;        /* a larger minor loads; unknown sections are skipped */
     uint32_t section_count;        /* 1 .. SKP_MAX_SECTIONS */
     uint32_t table_checksum;       /* CRC-32 of this header (this field as 0) and the table */
-    uint32_t flags;                /* 0 in version 1 */
+    uint32_t flags;                /* 0 in versions 1 and 2 */
     uint64_t file_size;            /* exact size of the file; trailing bytes are an error */
 } skp_file_header;
 

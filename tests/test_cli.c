@@ -318,7 +318,8 @@ static void check_dumps(const char *what, const char *pack_path)
     CHECK(strstr(r.out, line) != NULL, "%s: text dump has '%s'", what, line);
     snprintf(line, sizeof(line), "clips: %u\n", pack->clip_count);
     CHECK(strstr(r.out, line) != NULL, "%s: text dump has '%s'", what, line);
-    CHECK(strstr(r.out, "format: 1.0") != NULL && strstr(r.out, "SKEL") != NULL &&
+    snprintf(line, sizeof(line), "format: %d.%d", SKP_VERSION_MAJOR, SKP_VERSION_MINOR);
+    CHECK(strstr(r.out, line) != NULL && strstr(r.out, "SKEL") != NULL &&
               strstr(r.out, "STRS") != NULL,
           "%s: text dump has format and sections", what);
     for (uint32_t i = 0; i < pack->joint_count; ++i) {

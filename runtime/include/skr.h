@@ -51,7 +51,7 @@ typedef enum skr_result {
     SKR_ERR_IO = 3,                /* a file could not be opened or read */
     SKR_ERR_TRUNCATED = 4,         /* the data ends before the header, table or a section */
     SKR_ERR_BAD_MAGIC = 5,         /* not a pack */
-    SKR_ERR_VERSION_TOO_OLD = 6,   /* major version 0 */
+    SKR_ERR_VERSION_TOO_OLD = 6,   /* major version below SKP_VERSION_MAJOR_OLDEST (0) */
     SKR_ERR_VERSION_TOO_NEW = 7,   /* major version above SKP_VERSION_MAJOR */
     SKR_ERR_TABLE_CHECKSUM = 8,    /* the header or section table was altered */
     SKR_ERR_SECTION_CHECKSUM = 9,  /* a section's stored bytes were altered */

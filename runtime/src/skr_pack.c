@@ -159,7 +159,7 @@ static skr_result skr_scan(const uint8_t *data, size_t size, skr_ctx *ctx, skr_p
         return skr_fail(ctx, SKR_ERR_BAD_MAGIC, 0, 0);
     ctx->file_major = h.version_major;
     ctx->file_minor = h.version_minor;
-    if (h.version_major == 0)
+    if (h.version_major < SKP_VERSION_MAJOR_OLDEST)
         return skr_fail(ctx, SKR_ERR_VERSION_TOO_OLD, 0, 8);
     if (h.version_major > SKP_VERSION_MAJOR)
         return skr_fail(ctx, SKR_ERR_VERSION_TOO_NEW, 0, 8);

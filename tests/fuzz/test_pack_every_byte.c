@@ -254,7 +254,7 @@ static void test_versions(const uint8_t *file, size_t size)
     CHECK(skr_pack_load_memory(newer, newer_size, NULL, &pack) == SKR_OK);
     if (pack) {
         const skr_section_info *last = &pack->sections[pack->section_count - 1];
-        CHECK(pack->version_major == SKP_VERSION_MAJOR);
+        CHECK(pack->version_major == orig->version_major);
         CHECK(pack->version_minor == orig->version_minor + 1);
         CHECK(pack->section_count == orig->section_count + 1);
         CHECK(last->tag == SKP_TAG('F', 'U', 'T', 'R') && last->known == 0);
