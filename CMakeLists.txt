@@ -60,6 +60,8 @@ if(SKELCONV_BUILD_CONVERTER)
     tools/skelconv/skc_log.c
     tools/skelconv/skc_process.c
     tools/skelconv/skc_resample.c
+    tools/skelconv/skc_buf.c
+    tools/skelconv/skc_validate.c
     tools/skelconv/skc_write.c
     tools/skelconv/skc_dump.c
     tools/skelconv/skc_map.c
