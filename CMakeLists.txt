@@ -38,6 +38,7 @@ add_library(skr STATIC
   runtime/src/skr_payload.c
   runtime/src/skr_pack_mesh.c
   runtime/src/skr_pack_clip.c
+  runtime/src/skr_clip_decode.c
   runtime/src/skr_zstd.c
   runtime/src/skr_sample.c
   runtime/src/skr_model.c
@@ -62,12 +63,16 @@ if(SKELCONV_BUILD_CONVERTER)
     tools/skelconv/skc_resample.c
     tools/skelconv/skc_buf.c
     tools/skelconv/skc_validate.c
+    tools/skelconv/skc_anim_error.c
+    tools/skelconv/skc_anim_encode.c
     tools/skelconv/skc_write.c
     tools/skelconv/skc_dump.c
     tools/skelconv/skc_map.c
     tools/skelconv/skc_retarget.c)
   target_include_directories(skc_core PUBLIC tools/skelconv)
-  target_link_libraries(skc_core PUBLIC skr PkgConfig::ZSTD PkgConfig::CJSON PkgConfig::STB m)
+  find_package(Threads REQUIRED)
+  target_link_libraries(skc_core PUBLIC skr PkgConfig::ZSTD PkgConfig::CJSON PkgConfig::STB m
+    Threads::Threads)
   skelconv_warnings(skc_core)
 
   add_library(skc_import STATIC tools/skelconv/skc_import.c tools/skelconv/skc_verify.c)

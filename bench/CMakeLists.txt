@@ -11,13 +11,10 @@ if(NOT MSVC)
   target_compile_options(bench_runtime PRIVATE -O2)
 endif()
 
-# The load figures fall back to a synthetic pack from the test-only builder
-# when baked/sample.pack is absent.
-if(EXISTS ${CMAKE_SOURCE_DIR}/tests/test_pack_builder.c)
-  target_sources(bench_runtime PRIVATE ${CMAKE_SOURCE_DIR}/tests/test_pack_builder.c)
-  target_include_directories(bench_runtime PRIVATE ${CMAKE_SOURCE_DIR}/tests)
-  target_compile_definitions(bench_runtime PRIVATE SKR_BENCH_HAVE_BUILDER)
-endif()
+# Synthetic packs (and the load figures when baked/sample.pack is absent)
+# come from the test-only pack builder.
+target_sources(bench_runtime PRIVATE ${CMAKE_SOURCE_DIR}/tests/test_pack_builder.c)
+target_include_directories(bench_runtime PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 
 # Player frame time: 300 headless frames of the sample, GPU and CPU
 # skinning. Under Xvfb, Mesa draws with llvmpipe, a software rasteriser, so

@@ -5,10 +5,13 @@
  * come from `player --bench-frames`, which the bench target also runs).
  *
  * Usage: bench_runtime [PACK]
+ *        bench_runtime --json PACK
  *   PACK defaults to $SKELCONV_SOURCE_DIR/baked/sample.pack; when it does
- *   not exist, sampling uses a synthetic pack built in memory and the load
- *   figures use a small synthetic file written to the temp directory (when
- *   the bench was built with the test pack builder).
+ *   not exist, the load figures use a small synthetic file written to the
+ *   temp directory. Sampling is also measured on synthetic packs from the
+ *   test pack builder. --json prints one JSON object for PACK alone: its
+ *   key sample_ns_per_joint holds forward, backward and random, the mean
+ *   over the pack's clips.
  *
  * Every figure is the best of several repetitions, which is the number
  * least disturbed by other processes on a shared machine; skinning and
@@ -24,9 +27,7 @@
 /* internal: run one skinning implementation (tests and this bench only) */
 #include "../runtime/src/skr_skin_internal.h"
 
-#ifdef SKR_BENCH_HAVE_BUILDER
 #include "test_pack_builder.h"
-#endif
 
 static double now_s(void)
 {
@@ -61,63 +62,63 @@ static double median(double *v, int n)
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-/* ---- synthetic pack for sampling ---------------------------------------- */
+/* ---- synthetic packs for sampling ---------------------------------------- */
 
 #define SYN_JOINTS 80
 #define SYN_RATE 30.0f
 #define SYN_FRAMES 301 /* 10 s */
 
-typedef struct synthetic {
-    skr_joint joints[SYN_JOINTS];
-    skr_track tracks[3 * SYN_JOINTS];
-    float *values;
-    skr_clip clip;
-    skr_pack pack;
-} synthetic;
-
-/* Every joint animated the way a converted clip usually is: uniform
- * translation and rotation tracks, constant scale. */
-static void synthetic_make(synthetic *s)
+/* Every joint animated the way a converted clip usually is: translation and
+ * rotation every frame, constant scale; as float tracks (the format 1.0
+ * encoding) or quantized by the test builder at a step of 2^-14 (a lattice
+ * about as fine as the converter's at its default tolerance, but with
+ * random values, so no residual or key is saved: the worst case for the
+ * decoder). Built with the test pack builder and loaded like any pack. */
+static skr_pack *synthetic_make(int quantized)
 {
-    memset(s, 0, sizeof(*s));
-    s->values = malloc(sizeof(float) * SYN_JOINTS * (SYN_FRAMES * 7 + 3));
-    float *v = s->values;
+    float *t = malloc(sizeof(float) * SYN_JOINTS * SYN_FRAMES * 3);
+    float *r = malloc(sizeof(float) * SYN_JOINTS * SYN_FRAMES * 4);
+    static const float one[3] = {1.0f, 1.0f, 1.0f};
+    tpb_joint_desc *joints = calloc(SYN_JOINTS, sizeof(*joints));
+    static char names[SYN_JOINTS][8];
+    tpb_track_desc *tracks = calloc(3 * SYN_JOINTS, sizeof(*tracks));
+    const uint8_t enc = quantized ? SKP_TRACK_QUANTIZED : SKP_TRACK_UNIFORM;
     for (uint32_t j = 0; j < SYN_JOINTS; ++j) {
-        skr_joint *jt = &s->joints[j];
-        jt->name = "joint";
-        jt->parent = (int32_t)j - 1;
-        jt->rotation[3] = 1.0f;
-        jt->scale[0] = jt->scale[1] = jt->scale[2] = 1.0f;
-        skr_mat4_identity(jt->inverse_bind);
-
-        const float *t = v;
-        for (uint32_t f = 0; f < SYN_FRAMES; ++f, v += 3) {
-            v[0] = frand(-1, 1);
-            v[1] = frand(-1, 1);
-            v[2] = frand(-1, 1);
+        snprintf(names[j], sizeof(names[j]), "j%u", j);
+        joints[j] =
+            (tpb_joint_desc){names[j], (int32_t)j - 1, {0, 0.1f, 0}, {0, 0, 0, 1}, {1, 1, 1}};
+        float *tj = t + (size_t)j * SYN_FRAMES * 3, *rj = r + (size_t)j * SYN_FRAMES * 4;
+        for (uint32_t f = 0; f < SYN_FRAMES; ++f) {
+            for (int k = 0; k < 3; ++k)
+                tj[f * 3 + k] = frand(-1, 1);
+            float q[4] = {frand(-0.5f, 0.5f), frand(-0.5f, 0.5f), frand(-0.5f, 0.5f), 1.0f};
+            skr_quat_normalize(rj + f * 4, q);
         }
-        const float *r = v;
-        for (uint32_t f = 0; f < SYN_FRAMES; ++f, v += 4) {
-            float q[4] = {frand(-1, 1), frand(-1, 1), frand(-1, 1), frand(-1, 1)};
-            skr_quat_normalize(v, q);
-        }
-        const float *sc = v;
-        v[0] = v[1] = v[2] = 1.0f;
-        v += 3;
-        s->tracks[3 * j + 0] =
-            (skr_track){(uint16_t)j, SKP_TRACK_TRANSLATION, SKP_TRACK_UNIFORM, t};
-        s->tracks[3 * j + 1] = (skr_track){(uint16_t)j, SKP_TRACK_ROTATION, SKP_TRACK_UNIFORM, r};
-        s->tracks[3 * j + 2] = (skr_track){(uint16_t)j, SKP_TRACK_SCALE, SKP_TRACK_CONSTANT, sc};
+        tracks[3 * j + 0] = (tpb_track_desc){(uint16_t)j, SKP_TRACK_TRANSLATION, enc, tj, 0};
+        tracks[3 * j + 1] = (tpb_track_desc){(uint16_t)j, SKP_TRACK_ROTATION, enc, rj, 0};
+        tracks[3 * j + 2] =
+            (tpb_track_desc){(uint16_t)j, SKP_TRACK_SCALE, SKP_TRACK_CONSTANT, one, 0};
     }
-    s->clip = (skr_clip){"synthetic",    (SYN_FRAMES - 1) / SYN_RATE,
-                         SYN_RATE,       SYN_FRAMES,
-                         SKP_CLIP_LOOP,  0,
-                         3 * SYN_JOINTS, s->tracks};
-    s->pack.version_major = SKP_VERSION_MAJOR;
-    s->pack.joint_count = SYN_JOINTS;
-    s->pack.joints = s->joints;
-    s->pack.clip_count = 1;
-    s->pack.clips = &s->clip;
+    const tpb_clip_desc clip = {"synthetic",
+                                (SYN_FRAMES - 1) / SYN_RATE,
+                                SYN_RATE,
+                                SYN_FRAMES,
+                                SKP_CLIP_LOOP,
+                                0,
+                                tracks,
+                                3 * SYN_JOINTS,
+                                1.0f / 16384.0f,
+                                3,
+                                0};
+    tpb_pack tp;
+    tpb_make_clips(&tp, joints, SYN_JOINTS, &clip, 1);
+    skr_pack *pack = tpb_load(&tp);
+    tpb_pack_free(&tp);
+    free(t);
+    free(r);
+    free(joints);
+    free(tracks);
+    return pack;
 }
 
 /* ---- sampling ----------------------------------------------------------- */
@@ -156,13 +157,51 @@ static double bench_sampling(const skr_pack *pack, const skr_clip *clip, int ord
 static void report_sampling(const char *what, const skr_pack *pack, const skr_clip *clip)
 {
     uint32_t tracks = clip->track_count;
-    printf("sampling %s: %u joints, %u tracks, clip \"%s\" %.2f s at %.0f Hz\n"
-           "  (no target set; sampling keeps no cache, so the three orders should cost the same)\n",
+    printf("sampling %s: %u joints, %u tracks, clip \"%s\" %.2f s at %.0f Hz, %u bytes of "
+           "quantized data\n"
+           "  (target <= 30 ns/joint; sampling keeps no cache, so the three orders should cost "
+           "the same)\n",
            what, pack->joint_count, tracks, clip->name ? clip->name : "", clip->duration,
-           clip->sample_rate);
+           clip->sample_rate, clip->stream_size);
     static const char *const names[] = {"forward (1/60 s steps)", "backward", "random seek"};
     for (int o = 0; o < 3; ++o)
         printf("  %-24s %7.2f ns/joint\n", names[o], bench_sampling(pack, clip, o));
+}
+
+/* Every clip of pack, each order weighted by the clip's joints: the
+ * figures of bench_runtime --json. */
+static void pack_sampling(const skr_pack *pack, double out[3])
+{
+    for (int o = 0; o < 3; ++o) {
+        double sum = 0.0;
+        for (uint32_t c = 0; c < pack->clip_count; ++c)
+            sum += bench_sampling(pack, &pack->clips[c], o);
+        out[o] = pack->clip_count ? sum / pack->clip_count : 0.0;
+    }
+}
+
+static int json_main(const char *path)
+{
+    skr_pack *pack = NULL;
+    skr_result r = skr_pack_load_file(path, NULL, &pack);
+    if (r != SKR_OK) {
+        fprintf(stderr, "bench_runtime: %s: %s\n", path, skr_result_str(r));
+        return 1;
+    }
+    double ns[3];
+    pack_sampling(pack, ns);
+    uint64_t stream = 0, frames = 0;
+    for (uint32_t c = 0; c < pack->clip_count; ++c) {
+        stream += pack->clips[c].stream_size;
+        frames += pack->clips[c].frame_count;
+    }
+    printf("{\"pack\": \"%s\", \"joints\": %u, \"clips\": %u, \"frames\": %llu, "
+           "\"stream_bytes\": %llu,\n \"sample_ns_per_joint\": {\"forward\": %.2f, "
+           "\"backward\": %.2f, \"random\": %.2f}}\n",
+           path, pack->joint_count, pack->clip_count, (unsigned long long)frames,
+           (unsigned long long)stream, ns[0], ns[1], ns[2]);
+    skr_pack_free(pack);
+    return 0;
 }
 
 /* ---- skinning ----------------------------------------------------------- */
@@ -520,6 +559,12 @@ static void bench_first_frame(const char *path)
 int main(int argc, char **argv)
 {
     char default_path[4096];
+    if (argc == 3 && strcmp(argv[1], "--json") == 0)
+        return json_main(argv[2]);
+    if (argc > 2 || (argc == 2 && argv[1][0] == '-')) {
+        fprintf(stderr, "usage: bench_runtime [PACK] | bench_runtime --json PACK\n");
+        return 2;
+    }
     const char *path = argc > 1 ? argv[1] : NULL;
     if (!path) {
         const char *src = getenv("SKELCONV_SOURCE_DIR");
@@ -528,15 +573,21 @@ int main(int argc, char **argv)
     }
     printf("skelconv runtime bench (one thread; figures are best-of-N wall time)\n\n");
 
-    synthetic *syn = malloc(sizeof(synthetic));
-    synthetic_make(syn);
-    report_sampling("synthetic pack", &syn->pack, &syn->clip);
+    skr_pack *floats = synthetic_make(0), *quantized = synthetic_make(1);
+    report_sampling("synthetic float tracks", floats, &floats->clips[0]);
+    report_sampling("synthetic quantized tracks", quantized, &quantized->clips[0]);
+    skr_pack_free(floats);
+    skr_pack_free(quantized);
 
     skr_pack *pack = NULL;
     skr_result r = skr_pack_load_file(path, NULL, &pack);
     if (r == SKR_OK) {
         for (uint32_t c = 0; c < pack->clip_count && c < 2; ++c)
             report_sampling(path, pack, &pack->clips[c]);
+        double ns[3];
+        pack_sampling(pack, ns);
+        printf("  every clip of %s: forward %.2f, backward %.2f, random %.2f ns/joint\n", path,
+               ns[0], ns[1], ns[2]);
     } else {
         printf("sampling %s: not loaded (%s); synthetic figures only\n", path, skr_result_str(r));
     }
@@ -551,7 +602,6 @@ int main(int argc, char **argv)
         printf("\n");
         bench_first_frame(path);
     } else {
-#ifdef SKR_BENCH_HAVE_BUILDER
         tpb_pack tp;
         tpb_options opt = {SKP_ENCODING_ZSTD, 0};
         tpb_make_sample(&tp, &opt);
@@ -572,12 +622,7 @@ int main(int argc, char **argv)
         } else {
             printf("load: cannot write %s\n", tmp_path);
         }
-#else
-        printf("load: no pack at %s and no test builder; skipped\n", path);
-#endif
     }
     skr_pack_free(pack);
-    free(syn->values);
-    free(syn);
     return 0;
 }

@@ -218,7 +218,16 @@ typedef struct skp_clip {
     uint32_t track_count;
     uint32_t root_joint; /* joint whose translation is root motion, or SKP_NONE */
     uint32_t flags;      /* enum skp_clip_flags */
+    /* 2.0 (a version 1 record ends here, at 32 bytes) */
+    uint32_t stream;      /* blob: the quantized tracks (pack.md), or 0 without any */
+    uint32_t stream_size; /* bytes of the blob, its 8 closing zero bytes included */
+    uint8_t segment_log2; /* 1 .. SKP_MAX_SEGMENT_LOG2 with a stream, else 0 */
+    uint8_t reserved0[3];
+    float max_error; /* the writer's measured error, model units; informational */
 } skp_clip;
+
+/* A version 1 clip record is the first 32 bytes of skp_clip. */
+#define SKP_CLIP_V1_SIZE 32u
 
 enum skp_track_kind {
     SKP_TRACK_INVALID = 0,
@@ -230,15 +239,40 @@ enum skp_track_kind {
 enum skp_track_encoding {
     SKP_TRACK_ENCODING_INVALID = 0,
     SKP_TRACK_CONSTANT = 1, /* one value for the whole clip */
-    SKP_TRACK_UNIFORM = 2   /* frame_count values, one per sample */
+    SKP_TRACK_UNIFORM = 2,  /* frame_count values, one per sample */
+    SKP_TRACK_QUANTIZED = 3 /* 2.0: lattice indices in the clip's stream */
+};
+
+enum skp_track_flags {
+    SKP_TRACK_RELATIVE_TO_BIND = 1u << 0 /* quantized rotation: bind * stored */
 };
 
 typedef struct skp_track {
     uint16_t joint;   /* index into SKEL */
     uint8_t kind;     /* enum skp_track_kind */
     uint8_t encoding; /* enum skp_track_encoding */
-    uint32_t data;    /* blob: float values, see kind and encoding */
+    uint32_t data;    /* encodings 1, 2: blob of float values; 3: 0 */
+    /* 2.0 (a version 1 record ends here, at 8 bytes) */
+    float step;         /* quantized: lattice step, > 0 */
+    int32_t base[3];    /* quantized: value = (base + n) * step, |base| <= 2^24 */
+    uint8_t key_bits;   /* quantized: bits of a lattice index n, 0 .. 24 */
+    uint8_t flags;      /* enum skp_track_flags */
+    uint16_t reserved;  /* 0 */
+    uint32_t reserved1; /* 0 */
 } skp_track;
+
+/* A version 1 track record is the first 8 bytes of skp_track. */
+#define SKP_TRACK_V1_SIZE 8u
+
+/* Quantized streams (formats/pack.md, "Quantized tracks"). */
+#define SKP_MAX_SEGMENT_LOG2 5u   /* segments of 2 .. 32 frames */
+#define SKP_MAX_KEY_BITS 24u      /* bits of a lattice index */
+#define SKP_MAX_RESIDUAL_BITS 25u /* bits of one residual */
+#define SKP_MAX_LATTICE_BASE (1 << 24)
+#define SKP_STREAM_TAIL 8u /* zero bytes that end a stream */
+/* Header bytes of one track in one segment block, for segment_log2 g. */
+#define SKP_SEGMENT_HEADER_BYTES(g)                                                                \
+    ((1u + (5u * (g) > 4u + (1u << (g)) ? 5u * (g) : 4u + (1u << (g))) + 7u) / 8u)
 
 /* ---- record sizes are part of the format -------------------------------- */
 #if defined(__cplusplus)
@@ -254,8 +288,8 @@ SKP_STATIC_ASSERT(sizeof(skp_joint) == 112, "skp_joint is 112 bytes");
 SKP_STATIC_ASSERT(sizeof(skp_mesh) == 72, "skp_mesh is 72 bytes");
 SKP_STATIC_ASSERT(sizeof(skp_material) == 32, "skp_material is 32 bytes");
 SKP_STATIC_ASSERT(sizeof(skp_texture) == 32, "skp_texture is 32 bytes");
-SKP_STATIC_ASSERT(sizeof(skp_clip) == 32, "skp_clip is 32 bytes");
-SKP_STATIC_ASSERT(sizeof(skp_track) == 8, "skp_track is 8 bytes");
+SKP_STATIC_ASSERT(sizeof(skp_clip) == 48, "skp_clip is 48 bytes");
+SKP_STATIC_ASSERT(sizeof(skp_track) == 32, "skp_track is 32 bytes");
 
 #ifdef __cplusplus
 }

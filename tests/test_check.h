@@ -19,6 +19,8 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 static int tc_checks;   /* checks run */
 static int tc_failures; /* checks that failed */
@@ -111,5 +113,31 @@ static inline int quat_same(const float a[4], const float b[4], float tol)
     const float d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
     return fabsf(fabsf(d) - 1.0f) <= tol;
 }
+
+/* The samples a loaded pack gives for clip->tracks[t] (skr_track_unpack)
+ * are exactly values: count values of width floats, one repeated for every
+ * frame when count is 1. Needs skr.h before this header. */
+#ifdef SKR_H
+static inline int tc_track_samples_are(const skr_pack *pack, const skr_clip *clip, uint32_t t,
+                                       const float *values, size_t width, size_t count)
+{
+    size_t need = 0, f;
+    float *v;
+    int same = 1;
+
+    if (skr_track_unpack(pack, clip, t, NULL, 0, &need) != SKR_OK ||
+        need != width * clip->frame_count)
+        return 0;
+    v = (float *)malloc(need * sizeof(float));
+    if (!v || skr_track_unpack(pack, clip, t, v, need, NULL) != SKR_OK) {
+        free(v);
+        return 0;
+    }
+    for (f = 0; f < clip->frame_count && same; ++f)
+        same = memcmp(v + f * width, values + (count == 1 ? 0 : f * width), width * 4) == 0;
+    free(v);
+    return same;
+}
+#endif
 
 #endif /* TEST_CHECK_H */

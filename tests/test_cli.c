@@ -572,7 +572,9 @@ static void test_singular(void)
     spawn_result_free(&r);
     r = run("--dump", out, NULL);
     const char *plural = one_with_plural(r.out);
-    CHECK(r.status == 0 && strstr(r.out, ", 1 frame, 0 animated, 9 constant tracks, ") &&
+    /* Its one frame is the bind pose, so every track went. */
+    CHECK(r.status == 0 &&
+              strstr(r.out, ", 1 frame, 0 quantized, 0 float, 0 constant tracks, 0 bytes, ") &&
               plural == NULL,
           "one frame: the dump's clip line (%s)", plural ? plural : r.out);
     spawn_result_free(&r);

@@ -139,6 +139,29 @@ static void test_basics(void)
     CHECK(strcmp(tag, "A??z") == 0);
 }
 
+/* clip->tracks[t] unpacks to the bytes of expect (frame_count values, or
+ * one value repeated when constant is set). */
+static int track_is(const skr_pack *pack, const skr_clip *clip, uint32_t t, const float *expect,
+                    size_t expect_bytes, int constant)
+{
+    float got[64];
+    size_t need = 0, per;
+    uint32_t f;
+
+    if (skr_track_unpack(pack, clip, t, NULL, 0, &need) != SKR_OK || need > 64)
+        return 0;
+    if (skr_track_unpack(pack, clip, t, got, 64, NULL) != SKR_OK)
+        return 0;
+    per = need / clip->frame_count;
+    if (!constant)
+        return need * sizeof(float) == expect_bytes && memcmp(got, expect, expect_bytes) == 0;
+    for (f = 0; f < clip->frame_count; ++f) {
+        if (per * sizeof(float) != expect_bytes || memcmp(got + per * f, expect, expect_bytes) != 0)
+            return 0;
+    }
+    return 1;
+}
+
 static void check_sample_fields(const skr_pack *pack, uint32_t enc)
 {
     uint32_t i;
@@ -199,12 +222,12 @@ static void check_sample_fields(const skr_pack *pack, uint32_t enc)
     CHECK(walk->track_count == TPB_WALK_TRACKS && idle->track_count == 1);
     CHECK(walk->tracks[0].joint == 0 && walk->tracks[0].kind == SKP_TRACK_TRANSLATION &&
           walk->tracks[0].encoding == SKP_TRACK_UNIFORM);
-    CHECK(memcmp(walk->tracks[0].values, tpb_walk_root_t, sizeof tpb_walk_root_t) == 0);
-    CHECK(memcmp(walk->tracks[1].values, tpb_walk_spine_r, sizeof tpb_walk_spine_r) == 0);
+    CHECK(track_is(pack, walk, 0, &tpb_walk_root_t[0][0], sizeof tpb_walk_root_t, 0));
+    CHECK(track_is(pack, walk, 1, &tpb_walk_spine_r[0][0], sizeof tpb_walk_spine_r, 0));
     CHECK(walk->tracks[2].encoding == SKP_TRACK_CONSTANT &&
-          memcmp(walk->tracks[2].values, tpb_walk_spine_s, sizeof tpb_walk_spine_s) == 0);
+          track_is(pack, walk, 2, tpb_walk_spine_s, sizeof tpb_walk_spine_s, 1));
     CHECK(walk->tracks[3].joint == 2 && walk->tracks[3].kind == SKP_TRACK_ROTATION);
-    CHECK(idle->tracks[0].joint == 2 && memcmp(idle->tracks[0].values, tpb_idle_head_t, 12) == 0);
+    CHECK(idle->tracks[0].joint == 2 && track_is(pack, idle, 0, tpb_idle_head_t, 12, 1));
 
     CHECK(pack->meta_count == 2);
     CHECK(strcmp(pack->meta[0].key, "converter") == 0);

@@ -1,6 +1,7 @@
 /* test_pack_builder.c - see test_pack_builder.h. */
 #include "test_pack_builder.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -472,4 +473,344 @@ void tpb_make_sample(tpb_pack *p, const tpb_options *opt)
             tpb_aux_record(&w, i, &t[i], sizeof t[i]);
     }
     (void)strs_sec;
+}
+
+/* ---- skeletons and clips from arrays ------------------------------------ */
+
+/* The values a quantized track stores for sample v: x y z of the
+ * quaternion with w >= 0 (in the bind frame when relative), or v. */
+static void tpb_stored(uint8_t kind, const float *v, int relative, const float bind[4],
+                       double out[3])
+{
+    float q[4], inv[4], r[4];
+    int k;
+
+    if (kind != SKP_TRACK_ROTATION) {
+        for (k = 0; k < 3; ++k)
+            out[k] = v[k];
+        return;
+    }
+    memcpy(q, v, sizeof q);
+    if (relative) {
+        skr_quat_conjugate(inv, bind);
+        skr_quat_mul(r, inv, q);
+        memcpy(q, r, sizeof q);
+    }
+    skr_quat_normalize(q, q);
+    for (k = 0; k < 3; ++k)
+        out[k] = q[3] < 0.0f ? -q[k] : q[k];
+}
+
+void tpb_lattice_value(uint8_t kind, const float *v, float step, int relative, const float bind[4],
+                       float out[4])
+{
+    double x[3];
+    float f[3], q[4], r[4], len2;
+    int k;
+
+    tpb_stored(kind, v, relative, bind, x);
+    for (k = 0; k < 3; ++k)
+        f[k] = (float)llround(x[k] / step) * step;
+    if (kind != SKP_TRACK_ROTATION) {
+        memcpy(out, f, sizeof f);
+        return;
+    }
+    len2 = f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
+    q[0] = f[0];
+    q[1] = f[1];
+    q[2] = f[2];
+    q[3] = len2 < 1.0f ? sqrtf(1.0f - len2) : 0.0f;
+    if (relative) {
+        skr_quat_mul(r, bind, q);
+        skr_quat_normalize(out, r);
+    } else {
+        skr_quat_normalize(out, q);
+    }
+}
+
+/* Bit writer over a tpb_buf, least significant bit first. */
+typedef struct tpb_bits {
+    tpb_buf *b;
+    size_t start; /* byte where bit 0 is */
+    uint64_t bit;
+} tpb_bits;
+
+static void tpb_put_bits(tpb_bits *w, uint64_t v, uint32_t n)
+{
+    uint32_t i;
+
+    for (i = 0; i < n; ++i, ++w->bit) {
+        const size_t byte = w->start + (size_t)(w->bit >> 3);
+        while (w->b->size <= byte)
+            tpb_buf_zeros(w->b, 1);
+        if ((v >> i) & 1u)
+            w->b->data[byte] |= (uint8_t)(1u << (w->bit & 7u));
+    }
+}
+
+static int64_t tpb_floor_div(int64_t a, int64_t d)
+{
+    return a >= 0 ? a / d : -((-a + d - 1) / d);
+}
+
+static uint32_t tpb_width(int64_t lo, int64_t hi)
+{
+    uint32_t w = 1;
+
+    if (lo == 0 && hi == 0)
+        return 0;
+    while (!(lo >= -((int64_t)1 << (w - 1)) && hi < ((int64_t)1 << (w - 1))))
+        ++w;
+    return w;
+}
+
+typedef struct tpb_qtrack {
+    int64_t (*n)[3]; /* padded frames */
+    int32_t base[3];
+    uint32_t key_bits;
+} tpb_qtrack;
+
+/* The stream of clip c (its quantized tracks q[0 .. count)). */
+static void tpb_stream(tpb_buf *out, const tpb_clip_desc *c, const tpb_qtrack *q, uint32_t count)
+{
+    const uint32_t g = c->segment_log2 ? c->segment_log2 : 3u, S = 1u << g;
+    const uint32_t N = c->frame_count > 1 ? (c->frame_count - 2) / S + 1 : 0;
+    const uint32_t hb = SKP_SEGMENT_HEADER_BYTES(g);
+    uint64_t row_bits = 0;
+    tpb_bits w;
+    uint32_t s, t, k, d, i;
+
+    memset(out, 0, sizeof *out);
+    for (t = 0; t < count; ++t)
+        row_bits += 3u * q[t].key_bits;
+    tpb_buf_zeros(out, 4u * (size_t)N);
+    w.b = out;
+    w.start = 0;
+    w.bit = 32u * (uint64_t)N;
+    for (k = 0; k <= N; ++k)
+        for (t = 0; t < count; ++t)
+            for (i = 0; i < 3; ++i)
+                tpb_put_bits(&w, (uint64_t)q[t].n[k * S][i], q[t].key_bits);
+    (void)row_bits;
+    for (s = 0; s < N; ++s) {
+        const uint32_t L = c->frame_count - 1 - s * S < S ? c->frame_count - 1 - s * S : S;
+        const size_t block = out->size;
+        tpb_bits dw;
+
+        /* The offset table entry, then headers, then data. */
+        {
+            tpb_bits ow = {out, 0, 32u * (uint64_t)s};
+            tpb_put_bits(&ow, (uint64_t)block, 32);
+        }
+        tpb_buf_zeros(out, (size_t)count * hb);
+        dw.b = out;
+        dw.start = out->size;
+        dw.bit = 0;
+        for (t = 0; t < count; ++t) {
+            const int64_t(*n)[3] = (const int64_t(*)[3])q[t].n;
+            const int64_t *K0 = n[s * S], *K1 = n[(s + 1) * S];
+            uint64_t H = c->keys_mode ? 1u : 0u;
+            if (c->keys_mode) {
+                const uint32_t last = L < S - 1 ? L : S - 1;
+                int64_t lo = 0, hi = 0, r;
+                uint32_t j, wd;
+                for (j = 1; j <= last; ++j)
+                    for (i = 0; i < 3; ++i) {
+                        r = n[s * S + j][i] - (K0[i] + tpb_floor_div((K1[i] - K0[i]) * j, S));
+                        lo = r < lo ? r : lo;
+                        hi = r > hi ? r : hi;
+                    }
+                wd = tpb_width(lo, hi);
+                H |= (uint64_t)wd << 1;
+                for (j = 1; j <= last; ++j) {
+                    H |= (uint64_t)1 << (5 + j);
+                    for (i = 0; i < 3; ++i) {
+                        r = n[s * S + j][i] - (K0[i] + tpb_floor_div((K1[i] - K0[i]) * j, S));
+                        if (wd)
+                            tpb_put_bits(&dw, (uint64_t)(r + ((int64_t)1 << (wd - 1))), wd);
+                    }
+                }
+            } else {
+                for (d = 1; d <= g; ++d) {
+                    const uint32_t h = S >> d, cnt = (L + 2 * h - 1) / (2 * h);
+                    int64_t lo = 0, hi = 0, r;
+                    uint32_t wd;
+                    for (i = 0; i < cnt; ++i)
+                        for (k = 0; k < 3; ++k) {
+                            const uint32_t m = s * S + (2 * i + 1) * h;
+                            r = n[m][k] - tpb_floor_div(n[m - h][k] + n[m + h][k], 2);
+                            lo = r < lo ? r : lo;
+                            hi = r > hi ? r : hi;
+                        }
+                    wd = tpb_width(lo, hi);
+                    H |= (uint64_t)wd << (1 + 5 * (d - 1));
+                    for (i = 0; i < cnt; ++i)
+                        for (k = 0; k < 3; ++k) {
+                            const uint32_t m = s * S + (2 * i + 1) * h;
+                            r = n[m][k] - tpb_floor_div(n[m - h][k] + n[m + h][k], 2);
+                            if (wd)
+                                tpb_put_bits(&dw, (uint64_t)(r + ((int64_t)1 << (wd - 1))), wd);
+                        }
+                }
+            }
+            for (i = 0; i < hb; ++i)
+                out->data[block + (size_t)t * hb + i] = (uint8_t)(H >> (8 * i));
+        }
+    }
+    tpb_buf_zeros(out, SKP_STREAM_TAIL);
+}
+
+void tpb_make_clips(tpb_pack *p, const tpb_joint_desc *joints, uint32_t joint_count,
+                    const tpb_clip_desc *clips, uint32_t clip_count)
+{
+    tpb_section *s;
+    tpb_buf *strs;
+    tpb_payload w;
+    uint32_t i, c, t, total = 0, first = 0;
+    float(*model)[16] = (float(*)[16])malloc(sizeof(float[16]) * (joint_count ? joint_count : 1));
+
+    if (!model)
+        tpb_die("out of memory");
+    memset(p, 0, sizeof *p);
+    p->version_major = SKP_VERSION_MAJOR;
+    p->version_minor = SKP_VERSION_MINOR;
+    strs = &tpb_add(p, SKP_TAG_STRINGS, SKP_ENCODING_RAW)->payload;
+    tpb_buf_zeros(strs, 1);
+
+    s = tpb_add(p, SKP_TAG_SKELETON, SKP_ENCODING_RAW);
+    tpb_payload_begin(&w, s, joint_count, sizeof(skp_joint), 0, 0);
+    for (i = 0; i < joint_count; ++i) {
+        skp_joint j;
+        float local[16];
+
+        memset(&j, 0, sizeof j);
+        j.name = tpb_string(strs, joints[i].name);
+        j.parent = joints[i].parent;
+        memcpy(j.translation, joints[i].t, sizeof j.translation);
+        memcpy(j.rotation, joints[i].r, sizeof j.rotation);
+        memcpy(j.scale, joints[i].s, sizeof j.scale);
+        skr_mat4_from_trs(local, j.translation, j.rotation, j.scale);
+        if (j.parent < 0)
+            memcpy(model[i], local, sizeof local);
+        else
+            skr_mat4_mul(model[i], model[j.parent], local);
+        if (!skr_mat4_invert(j.inverse_bind, model[i]))
+            tpb_die("singular bind matrix");
+        j.inverse_bind[3] = j.inverse_bind[7] = j.inverse_bind[11] = 0.0f;
+        j.inverse_bind[15] = 1.0f;
+        tpb_record(&w, i, &j, sizeof j);
+    }
+    free(model);
+    if (clip_count == 0)
+        return;
+
+    for (c = 0; c < clip_count; ++c)
+        total += clips[c].track_count;
+    s = tpb_add(p, SKP_TAG_CLIPS, SKP_ENCODING_RAW);
+    tpb_payload_begin(&w, s, clip_count, sizeof(skp_clip), total, sizeof(skp_track));
+    for (c = 0; c < clip_count; ++c) {
+        const tpb_clip_desc *cd = &clips[c];
+        const uint32_t g = cd->segment_log2 ? cd->segment_log2 : 3u, S = 1u << g;
+        const uint32_t N = cd->frame_count > 1 ? (cd->frame_count - 2) / S + 1 : 0;
+        const uint32_t pad = N * S + 1;
+        tpb_qtrack *q = (tpb_qtrack *)calloc(cd->track_count ? cd->track_count : 1, sizeof *q);
+        uint32_t qn = 0;
+        skp_clip rec;
+
+        if (!q)
+            tpb_die("out of memory");
+        memset(&rec, 0, sizeof rec);
+        rec.name = tpb_string(strs, cd->name);
+        rec.duration = cd->duration;
+        rec.sample_rate = cd->sample_rate;
+        rec.frame_count = cd->frame_count;
+        rec.first_track = first;
+        rec.track_count = cd->track_count;
+        rec.root_joint = cd->root_joint;
+        rec.flags = cd->flags;
+        for (t = 0; t < cd->track_count; ++t) {
+            const tpb_track_desc *td = &cd->tracks[t];
+            const uint32_t comps = td->kind == SKP_TRACK_ROTATION ? 4u : 3u;
+            skp_track tr;
+
+            memset(&tr, 0, sizeof tr);
+            tr.joint = td->joint;
+            tr.kind = td->kind;
+            tr.encoding = td->encoding;
+            if (td->encoding != SKP_TRACK_QUANTIZED) {
+                const size_t n = td->encoding == SKP_TRACK_UNIFORM ? cd->frame_count : 1;
+                tr.data = tpb_blob(&w, td->values, n * comps * sizeof(float));
+            } else {
+                tpb_qtrack *qt = &q[qn++];
+                int64_t maxn = 0;
+                uint32_t f, k;
+                qt->n = (int64_t(*)[3])malloc(sizeof(int64_t[3]) * pad);
+                if (!qt->n)
+                    tpb_die("out of memory");
+                for (f = 0; f < pad; ++f) {
+                    double x[3];
+                    const uint32_t src = f < cd->frame_count ? f : cd->frame_count - 1;
+                    tpb_stored(td->kind, td->values + (size_t)src * comps, td->relative,
+                               joints[td->joint].r, x);
+                    for (k = 0; k < 3; ++k)
+                        qt->n[f][k] = llround(x[k] / cd->step);
+                }
+                for (k = 0; k < 3; ++k) {
+                    int64_t lo = qt->n[0][k];
+                    for (f = 0; f < pad; ++f)
+                        lo = qt->n[f][k] < lo ? qt->n[f][k] : lo;
+                    qt->base[k] = (int32_t)lo;
+                    for (f = 0; f < pad; ++f) {
+                        qt->n[f][k] -= lo;
+                        maxn = qt->n[f][k] > maxn ? qt->n[f][k] : maxn;
+                    }
+                }
+                qt->key_bits = 0;
+                while (((int64_t)1 << qt->key_bits) <= maxn)
+                    ++qt->key_bits;
+                tr.step = cd->step;
+                memcpy(tr.base, qt->base, sizeof tr.base);
+                tr.key_bits = (uint8_t)qt->key_bits;
+                tr.flags = td->relative ? SKP_TRACK_RELATIVE_TO_BIND : 0;
+            }
+            tpb_aux_record(&w, first + t, &tr, sizeof tr);
+        }
+        if (qn) {
+            tpb_buf stream;
+            tpb_stream(&stream, cd, q, qn);
+            rec.stream = tpb_blob(&w, stream.data, stream.size);
+            rec.stream_size = (uint32_t)stream.size;
+            rec.segment_log2 = (uint8_t)g;
+            tpb_buf_free(&stream);
+            for (t = 0; t < qn; ++t)
+                free(q[t].n);
+        }
+        free(q);
+        tpb_record(&w, c, &rec, sizeof rec);
+        first += cd->track_count;
+    }
+}
+
+skr_pack *tpb_load(const tpb_pack *p)
+{
+    size_t size = 0;
+    uint8_t *file = tpb_assemble(p, &size);
+    skr_pack *pack = NULL;
+    skr_load_report rep;
+    skr_load_desc desc;
+    skr_result r;
+
+    memset(&desc, 0, sizeof desc);
+    memset(&rep, 0, sizeof rep);
+    desc.report = &rep;
+    r = skr_pack_load_memory(file, size, &desc, &pack);
+    free(file);
+    if (r != SKR_OK) {
+        char tag[5];
+        skr_tag_str(rep.section_tag, tag);
+        fprintf(stderr, "test_pack_builder: pack does not load: %s (section %s, offset %llu)\n",
+                skr_result_str(r), tag, (unsigned long long)rep.offset);
+        abort();
+    }
+    return pack;
 }

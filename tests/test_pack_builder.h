@@ -113,4 +113,54 @@ extern const float tpb_walk_head_r[4];
 /* idle: one track (2,T,constant). */
 extern const float tpb_idle_head_t[3];
 
+/* ---- skeletons and clips from arrays -----------------------------------
+ * A pack with STRS, SKEL and CLIP only (version SKP_VERSION_MAJOR), for
+ * sampling, root-motion and bench packs. Track values are frame_count
+ * values (encodings 2 and 3) or one value (encoding 1), 3 floats, or 4 for
+ * a rotation. A quantized track (encoding 3) is coded here from the spec,
+ * independently of the converter's encoder: per component the lattice index
+ * n = round(v / step) - base, base = the smallest round(v / step); a
+ * rotation stores x y z of the quaternion made w >= 0 (first turned into
+ * the joint's bind frame when relative is set); each segment is coded in
+ * levels mode with exact residuals or, with keys_mode, with every frame a
+ * key. So every sample the reader gives is the track's lattice point,
+ * tpb_lattice_value() below. A clip's stream is made only when it has a
+ * quantized track. */
+typedef struct tpb_joint_desc {
+    const char *name;
+    int32_t parent;
+    float t[3], r[4], s[3];
+} tpb_joint_desc;
+
+typedef struct tpb_track_desc {
+    uint16_t joint;
+    uint8_t kind;     /* enum skp_track_kind */
+    uint8_t encoding; /* enum skp_track_encoding */
+    const float *values;
+    int relative; /* quantized rotation: relative to the bind rotation */
+} tpb_track_desc;
+
+typedef struct tpb_clip_desc {
+    const char *name;
+    float duration, sample_rate;
+    uint32_t frame_count, flags, root_joint;
+    const tpb_track_desc *tracks;
+    uint32_t track_count;
+    float step;            /* quantized tracks' lattice step */
+    uint32_t segment_log2; /* 0: 3 */
+    int keys_mode;         /* segments in keys mode, every frame a key */
+} tpb_clip_desc;
+
+void tpb_make_clips(tpb_pack *p, const tpb_joint_desc *joints, uint32_t joint_count,
+                    const tpb_clip_desc *clips, uint32_t clip_count);
+
+/* tpb_assemble() and skr_pack_load_memory(); aborts if the pack does not
+ * load. Free with skr_pack_free(). */
+skr_pack *tpb_load(const tpb_pack *p);
+
+/* The sample the reader gives for value v (3 floats, or a rotation's 4) of
+ * a quantized track with this step (and bind rotation when relative). */
+void tpb_lattice_value(uint8_t kind, const float *v, float step, int relative, const float bind[4],
+                       float out[4]);
+
 #endif /* TEST_PACK_BUILDER_H */

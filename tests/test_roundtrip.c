@@ -137,7 +137,7 @@ static void compare(const char *name, const skc_model *m, const skr_pack *p)
             size_t width = y->kind == SKP_TRACK_ROTATION ? 4 : 3;
             size_t count = y->encoding == SKP_TRACK_UNIFORM ? b->frame_count : 1;
             CHECK(x->joint == y->joint && x->kind == y->kind && x->encoding == y->encoding &&
-                      same(x->values, y->values, width * count * 4),
+                      tc_track_samples_are(p, a, t, y->values, width, count),
                   "%s: clip %u track %u samples", name, i, t);
         }
     }

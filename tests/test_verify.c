@@ -476,10 +476,12 @@ static void test_own_map(const char *src_dir)
             CHECK(cJSON_IsString(joint) && strcmp(joint->valuestring, "pelvis") == 0,
                   "own map: the travel should be on pelvis");
             CHECK(json_true(wave, "travel_meta_agrees"), "own map: META does not agree");
-            /* The travel is modelled, not tolerated: what is left is float
-             * rounding, as for the sample without a map. */
+            /* The travel is modelled, not tolerated: what is left is the
+             * clip compression's error, at most 5.6e-5 of the height (the
+             * default --max-error), as for the sample without a map. */
             const double pos = stat_of(wave, "keys", "position", "max_percent");
-            CHECK(pos < 0.001, "own map: position max %g%% of the height, expected rounding", pos);
+            CHECK(pos < 5.6e-3, "own map: position max %g%% of the height, expected the codec's",
+                  pos);
             printf("  own map: wave travels %g towards %.3f %.3f %.3f on pelvis; position max "
                    "%.2g%%\n",
                    sp, dx, dy, dz, pos);

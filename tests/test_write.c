@@ -334,8 +334,8 @@ static void compare_pack(const skc_model *m, const skr_pack *p)
                   "clip %u track %u header", i, t);
             size_t width = y->kind == SKP_TRACK_ROTATION ? 4 : 3;
             size_t count = y->encoding == SKP_TRACK_UNIFORM ? b->frame_count : 1;
-            CHECK(same_floats(x->values, y->values, width * count), "clip %u track %u values", i,
-                  t);
+            CHECK(tc_track_samples_are(p, a, t, y->values, width, count), "clip %u track %u values",
+                  i, t);
         }
     }
     CHECK(p->meta_count == m->meta_count, "meta_count %u", p->meta_count);

@@ -120,11 +120,17 @@ typedef struct skr_texture {
     uint32_t size;
 } skr_texture;
 
+/* How a track's values are stored is private to the runtime (ozz and ACL
+ * keep theirs private too): a program asks for samples (skr_sample_job,
+ * skr_track_unpack), never for the bits. */
+typedef struct skr_track_data skr_track_data;
+typedef struct skr_clip_stream skr_clip_stream;
+
 typedef struct skr_track {
     uint16_t joint;
-    uint8_t kind;        /* enum skp_track_kind */
-    uint8_t encoding;    /* enum skp_track_encoding */
-    const float *values; /* 1 or frame_count values of 3 or 4 floats */
+    uint8_t kind;               /* enum skp_track_kind */
+    uint8_t encoding;           /* enum skp_track_encoding: how it is stored */
+    const skr_track_data *data; /* private */
 } skr_track;
 
 typedef struct skr_clip {
@@ -135,7 +141,10 @@ typedef struct skr_clip {
     uint32_t flags;      /* enum skp_clip_flags */
     uint32_t root_joint; /* or SKP_NONE */
     uint32_t track_count;
-    const skr_track *tracks; /* sorted by joint, then kind */
+    const skr_track *tracks;       /* sorted by joint, then kind */
+    float max_error;               /* what the writer measured (model units); 0 if lossless */
+    uint32_t stream_size;          /* bytes of quantized data (0: every track is floats) */
+    const skr_clip_stream *stream; /* private */
 } skr_clip;
 
 typedef struct skr_meta {
@@ -246,6 +255,41 @@ void skr_pack_free(skr_pack *pack);
 /* Index of the joint or clip called name, or -1. */
 int32_t skr_pack_find_joint(const skr_pack *pack, const char *name);
 int32_t skr_pack_find_clip(const skr_pack *pack, const char *name);
+
+/* The samples of clip->tracks[track_index] as floats: frame_count values of
+ * 3 floats (translation, scale) or 4 (rotation, a unit quaternion x y z w),
+ * exactly what skr_sample_job gives at whole samples; a constant track is
+ * repeated. *needed receives the number of floats the track needs (it may
+ * be NULL); with out NULL nothing else happens, so a caller can size its
+ * buffer first (as cgltf_accessor_unpack_floats does). Results: SKR_OK;
+ * SKR_ERR_INVALID_ARGUMENT (pack or clip NULL, clip not one of pack->clips,
+ * track_index out of range); SKR_ERR_BUFFER_TOO_SMALL (out_count below the
+ * need; nothing written). */
+skr_result skr_track_unpack(const skr_pack *pack, const skr_clip *clip, uint32_t track_index,
+                            float *out, size_t out_count, size_t *needed);
+
+/* Bits clip->tracks[track_index] takes in the pack: its float values, or,
+ * for a quantized track, its key indices, segment headers and residuals in
+ * the clip's stream. Results: SKR_OK, or SKR_ERR_INVALID_ARGUMENT when an
+ * argument is NULL or the index is out of range. */
+skr_result skr_track_stored_bits(const skr_clip *clip, uint32_t track_index, uint64_t *bits);
+
+/* A quantized track's lattice (formats/pack.md, "Quantized tracks"): sample
+ * values are (base[c] + n) * step with n in 0 .. 2^key_bits - 1; rotations
+ * store x y z (w >= 0 rebuilt), relative to the joint's bind rotation when
+ * relative_to_bind is 1. */
+typedef struct skr_track_lattice {
+    float step;
+    int32_t base[3];
+    uint32_t key_bits;
+    uint32_t relative_to_bind;
+} skr_track_lattice;
+
+/* The lattice of clip->tracks[track_index] into *out. Results: SKR_OK, or
+ * SKR_ERR_INVALID_ARGUMENT when an argument is NULL, the index is out of
+ * range or the track is not quantized. */
+skr_result skr_track_quantization(const skr_clip *clip, uint32_t track_index,
+                                  skr_track_lattice *out);
 
 /* Tag as four characters and a NUL, e.g. "SKEL"; bytes outside printable
  * ASCII become '?'. */

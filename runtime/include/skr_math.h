@@ -20,6 +20,9 @@ extern "C" {
 void skr_quat_identity(float out[4]);
 /* Unit length; a zero-length or non-finite quaternion becomes identity. */
 void skr_quat_normalize(float out[4], const float q[4]);
+/* As skr_quat_normalize, in single precision: the clip decoder's (and so
+ * the clip encoder's) normalisation, cheaper by half. */
+void skr_quat_normalize_f(float out[4], const float q[4]);
 /* a * b: rotate by b, then by a. */
 void skr_quat_mul(float out[4], const float a[4], const float b[4]);
 void skr_quat_conjugate(float out[4], const float q[4]);

@@ -32,6 +32,22 @@ void skr_quat_normalize(float out[4], const float q[4])
     out[3] = (float)(w * inv);
 }
 
+void skr_quat_normalize_f(float out[4], const float q[4])
+{
+    const float len2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+    float inv;
+
+    if (!(len2 > 0.0f) || !isfinite(len2)) {
+        skr_quat_identity(out);
+        return;
+    }
+    inv = 1.0f / sqrtf(len2);
+    out[0] = q[0] * inv;
+    out[1] = q[1] * inv;
+    out[2] = q[2] * inv;
+    out[3] = q[3] * inv;
+}
+
 void skr_quat_mul(float out[4], const float a[4], const float b[4])
 {
     const float ax = a[0], ay = a[1], az = a[2], aw = a[3];

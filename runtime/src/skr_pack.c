@@ -13,7 +13,7 @@
  *         while building the descriptor arrays that point into it.
  * The block holds, each 16-aligned: the skr_pack, the section infos, the
  * descriptor arrays and the decoded payloads. */
-#include "skr_pack_internal.h"
+#include "skr_clip_internal.h"
 
 #include <assert.h>
 #include <math.h>
@@ -43,19 +43,34 @@ typedef struct skr_known_section {
     uint32_t tag;
     uint32_t record_size;     /* 0 for STRS, which has no payload header */
     uint32_t aux_record_size; /* 0 where the section has no aux records */
+    uint32_t record_size_v1;  /* the same in a version 1 file */
+    uint32_t aux_record_size_v1;
     uint32_t max_items;
     uint32_t max_aux;
 } skr_known_section;
 
 static const skr_known_section skr_known[SKR_K_COUNT] = {
-    {SKP_TAG_STRINGS, 0, 0, 0, 0},
-    {SKP_TAG_META, sizeof(skp_meta), 0, SKP_MAX_META, 0},
-    {SKP_TAG_SKELETON, sizeof(skp_joint), 0, SKP_MAX_JOINTS, 0},
-    {SKP_TAG_MESHES, sizeof(skp_mesh), 0, SKP_MAX_MESHES, 0},
-    {SKP_TAG_MATERIALS, sizeof(skp_material), 0, SKP_MAX_MATERIALS, 0},
-    {SKP_TAG_TEXTURES, sizeof(skp_texture), 0, SKP_MAX_TEXTURES, 0},
-    {SKP_TAG_CLIPS, sizeof(skp_clip), sizeof(skp_track), SKP_MAX_CLIPS, SKP_MAX_TRACKS},
+    {SKP_TAG_STRINGS, 0, 0, 0, 0, 0, 0},
+    {SKP_TAG_META, sizeof(skp_meta), 0, sizeof(skp_meta), 0, SKP_MAX_META, 0},
+    {SKP_TAG_SKELETON, sizeof(skp_joint), 0, sizeof(skp_joint), 0, SKP_MAX_JOINTS, 0},
+    {SKP_TAG_MESHES, sizeof(skp_mesh), 0, sizeof(skp_mesh), 0, SKP_MAX_MESHES, 0},
+    {SKP_TAG_MATERIALS, sizeof(skp_material), 0, sizeof(skp_material), 0, SKP_MAX_MATERIALS, 0},
+    {SKP_TAG_TEXTURES, sizeof(skp_texture), 0, sizeof(skp_texture), 0, SKP_MAX_TEXTURES, 0},
+    {SKP_TAG_CLIPS, sizeof(skp_clip), sizeof(skp_track), SKP_CLIP_V1_SIZE, SKP_TRACK_V1_SIZE,
+     SKP_MAX_CLIPS, SKP_MAX_TRACKS},
 };
+
+/* The smallest record and auxiliary record a file of this major version may
+ * have in section k. */
+static uint32_t skr_min_record(int k, uint16_t major)
+{
+    return major < 2 ? skr_known[k].record_size_v1 : skr_known[k].record_size;
+}
+
+static uint32_t skr_min_aux_record(int k, uint16_t major)
+{
+    return major < 2 ? skr_known[k].aux_record_size_v1 : skr_known[k].aux_record_size;
+}
 
 static int skr_known_index(uint32_t tag)
 {
@@ -81,7 +96,7 @@ typedef struct skr_plan {
     skp_section_entry entry[SKR_K_COUNT]; /* valid where table_index >= 0 */
     /* Offsets inside the block. */
     uint64_t at_sections, at_joints, at_meshes, at_materials, at_textures, at_clips, at_tracks,
-        at_meta;
+        at_track_data, at_streams, at_meta;
     uint64_t at_payload[SKR_K_COUNT];
     uint64_t total;
 } skr_plan;
@@ -133,8 +148,9 @@ static skr_result skr_scan_known(const skr_ctx *ctx, int k, const skp_section_en
     if (e->aux_count > ks->max_aux)
         return skr_fail(ctx, SKR_ERR_LIMIT_EXCEEDED, e->tag, entry_at + 40);
     /* Counts are bounded by the limits, so this cannot wrap. */
-    min_raw = sizeof(skp_payload_header) + (uint64_t)e->item_count * ks->record_size +
-              (uint64_t)e->aux_count * ks->aux_record_size;
+    min_raw = sizeof(skp_payload_header) +
+              (uint64_t)e->item_count * skr_min_record(k, ctx->file_major) +
+              (uint64_t)e->aux_count * skr_min_aux_record(k, ctx->file_major);
     if (e->raw_size < min_raw)
         return skr_fail(ctx, SKR_ERR_OUT_OF_RANGE, e->tag, entry_at + 24);
     return SKR_OK;
@@ -265,6 +281,8 @@ static skr_result skr_scan(const uint8_t *data, size_t size, skr_ctx *ctx, skr_p
     SKR_PLAN_ARRAY(at_textures, SKR_K_TEXS, skr_texture, item_count);
     SKR_PLAN_ARRAY(at_clips, SKR_K_CLIP, skr_clip, item_count);
     SKR_PLAN_ARRAY(at_tracks, SKR_K_CLIP, skr_track, aux_count);
+    SKR_PLAN_ARRAY(at_track_data, SKR_K_CLIP, skr_track_data, aux_count);
+    SKR_PLAN_ARRAY(at_streams, SKR_K_CLIP, skr_clip_stream, item_count);
     SKR_PLAN_ARRAY(at_meta, SKR_K_META, skr_meta, item_count);
 #undef SKR_PLAN_ARRAY
     for (k = 0; k < SKR_K_COUNT; ++k) {
@@ -303,7 +321,7 @@ static skr_result skr_payload_open(const skr_ctx *ctx, const skr_plan *plan, con
     memcpy(&ph, p->data, sizeof ph); /* raw_size >= 16 was checked in scan */
     if (ph.count != e->item_count)
         return skr_payload_fail(ctx, SKR_ERR_CORRUPT_SECTION, p, 0);
-    if (ph.record_size < ks->record_size || ph.record_size % 4 != 0)
+    if (ph.record_size < skr_min_record(k, ctx->file_major) || ph.record_size % 4 != 0)
         return skr_payload_fail(ctx, SKR_ERR_CORRUPT_SECTION, p, 4);
     if (ph.aux_count != e->aux_count)
         return skr_payload_fail(ctx, SKR_ERR_CORRUPT_SECTION, p, 8);
@@ -311,7 +329,8 @@ static skr_result skr_payload_open(const skr_ctx *ctx, const skr_plan *plan, con
         if (ph.aux_record_size != 0)
             return skr_payload_fail(ctx, SKR_ERR_CORRUPT_SECTION, p, 12);
     } else if (!(ph.aux_count == 0 && ph.aux_record_size == 0) &&
-               (ph.aux_record_size < ks->aux_record_size || ph.aux_record_size % 4 != 0)) {
+               (ph.aux_record_size < skr_min_aux_record(k, ctx->file_major) ||
+                ph.aux_record_size % 4 != 0)) {
         return skr_payload_fail(ctx, SKR_ERR_CORRUPT_SECTION, p, 12);
     }
     p->count = ph.count;
@@ -524,7 +543,9 @@ static skr_result skr_fill(const uint8_t *data, const skr_plan *plan, skr_ctx *c
                               pl[SKR_K_SKEL].count, (skr_mesh *)(void *)(block + plan->at_meshes)));
     SKR_CHECK(skr_load_clips(ctx, &pl[SKR_K_STRS], &pl[SKR_K_CLIP], pl[SKR_K_SKEL].count,
                              (skr_clip *)(void *)(block + plan->at_clips),
-                             (skr_track *)(void *)(block + plan->at_tracks)));
+                             (skr_track *)(void *)(block + plan->at_tracks),
+                             (skr_track_data *)(void *)(block + plan->at_track_data),
+                             (skr_clip_stream *)(void *)(block + plan->at_streams)));
 
     {
         skp_file_header h;

@@ -1,31 +1,160 @@
-/* skr_pack_clip.c - the CLIP section's rules (formats/pack.md). */
-#include "skr_pack_internal.h"
+/* skr_pack_clip.c - the CLIP section's rules (formats/pack.md): clip and
+ * track records of versions 1 and 2, float values, and each quantized
+ * clip's stream (whose layout skr_clip_decode.c checks). */
+#include "skr_clip_internal.h"
 
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
-skr_result skr_load_clips(const skr_ctx *ctx, const skr_payload *strs, const skr_payload *p,
-                          uint32_t joint_count, skr_clip *out, skr_track *tracks)
+/* A record of the payload's record size, read into the current struct;
+ * the fields a shorter (version 1) record lacks are zero. */
+static void skr_read_record(const skr_payload *p, uint64_t at, uint32_t size, void *out,
+                            size_t out_size)
 {
-    uint32_t i, j;
+    memset(out, 0, out_size);
+    memcpy(out, p->data + at, size < out_size ? size : out_size);
+}
 
-    /* Track records on their own; their blobs need the owning clip's
-     * frame count, so they are checked per clip below. */
+/* Quantized-track rules that need nothing but the record. */
+static int skr_lattice_ok(const skp_track *t)
+{
+    uint32_t c;
+
+    if (!(isfinite(t->step) && t->step > 0.0f) || t->key_bits > SKP_MAX_KEY_BITS || t->data != 0)
+        return 0;
+    if (t->flags & ~(uint32_t)SKP_TRACK_RELATIVE_TO_BIND)
+        return 0;
+    if (t->flags && t->kind != SKP_TRACK_ROTATION)
+        return 0;
+    for (c = 0; c < 3; ++c) {
+        const int64_t b = t->base[c];
+        const double reach = (double)(b < 0 ? -b : b) + (double)((int64_t)1 << t->key_bits);
+        if (b < -SKP_MAX_LATTICE_BASE || b > SKP_MAX_LATTICE_BASE)
+            return 0;
+        if (!(reach * (double)t->step <= (double)FLT_MAX))
+            return 0;
+    }
+    return 1;
+}
+
+static skr_result skr_load_tracks(const skr_ctx *ctx, const skr_payload *p, uint32_t joint_count,
+                                  skr_track *tracks, skr_track_data *data)
+{
+    uint32_t i;
+
     for (i = 0; i < p->aux_count; ++i) {
         const uint64_t at = skr_aux_record_at(p, i);
         skp_track t;
+        skr_track_data *d = &data[i];
 
-        memcpy(&t, p->data + at, sizeof t);
+        skr_read_record(p, at, p->aux_record_size, &t, sizeof t);
         SKR_REQUIRE(t.joint < joint_count, SKR_ERR_OUT_OF_RANGE, p, at);
         SKR_REQUIRE(t.kind >= SKP_TRACK_TRANSLATION && t.kind <= SKP_TRACK_SCALE,
                     SKR_ERR_CORRUPT_SECTION, p, at + 2);
-        SKR_REQUIRE(t.encoding >= SKP_TRACK_CONSTANT && t.encoding <= SKP_TRACK_UNIFORM,
+        SKR_REQUIRE(t.encoding >= SKP_TRACK_CONSTANT &&
+                        t.encoding <=
+                            (ctx->file_major < 2 ? SKP_TRACK_UNIFORM : SKP_TRACK_QUANTIZED),
                     SKR_ERR_CORRUPT_SECTION, p, at + 3);
+        SKR_REQUIRE(t.reserved == 0 && t.reserved1 == 0, SKR_ERR_CORRUPT_SECTION, p, at + 26);
+        if (t.encoding == SKP_TRACK_QUANTIZED) {
+            SKR_REQUIRE(skr_lattice_ok(&t), SKR_ERR_CORRUPT_SECTION, p, at + 4);
+            d->step = t.step;
+            memcpy(d->base, t.base, sizeof d->base);
+            d->key_bits = t.key_bits;
+            d->flags = t.flags;
+        } else {
+            SKR_REQUIRE(t.step == 0.0f && t.base[0] == 0 && t.base[1] == 0 && t.base[2] == 0 &&
+                            t.key_bits == 0 && t.flags == 0,
+                        SKR_ERR_CORRUPT_SECTION, p, at + 8);
+        }
+        d->owner = SKP_NONE;
         tracks[i].joint = t.joint;
         tracks[i].kind = t.kind;
         tracks[i].encoding = t.encoding;
-        tracks[i].values = NULL;
+        tracks[i].data = d;
     }
+    return SKR_OK;
+}
+
+/* Values of a float track of clip c, once its frame count is known. */
+static skr_result skr_load_float_track(const skr_ctx *ctx, const skr_payload *p, uint32_t ti,
+                                       uint32_t frame_count, skr_track *t, skr_track_data *d)
+{
+    const uint64_t tat = skr_aux_record_at(p, ti);
+    const uint64_t comps = t->kind == SKP_TRACK_ROTATION ? 4 : 3;
+    const uint64_t values = t->encoding == SKP_TRACK_CONSTANT ? 1 : frame_count;
+    uint32_t data;
+    const void *blob;
+    uint64_t v;
+
+    memcpy(&data, p->data + tat + 4, sizeof data);
+    SKR_CHECK(skr_blob(ctx, p, data, values * comps * 4, tat + 4, &blob));
+    d->floats = (const float *)blob;
+    SKR_REQUIRE(skr_finite_all(d->floats, values * comps), SKR_ERR_CORRUPT_SECTION, p, data);
+    if (t->kind == SKP_TRACK_ROTATION) {
+        for (v = 0; v < values; ++v)
+            SKR_REQUIRE(skr_unit_quat(d->floats + 4 * v), SKR_ERR_CORRUPT_SECTION, p,
+                        data + 16 * v);
+    }
+    return SKR_OK;
+}
+
+/* The clip's quantized tracks claim their slots and key offsets; then its
+ * stream is checked against them. */
+static skr_result skr_load_stream(const skr_ctx *ctx, const skr_payload *p, uint32_t ci,
+                                  const skp_clip *c, skr_track *tracks, skr_track_data *data,
+                                  skr_clip_stream *st)
+{
+    const uint64_t at = skr_record_at(p, ci);
+    uint64_t row_bits = 0, bad;
+    uint32_t quantized = 0, j;
+    const void *blob;
+
+    for (j = 0; j < c->track_count; ++j) {
+        const uint32_t ti = c->first_track + j;
+        skr_track_data *d = &data[ti];
+
+        if (tracks[ti].encoding != SKP_TRACK_QUANTIZED)
+            continue;
+        /* Slots and key offsets are per clip: a quantized track belongs to
+         * exactly one. */
+        SKR_REQUIRE(d->owner == SKP_NONE, SKR_ERR_CORRUPT_SECTION, p, skr_aux_record_at(p, ti));
+        d->owner = ci;
+        d->slot = quantized++;
+        d->key_offset = (uint32_t)row_bits;
+        row_bits += 3u * (uint64_t)d->key_bits;
+    }
+    if (quantized == 0) {
+        SKR_REQUIRE(c->stream == 0 && c->stream_size == 0 && c->segment_log2 == 0,
+                    SKR_ERR_CORRUPT_SECTION, p, at + 32);
+        return SKR_OK;
+    }
+    SKR_REQUIRE(c->segment_log2 >= 1 && c->segment_log2 <= SKP_MAX_SEGMENT_LOG2,
+                SKR_ERR_CORRUPT_SECTION, p, at + 40);
+    SKR_CHECK(skr_blob(ctx, p, c->stream, c->stream_size, at + 32, &blob));
+    st->bytes = (const uint8_t *)blob;
+    st->size = c->stream_size;
+    st->log2 = c->segment_log2;
+    st->segment_count =
+        c->frame_count > 1 ? (c->frame_count - 2u) / (1u << c->segment_log2) + 1u : 0u;
+    st->row_bits = (uint32_t)row_bits; /* at most 4096 * 3 * 24 */
+    st->quantized = quantized;
+    st->header_bytes = SKP_SEGMENT_HEADER_BYTES(c->segment_log2);
+    bad = skr_clip_stream_check(st, c->frame_count);
+    SKR_REQUIRE(bad == 0, SKR_ERR_CORRUPT_SECTION, p, c->stream + (bad ? bad - 1 : 0));
+    return SKR_OK;
+}
+
+skr_result skr_load_clips(const skr_ctx *ctx, const skr_payload *strs, const skr_payload *p,
+                          uint32_t joint_count, skr_clip *out, skr_track *tracks,
+                          skr_track_data *track_data, skr_clip_stream *streams)
+{
+    uint32_t i, j;
+
+    /* Track records on their own; their values need the owning clip's
+     * frame count, so they are checked per clip below. */
+    SKR_CHECK(skr_load_tracks(ctx, p, joint_count, tracks, track_data));
 
     for (i = 0; i < p->count; ++i) {
         const uint64_t at = skr_record_at(p, i);
@@ -33,7 +162,7 @@ skr_result skr_load_clips(const skr_ctx *ctx, const skr_payload *strs, const skr
         skr_clip *o = &out[i];
         double span;
 
-        memcpy(&c, p->data + at, sizeof c);
+        skr_read_record(p, at, p->record_size, &c, sizeof c);
         SKR_CHECK(skr_string(ctx, strs, p, c.name, at, &o->name));
         SKR_REQUIRE(isfinite(c.duration) && c.duration >= 0.0f, SKR_ERR_CORRUPT_SECTION, p, at + 4);
         SKR_REQUIRE(isfinite(c.sample_rate) && c.sample_rate > 0.0f, SKR_ERR_CORRUPT_SECTION, p,
@@ -49,34 +178,25 @@ skr_result skr_load_clips(const skr_ctx *ctx, const skr_payload *strs, const skr
         SKR_REQUIRE(c.root_joint == SKP_NONE || c.root_joint < joint_count, SKR_ERR_OUT_OF_RANGE, p,
                     at + 24);
         SKR_REQUIRE((c.flags & ~(uint32_t)SKP_CLIP_LOOP) == 0, SKR_ERR_CORRUPT_SECTION, p, at + 28);
+        SKR_REQUIRE(c.reserved0[0] == 0 && c.reserved0[1] == 0 && c.reserved0[2] == 0,
+                    SKR_ERR_CORRUPT_SECTION, p, at + 41);
+        SKR_REQUIRE(isfinite(c.max_error) && c.max_error >= 0.0f, SKR_ERR_CORRUPT_SECTION, p,
+                    at + 44);
 
         for (j = 0; j < c.track_count; ++j) {
             const uint32_t ti = c.first_track + j;
-            const uint64_t tat = skr_aux_record_at(p, ti);
             skr_track *t = &tracks[ti];
-            const uint64_t comps = t->kind == SKP_TRACK_ROTATION ? 4 : 3;
-            const uint64_t values = t->encoding == SKP_TRACK_CONSTANT ? 1 : c.frame_count;
-            skp_track rec;
-            const void *blob;
-            uint64_t v;
 
             if (j > 0) {
                 const skr_track *prev = t - 1;
                 SKR_REQUIRE(prev->joint < t->joint ||
                                 (prev->joint == t->joint && prev->kind < t->kind),
-                            SKR_ERR_CORRUPT_SECTION, p, tat);
+                            SKR_ERR_CORRUPT_SECTION, p, skr_aux_record_at(p, ti));
             }
-            memcpy(&rec, p->data + tat, sizeof rec);
-            SKR_CHECK(skr_blob(ctx, p, rec.data, values * comps * 4, tat + 4, &blob));
-            t->values = (const float *)blob;
-            SKR_REQUIRE(skr_finite_all(t->values, values * comps), SKR_ERR_CORRUPT_SECTION, p,
-                        rec.data);
-            if (t->kind == SKP_TRACK_ROTATION) {
-                for (v = 0; v < values; ++v)
-                    SKR_REQUIRE(skr_unit_quat(t->values + 4 * v), SKR_ERR_CORRUPT_SECTION, p,
-                                rec.data + 16 * v);
-            }
+            if (t->encoding != SKP_TRACK_QUANTIZED)
+                SKR_CHECK(skr_load_float_track(ctx, p, ti, c.frame_count, t, &track_data[ti]));
         }
+        SKR_CHECK(skr_load_stream(ctx, p, i, &c, tracks, track_data, &streams[i]));
         o->duration = c.duration;
         o->sample_rate = c.sample_rate;
         o->frame_count = c.frame_count;
@@ -84,7 +204,14 @@ skr_result skr_load_clips(const skr_ctx *ctx, const skr_payload *strs, const skr
         o->root_joint = c.root_joint;
         o->track_count = c.track_count;
         o->tracks = tracks + c.first_track;
+        o->max_error = c.max_error;
+        o->stream_size = c.stream_size;
+        o->stream = streams[i].bytes ? &streams[i] : NULL;
     }
+    /* A quantized track no clip claimed has no stream to be read from. */
+    for (i = 0; i < p->aux_count; ++i)
+        SKR_REQUIRE(tracks[i].encoding != SKP_TRACK_QUANTIZED || track_data[i].owner != SKP_NONE,
+                    SKR_ERR_CORRUPT_SECTION, p, skr_aux_record_at(p, i));
     for (i = 1; i < p->count; ++i) {
         for (j = 0; j < i; ++j)
             SKR_REQUIRE(strcmp(out[i].name, out[j].name) != 0, SKR_ERR_CORRUPT_SECTION, p,

@@ -1,4 +1,5 @@
 /* skr_root_motion.c - a clip's root joint translation as motion. */
+#include "skr_clip_internal.h"
 #include "skr_pose.h"
 
 #include <math.h>
@@ -39,44 +40,32 @@ static void remove_vertical(float v[3], const float up[3])
         v[k] -= d * up[k];
 }
 
-/* P(time) for time clamped to [0, duration]; the clip is already checked. */
+/* P(time) for time clamped to [0, duration]; the clip is already checked.
+ * The root's translation track is read as skr_sample_job reads it (one
+ * decoder for both, skr_clip_decode.c). */
 static void root_at(const skr_pack *pack, const skr_clip *clip, float time, float out[3])
 {
     const uint32_t root = clip->root_joint;
-    const skr_track *track = NULL;
     for (uint32_t i = 0; i < clip->track_count; ++i) {
         const skr_track *t = &clip->tracks[i];
-        if (t->joint == root && t->kind == SKP_TRACK_TRANSLATION) {
-            track = t;
-            break;
+        if (t->joint == root && t->kind == SKP_TRACK_TRANSLATION && t->data &&
+            clip->frame_count > 0 && (t->encoding != SKP_TRACK_QUANTIZED || clip->stream)) {
+            /* Sample i lies at i / sample_rate, as in skr_sample_job. */
+            const uint32_t last = clip->frame_count - 1;
+            double f = (double)time * (double)clip->sample_rate;
+            if (!(f > 0.0))
+                f = 0.0;
+            if (f > (double)last)
+                f = (double)last;
+            uint32_t i0 = (uint32_t)floor(f);
+            if (i0 > last)
+                i0 = last;
+            skr_clip_decode_track(pack, clip, i, i0, (float)(f - (double)i0), out);
+            return;
         }
     }
-    if (!track) {
-        for (int k = 0; k < 3; ++k)
-            out[k] = pack->joints[root].translation[k];
-        return;
-    }
-    if (track->encoding != SKP_TRACK_UNIFORM || clip->frame_count < 2) {
-        for (int k = 0; k < 3; ++k)
-            out[k] = track->values[k];
-        return;
-    }
-    /* Sample i lies at i / sample_rate, as in skr_sample_job. */
-    const uint32_t last = clip->frame_count - 1;
-    float f = time * clip->sample_rate;
-    if (!(f > 0.0f))
-        f = 0.0f;
-    if (f > (float)last)
-        f = (float)last;
-    uint32_t i0 = (uint32_t)f;
-    if (i0 >= last)
-        i0 = last - 1;
-    float a = f - (float)i0;
-    const float *v0 = track->values + 3 * (size_t)i0;
-    const float *v1 = v0 + 3;
-    /* In double, as skr_sample_job does: v1 - v0 may overflow a float. */
     for (int k = 0; k < 3; ++k)
-        out[k] = (float)((double)v0[k] + ((double)v1[k] - (double)v0[k]) * (double)a);
+        out[k] = pack->joints[root].translation[k];
 }
 
 skr_result skr_root_motion_sample(const skr_pack *pack, const skr_clip *clip, float time,

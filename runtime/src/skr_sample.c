@@ -4,6 +4,7 @@
  * Clips are uniformly sampled, so the two samples around a time are found
  * by arithmetic: sampling costs the same forwards, backwards or at random
  * times and needs no cache. */
+#include "skr_clip_internal.h"
 #include "skr_math.h"
 
 #include <math.h>
@@ -36,17 +37,6 @@ skr_result skr_sample_job_validate(const skr_sample_job *job)
     return SKR_OK;
 }
 
-/* In double: b - a of two finite floats can overflow a float (and then
- * times a frac of 0 gives NaN), never a double; and the result, rounded back
- * to float, stays between a and b. */
-static void skr_lerp3(float out[3], const float a[3], const float b[3], float t)
-{
-    int i;
-
-    for (i = 0; i < 3; ++i)
-        out[i] = (float)((double)a[i] + ((double)b[i] - (double)a[i]) * (double)t);
-}
-
 skr_result skr_sample_job_run(const skr_sample_job *job)
 {
     const skr_result r = skr_sample_job_validate(job);
@@ -54,7 +44,7 @@ skr_result skr_sample_job_run(const skr_sample_job *job)
     const skr_clip *clip;
     skr_wrap wrap;
     double t, duration, f;
-    uint32_t last, i0, i1, i;
+    uint32_t last, i0;
     float frac;
 
     if (r != SKR_OK)
@@ -95,40 +85,12 @@ skr_result skr_sample_job_run(const skr_sample_job *job)
     i0 = (uint32_t)floor(f);
     if (i0 > last)
         i0 = last;
-    i1 = i0 < last ? i0 + 1 : last;
     frac = (float)(f - (double)i0);
 
     skr_pack_bind_pose(pack, job->output, job->output_count);
-    for (i = 0; i < clip->track_count; ++i) {
-        const skr_track *track = &clip->tracks[i];
-        const uint32_t comps = track->kind == SKP_TRACK_ROTATION ? 4u : 3u;
-        const float *a, *b;
-        skr_transform *out;
-
-        /* A loaded pack never has these; a hand-made one must not make the
-         * job write out of bounds. */
-        if (track->joint >= pack->joint_count || !track->values ||
-            track->kind < SKP_TRACK_TRANSLATION || track->kind > SKP_TRACK_SCALE)
-            continue;
-        out = &job->output[track->joint];
-        if (track->encoding == SKP_TRACK_UNIFORM) {
-            a = track->values + (size_t)i0 * comps;
-            b = track->values + (size_t)i1 * comps;
-        } else {
-            a = b = track->values;
-        }
-        switch (track->kind) {
-        case SKP_TRACK_TRANSLATION:
-            skr_lerp3(out->translation, a, b, frac);
-            break;
-        case SKP_TRACK_ROTATION:
-            skr_quat_nlerp(out->rotation, a, b, frac);
-            break;
-        default:
-            skr_lerp3(out->scale, a, b, frac);
-            break;
-        }
-    }
+    if (clip->frame_count == 0) /* only a hand-made clip */
+        return SKR_OK;
+    skr_clip_decode_all(pack, clip, i0, frac, job->output, job->output_count);
     return SKR_OK;
 }
 

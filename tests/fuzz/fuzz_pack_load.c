@@ -172,12 +172,15 @@ static void fuzz_check_structure(const skr_pack *pack)
         FUZZ_CHECK(c->track_count == 0 || c->tracks != NULL);
         for (j = 0; j < c->track_count; ++j) {
             const skr_track *t = &c->tracks[j];
-            const size_t width = t->kind == SKP_TRACK_ROTATION ? 4 : 3;
-            const size_t n = t->encoding == SKP_TRACK_UNIFORM ? c->frame_count : 1;
+            skr_track_lattice lat;
             FUZZ_CHECK(t->joint < pack->joint_count);
             FUZZ_CHECK(t->kind >= SKP_TRACK_TRANSLATION && t->kind <= SKP_TRACK_SCALE);
-            FUZZ_CHECK(t->encoding == SKP_TRACK_CONSTANT || t->encoding == SKP_TRACK_UNIFORM);
-            FUZZ_CHECK(t->values != NULL && fuzz_finite(t->values, width * n));
+            FUZZ_CHECK(t->encoding >= SKP_TRACK_CONSTANT && t->encoding <= SKP_TRACK_QUANTIZED);
+            FUZZ_CHECK(t->data != NULL);
+            FUZZ_CHECK((skr_track_quantization(c, j, &lat) == SKR_OK) ==
+                       (t->encoding == SKP_TRACK_QUANTIZED));
+            FUZZ_CHECK(t->encoding != SKP_TRACK_QUANTIZED ||
+                       (c->stream != NULL && lat.step > 0.0f && lat.key_bits <= SKP_MAX_KEY_BITS));
             if (j > 0) {
                 const skr_track *p = &c->tracks[j - 1];
                 FUZZ_CHECK(p->joint < t->joint || (p->joint == t->joint && p->kind < t->kind));
@@ -202,38 +205,68 @@ static const skr_track *fuzz_find_track(const skr_clip *clip, uint32_t joint, ui
     return NULL;
 }
 
-/* Each component of a sampled value is finite and lies between the
- * smallest and largest key of its track (or equals the bind value when there
- * is no track). a + (b - a) * t may round a few ulps past an end, which is
- * allowed; overflowing to infinity or NaN between finite keys is not. */
-static void fuzz_check_between(const skr_clip *clip, const skr_track *track, const float *bind,
-                               const float *got, size_t width)
+/* Per component, the smallest and largest value a track can give: its
+ * samples for float tracks (all finite), its lattice for quantized ones. */
+static void fuzz_track_range(const skr_pack *pack, const skr_clip *clip, const skr_track *track,
+                             float lo[3], float hi[3])
 {
-    size_t k, i, n;
+    const uint32_t index = (uint32_t)(track - clip->tracks);
+    const size_t width = track->kind == SKP_TRACK_ROTATION ? 4 : 3;
+    skr_track_lattice lat;
+    size_t need = 0, i, k;
+    float *v;
+
+    if (skr_track_quantization(clip, index, &lat) == SKR_OK) {
+        for (k = 0; k < 3; ++k) {
+            lo[k] = (float)lat.base[k] * lat.step;
+            hi[k] = (float)((double)lat.base[k] + (double)((1u << lat.key_bits) - 1u)) * lat.step;
+        }
+        return;
+    }
+    FUZZ_CHECK(skr_track_unpack(pack, clip, index, NULL, 0, &need) == SKR_OK);
+    v = (float *)malloc(need * sizeof(float));
+    FUZZ_CHECK(v != NULL);
+    FUZZ_CHECK(skr_track_unpack(pack, clip, index, v, need, NULL) == SKR_OK);
+    FUZZ_CHECK(fuzz_finite(v, need));
+    for (k = 0; k < 3; ++k) {
+        lo[k] = hi[k] = v[k];
+        for (i = 1; i < need / width; ++i) {
+            const float x = v[i * width + k];
+            lo[k] = x < lo[k] ? x : lo[k];
+            hi[k] = x > hi[k] ? x : hi[k];
+        }
+    }
+    free(v);
+}
+
+/* Each component of a sampled translation or scale is finite and lies
+ * between the smallest and largest value its track can give (or equals the
+ * bind value when there is no track). a + (b - a) * t may round a few ulps
+ * past an end, which is allowed; overflowing to infinity or NaN between
+ * finite keys is not. */
+static void fuzz_check_between(const skr_pack *pack, const skr_clip *clip, const skr_track *track,
+                               const float *bind, const float *got, size_t width)
+{
+    float lo[3], hi[3];
+    size_t k;
 
     if (!track) {
         for (k = 0; k < width; ++k)
             FUZZ_CHECK(got[k] == bind[k]);
         return;
     }
-    n = track->encoding == SKP_TRACK_UNIFORM ? clip->frame_count : 1;
+    fuzz_track_range(pack, clip, track, lo, hi);
     for (k = 0; k < width; ++k) {
-        float lo = track->values[k], hi = track->values[k];
-        for (i = 1; i < n; ++i) {
-            const float v = track->values[i * width + k];
-            lo = v < lo ? v : lo;
-            hi = v > hi ? v : hi;
-        }
         {
-            const double mag =
-                fabs((double)lo) > fabs((double)hi) ? fabs((double)lo) : fabs((double)hi);
+            const double mag = fabs((double)lo[k]) > fabs((double)hi[k]) ? fabs((double)lo[k])
+                                                                         : fabs((double)hi[k]);
             const double tol = 4.0 * FLT_EPSILON * mag;
-            const int ok = isfinite(got[k]) && got[k] >= lo - tol && got[k] <= hi + tol;
+            const int ok = isfinite(got[k]) && got[k] >= lo[k] - tol && got[k] <= hi[k] + tol;
             if (!ok)
                 fprintf(stderr,
-                        "track of joint %u kind %u: component %zu is %.9g, keys span "
+                        "track of joint %u kind %u: component %zu is %.9g, values span "
                         "[%.9g, %.9g]\n",
-                        track->joint, track->kind, k, got[k], lo, hi);
+                        track->joint, track->kind, k, got[k], lo[k], hi[k]);
             FUZZ_CHECK(ok);
         }
     }
@@ -245,9 +278,9 @@ static void fuzz_check_pose(const skr_pack *pack, const skr_clip *clip, const sk
     for (j = 0; j < pack->joint_count; ++j) {
         const skr_joint *bind = &pack->joints[j];
         const skr_track *rt = fuzz_find_track(clip, j, SKP_TRACK_ROTATION);
-        fuzz_check_between(clip, fuzz_find_track(clip, j, SKP_TRACK_TRANSLATION), bind->translation,
-                           pose[j].translation, 3);
-        fuzz_check_between(clip, fuzz_find_track(clip, j, SKP_TRACK_SCALE), bind->scale,
+        fuzz_check_between(pack, clip, fuzz_find_track(clip, j, SKP_TRACK_TRANSLATION),
+                           bind->translation, pose[j].translation, 3);
+        fuzz_check_between(pack, clip, fuzz_find_track(clip, j, SKP_TRACK_SCALE), bind->scale,
                            pose[j].scale, 3);
         FUZZ_CHECK(fuzz_finite(pose[j].rotation, 4));
         if (rt) {
@@ -337,7 +370,8 @@ static void fuzz_root_motion(const skr_pack *pack, const skr_clip *clip, skr_tra
     }
     for (i = 0; i < time_count; ++i) {
         FUZZ_CHECK(skr_root_motion_sample(pack, clip, times[i], out) == SKR_OK);
-        fuzz_check_between(clip, fuzz_find_track(clip, clip->root_joint, SKP_TRACK_TRANSLATION),
+        fuzz_check_between(pack, clip,
+                           fuzz_find_track(clip, clip->root_joint, SKP_TRACK_TRANSLATION),
                            pack->joints[clip->root_joint].translation, out, 3);
         for (w = SKR_WRAP_DEFAULT; w <= SKR_WRAP_LOOP; ++w) {
             FUZZ_CHECK(skr_root_motion_delta(pack, clip, times[i], times[(i + 1) % time_count],

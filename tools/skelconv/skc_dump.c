@@ -108,25 +108,37 @@ static unsigned max_influences(const skr_mesh *m)
 }
 
 typedef struct clip_stats {
-    uint32_t uniform;
-    uint32_t constant;
-    uint64_t bytes;
+    uint32_t quantized, constant, uniform;
+    uint64_t bytes;                       /* the clip's stream and float values */
+    double bits_min, bits_mean, bits_max; /* per quantized track and frame */
 } clip_stats;
 
 static clip_stats clip_stats_of(const skr_clip *c)
 {
-    clip_stats s = {0, 0, 0};
+    clip_stats s;
+    memset(&s, 0, sizeof(s));
+    s.bytes = c->stream_size;
     for (uint32_t i = 0; i < c->track_count; ++i) {
         const skr_track *t = &c->tracks[i];
-        uint64_t width = t->kind == SKP_TRACK_ROTATION ? 4 : 3;
+        uint64_t bits = 0;
+        skr_track_stored_bits(c, i, &bits);
+        if (t->encoding == SKP_TRACK_QUANTIZED) {
+            const double per = (double)bits / c->frame_count;
+            s.bits_min = s.quantized == 0 || per < s.bits_min ? per : s.bits_min;
+            s.bits_max = per > s.bits_max ? per : s.bits_max;
+            s.bits_mean += per;
+            s.quantized++;
+            continue;
+        }
+        s.bytes += bits / 8;
         if (t->encoding == SKP_TRACK_UNIFORM) {
             s.uniform++;
-            s.bytes += width * c->frame_count * sizeof(float);
         } else {
             s.constant++;
-            s.bytes += width * sizeof(float);
         }
     }
+    if (s.quantized)
+        s.bits_mean /= s.quantized;
     return s;
 }
 
@@ -270,14 +282,18 @@ static int dump_text(const char *path, const skr_pack *p, FILE *out)
         const skr_clip *c = &p->clips[i];
         clip_stats s = clip_stats_of(c);
         const char *root = joint_name(p, c->root_joint);
-        /* "2 animated, 1 constant track": the noun agrees with the count
+        /* "2 quantized, 1 constant track": the noun agrees with the count
          * next to it. */
         fprintf(out,
-                "  %s: %g s, %g Hz, %u frame%s, %u animated, %u constant "
-                "track%s, %llu byte%s of track data, root joint %s%s\n",
+                "  %s: %g s, %g Hz, %u frame%s, %u quantized, %u float, %u constant "
+                "track%s, %llu byte%s",
                 c->name, c->duration, c->sample_rate, c->frame_count, plural(c->frame_count),
-                s.uniform, s.constant, plural(s.constant), (unsigned long long)s.bytes,
-                plural(s.bytes), root ? root : "(none)",
+                s.quantized, s.uniform, s.constant, plural(s.constant), (unsigned long long)s.bytes,
+                plural(s.bytes));
+        if (s.quantized)
+            fprintf(out, ", %.3g bits per quantized track and frame (min %.3g, max %.3g)",
+                    s.bits_mean, s.bits_min, s.bits_max);
+        fprintf(out, ", error %.3g, root joint %s%s\n", c->max_error, root ? root : "(none)",
                 (c->flags & SKP_CLIP_LOOP) ? ", loops" : "");
     }
 
@@ -407,9 +423,18 @@ static cJSON *pack_to_json(const skr_pack *p)
         cJSON_AddNumberToObject(o, "duration", json_float(c->duration));
         cJSON_AddNumberToObject(o, "sample_rate", json_float(c->sample_rate));
         cJSON_AddNumberToObject(o, "frames", c->frame_count);
-        cJSON_AddNumberToObject(o, "animated_tracks", s.uniform);
+        cJSON_AddNumberToObject(o, "quantized_tracks", s.quantized);
+        cJSON_AddNumberToObject(o, "float_tracks", s.uniform);
         cJSON_AddNumberToObject(o, "constant_tracks", s.constant);
-        cJSON_AddNumberToObject(o, "track_bytes", (double)s.bytes);
+        cJSON_AddNumberToObject(o, "bytes", (double)s.bytes);
+        cJSON_AddNumberToObject(o, "stream_bytes", c->stream_size);
+        if (s.quantized) {
+            cJSON *b = cJSON_AddObjectToObject(o, "bits_per_frame");
+            cJSON_AddNumberToObject(b, "min", s.bits_min);
+            cJSON_AddNumberToObject(b, "mean", s.bits_mean);
+            cJSON_AddNumberToObject(b, "max", s.bits_max);
+        }
+        cJSON_AddNumberToObject(o, "max_error", json_float(c->max_error));
         cJSON_AddItemToObject(o, "root_joint", json_string_or_null(joint_name(p, c->root_joint)));
         cJSON_AddBoolToObject(o, "loop", (c->flags & SKP_CLIP_LOOP) != 0);
         cJSON_AddItemToArray(clips, o);

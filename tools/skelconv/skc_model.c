@@ -49,6 +49,7 @@ static void skc_clip_free(skc_clip *clip)
         free(clip->tracks[i].values);
     }
     free(clip->tracks);
+    free(clip->stream);
 }
 
 void skc_model_free(skc_model *model)

@@ -107,12 +107,21 @@ typedef struct skc_anim {
     size_t channel_count;
 } skc_anim;
 
-/* A clip ready for the pack: uniformly sampled tracks. */
+/* A clip ready for the pack: uniformly sampled tracks. The resampler
+ * makes float tracks (encodings 1 and 2); the compressor (skc_compress)
+ * turns them into quantized ones (encoding 3) whose indices live in the
+ * clip's stream, keeps a few as constants and drops those that hold the
+ * bind pose. */
 typedef struct skc_track {
     uint16_t joint;
     uint8_t kind;     /* enum skp_track_kind */
     uint8_t encoding; /* enum skp_track_encoding */
-    float *values;    /* 1 or frame_count values of 3 or 4 floats */
+    float *values;    /* encodings 1, 2: 1 or frame_count values of 3 or 4 floats; else NULL */
+    /* encoding 3: value = (base + n) * step, n in 0 .. 2^key_bits - 1 */
+    float step;
+    int32_t base[3];
+    uint8_t key_bits;
+    uint8_t flags; /* enum skp_track_flags */
 } skc_track;
 
 typedef struct skc_clip {
@@ -124,6 +133,12 @@ typedef struct skc_clip {
     uint32_t root_joint; /* or SKP_NONE */
     skc_track *tracks;   /* sorted by joint, then kind */
     size_t track_count;
+    /* From skc_compress: the quantized tracks' stream (formats/pack.md), or
+     * NULL when every track is floats. */
+    uint8_t *stream;
+    size_t stream_size;
+    uint8_t segment_log2;
+    float max_error; /* the metric's largest error over the clip, model units */
 } skc_clip;
 
 typedef struct skc_meta {

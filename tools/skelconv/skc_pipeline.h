@@ -73,6 +73,22 @@ void skc_sample_key3(const skc_key3 *keys, size_t count, double t, float out[3])
 /* As skc_sample_key3 for rotations: slerp along the shortest arc. */
 void skc_sample_key4(const skc_key4 *keys, size_t count, double t, float out[4]);
 
+typedef struct skc_compress_desc {
+    double max_error; /* fraction of the skeleton's height; 0: SKC_DEFAULT_MAX_ERROR (5.6e-5) */
+    double shell;     /* virtual-vertex distance, fraction of the height; 0: 1/60 */
+    int lossless;     /* keep the float samples (encodings 1 and 2) */
+    int threads;      /* clips compressed at once; 0: one per core, at most 8 */
+} skc_compress_desc;
+
+/* Compress every clip of model (skc_anim_encode.c): tracks that hold the
+ * bind pose within the tolerance are dropped, constant ones keep one value,
+ * the others become quantized tracks in the clip's stream, each with as
+ * few bits as the error metric (skc_anim_error.h) allows, so that no clip's
+ * error exceeds desc->max_error x the height. Sets each clip's max_error.
+ * The result does not depend on desc->threads. */
+int skc_compress(skc_model *model, const skc_compress_desc *desc, const char *file,
+                 skc_logger *log);
+
 /* The pack bytes for model, in memory (*out from malloc). */
 int skc_write_pack_memory(const skc_model *model, uint8_t **out, size_t *size, skc_logger *log);
 /* Write to path through "path.tmp-XXXXXX" and rename; on failure nothing is

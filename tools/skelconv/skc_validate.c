@@ -10,6 +10,7 @@
  */
 #include "skc_validate.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -413,7 +414,8 @@ static void check_clips(skc_check *c, const skc_model *m)
                        tr->kind);
                 break;
             }
-            if (tr->encoding != SKP_TRACK_CONSTANT && tr->encoding != SKP_TRACK_UNIFORM) {
+            if (tr->encoding != SKP_TRACK_CONSTANT && tr->encoding != SKP_TRACK_UNIFORM &&
+                tr->encoding != SKP_TRACK_QUANTIZED) {
                 refuse(c,
                        "%s: track %zu (joint '%s') encoding %u is not a track "
                        "encoding",
@@ -430,6 +432,27 @@ static void check_clips(skc_check *c, const skc_model *m)
                            what, t, jn);
                     break;
                 }
+            }
+            if (tr->encoding == SKP_TRACK_QUANTIZED) {
+                /* The stream's layout is the encoder's; the reader checks it
+                 * in the self-check. Here: the lattice fits its fields. */
+                double reach = 0.0;
+                for (int k = 0; k < 3; ++k) {
+                    const double b = fabs((double)tr->base[k]);
+                    reach = fmax(reach, b);
+                    if (b > SKP_MAX_LATTICE_BASE)
+                        reach = INFINITY;
+                }
+                reach += ldexp(1.0, tr->key_bits);
+                if (!cl->stream || !(isfinite(tr->step) && tr->step > 0.0f) ||
+                    tr->key_bits > SKP_MAX_KEY_BITS || !(reach * tr->step <= FLT_MAX) ||
+                    (tr->flags & ~(uint32_t)SKP_TRACK_RELATIVE_TO_BIND) ||
+                    (tr->flags && tr->kind != SKP_TRACK_ROTATION)) {
+                    refuse(c, "%s: track %zu (joint '%s') has a lattice the pack cannot hold", what,
+                           t, jn);
+                    break;
+                }
+                continue;
             }
             if (!tr->values) {
                 refuse(c, "%s: track %zu (joint '%s') has no values", what, t, jn);

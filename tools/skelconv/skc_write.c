@@ -190,6 +190,12 @@ static void build_clips(skc_buf *b, skc_strtab *st, const skc_model *m)
         r.track_count = (uint32_t)cl->track_count;
         r.root_joint = cl->root_joint;
         r.flags = cl->flags;
+        if (cl->stream) {
+            r.stream = skc_buf_blob(b, cl->stream, cl->stream_size);
+            r.stream_size = (uint32_t)cl->stream_size;
+            r.segment_log2 = cl->segment_log2;
+        }
+        r.max_error = cl->max_error;
         skc_buf_put(b, clip_records + i * sizeof(r), &r, sizeof(r));
         for (size_t t = 0; t < cl->track_count && !b->failed; ++t) {
             const skc_track *tr = &cl->tracks[t];
@@ -200,7 +206,14 @@ static void build_clips(skc_buf *b, skc_strtab *st, const skc_model *m)
             tk.joint = tr->joint;
             tk.kind = tr->kind;
             tk.encoding = tr->encoding;
-            tk.data = skc_buf_blob(b, tr->values, width * count * sizeof(float));
+            if (tr->encoding == SKP_TRACK_QUANTIZED) {
+                tk.step = tr->step;
+                memcpy(tk.base, tr->base, sizeof(tk.base));
+                tk.key_bits = tr->key_bits;
+                tk.flags = tr->flags;
+            } else {
+                tk.data = skc_buf_blob(b, tr->values, width * count * sizeof(float));
+            }
             skc_buf_put(b, track_records + (first + t) * sizeof(tk), &tk, sizeof(tk));
         }
         first += cl->track_count;

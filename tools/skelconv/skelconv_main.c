@@ -18,6 +18,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "skc_anim_error.h"
 #include "skc_dump.h"
 #include "skc_map.h"
 #include "skc_pipeline.h"
@@ -73,6 +74,9 @@ typedef struct skc_cli {
     skc_verify_limits tolerance_keys, tolerance_between; /* 0: default */
     int tolerance_given;
     double units_per_metre; /* 0: guessed from the height */
+    double max_error;       /* --max-error: fraction of the height; 0: the default */
+    const char *max_error_text;
+    int lossless;
 } skc_cli;
 
 /* ---- messages ------------------------------------------------------------ */
@@ -156,6 +160,12 @@ static void print_usage(FILE *out)
             "                             per second, 0 < N <= 1000000 (default: the\n"
             "                             file's, or %g when it gives none); --anim\n"
             "                             files keep their own timing\n"
+            "      --max-error F          the largest error a compressed clip may have,\n"
+            "                             as a fraction of the skeleton's height\n"
+            "                             (default 5.6e-5: 0.1 mm on a 1.8 m character,\n"
+            "                             at virtual vertices height / 60 from each\n"
+            "                             joint; tools/skelconv/README.md)\n"
+            "      --lossless             keep every clip's float samples\n"
             "      --strict               treat warnings as errors\n"
             "  -q, --quiet                print errors only, no summary\n"
             "  -v, --verbose              also print notes, and message ids\n"
@@ -362,6 +372,24 @@ static int opt_units(skc_cli *cli, const char *flag, const char *value)
     return EXIT_OK;
 }
 
+static int opt_max_error(skc_cli *cli, const char *flag, const char *value)
+{
+    if (parse_number(value, 0.0, 0.1, &cli->max_error) != 0) {
+        return usage_error("%s: '%s' is not a fraction of the model's height in (0, 0.1]", flag,
+                           value);
+    }
+    cli->max_error_text = value;
+    return EXIT_OK;
+}
+
+static int opt_lossless(skc_cli *cli, const char *flag, const char *value)
+{
+    (void)flag;
+    (void)value;
+    cli->lossless = 1;
+    return EXIT_OK;
+}
+
 static int opt_help(skc_cli *cli, const char *flag, const char *value)
 {
     (void)flag;
@@ -395,6 +423,8 @@ static const cli_option cli_options[] = {
     {"--verify", NULL, 0, opt_verify},
     {"--tolerance", NULL, 1, opt_tolerance},
     {"--units-per-metre", NULL, 1, opt_units},
+    {"--max-error", NULL, 1, opt_max_error},
+    {"--lossless", NULL, 0, opt_lossless},
     {"--help", "-h", 0, opt_help},
     {"--version", NULL, 0, opt_version},
 };
@@ -708,6 +738,13 @@ static int bake(const skc_cli *cli, skc_logger *log)
     if (skc_retarget_apply(&model, &retarget, in, log) != 0 || log->error_count) {
         goto done;
     }
+    skc_compress_desc compress_desc;
+    memset(&compress_desc, 0, sizeof(compress_desc));
+    compress_desc.max_error = cli->max_error;
+    compress_desc.lossless = cli->lossless;
+    if (skc_compress(&model, &compress_desc, in, log) != 0 || log->error_count) {
+        goto done;
+    }
 
     /* Only options that change the output are recorded (formats/pack.md). */
     int meta_rc = skc_model_add_meta(&model, "converter", "skelconv " SKC_VERSION);
@@ -720,6 +757,21 @@ static int bake(const skc_cli *cli, skc_logger *log)
     }
     if (cli->ticks_text) {
         meta_rc |= add_option_meta(&model, "ticks-per-second", cli->ticks_per_second);
+    }
+    if (cli->max_error_text) {
+        meta_rc |= add_option_meta(&model, "max-error", cli->max_error);
+    }
+    if (cli->lossless) {
+        meta_rc |= skc_model_add_meta(&model, "option", "lossless");
+    } else if (model.clip_count) {
+        /* What the compressor was held to, in model units. */
+        const double height = skc_model_height(&model);
+        char number[40];
+        format_number(number, sizeof(number),
+                      (cli->max_error > 0.0 ? cli->max_error : SKC_DEFAULT_MAX_ERROR) * height);
+        meta_rc |= skc_model_add_meta(&model, "compression.max_error", number);
+        format_number(number, sizeof(number), SKC_DEFAULT_SHELL * height);
+        meta_rc |= skc_model_add_meta(&model, "compression.shell", number);
     }
     /* Maps in command-line order: the model's own first, then each --anim's. */
     if (cli->own_map) {

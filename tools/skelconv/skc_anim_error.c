@@ -1,0 +1,180 @@
+/* skc_anim_error.c - the animation error metric (skc_anim_error.h). */
+#include "skc_anim_error.h"
+
+#include <math.h>
+#include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
+
+void skc_xform_from_trs(skc_xform *out, const float t[3], const float r[4], const float s[3])
+{
+    const double x = r[0], y = r[1], z = r[2], w = r[3];
+    const double n2 = x * x + y * y + z * z + w * w;
+    const double k = n2 > 0.0 ? 2.0 / n2 : 0.0;
+    const double m[9] = {
+        1.0 - k * (y * y + z * z), k * (x * y + z * w),       k * (x * z - y * w),
+        k * (x * y - z * w),       1.0 - k * (x * x + z * z), k * (y * z + x * w),
+        k * (x * z + y * w),       k * (y * z - x * w),       1.0 - k * (x * x + y * y),
+    };
+    for (int c = 0; c < 3; ++c) {
+        for (int row = 0; row < 3; ++row)
+            out->a[c * 3 + row] = m[c * 3 + row] * (double)s[c];
+        out->p[c] = t[c];
+    }
+}
+
+void skc_xform_mul(skc_xform *out, const skc_xform *pa, const skc_xform *lo)
+{
+    for (int c = 0; c < 3; ++c) {
+        for (int row = 0; row < 3; ++row) {
+            out->a[c * 3 + row] = pa->a[row] * lo->a[c * 3] + pa->a[3 + row] * lo->a[c * 3 + 1] +
+                                  pa->a[6 + row] * lo->a[c * 3 + 2];
+        }
+    }
+    for (int row = 0; row < 3; ++row) {
+        out->p[row] = pa->a[row] * lo->p[0] + pa->a[3 + row] * lo->p[1] +
+                      pa->a[6 + row] * lo->p[2] + pa->p[row];
+    }
+}
+
+double skc_vertex_error(const skc_xform *ref, const skc_xform *lossy, double shell)
+{
+    double worst = 0.0;
+    for (int c = 0; c < 3; ++c) {
+        const double *ra = &ref->a[c * 3], *la = &lossy->a[c * 3];
+        const double len = sqrt(ra[0] * ra[0] + ra[1] * ra[1] + ra[2] * ra[2]);
+        /* The vertex's local offset puts it shell units from the joint in
+         * the reference; a joint scaled to nothing has no axis to follow. */
+        const double o = len > 0.0 ? shell / len : 0.0;
+        double d2 = 0.0;
+        for (int row = 0; row < 3; ++row) {
+            const double d = (la[row] - ra[row]) * o + (lossy->p[row] - ref->p[row]);
+            d2 += d * d;
+        }
+        if (d2 > worst)
+            worst = d2;
+    }
+    return sqrt(worst);
+}
+
+void skc_model_space(const int32_t *parents, size_t joint_count, const skc_xform *local,
+                     skc_xform *model)
+{
+    for (size_t j = 0; j < joint_count; ++j) {
+        if (parents[j] < 0)
+            model[j] = local[j];
+        else
+            skc_xform_mul(&model[j], &model[parents[j]], &local[j]);
+    }
+}
+
+/* The largest extent of n points (3 doubles each). */
+static double extent(const double *pts, size_t n)
+{
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    double h = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+        for (int a = 0; a < 3; ++a) {
+            lo[a] = fmin(lo[a], pts[3 * i + a]);
+            hi[a] = fmax(hi[a], pts[3 * i + a]);
+        }
+    }
+    for (int a = 0; a < 3; ++a) {
+        if (hi[a] >= lo[a] && isfinite(hi[a] - lo[a]))
+            h = fmax(h, hi[a] - lo[a]);
+    }
+    return h;
+}
+
+/* Bind-pose joint extent of n joint records of stride bytes from first,
+ * with translation, rotation and scale floats at the given offsets; 0 if
+ * out of memory. */
+static double joint_extent(size_t n, const int32_t *parents, const void *first, size_t stride,
+                           size_t off_t, size_t off_r, size_t off_s)
+{
+    skc_xform *local = calloc(n ? n : 1, sizeof(*local));
+    skc_xform *model = calloc(n ? n : 1, sizeof(*model));
+    double *pts = calloc(n ? n : 1, 3 * sizeof(double));
+    double h = 0.0;
+    if (local && model && pts) {
+        for (size_t j = 0; j < n; ++j) {
+            const unsigned char *rec = (const unsigned char *)first + j * stride;
+            float t[3], r[4], sc[3];
+            memcpy(t, rec + off_t, sizeof(t));
+            memcpy(r, rec + off_r, sizeof(r));
+            memcpy(sc, rec + off_s, sizeof(sc));
+            skc_xform_from_trs(&local[j], t, r, sc);
+        }
+        skc_model_space(parents, n, local, model);
+        for (size_t j = 0; j < n; ++j)
+            memcpy(&pts[3 * j], model[j].p, sizeof(model[j].p));
+        h = extent(pts, n);
+    }
+    free(local);
+    free(model);
+    free(pts);
+    return h;
+}
+
+static double bounds_extent(const float lo[3], const float hi[3])
+{
+    const double pts[6] = {lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]};
+    return extent(pts, 2);
+}
+
+double skc_model_height(const skc_model *model)
+{
+    const size_t n = model->joint_count;
+    int32_t *parents = malloc((n ? n : 1) * sizeof(int32_t));
+    double h = 0.0;
+    if (parents) {
+        for (size_t j = 0; j < n; ++j)
+            parents[j] = model->joints[j].parent;
+        h = n ? joint_extent(n, parents, model->joints, sizeof(skc_joint),
+                             offsetof(skc_joint, translation), offsetof(skc_joint, rotation),
+                             offsetof(skc_joint, scale))
+              : 0.0;
+        free(parents);
+    }
+    if (!(h > 0.0) && model->mesh_count) {
+        float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+        for (size_t m = 0; m < model->mesh_count; ++m) {
+            const skc_mesh *me = &model->meshes[m];
+            for (uint32_t v = 0; v < me->vertex_count; ++v) {
+                for (int a = 0; a < 3; ++a) {
+                    lo[a] = fminf(lo[a], me->positions[3 * v + a]);
+                    hi[a] = fmaxf(hi[a], me->positions[3 * v + a]);
+                }
+            }
+        }
+        h = bounds_extent(lo, hi);
+    }
+    return h > 0.0 ? h : 1.0;
+}
+
+double skc_pack_height(const skr_pack *pack)
+{
+    const size_t n = pack->joint_count;
+    int32_t *parents = malloc((n ? n : 1) * sizeof(int32_t));
+    double h = 0.0;
+    if (parents) {
+        for (size_t j = 0; j < n; ++j)
+            parents[j] = pack->joints[j].parent;
+        h = n ? joint_extent(n, parents, pack->joints, sizeof(skr_joint),
+                             offsetof(skr_joint, translation), offsetof(skr_joint, rotation),
+                             offsetof(skr_joint, scale))
+              : 0.0;
+        free(parents);
+    }
+    if (!(h > 0.0) && pack->mesh_count) {
+        float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+        for (uint32_t m = 0; m < pack->mesh_count; ++m) {
+            for (int a = 0; a < 3; ++a) {
+                lo[a] = fminf(lo[a], pack->meshes[m].bounds_min[a]);
+                hi[a] = fmaxf(hi[a], pack->meshes[m].bounds_max[a]);
+            }
+        }
+        h = bounds_extent(lo, hi);
+    }
+    return h > 0.0 ? h : 1.0;
+}
