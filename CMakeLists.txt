@@ -83,7 +83,7 @@ if(SKELCONV_BUILD_CONVERTER)
   target_link_libraries(skelconv PRIVATE skc_import skc_core)
   skelconv_warnings(skelconv)
 
-  add_executable(mksample tools/mksample/mksample.c)
+  add_executable(mksample tools/mksample/mksample.c tools/mksample/mksample_mocap.c)
   target_link_libraries(mksample PRIVATE skr PkgConfig::STB m)
   skelconv_warnings(mksample)
 endif()

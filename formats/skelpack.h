@@ -244,7 +244,8 @@ enum skp_track_encoding {
 };
 
 enum skp_track_flags {
-    SKP_TRACK_RELATIVE_TO_BIND = 1u << 0 /* quantized rotation: bind * stored */
+    SKP_TRACK_RELATIVE_TO_BIND = 1u << 0, /* quantized rotation: bind * stored */
+    SKP_TRACK_FOUR_COMPONENTS = 1u << 1   /* quantized rotation: x y z w stored, w not rebuilt */
 };
 
 typedef struct skp_track {
@@ -253,12 +254,12 @@ typedef struct skp_track {
     uint8_t encoding; /* enum skp_track_encoding */
     uint32_t data;    /* encodings 1, 2: blob of float values; 3: 0 */
     /* 2.0 (a version 1 record ends here, at 8 bytes) */
-    float step;         /* quantized: lattice step, > 0 */
-    int32_t base[3];    /* quantized: value = (base + n) * step, |base| <= 2^24 */
-    uint8_t key_bits;   /* quantized: bits of a lattice index n, 0 .. 24 */
-    uint8_t flags;      /* enum skp_track_flags */
-    uint16_t reserved;  /* 0 */
-    uint32_t reserved1; /* 0 */
+    float step;        /* quantized: lattice step, > 0 */
+    int32_t base[4];   /* quantized: value = (base + n) * step, |base| <= 2^24; [3] only with
+                          SKP_TRACK_FOUR_COMPONENTS, else 0 */
+    uint8_t key_bits;  /* quantized: bits of a lattice index n, 0 .. 24 */
+    uint8_t flags;     /* enum skp_track_flags */
+    uint16_t reserved; /* 0 */
 } skp_track;
 
 /* A version 1 track record is the first 8 bytes of skp_track. */

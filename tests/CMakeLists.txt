@@ -19,6 +19,7 @@ endfunction()
 skelconv_test(test_math)
 skelconv_test(test_pack test_pack_builder.c)
 skelconv_test(test_sample test_pack_builder.c)
+skelconv_test(test_clip_decode test_pack_builder.c)
 # END runtime tests
 
 # ---- formatting: the tree is as clang-format leaves it ----
@@ -66,6 +67,8 @@ if(SKELCONV_BUILD_CONVERTER)
   # BEGIN cli tests
   skelconv_test(test_write)
   target_link_libraries(test_write PRIVATE skc_core)
+  skelconv_test(test_anim_encode)
+  target_link_libraries(test_anim_encode PRIVATE skc_core)
 
   skelconv_test(test_roundtrip)
   target_link_libraries(test_roundtrip PRIVATE skc_import skc_core)

@@ -477,54 +477,65 @@ void tpb_make_sample(tpb_pack *p, const tpb_options *opt)
 
 /* ---- skeletons and clips from arrays ------------------------------------ */
 
-/* The values a quantized track stores for sample v: x y z of the
- * quaternion with w >= 0 (in the bind frame when relative), or v. */
-static void tpb_stored(uint8_t kind, const float *v, int relative, const float bind[4],
-                       double out[3])
+/* The values a quantized track stores for frame f: x y z of the
+ * quaternion with w >= 0 (in the bind frame when relative), or all four with
+ * the sign that agrees with frame f - 1 (and w >= 0 at frame 0), or v. */
+static uint32_t tpb_stored(const tpb_track_desc *td, uint32_t f, const float bind[4], double out[4])
 {
-    float q[4], inv[4], r[4];
-    int k;
+    const uint32_t comps = td->kind == SKP_TRACK_ROTATION ? 4u : 3u;
+    float q[4], prev[4], inv[4], r[4];
+    uint32_t i, k;
 
-    if (kind != SKP_TRACK_ROTATION) {
+    if (td->kind != SKP_TRACK_ROTATION) {
         for (k = 0; k < 3; ++k)
-            out[k] = v[k];
-        return;
+            out[k] = td->values[(size_t)f * comps + k];
+        out[3] = 0.0;
+        return 3;
     }
-    memcpy(q, v, sizeof q);
-    if (relative) {
-        skr_quat_conjugate(inv, bind);
-        skr_quat_mul(r, inv, q);
-        memcpy(q, r, sizeof q);
+    skr_quat_conjugate(inv, bind);
+    /* Four components: follow the signs from frame 0 (quadratic, but the
+     * builder makes small clips). */
+    for (i = td->four ? 0 : f; i <= f; ++i) {
+        memcpy(q, td->values + (size_t)i * 4, sizeof q);
+        if (td->relative) {
+            skr_quat_mul(r, inv, q);
+            memcpy(q, r, sizeof q);
+        }
+        skr_quat_normalize(q, q);
+        if (i == 0 || !td->four ? q[3] < 0.0f : skr_quat_dot(q, prev) < 0.0f) {
+            for (k = 0; k < 4; ++k)
+                q[k] = -q[k];
+        }
+        memcpy(prev, q, sizeof prev);
     }
-    skr_quat_normalize(q, q);
-    for (k = 0; k < 3; ++k)
-        out[k] = q[3] < 0.0f ? -q[k] : q[k];
+    for (k = 0; k < 4; ++k)
+        out[k] = q[k];
+    return td->four ? 4u : 3u;
 }
 
-void tpb_lattice_value(uint8_t kind, const float *v, float step, int relative, const float bind[4],
+void tpb_lattice_value(const tpb_track_desc *td, uint32_t f, float step, const float bind[4],
                        float out[4])
 {
-    double x[3];
-    float f[3], q[4], r[4], len2;
-    int k;
+    double x[4];
+    float v[4], r[4], len2;
+    const uint32_t comps = tpb_stored(td, f, bind, x);
+    uint32_t k;
 
-    tpb_stored(kind, v, relative, bind, x);
-    for (k = 0; k < 3; ++k)
-        f[k] = (float)llround(x[k] / step) * step;
-    if (kind != SKP_TRACK_ROTATION) {
-        memcpy(out, f, sizeof f);
+    for (k = 0; k < comps; ++k)
+        v[k] = (float)llround(x[k] / step) * step;
+    if (td->kind != SKP_TRACK_ROTATION) {
+        memcpy(out, v, 3 * sizeof(float));
         return;
     }
-    len2 = f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
-    q[0] = f[0];
-    q[1] = f[1];
-    q[2] = f[2];
-    q[3] = len2 < 1.0f ? sqrtf(1.0f - len2) : 0.0f;
-    if (relative) {
-        skr_quat_mul(r, bind, q);
-        skr_quat_normalize(out, r);
+    if (comps == 3) {
+        len2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+        v[3] = len2 < 1.0f ? sqrtf(1.0f - len2) : 0.0f;
+    }
+    if (td->relative) {
+        skr_quat_mul(r, bind, v);
+        skr_quat_normalize_f(out, r);
     } else {
-        skr_quat_normalize(out, q);
+        skr_quat_normalize_f(out, v);
     }
 }
 
@@ -565,9 +576,10 @@ static uint32_t tpb_width(int64_t lo, int64_t hi)
 }
 
 typedef struct tpb_qtrack {
-    int64_t (*n)[3]; /* padded frames */
-    int32_t base[3];
+    int64_t (*n)[4]; /* padded frames */
+    int32_t base[4];
     uint32_t key_bits;
+    uint32_t comps;
 } tpb_qtrack;
 
 /* The stream of clip c (its quantized tracks q[0 .. count)). */
@@ -582,14 +594,14 @@ static void tpb_stream(tpb_buf *out, const tpb_clip_desc *c, const tpb_qtrack *q
 
     memset(out, 0, sizeof *out);
     for (t = 0; t < count; ++t)
-        row_bits += 3u * q[t].key_bits;
+        row_bits += q[t].comps * q[t].key_bits;
     tpb_buf_zeros(out, 4u * (size_t)N);
     w.b = out;
     w.start = 0;
     w.bit = 32u * (uint64_t)N;
     for (k = 0; k <= N; ++k)
         for (t = 0; t < count; ++t)
-            for (i = 0; i < 3; ++i)
+            for (i = 0; i < q[t].comps; ++i)
                 tpb_put_bits(&w, (uint64_t)q[t].n[k * S][i], q[t].key_bits);
     (void)row_bits;
     for (s = 0; s < N; ++s) {
@@ -607,7 +619,8 @@ static void tpb_stream(tpb_buf *out, const tpb_clip_desc *c, const tpb_qtrack *q
         dw.start = out->size;
         dw.bit = 0;
         for (t = 0; t < count; ++t) {
-            const int64_t(*n)[3] = (const int64_t(*)[3])q[t].n;
+            const int64_t(*n)[4] = (const int64_t(*)[4])q[t].n;
+            const uint32_t C = q[t].comps;
             const int64_t *K0 = n[s * S], *K1 = n[(s + 1) * S];
             uint64_t H = c->keys_mode ? 1u : 0u;
             if (c->keys_mode) {
@@ -615,7 +628,7 @@ static void tpb_stream(tpb_buf *out, const tpb_clip_desc *c, const tpb_qtrack *q
                 int64_t lo = 0, hi = 0, r;
                 uint32_t j, wd;
                 for (j = 1; j <= last; ++j)
-                    for (i = 0; i < 3; ++i) {
+                    for (i = 0; i < C; ++i) {
                         r = n[s * S + j][i] - (K0[i] + tpb_floor_div((K1[i] - K0[i]) * j, S));
                         lo = r < lo ? r : lo;
                         hi = r > hi ? r : hi;
@@ -624,7 +637,7 @@ static void tpb_stream(tpb_buf *out, const tpb_clip_desc *c, const tpb_qtrack *q
                 H |= (uint64_t)wd << 1;
                 for (j = 1; j <= last; ++j) {
                     H |= (uint64_t)1 << (5 + j);
-                    for (i = 0; i < 3; ++i) {
+                    for (i = 0; i < C; ++i) {
                         r = n[s * S + j][i] - (K0[i] + tpb_floor_div((K1[i] - K0[i]) * j, S));
                         if (wd)
                             tpb_put_bits(&dw, (uint64_t)(r + ((int64_t)1 << (wd - 1))), wd);
@@ -636,7 +649,7 @@ static void tpb_stream(tpb_buf *out, const tpb_clip_desc *c, const tpb_qtrack *q
                     int64_t lo = 0, hi = 0, r;
                     uint32_t wd;
                     for (i = 0; i < cnt; ++i)
-                        for (k = 0; k < 3; ++k) {
+                        for (k = 0; k < C; ++k) {
                             const uint32_t m = s * S + (2 * i + 1) * h;
                             r = n[m][k] - tpb_floor_div(n[m - h][k] + n[m + h][k], 2);
                             lo = r < lo ? r : lo;
@@ -645,7 +658,7 @@ static void tpb_stream(tpb_buf *out, const tpb_clip_desc *c, const tpb_qtrack *q
                     wd = tpb_width(lo, hi);
                     H |= (uint64_t)wd << (1 + 5 * (d - 1));
                     for (i = 0; i < cnt; ++i)
-                        for (k = 0; k < 3; ++k) {
+                        for (k = 0; k < C; ++k) {
                             const uint32_t m = s * S + (2 * i + 1) * h;
                             r = n[m][k] - tpb_floor_div(n[m - h][k] + n[m + h][k], 2);
                             if (wd)
@@ -744,18 +757,18 @@ void tpb_make_clips(tpb_pack *p, const tpb_joint_desc *joints, uint32_t joint_co
                 tpb_qtrack *qt = &q[qn++];
                 int64_t maxn = 0;
                 uint32_t f, k;
-                qt->n = (int64_t(*)[3])malloc(sizeof(int64_t[3]) * pad);
+                qt->n = (int64_t(*)[4])calloc(pad, sizeof(int64_t[4]));
                 if (!qt->n)
                     tpb_die("out of memory");
                 for (f = 0; f < pad; ++f) {
-                    double x[3];
+                    double x[4];
                     const uint32_t src = f < cd->frame_count ? f : cd->frame_count - 1;
-                    tpb_stored(td->kind, td->values + (size_t)src * comps, td->relative,
-                               joints[td->joint].r, x);
-                    for (k = 0; k < 3; ++k)
+                    qt->comps = tpb_stored(td, src, joints[td->joint].r, x);
+                    for (k = 0; k < qt->comps; ++k)
                         qt->n[f][k] = llround(x[k] / cd->step);
                 }
-                for (k = 0; k < 3; ++k) {
+                memset(qt->base, 0, sizeof qt->base);
+                for (k = 0; k < qt->comps; ++k) {
                     int64_t lo = qt->n[0][k];
                     for (f = 0; f < pad; ++f)
                         lo = qt->n[f][k] < lo ? qt->n[f][k] : lo;
@@ -771,7 +784,8 @@ void tpb_make_clips(tpb_pack *p, const tpb_joint_desc *joints, uint32_t joint_co
                 tr.step = cd->step;
                 memcpy(tr.base, qt->base, sizeof tr.base);
                 tr.key_bits = (uint8_t)qt->key_bits;
-                tr.flags = td->relative ? SKP_TRACK_RELATIVE_TO_BIND : 0;
+                tr.flags = (uint8_t)((td->relative ? SKP_TRACK_RELATIVE_TO_BIND : 0) |
+                                     (td->four ? SKP_TRACK_FOUR_COMPONENTS : 0));
             }
             tpb_aux_record(&w, first + t, &tr, sizeof tr);
         }

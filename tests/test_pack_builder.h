@@ -138,6 +138,7 @@ typedef struct tpb_track_desc {
     uint8_t encoding; /* enum skp_track_encoding */
     const float *values;
     int relative; /* quantized rotation: relative to the bind rotation */
+    int four;     /* quantized rotation: four components, sign kept continuous */
 } tpb_track_desc;
 
 typedef struct tpb_clip_desc {
@@ -158,9 +159,9 @@ void tpb_make_clips(tpb_pack *p, const tpb_joint_desc *joints, uint32_t joint_co
  * load. Free with skr_pack_free(). */
 skr_pack *tpb_load(const tpb_pack *p);
 
-/* The sample the reader gives for value v (3 floats, or a rotation's 4) of
- * a quantized track with this step (and bind rotation when relative). */
-void tpb_lattice_value(uint8_t kind, const float *v, float step, int relative, const float bind[4],
+/* The sample the reader gives at frame f of the quantized track td (of a
+ * clip with this step, and bind rotation bind): its lattice point. */
+void tpb_lattice_value(const tpb_track_desc *td, uint32_t f, float step, const float bind[4],
                        float out[4]);
 
 #endif /* TEST_PACK_BUILDER_H */

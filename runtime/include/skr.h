@@ -275,13 +275,15 @@ skr_result skr_track_unpack(const skr_pack *pack, const skr_clip *clip, uint32_t
 skr_result skr_track_stored_bits(const skr_clip *clip, uint32_t track_index, uint64_t *bits);
 
 /* A quantized track's lattice (formats/pack.md, "Quantized tracks"): sample
- * values are (base[c] + n) * step with n in 0 .. 2^key_bits - 1; rotations
- * store x y z (w >= 0 rebuilt), relative to the joint's bind rotation when
+ * values are (base[c] + n) * step with n in 0 .. 2^key_bits - 1, for
+ * components c < components; rotations store x y z (w >= 0 rebuilt) or, with
+ * 4 components, x y z w, relative to the joint's bind rotation when
  * relative_to_bind is 1. */
 typedef struct skr_track_lattice {
     float step;
-    int32_t base[3];
+    int32_t base[4];
     uint32_t key_bits;
+    uint32_t components; /* 3, or 4 */
     uint32_t relative_to_bind;
 } skr_track_lattice;
 

@@ -55,17 +55,7 @@ static uint32_t skr_popcount(uint32_t v)
     return n;
 }
 
-/* A residual of w bits. */
-
 /* ---- segment layout ------------------------------------------------------ */
-
-/* One header's fields. */
-typedef struct skr_header {
-    uint32_t keys;                            /* mode: 0 levels, 1 keys */
-    uint32_t width[SKP_MAX_SEGMENT_LOG2 + 1]; /* levels: width[d], d = 1 .. g */
-    uint32_t mask;                            /* keys: bit j - 1 for frame j */
-    uint64_t bits;                            /* data bits of the track in this segment */
-} skr_header;
 
 /* Nodes per level of a segment with L real intervals: ceil(L / 2h). */
 static void skr_level_counts(uint32_t g, uint32_t L, uint32_t counts[SKP_MAX_SEGMENT_LOG2 + 1])
@@ -79,42 +69,37 @@ static void skr_level_counts(uint32_t g, uint32_t L, uint32_t counts[SKP_MAX_SEG
     }
 }
 
-/* Parses header H; returns 0 when a field is out of its range. */
-static int skr_header_parse(uint64_t H, uint32_t g, uint32_t L,
-                            const uint32_t counts[SKP_MAX_SEGMENT_LOG2 + 1], skr_header *h)
+/* Data bits of a track with comps components whose header is H, or
+ * UINT64_MAX when a field is out of its range. */
+static uint64_t skr_header_bits(uint64_t H, uint32_t g, uint32_t L, uint32_t comps,
+                                const uint32_t counts[SKP_MAX_SEGMENT_LOG2 + 1])
 {
     const uint32_t S = 1u << g;
+    uint64_t bits = 0;
     uint32_t d;
 
-    memset(h, 0, sizeof *h);
-    h->keys = (uint32_t)(H & 1u);
-    if (!h->keys) {
+    if (!(H & 1u)) {
         if (H >> (1u + 5u * g))
-            return 0;
+            return UINT64_MAX;
         for (d = 1; d <= g; ++d) {
-            const uint32_t w = (uint32_t)(H >> (1u + 5u * (d - 1u))) & 31u;
+            const uint32_t w = (uint32_t)(H >> (5u * d - 4u)) & 31u;
             if (w > SKP_MAX_RESIDUAL_BITS)
-                return 0;
-            h->width[d] = w;
-            h->bits += (uint64_t)counts[d] * 3u * w;
+                return UINT64_MAX;
+            bits += (uint64_t)counts[d] * comps * w;
         }
-        return 1;
+        return bits;
     }
     {
         const uint32_t w = (uint32_t)(H >> 1) & 31u;
         const uint64_t mask = H >> 6;
         /* Frames 1 .. L may be keys, none past the clip's end. */
-        const uint64_t allowed = L >= S
-                                     ? (((uint64_t)1 << (S - 1u)) - 1u)
-                                     : (((uint64_t)1 << L) - 1u) & (((uint64_t)1 << (S - 1u)) - 1u);
+        const uint64_t inner = ((uint64_t)1 << (S - 1u)) - 1u;
+        const uint64_t allowed = L >= S ? inner : (((uint64_t)1 << L) - 1u) & inner;
 
         if (w > SKP_MAX_RESIDUAL_BITS || (mask & ~allowed))
-            return 0;
-        h->width[0] = w;
-        h->mask = (uint32_t)mask;
-        h->bits = (uint64_t)skr_popcount(h->mask) * 3u * w;
+            return UINT64_MAX;
+        return (uint64_t)skr_popcount((uint32_t)mask) * comps * w;
     }
-    return 1;
 }
 
 static uint64_t skr_key_block_end(const skr_clip_stream *st)
@@ -132,7 +117,8 @@ static uint32_t skr_segment_length(const skr_clip_stream *st, uint32_t frame_cou
     return left < S ? left : S;
 }
 
-uint64_t skr_clip_stream_check(const skr_clip_stream *st, uint32_t frame_count)
+uint64_t skr_clip_stream_check(const skr_clip_stream *st, uint32_t frame_count,
+                               const skr_track *tracks, uint32_t track_count)
 {
     const uint8_t *p = st->bytes;
     const uint32_t g = st->log2;
@@ -157,19 +143,23 @@ uint64_t skr_clip_stream_check(const skr_clip_stream *st, uint32_t frame_count)
         const uint32_t L = skr_segment_length(st, frame_count, (uint32_t)s);
         uint32_t counts[SKP_MAX_SEGMENT_LOG2 + 1];
         uint64_t data_bits = 0, block_end;
-        uint32_t t;
+        uint32_t t, slot = 0;
 
         if (skr_u32(p + 4 * s) != at)
             return 4 * s + 1;
         skr_level_counts(g, L, counts);
         if ((uint64_t)st->quantized * st->header_bytes > end - at)
             return at + 1;
-        for (t = 0; t < st->quantized; ++t) {
-            skr_header h;
-            const uint64_t hat = at + (uint64_t)t * st->header_bytes;
-            if (!skr_header_parse(skr_le(p + hat, st->header_bytes), g, L, counts, &h))
+        for (t = 0; t < track_count; ++t) {
+            uint64_t hat, bits;
+            if (tracks[t].encoding != SKP_TRACK_QUANTIZED)
+                continue;
+            hat = at + (uint64_t)slot++ * st->header_bytes;
+            bits = skr_header_bits(skr_le(p + hat, st->header_bytes), g, L, tracks[t].data->comps,
+                                   counts);
+            if (bits == UINT64_MAX)
                 return hat + 1;
-            data_bits += h.bits;
+            data_bits += bits;
         }
         at += (uint64_t)st->quantized * st->header_bytes;
         block_end = at + (data_bits + 7u) / 8u;
@@ -202,7 +192,6 @@ typedef struct skr_cursor {
     uint32_t u0, u1; /* frames of the two samples, 0 .. S */
     int segments;    /* the clip has segments (more than one frame) */
     uint32_t counts[SKP_MAX_SEGMENT_LOG2 + 1];
-    uint32_t level_bits[SKP_MAX_SEGMENT_LOG2 + 1]; /* counts[d] * 3 */
 } skr_cursor;
 
 static void skr_cursor_open(const skr_clip *clip, uint32_t f, skr_cursor *cur)
@@ -210,7 +199,7 @@ static void skr_cursor_open(const skr_clip *clip, uint32_t f, skr_cursor *cur)
     const skr_clip_stream *st = clip->stream;
     const uint32_t last = clip->frame_count - 1u;
     const uint32_t f1 = f < last ? f + 1u : last;
-    uint32_t s = 0, d;
+    uint32_t s = 0;
 
     cur->p = st->bytes;
     cur->g = st->log2;
@@ -224,7 +213,6 @@ static void skr_cursor_open(const skr_clip *clip, uint32_t f, skr_cursor *cur)
         cur->headers = st->bytes;
         cur->data = 0;
         memset(cur->counts, 0, sizeof cur->counts);
-        memset(cur->level_bits, 0, sizeof cur->level_bits);
         return;
     }
     s = f >> st->log2;
@@ -240,8 +228,6 @@ static void skr_cursor_open(const skr_clip *clip, uint32_t f, skr_cursor *cur)
         cur->data = 8u * ((uint64_t)at + (uint64_t)st->quantized * st->header_bytes);
     }
     skr_level_counts(st->log2, skr_segment_length(st, clip->frame_count, s), cur->counts);
-    for (d = 0; d <= SKP_MAX_SEGMENT_LOG2; ++d)
-        cur->level_bits[d] = 3u * cur->counts[d];
 }
 
 #if defined(__GNUC__) || defined(__clang__)
@@ -250,29 +236,29 @@ static void skr_cursor_open(const skr_clip *clip, uint32_t f, skr_cursor *cur)
 #define SKR_INLINE static inline
 #endif
 
-/* Three lattice indices. */
-typedef struct skr_i3 {
-    int32_t x, y, z;
-} skr_i3;
+/* A lattice point: up to four indices. */
+typedef struct skr_i4 {
+    int32_t v[4];
+} skr_i4;
 
-/* Three fields of w bits (w <= 25) one after the other at bit offset bit. */
-SKR_INLINE skr_i3 skr_read3(const uint8_t *p, uint64_t bit, uint32_t w)
+/* comps fields of w bits (w <= 25) one after the other at bit offset bit. */
+SKR_INLINE skr_i4 skr_readn(const uint8_t *p, uint64_t bit, uint32_t w, uint32_t comps)
 {
     const uint64_t m = ((uint64_t)1 << w) - 1u;
-    skr_i3 r;
+    skr_i4 r = {{0, 0, 0, 0}};
     uint64_t v;
+    uint32_t c;
 
     memcpy(&v, p + (bit >> 3), sizeof v);
     v >>= (bit & 7u);
-    if (w <= 19) {
-        r.x = (int32_t)(v & m);
-        r.y = (int32_t)((v >> w) & m);
-        r.z = (int32_t)((v >> (2u * w)) & m);
+    if (w * comps <= 56u) {
+        for (c = 0; c < comps; ++c)
+            r.v[c] = (int32_t)((v >> (c * w)) & m);
         return r;
     }
-    r.x = (int32_t)(v & m);
-    r.y = (int32_t)skr_bits(p, bit + w, w);
-    r.z = (int32_t)skr_bits(p, bit + 2u * w, w);
+    r.v[0] = (int32_t)(v & m);
+    for (c = 1; c < comps; ++c)
+        r.v[c] = (int32_t)skr_bits(p, bit + (uint64_t)c * w, w);
     return r;
 }
 
@@ -281,17 +267,17 @@ SKR_INLINE int32_t skr_clamp(int32_t n, int32_t top)
     return n < 0 ? 0 : (n > top ? top : n);
 }
 
-/* The residuals of w bits at bit (none for w = 0), minus their offset. */
-SKR_INLINE skr_i3 skr_residuals(const uint8_t *p, uint64_t bit, uint32_t w)
+/* The residuals of w bits at bit (none for w = 0), less their offset. */
+SKR_INLINE skr_i4 skr_residuals(const uint8_t *p, uint64_t bit, uint32_t w, uint32_t comps)
 {
-    skr_i3 r = {0, 0, 0};
+    skr_i4 r = {{0, 0, 0, 0}};
+    uint32_t c;
 
     if (w) {
         const int32_t half = (int32_t)1 << (w - 1u);
-        r = skr_read3(p, bit, w);
-        r.x -= half;
-        r.y -= half;
-        r.z -= half;
+        r = skr_readn(p, bit, w, comps);
+        for (c = 0; c < comps; ++c)
+            r.v[c] -= half;
     }
     return r;
 }
@@ -327,45 +313,36 @@ SKR_INLINE uint32_t skr_lowest_bit(uint32_t v) /* v != 0 */
 #endif
 }
 
-/* Key frame j (1 .. S - 1) of a keys-mode segment: residual r added to the
- * line from K0 to K1. */
-SKR_INLINE skr_i3 skr_key_point(skr_i3 K0, skr_i3 K1, skr_i3 r, uint32_t j, uint32_t g, int32_t top)
-{
-    skr_i3 n;
-    n.x = skr_clamp(K0.x + skr_floor_shift32((K1.x - K0.x) * (int32_t)j, g) + r.x, top);
-    n.y = skr_clamp(K0.y + skr_floor_shift32((K1.y - K0.y) * (int32_t)j, g) + r.y, top);
-    n.z = skr_clamp(K0.z + skr_floor_shift32((K1.z - K0.z) * (int32_t)j, g) + r.z, top);
-    return n;
-}
-
 /* Lattice positions (real in keys mode) of frames u0 and u1 = u0 or
  * u0 + 1 (0 .. S) of a segment whose header is H and data starts at bit. */
-SKR_INLINE void skr_positions(const skr_cursor *cur, uint64_t H, uint64_t bit, skr_i3 K0, skr_i3 K1,
-                              int32_t top, uint32_t u0, uint32_t u1, float n0[3], float n1[3])
+SKR_INLINE void skr_positions(const skr_cursor *cur, uint64_t H, uint64_t bit, const skr_i4 *K0,
+                              const skr_i4 *K1, int32_t top, uint32_t comps, uint32_t u0,
+                              uint32_t u1, float n0[4], float n1[4])
 {
     const uint8_t *p = cur->p;
     const uint32_t S = cur->S, g = cur->g;
+    uint32_t c;
 
     if (!(H & 1u)) {
         /* Down the levels from the keys: the node m between a and a + 2 half
          * at each level; both frames follow it until one is m. */
-        skr_i3 lo = K0, hi = K1, a0 = u0 ? K1 : K0, a1 = u1 ? K1 : K0;
+        skr_i4 lo = *K0, hi = *K1, a0 = u0 ? *K1 : *K0, a1 = u1 ? *K1 : *K0;
         int open0 = u0 != 0 && u0 != S, open1 = u1 != 0 && u1 != S;
         uint32_t a = 0, half = S, d;
         uint64_t level = bit;
 
         for (d = 1; d <= g && (open0 | open1); ++d) {
             const uint32_t w = (uint32_t)(H >> (5u * d - 4u)) & 31u;
-            const skr_i3 r = skr_residuals(p, level + (uint64_t)(a >> (g - d + 1u)) * 3u * w, w);
-            skr_i3 mid;
+            const skr_i4 r =
+                skr_residuals(p, level + (uint64_t)(a >> (g - d + 1u)) * comps * w, w, comps);
+            skr_i4 mid;
             uint32_t m;
 
             half >>= 1;
             m = a + half;
-            mid.x = skr_clamp(((lo.x + hi.x) >> 1) + r.x, top);
-            mid.y = skr_clamp(((lo.y + hi.y) >> 1) + r.y, top);
-            mid.z = skr_clamp(((lo.z + hi.z) >> 1) + r.z, top);
-            level += (uint64_t)cur->level_bits[d] * w;
+            for (c = 0; c < comps; ++c)
+                mid.v[c] = skr_clamp(((lo.v[c] + hi.v[c]) >> 1) + r.v[c], top);
+            level += (uint64_t)cur->counts[d] * comps * w;
             if (open0 && u0 == m) {
                 a0 = mid;
                 open0 = 0;
@@ -383,12 +360,10 @@ SKR_INLINE void skr_positions(const skr_cursor *cur, uint64_t H, uint64_t bit, s
                 a = m;
             }
         }
-        n0[0] = (float)a0.x;
-        n0[1] = (float)a0.y;
-        n0[2] = (float)a0.z;
-        n1[0] = (float)a1.x;
-        n1[1] = (float)a1.y;
-        n1[2] = (float)a1.z;
+        for (c = 0; c < comps; ++c) {
+            n0[c] = (float)a0.v[c];
+            n1[c] = (float)a1.v[c];
+        }
         return;
     }
     {
@@ -400,49 +375,51 @@ SKR_INLINE void skr_positions(const skr_cursor *cur, uint64_t H, uint64_t bit, s
         const uint32_t after = u0 < S - 1u ? mask >> u0 : 0u; /* bit 0: frame u0 + 1 */
         const uint32_t nupto = skr_popcount(upto);
         uint32_t pk = 0, qk = S;
-        skr_i3 np = K0, nq = K1;
+        skr_i4 np = *K0, nq = *K1;
 
         if (upto) {
+            const skr_i4 r = skr_residuals(p, bit + (uint64_t)(nupto - 1u) * comps * w, w, comps);
             pk = skr_highest_bit(upto) + 1u;
-            np = skr_key_point(K0, K1, skr_residuals(p, bit + (uint64_t)(nupto - 1u) * 3u * w, w),
-                               pk, g, top);
+            for (c = 0; c < comps; ++c)
+                np.v[c] = skr_clamp(
+                    K0->v[c] + skr_floor_shift32((K1->v[c] - K0->v[c]) * (int32_t)pk, g) + r.v[c],
+                    top);
         }
         if (after) {
+            const skr_i4 r = skr_residuals(p, bit + (uint64_t)nupto * comps * w, w, comps);
             qk = u0 + 1u + skr_lowest_bit(after);
-            nq = skr_key_point(K0, K1, skr_residuals(p, bit + (uint64_t)nupto * 3u * w, w), qk, g,
-                               top);
+            for (c = 0; c < comps; ++c)
+                nq.v[c] = skr_clamp(
+                    K0->v[c] + skr_floor_shift32((K1->v[c] - K0->v[c]) * (int32_t)qk, g) + r.v[c],
+                    top);
         }
         {
             const float span = (float)(qk - pk);
             const float t0 = (float)(u0 - pk) / span, t1 = (float)(u1 - pk) / span;
-            const float dx = (float)(nq.x - np.x), dy = (float)(nq.y - np.y),
-                        dz = (float)(nq.z - np.z);
-            n0[0] = (float)np.x + dx * t0;
-            n0[1] = (float)np.y + dy * t0;
-            n0[2] = (float)np.z + dz * t0;
-            if (u1 == qk) {
-                n1[0] = (float)nq.x;
-                n1[1] = (float)nq.y;
-                n1[2] = (float)nq.z;
-            } else {
-                n1[0] = (float)np.x + dx * t1;
-                n1[1] = (float)np.y + dy * t1;
-                n1[2] = (float)np.z + dz * t1;
+            for (c = 0; c < comps; ++c) {
+                const float dn = (float)(nq.v[c] - np.v[c]);
+                n0[c] = (float)np.v[c] + dn * t0;
+                n1[c] = u1 == qk ? (float)nq.v[c] : (float)np.v[c] + dn * t1;
             }
         }
     }
 }
 
 /* The value at lattice position n: 3 floats, or for a rotation (x, y, z, w)
- * with w rebuilt (in the track's own frame, not normalised). */
-SKR_INLINE void skr_value(const skr_track_data *d, uint8_t kind, const float n[3], float out[4])
+ * with w rebuilt unless it is stored (in the track's own frame, not
+ * normalised). */
+SKR_INLINE void skr_value(const skr_track_data *d, uint8_t kind, const float n[4], float out[4])
 {
     out[0] = ((float)d->base[0] + n[0]) * d->step;
     out[1] = ((float)d->base[1] + n[1]) * d->step;
     out[2] = ((float)d->base[2] + n[2]) * d->step;
     if (kind == SKP_TRACK_ROTATION) {
-        const float len2 = out[0] * out[0] + out[1] * out[1] + out[2] * out[2];
-        out[3] = len2 < 1.0f ? sqrtf(1.0f - len2) : 0.0f;
+        if (d->comps == 4) {
+            out[3] = ((float)d->base[3] + n[3]) * d->step;
+        } else {
+            const float len2 = out[0] * out[0] + out[1] * out[1] + out[2] * out[2];
+            out[3] = len2 < 1.0f ? sqrtf(1.0f - len2) : 0.0f;
+        }
     }
 }
 
@@ -464,18 +441,41 @@ SKR_INLINE void skr_mix(uint8_t kind, const float a[4], const float b[4], float 
         out[c] = (float)((double)a[c] + ((double)b[c] - (double)a[c]) * (double)t);
 }
 
-/* Data bits of a track's segment, from its header. */
-SKR_INLINE uint64_t skr_data_bits(const skr_cursor *cur, uint64_t H)
+/* Data bits of a track's segment, from its (checked) header. */
+SKR_INLINE uint64_t skr_data_bits(const skr_cursor *cur, uint64_t H, uint32_t comps)
 {
     uint64_t bits = 0;
     uint32_t d;
 
     if (H & 1u)
-        return (uint64_t)skr_popcount((uint32_t)(H >> 6) & ((1u << (cur->S - 1u)) - 1u)) * 3u *
+        return (uint64_t)skr_popcount((uint32_t)(H >> 6) & ((1u << (cur->S - 1u)) - 1u)) * comps *
                ((uint32_t)(H >> 1) & 31u);
     for (d = 1; d <= cur->g; ++d)
-        bits += (uint64_t)cur->level_bits[d] * ((uint32_t)(H >> (5u * d - 4u)) & 31u);
+        bits += (uint64_t)cur->counts[d] * comps * ((uint32_t)(H >> (5u * d - 4u)) & 31u);
     return bits;
+}
+
+/* The positions of frames u0, u1 of a quantized track with comps
+ * components; cur->data moves past its data. */
+SKR_INLINE void skr_track_positions(skr_cursor *cur, const skr_track_data *d, uint32_t comps,
+                                    uint32_t u1, float n0[4], float n1[4])
+{
+    const uint32_t kb = d->key_bits;
+    const int32_t top = (int32_t)(((uint32_t)1 << kb) - 1u);
+    const skr_i4 K0 = skr_readn(cur->p, cur->row0 + d->key_offset, kb, comps);
+    uint32_t c;
+
+    if (cur->segments) {
+        const skr_i4 K1 = skr_readn(cur->p, cur->row1 + d->key_offset, kb, comps);
+        uint64_t raw, H;
+        memcpy(&raw, cur->headers + (size_t)d->slot * cur->hb, sizeof raw);
+        H = raw & cur->hb_mask;
+        skr_positions(cur, H, cur->data, &K0, &K1, top, comps, cur->u0, u1, n0, n1);
+        cur->data += skr_data_bits(cur, H, comps);
+        return;
+    }
+    for (c = 0; c < comps; ++c)
+        n0[c] = n1[c] = (float)K0.v[c];
 }
 
 /* Samples f and f + 1 of a quantized track blended by frac; cur->data
@@ -484,32 +484,25 @@ static void skr_quantized(const skr_pack *pack, const skr_track *track, skr_curs
                           float out[4])
 {
     const skr_track_data *d = track->data;
-    const uint32_t kb = d->key_bits;
-    const int32_t top = (int32_t)(((uint32_t)1 << kb) - 1u);
     const uint32_t u1 = frac > 0.0f ? cur->u1 : cur->u0;
-    const skr_i3 K0 = skr_read3(cur->p, cur->row0 + d->key_offset, kb);
-    float n0[3], n1[3], a[4];
+    float n0[4], n1[4], a[4];
 
-    if (cur->segments) {
-        const skr_i3 K1 = skr_read3(cur->p, cur->row1 + d->key_offset, kb);
-        uint64_t raw, H;
-        memcpy(&raw, cur->headers + (size_t)d->slot * cur->hb, sizeof raw);
-        H = raw & cur->hb_mask;
-        skr_positions(cur, H, cur->data, K0, K1, top, cur->u0, u1, n0, n1);
-        cur->data += skr_data_bits(cur, H);
-    } else {
-        n0[0] = n1[0] = (float)K0.x;
-        n0[1] = n1[1] = (float)K0.y;
-        n0[2] = n1[2] = (float)K0.z;
-    }
+    if (d->comps == 4)
+        skr_track_positions(cur, d, 4, u1, n0, n1);
+    else
+        skr_track_positions(cur, d, 3, u1, n0, n1);
     skr_value(d, track->kind, n0, a);
     if (u1 != cur->u0) {
         /* For rotations the nlerp of the two samples: each is unit already
-         * (w rebuilt), and turning both into the bind frame changes neither
-         * their dot product nor the blend's direction, so the bind rotation
-         * is applied once, below. */
+         * (w rebuilt) or is normalised below with the blend, and turning
+         * both into the bind frame changes neither their dot product nor
+         * the blend's direction, so the bind rotation is applied once. */
         float b[4];
         skr_value(d, track->kind, n1, b);
+        if (track->kind == SKP_TRACK_ROTATION && d->comps == 4) {
+            skr_quat_normalize_f(a, a);
+            skr_quat_normalize_f(b, b);
+        }
         skr_mix(track->kind, a, b, frac, a);
     }
     if (track->kind == SKP_TRACK_ROTATION) {
@@ -662,6 +655,7 @@ skr_result skr_track_quantization(const skr_clip *clip, uint32_t track_index,
     out->step = t->data->step;
     memcpy(out->base, t->data->base, sizeof out->base);
     out->key_bits = t->data->key_bits;
+    out->components = t->data->comps;
     out->relative_to_bind = (t->data->flags & SKP_TRACK_RELATIVE_TO_BIND) ? 1u : 0u;
     return SKR_OK;
 }
@@ -682,13 +676,13 @@ skr_result skr_track_stored_bits(const skr_clip *clip, uint32_t track_index, uin
         return SKR_OK;
     }
     st = clip->stream;
-    total = ((uint64_t)st->segment_count + 1u) * 3u * t->data->key_bits;
+    total = ((uint64_t)st->segment_count + 1u) * t->data->comps * t->data->key_bits;
     for (s = 0; s < st->segment_count; ++s) {
         skr_cursor cur;
         uint64_t raw;
         skr_cursor_open(clip, s << st->log2, &cur);
         memcpy(&raw, cur.headers + (size_t)t->data->slot * cur.hb, sizeof raw);
-        total += 8u * cur.hb + skr_data_bits(&cur, raw & cur.hb_mask);
+        total += 8u * cur.hb + skr_data_bits(&cur, raw & cur.hb_mask, t->data->comps);
     }
     *bits = total;
     return SKR_OK;

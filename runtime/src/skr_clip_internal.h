@@ -15,9 +15,10 @@
 struct skr_track_data {
     const float *floats; /* encodings 1, 2: 1 or frame_count values of 3 or 4 */
     float step;          /* encoding 3: value = (base + n) * step */
-    int32_t base[3];
+    int32_t base[4];
     uint32_t key_bits;   /* b: indices are 0 .. 2^b - 1 */
     uint32_t flags;      /* enum skp_track_flags */
+    uint32_t comps;      /* indices per sample: 3, or 4 (SKP_TRACK_FOUR_COMPONENTS) */
     uint32_t key_offset; /* bit of the track's first index within a key row */
     uint32_t slot;       /* index among the clip's quantized tracks */
     uint32_t owner;      /* loader scratch: index of the clip that claimed it */
@@ -33,12 +34,14 @@ struct skr_clip_stream {
     uint32_t header_bytes;  /* hb: header bytes per track and segment */
 };
 
-/* The stream of a clip, validated against its tracks (the stream fields of
- * c and the quantized tracks' key_bits must already be set): the segment
+/* The stream of a clip, validated against its tracks (tracks[0 ..
+ * track_count), whose quantized ones' key_bits and comps must be set): the
+ * segment
  * table, key block, every segment header and block size, zero padding and
  * the closing zero bytes, exactly as formats/pack.md lays them out.
  * Returns 0 or the payload offset of the first byte at fault plus 1. */
-uint64_t skr_clip_stream_check(const skr_clip_stream *stream, uint32_t frame_count);
+uint64_t skr_clip_stream_check(const skr_clip_stream *stream, uint32_t frame_count,
+                               const skr_track *tracks, uint32_t track_count);
 
 /* Sample f (0 .. frame_count - 1) and the next one blended by frac into out
  * (3 floats, or a unit quaternion for rotations) for every track of clip,

@@ -19,15 +19,18 @@ static void skr_read_record(const skr_payload *p, uint64_t at, uint32_t size, vo
 /* Quantized-track rules that need nothing but the record. */
 static int skr_lattice_ok(const skp_track *t)
 {
+    const uint32_t comps = (t->flags & SKP_TRACK_FOUR_COMPONENTS) ? 4u : 3u;
     uint32_t c;
 
     if (!(isfinite(t->step) && t->step > 0.0f) || t->key_bits > SKP_MAX_KEY_BITS || t->data != 0)
         return 0;
-    if (t->flags & ~(uint32_t)SKP_TRACK_RELATIVE_TO_BIND)
+    if (t->flags & ~(uint32_t)(SKP_TRACK_RELATIVE_TO_BIND | SKP_TRACK_FOUR_COMPONENTS))
         return 0;
     if (t->flags && t->kind != SKP_TRACK_ROTATION)
         return 0;
-    for (c = 0; c < 3; ++c) {
+    if (comps == 3 && t->base[3] != 0)
+        return 0;
+    for (c = 0; c < comps; ++c) {
         const int64_t b = t->base[c];
         const double reach = (double)(b < 0 ? -b : b) + (double)((int64_t)1 << t->key_bits);
         if (b < -SKP_MAX_LATTICE_BASE || b > SKP_MAX_LATTICE_BASE)
@@ -56,16 +59,17 @@ static skr_result skr_load_tracks(const skr_ctx *ctx, const skr_payload *p, uint
                         t.encoding <=
                             (ctx->file_major < 2 ? SKP_TRACK_UNIFORM : SKP_TRACK_QUANTIZED),
                     SKR_ERR_CORRUPT_SECTION, p, at + 3);
-        SKR_REQUIRE(t.reserved == 0 && t.reserved1 == 0, SKR_ERR_CORRUPT_SECTION, p, at + 26);
+        SKR_REQUIRE(t.reserved == 0, SKR_ERR_CORRUPT_SECTION, p, at + 30);
         if (t.encoding == SKP_TRACK_QUANTIZED) {
             SKR_REQUIRE(skr_lattice_ok(&t), SKR_ERR_CORRUPT_SECTION, p, at + 4);
             d->step = t.step;
             memcpy(d->base, t.base, sizeof d->base);
             d->key_bits = t.key_bits;
             d->flags = t.flags;
+            d->comps = (t.flags & SKP_TRACK_FOUR_COMPONENTS) ? 4u : 3u;
         } else {
             SKR_REQUIRE(t.step == 0.0f && t.base[0] == 0 && t.base[1] == 0 && t.base[2] == 0 &&
-                            t.key_bits == 0 && t.flags == 0,
+                            t.base[3] == 0 && t.key_bits == 0 && t.flags == 0,
                         SKR_ERR_CORRUPT_SECTION, p, at + 8);
         }
         d->owner = SKP_NONE;
@@ -123,7 +127,7 @@ static skr_result skr_load_stream(const skr_ctx *ctx, const skr_payload *p, uint
         d->owner = ci;
         d->slot = quantized++;
         d->key_offset = (uint32_t)row_bits;
-        row_bits += 3u * (uint64_t)d->key_bits;
+        row_bits += (uint64_t)d->comps * d->key_bits;
     }
     if (quantized == 0) {
         SKR_REQUIRE(c->stream == 0 && c->stream_size == 0 && c->segment_log2 == 0,
@@ -138,10 +142,10 @@ static skr_result skr_load_stream(const skr_ctx *ctx, const skr_payload *p, uint
     st->log2 = c->segment_log2;
     st->segment_count =
         c->frame_count > 1 ? (c->frame_count - 2u) / (1u << c->segment_log2) + 1u : 0u;
-    st->row_bits = (uint32_t)row_bits; /* at most 4096 * 3 * 24 */
+    st->row_bits = (uint32_t)row_bits; /* at most 4096 * 3 * 4 * 24 */
     st->quantized = quantized;
     st->header_bytes = SKP_SEGMENT_HEADER_BYTES(c->segment_log2);
-    bad = skr_clip_stream_check(st, c->frame_count);
+    bad = skr_clip_stream_check(st, c->frame_count, tracks + c->first_track, c->track_count);
     SKR_REQUIRE(bad == 0, SKR_ERR_CORRUPT_SECTION, p, c->stream + (bad ? bad - 1 : 0));
     return SKR_OK;
 }

@@ -8,6 +8,11 @@
  *                    skeleton whose rest pose is a T-pose (centimetres).
  *
  * Usage: mksample OUTDIR
+ *        mksample --mocap FILE [SECONDS]
+ *
+ * The second form writes the long 120 Hz motion-capture clip of
+ * mksample_mocap.c (default 24 s) that the clip codec is measured on; it is
+ * not part of assets/ (a few megabytes of text), the benchmark makes it.
  *
  * Everything is computed from the tables below, so two runs write the same
  * bytes. The program is organised as: skeleton table and bind pose, mesh
@@ -30,6 +35,7 @@
 
 #include <stb/stb_image_write.h>
 
+#include "mksample_mocap.h"
 #include "skr_math.h"
 
 #define PI_F 3.14159265358979323846f
@@ -1620,9 +1626,25 @@ static int bvh_write(FILE *f)
 
 int main(int argc, char **argv)
 {
+    if (argc >= 3 && argc <= 4 && strcmp(argv[1], "--mocap") == 0) {
+        const double seconds = argc == 4 ? atof(argv[3]) : 24.0;
+        char out[4096];
+        if (!(seconds > 0.0 && seconds <= 600.0))
+            die("--mocap: SECONDS must be in (0, 600]");
+        FILE *mf = fopen(argv[2], "wb");
+        if (!mf)
+            die("cannot write %s", argv[2]);
+        const int frames = mocap_write(mf, seconds, 120);
+        snprintf(out, sizeof out, "%s", argv[2]);
+        close_output(mf, out);
+        printf("%s: 31 joints, %d frames at 120 Hz, centimetres\n", argv[2], frames);
+        return 0;
+    }
     if (argc != 2 || argv[1][0] == '-') {
         fprintf(stderr, "usage: mksample OUTDIR\n"
-                        "writes sample.x, sample_skin.png and sample_walk.bvh into OUTDIR\n");
+                        "       mksample --mocap FILE [SECONDS]\n"
+                        "writes sample.x, sample_skin.png and sample_walk.bvh into OUTDIR, or\n"
+                        "a 120 Hz motion-capture clip (default 24 s) to FILE\n");
         return argc == 2 && strcmp(argv[1], "--help") == 0 ? 0 : 2;
     }
     const char *dir = argv[1];

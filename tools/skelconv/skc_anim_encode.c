@@ -60,7 +60,7 @@ typedef struct enc_seg {
     uint8_t keys;     /* mode */
     uint8_t width[6]; /* levels: width[d]; keys: width[0] */
     uint32_t mask;    /* keys: bit j - 1 for frame j */
-    size_t res_count; /* residuals, 3 per node or key, in data order */
+    size_t res_count; /* residuals, C per node or key, in data order */
     int32_t *res;
     uint8_t *res_width;
     uint64_t bits; /* data bits */
@@ -68,11 +68,12 @@ typedef struct enc_seg {
 
 typedef struct enc_code {
     float step;
-    int32_t base[3];
+    int32_t base[4];
     uint8_t key_bits, flags;
-    int64_t *keys; /* (N + 1) * 3 */
-    enc_seg *segs; /* N */
-    uint64_t bits; /* total, keys and headers included */
+    uint32_t comps; /* C: 3, or 4 for SKP_TRACK_FOUR_COMPONENTS */
+    int64_t *keys;  /* (N + 1) * C */
+    enc_seg *segs;  /* N */
+    uint64_t bits;  /* total, keys and headers included */
 } enc_code;
 
 typedef enum enc_status { ENC_BIND, ENC_CONST, ENC_QUANT, ENC_FLOAT } enc_status;
@@ -102,9 +103,10 @@ typedef struct enc_clip {
     int failed;        /* out of memory */
     /* Scratch for one track: F padded frames. */
     size_t pad;
-    double (*x)[3];  /* values to code, padded */
-    int64_t (*n)[3]; /* their lattice indices */
-    int64_t (*rec)[3];
+    uint32_t C;      /* components of the track being coded */
+    double (*x)[4];  /* values to code, padded */
+    int64_t (*n)[4]; /* their lattice indices */
+    int64_t (*rec)[4];
     float (*samples)[4]; /* decoded samples of real frames */
     double err;          /* final metric */
 } enc_clip;
@@ -169,24 +171,28 @@ static int64_t clamp_n(int64_t n, uint8_t kb)
 /* The value at lattice position n (real between keys) in the track's own
  * frame: 3 floats, or (x, y, z, w) with w rebuilt; as skr_clip_decode.c
  * computes it. */
-static void lattice_value(const enc_code *c, uint8_t kind, const float n[3], float out[4])
+static void lattice_value(const enc_code *c, uint8_t kind, const float n[4], float out[4])
 {
     for (int k = 0; k < 3; ++k)
         out[k] = ((float)c->base[k] + n[k]) * c->step;
     if (kind == SKP_TRACK_ROTATION) {
-        const float len2 = out[0] * out[0] + out[1] * out[1] + out[2] * out[2];
-        out[3] = len2 < 1.0f ? sqrtf(1.0f - len2) : 0.0f;
+        if (c->comps == 4) {
+            out[3] = ((float)c->base[3] + n[3]) * c->step;
+        } else {
+            const float len2 = out[0] * out[0] + out[1] * out[1] + out[2] * out[2];
+            out[3] = len2 < 1.0f ? sqrtf(1.0f - len2) : 0.0f;
+        }
     }
 }
 
 /* The sample at a frame t of the way from lattice point na to nb (t = 0:
  * na itself): turned into the bind frame and normalised, exactly as the
  * decoder gives it at a whole sample. */
-static void frame_sample(const enc_code *c, uint8_t kind, const float bind[4], const int64_t na[3],
-                         const int64_t nb[3], float t, float out[4])
+static void frame_sample(const enc_code *c, uint8_t kind, const float bind[4], const int64_t na[4],
+                         const int64_t nb[4], float t, float out[4])
 {
-    float n[3], a[4];
-    for (int k = 0; k < 3; ++k)
+    float n[4] = {0.0f, 0.0f, 0.0f, 0.0f}, a[4];
+    for (uint32_t k = 0; k < c->comps; ++k)
         n[k] = (float)na[k] + (float)(nb[k] - na[k]) * t;
     lattice_value(c, kind, n, a);
     if (kind == SKP_TRACK_ROTATION) {
@@ -217,8 +223,9 @@ static int seg_push(enc_seg *sg, int32_t r, uint8_t w, size_t cap)
 
 /* Levels mode of segment s into sg; rec gets the reconstructed indices. */
 static void code_levels(enc_clip *e, const enc_code *c, uint32_t s, double delta, enc_seg *sg,
-                        int64_t (*rec)[3])
+                        int64_t (*rec)[4])
 {
+    const uint32_t C = e->C;
     const uint32_t S = e->S, g = e->g, a0 = s * S;
     const uint32_t L = (uint32_t)((e->F - 1 - a0) < S ? (e->F - 1 - a0) : S);
     sg->keys = 0;
@@ -230,7 +237,7 @@ static void code_levels(enc_clip *e, const enc_code *c, uint32_t s, double delta
         int drop = 1;
         for (uint32_t i = 0; i < count; ++i) {
             const uint32_t m = a0 + (2 * i + 1) * h;
-            for (int k = 0; k < 3; ++k) {
+            for (uint32_t k = 0; k < C; ++k) {
                 const int64_t pred = floor_shift(rec[m - h][k] + rec[m + h][k], 1);
                 const int64_t r = e->n[m][k] - pred;
                 lo = r < lo ? r : lo;
@@ -243,11 +250,11 @@ static void code_levels(enc_clip *e, const enc_code *c, uint32_t s, double delta
         sg->width[d] = w;
         for (uint32_t i = 0; i < count; ++i) {
             const uint32_t m = a0 + (2 * i + 1) * h;
-            for (int k = 0; k < 3; ++k) {
+            for (uint32_t k = 0; k < C; ++k) {
                 const int64_t pred = floor_shift(rec[m - h][k] + rec[m + h][k], 1);
                 const int64_t r = w ? e->n[m][k] - pred : 0;
                 rec[m][k] = clamp_n(pred + r, c->key_bits);
-                seg_push(sg, (int32_t)r, w, (size_t)3 * S);
+                seg_push(sg, (int32_t)r, w, (size_t)4 * S);
             }
         }
     }
@@ -258,15 +265,16 @@ static void code_levels(enc_clip *e, const enc_code *c, uint32_t s, double delta
 static int keys_reach(const enc_clip *e, const enc_code *c, uint32_t a0, uint32_t L, uint32_t p,
                       uint32_t q, const int64_t *K1, double delta)
 {
-    double vp[3], vq[3];
-    for (int k = 0; k < 3; ++k) {
+    const uint32_t C = e->C;
+    double vp[4], vq[4];
+    for (uint32_t k = 0; k < C; ++k) {
         const int64_t np = e->n[a0 + p][k], nq = q == e->S ? K1[k] : e->n[a0 + q][k];
         vp[k] = (double)(c->base[k] + np) * c->step;
         vq[k] = (double)(c->base[k] + nq) * c->step;
     }
     for (uint32_t u = p + 1; u < q && u <= L; ++u) {
         const double t = (double)(u - p) / (double)(q - p);
-        for (int k = 0; k < 3; ++k) {
+        for (uint32_t k = 0; k < C; ++k) {
             if (fabs(vp[k] + (vq[k] - vp[k]) * t - e->x[a0 + u][k]) > delta)
                 return 0;
         }
@@ -279,9 +287,10 @@ static int keys_reach(const enc_clip *e, const enc_code *c, uint32_t a0, uint32_
  * within delta. */
 static void code_keys(enc_clip *e, const enc_code *c, uint32_t s, double delta, enc_seg *sg)
 {
+    const uint32_t C = e->C;
     const uint32_t S = e->S, g = e->g, a0 = s * S;
     const uint32_t L = (uint32_t)((e->F - 1 - a0) < S ? (e->F - 1 - a0) : S);
-    const int64_t *K0 = &c->keys[3 * (size_t)s], *K1 = &c->keys[3 * ((size_t)s + 1)];
+    const int64_t *K0 = &c->keys[(size_t)C * s], *K1 = &c->keys[(size_t)C * ((size_t)s + 1)];
     uint32_t keyj[32];
     uint32_t nk = 0;
     const uint32_t last_inner = L < S - 1 ? L : S - 1;
@@ -299,10 +308,10 @@ static void code_keys(enc_clip *e, const enc_code *c, uint32_t s, double delta, 
         p = best;
     }
     int64_t lo = 0, hi = 0;
-    int64_t r[32][3];
+    int64_t r[32][4];
     for (uint32_t i = 0; i < nk; ++i) {
         const uint32_t j = keyj[i];
-        for (int k = 0; k < 3; ++k) {
+        for (uint32_t k = 0; k < C; ++k) {
             const int64_t pred = K0[k] + floor_shift((K1[k] - K0[k]) * (int64_t)j, g);
             r[i][k] = e->n[a0 + j][k] - pred;
             lo = r[i][k] < lo ? r[i][k] : lo;
@@ -317,15 +326,16 @@ static void code_keys(enc_clip *e, const enc_code *c, uint32_t s, double delta, 
     sg->res_count = 0;
     for (uint32_t i = 0; i < nk; ++i) {
         sg->mask |= 1u << (keyj[i] - 1);
-        for (int k = 0; k < 3; ++k)
-            seg_push(sg, (int32_t)r[i][k], w, (size_t)3 * S);
+        for (uint32_t k = 0; k < C; ++k)
+            seg_push(sg, (int32_t)r[i][k], w, (size_t)4 * S);
     }
 }
 
 /* Decoded samples of the real frames of segment s (keys already in rec). */
 static void decode_segment(enc_clip *e, const enc_code *c, uint32_t s, const enc_seg *sg,
-                           uint8_t kind, const float bind[4], int64_t (*rec)[3])
+                           uint8_t kind, const float bind[4], int64_t (*rec)[4])
 {
+    const uint32_t C = e->C;
     const uint32_t S = e->S, g = e->g, a0 = s * S;
     const uint32_t L = (uint32_t)((e->F - 1 - a0) < S ? (e->F - 1 - a0) : S);
     if (!sg->keys) {
@@ -333,24 +343,24 @@ static void decode_segment(enc_clip *e, const enc_code *c, uint32_t s, const enc
             frame_sample(c, kind, bind, rec[a0 + u], rec[a0 + u], 0.0f, e->samples[a0 + u]);
         return;
     }
-    const int64_t *K0 = &c->keys[3 * (size_t)s], *K1 = &c->keys[3 * ((size_t)s + 1)];
+    const int64_t *K0 = &c->keys[(size_t)C * s], *K1 = &c->keys[(size_t)C * ((size_t)s + 1)];
     uint32_t keyf[34];
-    int64_t keyn[34][3];
+    int64_t keyn[34][4];
     uint32_t nk = 0, ri = 0;
     keyf[nk] = 0;
-    memcpy(keyn[nk++], K0, sizeof(keyn[0]));
+    memcpy(keyn[nk++], K0, C * sizeof(int64_t));
     for (uint32_t j = 1; j < S; ++j) {
         if (!(sg->mask & (1u << (j - 1))))
             continue;
         keyf[nk] = j;
-        for (int k = 0; k < 3; ++k) {
+        for (uint32_t k = 0; k < C; ++k) {
             const int64_t pred = K0[k] + floor_shift((K1[k] - K0[k]) * (int64_t)j, g);
             keyn[nk][k] = clamp_n(pred + sg->res[ri++], c->key_bits);
         }
         nk++;
     }
     keyf[nk] = S;
-    memcpy(keyn[nk++], K1, sizeof(keyn[0]));
+    memcpy(keyn[nk++], K1, C * sizeof(int64_t));
     for (uint32_t i = 0; i + 1 < nk; ++i) {
         for (uint32_t u = keyf[i]; u <= keyf[i + 1] && u <= L; ++u) {
             const float t = u == keyf[i] || u == keyf[i + 1]
@@ -368,18 +378,20 @@ static void decode_segment(enc_clip *e, const enc_code *c, uint32_t s, const enc
 static int code_track(enc_clip *e, uint8_t kind, uint8_t flags, const float bind[4], double delta,
                       enc_code *c)
 {
+    const uint32_t C = e->C;
     const size_t F = e->F, N = e->N, S = e->S;
-    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    double lo[4] = {INFINITY, INFINITY, INFINITY, INFINITY},
+           hi[4] = {-INFINITY, -INFINITY, -INFINITY, -INFINITY};
     double mag = 0.0;
     for (size_t f = 0; f < F; ++f) {
-        for (int k = 0; k < 3; ++k) {
+        for (uint32_t k = 0; k < C; ++k) {
             lo[k] = fmin(lo[k], e->x[f][k]);
             hi[k] = fmax(hi[k], e->x[f][k]);
             mag = fmax(mag, fabs(e->x[f][k]));
         }
     }
     double range = 0.0;
-    for (int k = 0; k < 3; ++k)
+    for (uint32_t k = 0; k < C; ++k)
         range = fmax(range, hi[k] - lo[k]);
     double want = 2.0 * delta;
     /* Indices and origins must fit their fields. */
@@ -391,11 +403,12 @@ static int code_track(enc_clip *e, uint8_t kind, uint8_t flags, const float bind
     if (!(c->step > 0.0f))
         return -1;
     c->flags = flags;
+    c->comps = C;
     int64_t maxn = 0;
-    for (int k = 0; k < 3; ++k)
+    for (uint32_t k = 0; k < C; ++k)
         c->base[k] = (int32_t)floor(lo[k] / c->step);
     for (size_t f = 0; f < e->pad; ++f) {
-        for (int k = 0; k < 3; ++k) {
+        for (uint32_t k = 0; k < C; ++k) {
             int64_t v = (int64_t)llround(e->x[f][k] / c->step) - c->base[k];
             v = v < 0 ? 0 : v;
             e->n[f][k] = v;
@@ -405,24 +418,24 @@ static int code_track(enc_clip *e, uint8_t kind, uint8_t flags, const float bind
     c->key_bits = bits_for(maxn);
     if (c->key_bits > SKP_MAX_KEY_BITS)
         return -1;
-    c->keys = malloc((N + 1) * 3 * sizeof(int64_t));
+    c->keys = malloc((N + 1) * C * sizeof(int64_t));
     c->segs = calloc(N ? N : 1, sizeof(enc_seg));
     if (!c->keys || !c->segs)
         return -1;
     for (size_t k = 0; k <= N; ++k) {
-        memcpy(&c->keys[3 * k], e->n[k * S], sizeof(e->n[0]));
+        memcpy(&c->keys[(size_t)C * k], e->n[k * S], C * sizeof(int64_t));
         memcpy(e->rec[k * S], e->n[k * S], sizeof(e->n[0]));
     }
-    c->bits = (uint64_t)(N + 1) * 3 * c->key_bits;
+    c->bits = (uint64_t)(N + 1) * C * c->key_bits;
     enc_seg alt;
     memset(&alt, 0, sizeof(alt));
-    alt.res = malloc(3 * S * sizeof(int32_t));
-    alt.res_width = malloc(3 * S);
+    alt.res = malloc(4 * S * sizeof(int32_t));
+    alt.res_width = malloc(4 * S);
     int rc = alt.res && alt.res_width ? 0 : -1;
     for (size_t s = 0; s < N && rc == 0; ++s) {
         enc_seg *sg = &c->segs[s];
-        sg->res = malloc(3 * S * sizeof(int32_t));
-        sg->res_width = malloc(3 * S);
+        sg->res = malloc(4 * S * sizeof(int32_t));
+        sg->res_width = malloc(4 * S);
         if (!sg->res || !sg->res_width) {
             rc = -1;
             break;
@@ -523,12 +536,17 @@ static void set_samples(enc_clip *e, uint8_t kind, size_t j)
 
 /* ---- choosing each track ----------------------------------------------------- */
 
-/* The values a quantized rotation stores: xyz with w >= 0, relative to
- * the bind rotation when relative is set. */
-static void rotation_values(enc_clip *e, size_t j, int relative)
+/* The values a quantized rotation stores, relative to the bind rotation
+ * when relative is set: with four components the whole quaternion, its
+ * sign chosen sample by sample so that it never jumps to the other side
+ * (motion through half a turn keeps every component continuous); with three
+ * x y z of the quaternion made w >= 0. Returns whether the three-component
+ * form is continuous (no aligned sample has w < 0). */
+static int rotation_values(enc_clip *e, size_t j, int relative, int four)
 {
     const float *bind = e->model->joints[j].rotation;
-    float inv[4];
+    float inv[4], prev[4] = {0.0f, 0.0f, 0.0f, 1.0f};
+    int continuous = 1;
     skr_quat_conjugate(inv, bind);
     for (size_t f = 0; f < e->pad; ++f) {
         const float *q = ref_slot(e, SKP_TRACK_ROTATION, f < e->F ? f : e->F - 1, j);
@@ -538,16 +556,23 @@ static void rotation_values(enc_clip *e, size_t j, int relative)
         else
             memcpy(r, q, sizeof(r));
         skr_quat_normalize(u, r);
-        const double sign = u[3] < 0.0f ? -1.0 : 1.0;
-        for (int k = 0; k < 3; ++k)
+        if (f == 0 ? u[3] < 0.0f : skr_quat_dot(u, prev) < 0.0f) {
+            for (int k = 0; k < 4; ++k)
+                u[k] = -u[k];
+        }
+        memcpy(prev, u, sizeof(prev));
+        continuous &= u[3] >= 0.0f;
+        const double sign = four || u[3] >= 0.0f ? 1.0 : -1.0;
+        for (int k = 0; k < 4; ++k)
             e->x[f][k] = sign * u[k];
     }
+    return continuous;
 }
 
 static double values_range(const enc_clip *e)
 {
     double r = 0.0;
-    for (int k = 0; k < 3; ++k) {
+    for (uint32_t k = 0; k < e->C; ++k) {
         double lo = INFINITY, hi = -INFINITY;
         for (size_t f = 0; f < e->F; ++f) {
             lo = fmin(lo, e->x[f][k]);
@@ -563,16 +588,26 @@ static void search_track(enc_clip *e, size_t j, uint8_t kind, double limit, enc_
 {
     const float *bind = e->model->joints[j].rotation;
     uint8_t flags = 0;
+    int four = 0;
+    e->C = 3;
     if (kind == SKP_TRACK_ROTATION) {
         /* Relative to the bind rotation, unless the motion lies closer to
-         * identity than to the bind pose. */
-        rotation_values(e, j, 0);
+         * identity than to the bind pose; four components when the motion
+         * turns through half a turn from there, where w changes sign. */
+        const int abs_continuous = rotation_values(e, j, 0, 0);
         const double absolute = values_range(e);
-        rotation_values(e, j, 1);
-        if (values_range(e) <= absolute)
-            flags = SKP_TRACK_RELATIVE_TO_BIND;
-        else
-            rotation_values(e, j, 0);
+        const int rel_continuous = rotation_values(e, j, 1, 0);
+        int relative = values_range(e) <= absolute;
+        if (relative ? !rel_continuous : !abs_continuous) {
+            if (abs_continuous || rel_continuous)
+                relative = rel_continuous;
+            else
+                four = 1;
+        }
+        flags = (uint8_t)((relative ? SKP_TRACK_RELATIVE_TO_BIND : 0) |
+                          (four ? SKP_TRACK_FOUR_COMPONENTS : 0));
+        e->C = four ? 4 : 3;
+        rotation_values(e, j, relative, four);
     } else {
         for (size_t f = 0; f < e->pad; ++f) {
             const float *v = ref_slot(e, kind, f < e->F ? f : e->F - 1, j);
@@ -626,7 +661,7 @@ static void search_track(enc_clip *e, size_t j, uint8_t kind, double limit, enc_
         t->status = ENC_QUANT;
         t->code = best;
         if (kind == SKP_TRACK_ROTATION)
-            rotation_values(e, j, (flags & SKP_TRACK_RELATIVE_TO_BIND) != 0);
+            rotation_values(e, j, (flags & SKP_TRACK_RELATIVE_TO_BIND) != 0, four);
         enc_code again;
         memset(&again, 0, sizeof(again));
         code_track(e, kind, best.flags, bind, pass, &again);
@@ -903,7 +938,7 @@ static int clip_store(enc_clip *e, skc_clip *cl)
                 memcpy(o->base, t->code.base, sizeof(o->base));
                 o->key_bits = t->code.key_bits;
                 o->flags = t->code.flags;
-                row_bits += 3u * t->code.key_bits;
+                row_bits += (uint64_t)t->code.comps * t->code.key_bits;
             }
             if (o->encoding != SKP_TRACK_QUANTIZED && !o->values) {
                 for (size_t i = 0; i < out; ++i)
@@ -953,8 +988,9 @@ static int clip_store(enc_clip *e, skc_clip *cl)
                 const enc_track *t = &e->tracks[i];
                 if (t->status != ENC_QUANT)
                     continue;
-                for (int c = 0; c < 3; ++c)
-                    put_bits(&w, (uint64_t)t->code.keys[3 * k + c], t->code.key_bits);
+                for (uint32_t c = 0; c < t->code.comps; ++c)
+                    put_bits(&w, (uint64_t)t->code.keys[(size_t)t->code.comps * k + c],
+                             t->code.key_bits);
             }
         }
         for (size_t s = 0; s < N; ++s) {

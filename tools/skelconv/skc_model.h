@@ -119,7 +119,7 @@ typedef struct skc_track {
     float *values;    /* encodings 1, 2: 1 or frame_count values of 3 or 4 floats; else NULL */
     /* encoding 3: value = (base + n) * step, n in 0 .. 2^key_bits - 1 */
     float step;
-    int32_t base[3];
+    int32_t base[4]; /* [3]: four-component rotations only, else 0 */
     uint8_t key_bits;
     uint8_t flags; /* enum skp_track_flags */
 } skc_track;

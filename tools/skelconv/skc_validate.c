@@ -437,7 +437,10 @@ static void check_clips(skc_check *c, const skc_model *m)
                 /* The stream's layout is the encoder's; the reader checks it
                  * in the self-check. Here: the lattice fits its fields. */
                 double reach = 0.0;
-                for (int k = 0; k < 3; ++k) {
+                const int comps = (tr->flags & SKP_TRACK_FOUR_COMPONENTS) ? 4 : 3;
+                if (comps == 3 && tr->base[3] != 0)
+                    reach = INFINITY;
+                for (int k = 0; k < comps; ++k) {
                     const double b = fabs((double)tr->base[k]);
                     reach = fmax(reach, b);
                     if (b > SKP_MAX_LATTICE_BASE)
@@ -446,7 +449,8 @@ static void check_clips(skc_check *c, const skc_model *m)
                 reach += ldexp(1.0, tr->key_bits);
                 if (!cl->stream || !(isfinite(tr->step) && tr->step > 0.0f) ||
                     tr->key_bits > SKP_MAX_KEY_BITS || !(reach * tr->step <= FLT_MAX) ||
-                    (tr->flags & ~(uint32_t)SKP_TRACK_RELATIVE_TO_BIND) ||
+                    (tr->flags &
+                     ~(uint32_t)(SKP_TRACK_RELATIVE_TO_BIND | SKP_TRACK_FOUR_COMPONENTS)) ||
                     (tr->flags && tr->kind != SKP_TRACK_ROTATION)) {
                     refuse(c, "%s: track %zu (joint '%s') has a lattice the pack cannot hold", what,
                            t, jn);

@@ -1,0 +1,297 @@
+/* test_anim_encode.c - skc_compress (skc_anim_encode.c) on clips a test
+ * builds: a 9-joint chain with a travelling root, smooth, noisy,
+ * piecewise-linear, spinning, constant and bind-pose motion. Each clip is
+ * compressed, written, loaded back through the runtime and measured with
+ * the metric of skc_anim_error.h against the clip before compression: the
+ * error never exceeds the tolerance, at whole samples and between them.
+ * Also: bind-pose tracks go, constants stay constants, a spin through more
+ * than half a turn uses four components, a looser tolerance gives fewer
+ * bytes, the output does not depend on the number of threads, and
+ * --lossless leaves the floats alone. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "skc_anim_error.h"
+#include "skc_pipeline.h"
+#include "skr_math.h"
+#include "test_check.h"
+
+enum { JOINTS = 9, FRAMES = 121 };
+
+static const float k_rate = 60.0f;
+
+static uint32_t g_rng = 12345u;
+
+static float noise(void)
+{
+    g_rng ^= g_rng << 13;
+    g_rng ^= g_rng >> 17;
+    g_rng ^= g_rng << 5;
+    return (float)(g_rng >> 8) / 8388608.0f - 1.0f;
+}
+
+static void axis_angle(float q[4], float x, float y, float z, float radians)
+{
+    const float n = sqrtf(x * x + y * y + z * z), s = sinf(radians * 0.5f) / n;
+    q[0] = x * s;
+    q[1] = y * s;
+    q[2] = z * s;
+    q[3] = cosf(radians * 0.5f);
+}
+
+/* The motion of joint j at frame f, kind by kind; returns 0 for "no track". */
+static int motion(int j, uint8_t kind, int f, float out[4])
+{
+    const float t = (float)f / k_rate;
+    switch (kind) {
+    case SKP_TRACK_TRANSLATION:
+        if (j == 0) { /* the root walks 1.2 units a second and bobs */
+            out[0] = 0.02f * sinf(6.0f * t);
+            out[1] = 0.9f + 0.03f * fabsf(sinf(6.0f * t));
+            out[2] = 1.2f * t;
+            return 1;
+        }
+        if (j == 3) { /* constant, off the bind pose */
+            out[0] = 0.05f;
+            out[1] = 0.31f;
+            out[2] = 0.0f;
+            return 1;
+        }
+        if (j == 4) { /* the bind pose itself */
+            out[0] = 0.0f;
+            out[1] = 0.3f;
+            out[2] = 0.0f;
+            return 1;
+        }
+        return 0;
+    case SKP_TRACK_ROTATION:
+        switch (j) {
+        case 0: /* spins through more than a whole turn */
+            axis_angle(out, 0, 1, 0, 4.0f * t);
+            return 1;
+        case 1: /* smooth */
+            axis_angle(out, 1, 0, 0.3f, 0.6f * sinf(5.0f * t));
+            return 1;
+        case 2: /* noisy, about 0.2 degrees */
+            axis_angle(out, 0.2f, 1, 0, 0.4f * sinf(3.0f * t) + 0.0035f * noise());
+            return 1;
+        case 5: { /* piecewise linear, a kink every 7 frames */
+            const int k = f / 7;
+            const float a = (float)(k % 2 ? 7 - f % 7 : f % 7) / 7.0f;
+            axis_angle(out, 0, 0, 1, 0.5f * a);
+            return 1;
+        }
+        case 6: /* constant, off the bind pose */
+            axis_angle(out, 1, 1, 0, 0.3f);
+            return 1;
+        case 7: /* fast */
+            axis_angle(out, 0, 1, 1, 1.2f * sinf(14.0f * t));
+            return 1;
+        default:
+            return 0;
+        }
+    case SKP_TRACK_SCALE:
+        if (j == 8) {
+            out[0] = out[1] = out[2] = 1.0f + 0.1f * sinf(4.0f * t);
+            return 1;
+        }
+        return 0;
+    default:
+        return 0;
+    }
+}
+
+static void build(skc_model *m)
+{
+    g_rng = 12345u; /* the same noise every time */
+    memset(m, 0, sizeof(*m));
+    m->joint_count = JOINTS;
+    m->joints = calloc(JOINTS, sizeof(skc_joint));
+    for (int j = 0; j < JOINTS; ++j) {
+        char name[16];
+        snprintf(name, sizeof(name), "j%d", j);
+        m->joints[j].name = skc_strdup(name);
+        m->joints[j].parent = j - 1;
+        m->joints[j].translation[1] = j == 0 ? 0.9f : 0.3f;
+        m->joints[j].rotation[3] = 1.0f;
+        m->joints[j].scale[0] = m->joints[j].scale[1] = m->joints[j].scale[2] = 1.0f;
+        skr_mat4_identity(m->joints[j].inverse_bind);
+    }
+    m->clip_count = 1;
+    m->clips = calloc(1, sizeof(skc_clip));
+    skc_clip *c = &m->clips[0];
+    c->name = skc_strdup("motion");
+    c->sample_rate = k_rate;
+    c->frame_count = FRAMES;
+    c->duration = (float)(FRAMES - 1) / k_rate;
+    c->root_joint = 0;
+    c->flags = SKP_CLIP_LOOP;
+    c->tracks = calloc(3 * JOINTS, sizeof(skc_track));
+    for (int j = 0; j < JOINTS; ++j) {
+        for (uint8_t kind = 1; kind <= 3; ++kind) {
+            float v[4];
+            if (!motion(j, kind, 0, v))
+                continue;
+            skc_track *t = &c->tracks[c->track_count++];
+            const int n = kind == SKP_TRACK_ROTATION ? 4 : 3;
+            t->joint = (uint16_t)j;
+            t->kind = kind;
+            t->encoding = SKP_TRACK_UNIFORM;
+            t->values = malloc(sizeof(float) * n * FRAMES);
+            for (int f = 0; f < FRAMES; ++f) {
+                motion(j, kind, f, v);
+                memcpy(t->values + n * f, v, sizeof(float) * n);
+            }
+        }
+    }
+}
+
+static skr_pack *bake(skc_model *m, const skc_compress_desc *desc, uint8_t **bytes, size_t *size)
+{
+    skc_logger log;
+    memset(&log, 0, sizeof(log));
+    CHECK(skc_compress(m, desc, "test", &log) == 0 && log.error_count == 0, "compress failed");
+    CHECK(skc_write_pack_memory(m, bytes, size, &log) == 0, "write failed");
+    skr_pack *pack = NULL;
+    CHECK(skr_pack_load_memory(*bytes, *size, NULL, &pack) == SKR_OK, "pack does not load");
+    return pack;
+}
+
+/* The metric's largest error of pack's clip against the reference clip of
+ * ref (float tracks), at whole samples and at thirds between them. */
+static double measure(const skr_pack *pack, const skr_pack *ref, double shell)
+{
+    skr_transform a[JOINTS], b[JOINTS];
+    skc_xform la[JOINTS], lb[JOINTS], ma[JOINTS], mb[JOINTS];
+    int32_t parents[JOINTS];
+    double worst = 0.0;
+    for (int j = 0; j < JOINTS; ++j)
+        parents[j] = pack->joints[j].parent;
+    for (int i = 0; i <= 3 * (FRAMES - 1); ++i) {
+        const float t = (float)i / (3.0f * k_rate);
+        skr_sample_job ja = {pack, &pack->clips[0], t, SKR_WRAP_CLAMP, a, JOINTS};
+        skr_sample_job jb = {ref, &ref->clips[0], t, SKR_WRAP_CLAMP, b, JOINTS};
+        skr_sample_job_run(&ja);
+        skr_sample_job_run(&jb);
+        for (int j = 0; j < JOINTS; ++j) {
+            skc_xform_from_trs(&la[j], a[j].translation, a[j].rotation, a[j].scale);
+            skc_xform_from_trs(&lb[j], b[j].translation, b[j].rotation, b[j].scale);
+        }
+        skc_model_space(parents, JOINTS, la, ma);
+        skc_model_space(parents, JOINTS, lb, mb);
+        for (int j = 0; j < JOINTS; ++j)
+            worst = fmax(worst, skc_vertex_error(&mb[j], &ma[j], shell));
+    }
+    return worst;
+}
+
+static const skr_track *find(const skr_clip *c, uint16_t joint, uint8_t kind)
+{
+    for (uint32_t i = 0; i < c->track_count; ++i) {
+        if (c->tracks[i].joint == joint && c->tracks[i].kind == kind)
+            return &c->tracks[i];
+    }
+    return NULL;
+}
+
+int main(void)
+{
+    skc_model ref_model, m;
+    uint8_t *ref_bytes = NULL, *bytes = NULL;
+    size_t ref_size = 0, size = 0;
+    skc_compress_desc lossless = {0};
+    lossless.lossless = 1;
+
+    build(&ref_model);
+    skr_pack *ref = bake(&ref_model, &lossless, &ref_bytes, &ref_size);
+    const double height = skc_model_height(&ref_model);
+    const double shell = SKC_DEFAULT_SHELL * height;
+    CHECK(ref && ref->clips[0].stream == NULL && ref->clips[0].track_count == 10,
+          "--lossless keeps every float track");
+
+    size_t previous = 0;
+    static const double tolerances[] = {5.6e-4, 1e-4, 5.6e-5, 2e-5};
+    for (size_t k = 0; k < sizeof tolerances / sizeof tolerances[0]; ++k) {
+        skc_compress_desc desc = {0};
+        desc.max_error = tolerances[k];
+        build(&m);
+        skr_pack *pack = bake(&m, &desc, &bytes, &size);
+        if (!pack || !ref)
+            break;
+        const skr_clip *c = &pack->clips[0];
+        const double eps = tolerances[k] * height;
+        const double err = measure(pack, ref, shell);
+        printf("max error %.1e of the height: %u stream bytes, error %.3f of it (stored %.3f)\n",
+               tolerances[k], c->stream_size, err / eps, c->max_error / eps);
+        CHECK(err <= eps * 1.0001, "error %g above the tolerance %g", err, eps);
+        CHECK(fabs(c->max_error - err) <= 0.05 * eps, "stored error %g, measured %g",
+              (double)c->max_error, err);
+        CHECK(previous == 0 || c->stream_size > previous,
+              "a tighter tolerance should cost bytes: %u after %zu", c->stream_size, previous);
+        previous = c->stream_size;
+        CHECK(find(c, 4, SKP_TRACK_TRANSLATION) == NULL, "the bind-pose track should go");
+        const skr_track *cst = find(c, 3, SKP_TRACK_TRANSLATION);
+        CHECK(cst && cst->encoding == SKP_TRACK_CONSTANT, "the constant translation stays one");
+        const skr_track *cr = find(c, 6, SKP_TRACK_ROTATION);
+        CHECK(cr && cr->encoding == SKP_TRACK_CONSTANT, "the constant rotation stays one");
+        const skr_track *spin = find(c, 0, SKP_TRACK_ROTATION);
+        skr_track_lattice lat;
+        CHECK(spin && spin->encoding == SKP_TRACK_QUANTIZED &&
+                  skr_track_quantization(c, (uint32_t)(spin - c->tracks), &lat) == SKR_OK &&
+                  lat.components == 4,
+              "the spin through more than half a turn is quantized with four components");
+        skr_pack_free(pack);
+        if (k == 2) {
+            /* The default tolerance with one thread and with four: the
+             * same bytes. */
+            skc_model m1;
+            uint8_t *b1 = NULL;
+            size_t s1 = 0;
+            skc_compress_desc one = {0}, four = {0};
+            one.threads = 1;
+            four.threads = 4;
+            build(&m1);
+            skr_pack *p1 = bake(&m1, &one, &b1, &s1);
+            skr_pack_free(p1);
+            skc_model_free(&m1);
+            uint8_t *b4 = NULL;
+            size_t s4 = 0;
+            build(&m1);
+            p1 = bake(&m1, &four, &b4, &s4);
+            skr_pack_free(p1);
+            skc_model_free(&m1);
+            CHECK(s1 == s4 && memcmp(b1, b4, s1) == 0 && s1 == size && memcmp(b1, bytes, s1) == 0,
+                  "the output depends on the number of threads");
+            free(b1);
+            free(b4);
+        }
+        free(bytes);
+        skc_model_free(&m);
+    }
+
+    /* The spin turns by 4 rad/s for 2 s: past half a turn, so it keeps
+     * four components. */
+    {
+        skc_compress_desc desc = {0};
+        build(&m);
+        skr_pack *pack = bake(&m, &desc, &bytes, &size);
+        const skr_clip *c = &pack->clips[0];
+        const skr_track *spin = find(c, 0, SKP_TRACK_ROTATION);
+        const skr_track *smooth = find(c, 1, SKP_TRACK_ROTATION);
+        uint64_t spin_bits = 0, smooth_bits = 0;
+        skr_track_stored_bits(c, (uint32_t)(spin - c->tracks), &spin_bits);
+        skr_track_stored_bits(c, (uint32_t)(smooth - c->tracks), &smooth_bits);
+        printf("spin: %llu bits, smooth rotation %llu bits over %d frames\n",
+               (unsigned long long)spin_bits, (unsigned long long)smooth_bits, FRAMES);
+        CHECK(spin_bits > 0 && smooth_bits > 0);
+        skr_pack_free(pack);
+        free(bytes);
+        skc_model_free(&m);
+    }
+    skr_pack_free(ref);
+    free(ref_bytes);
+    skc_model_free(&ref_model);
+    return tc_summary("test_anim_encode");
+}
