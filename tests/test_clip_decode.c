@@ -341,11 +341,14 @@ static void test_rules(void)
     CASE("max_error -1", SKR_ERR_CORRUPT_SECTION, wrf(&q, CLIP_AT(0, max_error), -1.0f));
     CASE("clip reserved set", SKR_ERR_CORRUPT_SECTION, wr8(&q, CLIP_AT(0, reserved0) + 1, 1));
     {
-        /* The first segment block's first header, for clip a (levels, g 3:
-         * 2 header bytes) and clip b (keys). */
+        /* The first track's first header, for clip a (levels, g 3: 2
+         * header bytes): the header block starts where the key block ends,
+         * just before the first data block, at 4 N + R (N + 1) / 8 bytes
+         * with N = 3 and R = 3 * 3 * b rounded up; found here as the first
+         * data block less the header block (4 tracks, 3 headers each). */
         tpb_pack_copy(&q, &base);
         {
-            const uint32_t first = *(uint32_t *)(void *)stream_byte(&q, 0);
+            const uint32_t first = *(uint32_t *)(void *)stream_byte(&q, 0) - 4 * 3 * 2;
             uint8_t *h = stream_byte(&q, first);
             h[0] = (uint8_t)(h[0] | 0x3Eu); /* level 1 width 31 */
         }
@@ -353,7 +356,7 @@ static void test_rules(void)
         tpb_pack_free(&q);
         tpb_pack_copy(&q, &base);
         {
-            const uint32_t first = *(uint32_t *)(void *)stream_byte(&q, 0);
+            const uint32_t first = *(uint32_t *)(void *)stream_byte(&q, 0) - 4 * 3 * 2;
             uint8_t *h = stream_byte(&q, first);
             h[1] = (uint8_t)(h[1] | 0x80u); /* past the three levels of g 3 */
         }

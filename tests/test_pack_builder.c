@@ -604,17 +604,19 @@ static void tpb_stream(tpb_buf *out, const tpb_clip_desc *c, const tpb_qtrack *q
             for (i = 0; i < q[t].comps; ++i)
                 tpb_put_bits(&w, (uint64_t)q[t].n[k * S][i], q[t].key_bits);
     (void)row_bits;
+    /* The key block ends at a byte; the header block (track-major) follows. */
+    const size_t headers = out->size;
+    tpb_buf_zeros(out, (size_t)count * N * hb);
     for (s = 0; s < N; ++s) {
         const uint32_t L = c->frame_count - 1 - s * S < S ? c->frame_count - 1 - s * S : S;
         const size_t block = out->size;
         tpb_bits dw;
 
-        /* The offset table entry, then headers, then data. */
+        /* The offset table entry, then the data. */
         {
             tpb_bits ow = {out, 0, 32u * (uint64_t)s};
             tpb_put_bits(&ow, (uint64_t)block, 32);
         }
-        tpb_buf_zeros(out, (size_t)count * hb);
         dw.b = out;
         dw.start = out->size;
         dw.bit = 0;
@@ -667,7 +669,7 @@ static void tpb_stream(tpb_buf *out, const tpb_clip_desc *c, const tpb_qtrack *q
                 }
             }
             for (i = 0; i < hb; ++i)
-                out->data[block + (size_t)t * hb + i] = (uint8_t)(H >> (8 * i));
+                out->data[headers + ((size_t)t * N + s) * hb + i] = (uint8_t)(H >> (8 * i));
         }
     }
     tpb_buf_zeros(out, SKP_STREAM_TAIL);

@@ -139,35 +139,41 @@ uint64_t skr_clip_stream_check(const skr_clip_stream *st, uint32_t frame_count,
         if ((bits & 7u) && (p[at - 1] >> (bits & 7u)) != 0)
             return at;
     }
-    for (s = 0; s < st->segment_count; ++s) {
-        const uint32_t L = skr_segment_length(st, frame_count, (uint32_t)s);
-        uint32_t counts[SKP_MAX_SEGMENT_LOG2 + 1];
-        uint64_t data_bits = 0, block_end;
-        uint32_t t, slot = 0;
+    /* The header block: every quantized track's N headers. */
+    {
+        const uint64_t headers = at;
+        const uint64_t header_block =
+            (uint64_t)st->quantized * st->segment_count * st->header_bytes;
+        if (header_block > end - at)
+            return at + 1;
+        at += header_block;
+        for (s = 0; s < st->segment_count; ++s) {
+            const uint32_t L = skr_segment_length(st, frame_count, (uint32_t)s);
+            uint32_t counts[SKP_MAX_SEGMENT_LOG2 + 1];
+            uint64_t data_bits = 0, block_end;
+            uint32_t t, slot = 0;
 
-        if (skr_u32(p + 4 * s) != at)
-            return 4 * s + 1;
-        skr_level_counts(g, L, counts);
-        if ((uint64_t)st->quantized * st->header_bytes > end - at)
-            return at + 1;
-        for (t = 0; t < track_count; ++t) {
-            uint64_t hat, bits;
-            if (tracks[t].encoding != SKP_TRACK_QUANTIZED)
-                continue;
-            hat = at + (uint64_t)slot++ * st->header_bytes;
-            bits = skr_header_bits(skr_le(p + hat, st->header_bytes), g, L, tracks[t].data->comps,
-                                   counts);
-            if (bits == UINT64_MAX)
-                return hat + 1;
-            data_bits += bits;
+            if (skr_u32(p + 4 * s) != at)
+                return 4 * s + 1;
+            skr_level_counts(g, L, counts);
+            for (t = 0; t < track_count; ++t) {
+                uint64_t hat, bits;
+                if (tracks[t].encoding != SKP_TRACK_QUANTIZED)
+                    continue;
+                hat = headers + ((uint64_t)slot++ * st->segment_count + s) * st->header_bytes;
+                bits = skr_header_bits(skr_le(p + hat, st->header_bytes), g, L,
+                                       tracks[t].data->comps, counts);
+                if (bits == UINT64_MAX)
+                    return hat + 1;
+                data_bits += bits;
+            }
+            block_end = at + (data_bits + 7u) / 8u;
+            if (block_end > end)
+                return at + 1;
+            if ((data_bits & 7u) && (p[block_end - 1] >> (data_bits & 7u)) != 0)
+                return block_end;
+            at = block_end;
         }
-        at += (uint64_t)st->quantized * st->header_bytes;
-        block_end = at + (data_bits + 7u) / 8u;
-        if (block_end > end)
-            return at + 1;
-        if ((data_bits & 7u) && (p[block_end - 1] >> (data_bits & 7u)) != 0)
-            return block_end;
-        at = block_end;
     }
     if (at != end)
         return at + 1;
@@ -185,7 +191,8 @@ uint64_t skr_clip_stream_check(const skr_clip_stream *st, uint32_t frame_count,
 typedef struct skr_cursor {
     const uint8_t *p;
     uint64_t row0, row1;    /* bit offsets of key rows s and s + 1 */
-    const uint8_t *headers; /* the segment block's first header */
+    const uint8_t *headers; /* the first track's header for this segment */
+    uint64_t header_stride; /* bytes from one track's headers to the next's */
     uint64_t data;          /* bit offset of the next quantized track's data */
     uint32_t g, S, hb;
     uint64_t hb_mask;
@@ -211,6 +218,7 @@ static void skr_cursor_open(const skr_clip *clip, uint32_t f, skr_cursor *cur)
         cur->u0 = cur->u1 = 0;
         cur->row0 = cur->row1 = 0;
         cur->headers = st->bytes;
+        cur->header_stride = 0;
         cur->data = 0;
         memset(cur->counts, 0, sizeof cur->counts);
         return;
@@ -222,11 +230,9 @@ static void skr_cursor_open(const skr_clip *clip, uint32_t f, skr_cursor *cur)
     cur->u1 = cur->u0 + (f1 - f);
     cur->row0 = 32u * (uint64_t)st->segment_count + (uint64_t)s * st->row_bits;
     cur->row1 = cur->row0 + st->row_bits;
-    {
-        const uint32_t at = skr_u32(st->bytes + 4 * (size_t)s);
-        cur->headers = st->bytes + at;
-        cur->data = 8u * ((uint64_t)at + (uint64_t)st->quantized * st->header_bytes);
-    }
+    cur->headers = st->bytes + skr_key_block_end(st) + (uint64_t)s * st->header_bytes;
+    cur->header_stride = (uint64_t)st->segment_count * st->header_bytes;
+    cur->data = 8u * (uint64_t)skr_u32(st->bytes + 4 * (size_t)s);
     skr_level_counts(st->log2, skr_segment_length(st, clip->frame_count, s), cur->counts);
 }
 
@@ -468,7 +474,7 @@ SKR_INLINE void skr_track_positions(skr_cursor *cur, const skr_track_data *d, ui
     if (cur->segments) {
         const skr_i4 K1 = skr_readn(cur->p, cur->row1 + d->key_offset, kb, comps);
         uint64_t raw, H;
-        memcpy(&raw, cur->headers + (size_t)d->slot * cur->hb, sizeof raw);
+        memcpy(&raw, cur->headers + (size_t)d->slot * cur->header_stride, sizeof raw);
         H = raw & cur->hb_mask;
         skr_positions(cur, H, cur->data, &K0, &K1, top, comps, cur->u0, u1, n0, n1);
         cur->data += skr_data_bits(cur, H, comps);
@@ -681,7 +687,7 @@ skr_result skr_track_stored_bits(const skr_clip *clip, uint32_t track_index, uin
         skr_cursor cur;
         uint64_t raw;
         skr_cursor_open(clip, s << st->log2, &cur);
-        memcpy(&raw, cur.headers + (size_t)t->data->slot * cur.hb, sizeof raw);
+        memcpy(&raw, cur.headers + (size_t)t->data->slot * cur.header_stride, sizeof raw);
         total += 8u * cur.hb + skr_data_bits(&cur, raw & cur.hb_mask, t->data->comps);
     }
     *bits = total;

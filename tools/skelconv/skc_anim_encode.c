@@ -951,10 +951,12 @@ static int clip_store(enc_clip *e, skc_clip *cl)
     uint8_t *stream = NULL;
     size_t size = 0;
     if (quantized) {
-        /* Sizes first: offsets table, key block, blocks, tail. */
+        /* Sizes first: offsets table, key block, header block, data
+         * blocks, tail. */
         const size_t N = e->N;
         const uint64_t key_bits = 32u * (uint64_t)N + (uint64_t)(N + 1) * row_bits;
-        uint64_t at = (key_bits + 7) / 8;
+        const uint64_t headers = (key_bits + 7) / 8;
+        uint64_t at = headers + (uint64_t)quantized * N * hb;
         uint64_t *offsets = malloc((N ? N : 1) * sizeof(uint64_t));
         if (!offsets) {
             for (size_t i = 0; i < out; ++i)
@@ -969,7 +971,7 @@ static int clip_store(enc_clip *e, skc_clip *cl)
                 if (e->tracks[i].status == ENC_QUANT)
                     data += e->tracks[i].code.segs[s].bits;
             }
-            at += quantized * hb + (data + 7) / 8;
+            at += (data + 7) / 8;
         }
         size = (size_t)at + SKP_STREAM_TAIL;
         stream = calloc(1, size);
@@ -994,13 +996,14 @@ static int clip_store(enc_clip *e, skc_clip *cl)
             }
         }
         for (size_t s = 0; s < N; ++s) {
-            uint64_t hat = offsets[s];
-            w.bit = 8u * (offsets[s] + quantized * hb);
+            size_t slot = 0;
+            w.bit = 8u * offsets[s];
             for (size_t i = 0; i < e->J * 3; ++i) {
                 const enc_track *t = &e->tracks[i];
                 if (t->status != ENC_QUANT)
                     continue;
                 const enc_seg *sg = &t->code.segs[s];
+                const uint64_t hat = headers + ((uint64_t)slot++ * N + s) * hb;
                 uint64_t H = sg->keys;
                 if (sg->keys) {
                     H |= (uint64_t)sg->width[0] << 1;
@@ -1011,7 +1014,6 @@ static int clip_store(enc_clip *e, skc_clip *cl)
                 }
                 for (uint32_t b = 0; b < hb; ++b)
                     stream[hat + b] = (uint8_t)(H >> (8 * b));
-                hat += hb;
                 for (size_t r = 0; r < sg->res_count; ++r) {
                     const uint8_t rw = sg->res_width[r];
                     if (rw)
