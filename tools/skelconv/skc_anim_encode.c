@@ -7,7 +7,7 @@
  *   1. The reference: every joint's local transform at every sample, and
  *      the model transforms they give (skc_anim_error.h).
  *   2. Joints in hierarchy order. Each joint gets a share of the error
- *      budget, (depth + 1) / (depth + 1 + height below it), measured at
+ *      budget, sqrt((depth + 1) / (depth + 1 + height below it)), measured at
  *      virtual vertices as far out as its farthest descendant's shell (its
  *      "reach"): what a parent's error does to its children is then part of
  *      the parent's own measure, and the leaves keep the whole budget for
@@ -848,7 +848,12 @@ static void clip_reference(enc_clip *e)
     }
     for (size_t j = 0; j < J; ++j) {
         const double dj = depth ? depth[j] : 0, hj = below ? below[j] : 0;
-        e->share[j] = (dj + 1.0) / (dj + 1.0 + hj);
+        /* The square root gives the upper joints more than their linear
+         * share: their errors do not add up along a chain as the worst case
+         * would (measured on the seed characters and the capture clip: 1-2%
+         * smaller than the linear share, 10% smaller than the whole budget
+         * everywhere, whose overshoots need a second pass). */
+        e->share[j] = sqrt((dj + 1.0) / (dj + 1.0 + hj));
     }
     free(depth);
     free(below);
