@@ -163,6 +163,13 @@ typedef struct skr_section_info {
     uint32_t known; /* 1 if this reader decoded it, 0 if skipped */
 } skr_section_info;
 
+/* A local transform: translation, rotation (unit quaternion x y z w), scale. */
+typedef struct skr_transform {
+    float translation[3];
+    float rotation[4];
+    float scale[3];
+} skr_transform;
+
 typedef struct skr_pack {
     uint16_t version_major, version_minor;
     uint64_t file_size;
@@ -181,6 +188,9 @@ typedef struct skr_pack {
     const skr_meta *meta;
     uint32_t section_count;
     const skr_section_info *sections;
+    /* The joints' bind poses as local transforms (joint_count of them), what
+     * skr_pack_bind_pose() copies; NULL in a pack made by hand. */
+    const skr_transform *bind_pose;
 
     /* private: how the pack was allocated */
     skr_allocator allocator;
@@ -303,13 +313,6 @@ void skr_tag_str(uint32_t tag, char out[5]);
 uint32_t skr_crc32(uint32_t crc, const void *data, size_t size);
 
 /* ---- poses and jobs ----------------------------------------------------- */
-
-/* A local transform: translation, rotation (unit quaternion x y z w), scale. */
-typedef struct skr_transform {
-    float translation[3];
-    float rotation[4];
-    float scale[3];
-} skr_transform;
 
 typedef enum skr_wrap {
     SKR_WRAP_DEFAULT = 0, /* the clip's own flag: loop if SKP_CLIP_LOOP, else clamp */

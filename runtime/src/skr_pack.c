@@ -96,7 +96,7 @@ typedef struct skr_plan {
     skp_section_entry entry[SKR_K_COUNT]; /* valid where table_index >= 0 */
     /* Offsets inside the block. */
     uint64_t at_sections, at_joints, at_meshes, at_materials, at_textures, at_clips, at_tracks,
-        at_track_data, at_streams, at_meta;
+        at_track_data, at_streams, at_meta, at_bind;
     uint64_t at_payload[SKR_K_COUNT];
     uint64_t total;
 } skr_plan;
@@ -284,6 +284,7 @@ static skr_result skr_scan(const uint8_t *data, size_t size, skr_ctx *ctx, skr_p
     SKR_PLAN_ARRAY(at_track_data, SKR_K_CLIP, skr_track_data, aux_count);
     SKR_PLAN_ARRAY(at_streams, SKR_K_CLIP, skr_clip_stream, item_count);
     SKR_PLAN_ARRAY(at_meta, SKR_K_META, skr_meta, item_count);
+    SKR_PLAN_ARRAY(at_bind, SKR_K_SKEL, skr_transform, item_count);
 #undef SKR_PLAN_ARRAY
     for (k = 0; k < SKR_K_COUNT; ++k) {
         plan->at_payload[k] = at;
@@ -533,6 +534,16 @@ static skr_result skr_fill(const uint8_t *data, const skr_plan *plan, skr_ctx *c
                             (skr_meta *)(void *)(block + plan->at_meta)));
     SKR_CHECK(skr_load_joints(ctx, &pl[SKR_K_STRS], &pl[SKR_K_SKEL],
                               (skr_joint *)(void *)(block + plan->at_joints)));
+    {
+        skr_transform *bind = (skr_transform *)(void *)(block + plan->at_bind);
+        const skr_joint *joints = pack->joints;
+        for (i = 0; i < pl[SKR_K_SKEL].count; ++i) {
+            memcpy(bind[i].translation, joints[i].translation, sizeof bind[i].translation);
+            memcpy(bind[i].rotation, joints[i].rotation, sizeof bind[i].rotation);
+            memcpy(bind[i].scale, joints[i].scale, sizeof bind[i].scale);
+        }
+        pack->bind_pose = bind;
+    }
     if (pl[SKR_K_SKEL].count == 0 && (pl[SKR_K_MESH].count > 0 || pl[SKR_K_CLIP].count > 0))
         return skr_payload_fail(ctx, SKR_ERR_CORRUPT_SECTION, &pl[SKR_K_SKEL], 0);
     SKR_CHECK(skr_load_textures(ctx, &pl[SKR_K_STRS], &pl[SKR_K_TEXS],

@@ -102,6 +102,10 @@ skr_result skr_pack_bind_pose(const skr_pack *pack, skr_transform *output, uint3
         return SKR_ERR_INVALID_ARGUMENT;
     if (pack->joint_count > 0 && !pack->joints)
         return SKR_ERR_INVALID_ARGUMENT;
+    if (pack->bind_pose) {
+        memcpy(output, pack->bind_pose, (size_t)pack->joint_count * sizeof *output);
+        return SKR_OK;
+    }
     for (i = 0; i < pack->joint_count; ++i) {
         const skr_joint *j = &pack->joints[i];
 
