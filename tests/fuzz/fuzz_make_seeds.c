@@ -1,10 +1,12 @@
 /* fuzz_make_seeds.c - writes the synthetic seeds of tests/fuzz/corpus/
  * pack_load with the test pack builder (tests/test_pack_builder.h): the
  * builder's three-joint character with raw and zstd sections, records
- * grown as a newer minor version might grow them, unknown sections, and a
- * pack with nothing but a skeleton. Raw seeds matter most: the fuzz target
+ * grown as a newer minor version might grow them, unknown sections, a pack
+ * with nothing but a skeleton, and quantized clips (format 2.0) in both
+ * segment modes, with relative and four-component rotations. Raw seeds matter most: the fuzz target
  * recomputes checksums, so mutations of raw payloads reach the reader's
  * semantic checks. Usage: fuzz_make_seeds DIR (see docs/fuzzing.md). */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -90,5 +92,43 @@ int main(int argc, char **argv)
     tpb_remove(&p, SKP_TAG_META);
     failed |= write_seed(argv[1], "builder_raw_skeleton_clips.pack", &p);
     tpb_pack_free(&p);
+
+    /* Quantized clips: a root that travels and spins past half a turn
+     * (four components), an arm relative to its bind pose, 21 frames in
+     * segments of 8 (levels) and of 4 (keys). */
+    {
+        enum { F = 21 };
+        static float t[F][3], r[F][4], a[F][4];
+        static const tpb_joint_desc joints[2] = {
+            {"root", -1, {0, 1, 0}, {0, 0, 0, 1}, {1, 1, 1}},
+            {"arm", 0, {0.3f, 0.2f, 0}, {0, 0, 0.38268343f, 0.92387953f}, {1, 1, 1}},
+        };
+        const tpb_track_desc tracks[3] = {
+            {0, SKP_TRACK_TRANSLATION, SKP_TRACK_QUANTIZED, &t[0][0], 0, 0},
+            {0, SKP_TRACK_ROTATION, SKP_TRACK_QUANTIZED, &r[0][0], 0, 1},
+            {1, SKP_TRACK_ROTATION, SKP_TRACK_QUANTIZED, &a[0][0], 1, 0},
+        };
+        const tpb_clip_desc clips[2] = {
+            {"levels", (F - 1) / 16.0f, 16.0f, F, SKP_CLIP_LOOP, 0, tracks, 3, 1.0f / 1024, 3, 0},
+            {"keys", (F - 1) / 16.0f, 16.0f, F, 0, 0, tracks, 3, 1.0f / 512, 2, 1},
+        };
+        for (int f = 0; f < F; ++f) {
+            const float u = (float)f / 16.0f;
+            t[f][0] = 0.5f * u;
+            t[f][1] = 1.0f + 0.1f * (float)(f % 3);
+            t[f][2] = 0.0f;
+            r[f][0] = 0.0f;
+            r[f][1] = sinf(2.5f * u);
+            r[f][2] = 0.0f;
+            r[f][3] = cosf(2.5f * u);
+            a[f][0] = 0.1f * sinf(3 * u);
+            a[f][1] = 0.0f;
+            a[f][2] = 0.3826834f + 0.05f * cosf(2 * u);
+            a[f][3] = 0.9238795f;
+        }
+        tpb_make_clips(&p, joints, 2, clips, 2);
+        failed |= write_seed(argv[1], "builder_raw_quantized_clips.pack", &p);
+        tpb_pack_free(&p);
+    }
     return failed;
 }
