@@ -194,6 +194,8 @@ uint8_t *tpb_assemble(const tpb_pack *p, size_t *size)
         e->checksum = skr_crc32(0, file.data + e->offset, (size_t)e->stored_size);
         tpb_buf_align(&file);
     }
+    if (!file.data)
+        tpb_die("nothing assembled");
     memcpy(h.magic, SKP_MAGIC, SKP_MAGIC_SIZE);
     h.version_major = p->version_major;
     h.version_minor = p->version_minor;

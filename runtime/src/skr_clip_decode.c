@@ -62,9 +62,11 @@ static void skr_level_counts(uint32_t g, uint32_t L, uint32_t counts[SKP_MAX_SEG
 {
     uint32_t d;
 
-    counts[0] = 0;
+    memset(counts, 0, (SKP_MAX_SEGMENT_LOG2 + 1) * sizeof counts[0]);
+    if (g > SKP_MAX_SEGMENT_LOG2) /* the loader refused it; a hand-made stream */
+        return;
     for (d = 1; d <= g; ++d) {
-        const uint32_t span = 2u * ((1u << g) >> d);
+        const uint32_t span = 2u * ((1u << g) >> d); /* >= 2 for d <= g */
         counts[d] = (L + span - 1u) / span;
     }
 }

@@ -669,6 +669,7 @@ static void search_track(enc_clip *e, size_t j, uint8_t kind, double limit, enc_
         set_samples(e, kind, j);
     } else {
         /* Beyond what 24-bit indices reach: keep the floats. */
+        code_free(&best, e->N);
         t->status = ENC_FLOAT;
         set_reference(e, kind, j);
     }
@@ -748,8 +749,8 @@ static int clip_alloc(enc_clip *e)
     e->lt = malloc(FJ * sizeof(*e->lt));
     e->lr = malloc(FJ * sizeof(*e->lr));
     e->ls = malloc(FJ * sizeof(*e->ls));
-    e->ref = malloc(FJ * sizeof(*e->ref));
-    e->lossy = malloc(FJ * sizeof(*e->lossy));
+    e->ref = calloc(FJ ? FJ : 1, sizeof(*e->ref));
+    e->lossy = calloc(FJ ? FJ : 1, sizeof(*e->lossy));
     e->reach = malloc(e->J * sizeof(double));
     e->share = malloc(e->J * sizeof(double));
     e->tracks = calloc(e->J * 3, sizeof(enc_track));
