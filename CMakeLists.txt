@@ -44,6 +44,7 @@ add_library(skr STATIC
   runtime/src/skr_model.c
   runtime/src/skr_blend.c
   runtime/src/skr_skin.c
+  runtime/src/skr_skin_dq.c
   runtime/src/skr_root_motion.c)
 target_include_directories(skr PUBLIC runtime/include formats)
 target_link_libraries(skr PUBLIC PkgConfig::ZSTD m)

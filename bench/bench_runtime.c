@@ -312,9 +312,45 @@ static void bench_skinning(uint32_t n, int reps)
     ijob.in_normals = iv[0].nrm;
     ijob.in_normals_stride = sizeof(interleaved);
 
+    /* The same streams skinned with dual quaternions: the palette's rigid
+     * motions (the K step skipped), and a scaled copy (K blended too). */
+    float *dq = stream_alloc(sizeof(float) * SKR_DQ_PALETTE_FLOATS * PALETTE_JOINTS);
+    float *dq_scaled = stream_alloc(sizeof(float) * SKR_DQ_PALETTE_FLOATS * PALETTE_JOINTS);
+    float *scaled = stream_alloc(sizeof(float) * 16 * PALETTE_JOINTS);
+    for (int j = 0; j < PALETTE_JOINTS; ++j)
+        for (int e = 0; e < 16; ++e)
+            scaled[16 * j + e] = palette[16 * j + e] * (e < 12 && e % 4 < 3 ? 1.1f : 1.0f);
+    const skr_dq_palette_job dqj = {
+        .palette = palette, .palette_count = PALETTE_JOINTS, .output = dq};
+    const skr_dq_palette_job dqsj = {
+        .palette = scaled, .palette_count = PALETTE_JOINTS, .output = dq_scaled};
+    skr_dq_palette_job_run(&dqj);
+    skr_dq_palette_job_run(&dqsj);
+    skr_skin_job qjob = job;
+    qjob.palette = dq;
+    qjob.method = SKR_SKINNING_DUAL_QUATERNION;
+    skr_skin_job qijob = ijob;
+    qijob.palette = dq;
+    qijob.method = SKR_SKINNING_DUAL_QUATERNION;
+    skr_skin_job qsjob = qjob;
+    qsjob.palette = dq_scaled;
+
     /* Every variant once per repetition, so all of them see the same
      * machine state; best and median over the repetitions. */
-    enum { V_PACKED, V_INTERLEAVED, V_AVX2, V_PORTABLE, V_NAIVE, V_COUNT };
+    enum {
+        V_PACKED,
+        V_INTERLEAVED,
+        V_AVX2,
+        V_PORTABLE,
+        V_NAIVE,
+        V_DQ_PACKED,
+        V_DQ_INTERLEAVED,
+        V_DQ_SCALED,
+        V_DQ_AVX2,
+        V_DQ_PORTABLE,
+        V_DQ_PALETTE,
+        V_COUNT
+    };
     const skr_skin_impl best_impl = skr_skin_impl_best();
     double *t[V_COUNT];
     for (int v = 0; v < V_COUNT; ++v)
@@ -337,11 +373,32 @@ static void bench_skinning(uint32_t n, int reps)
         double t4 = now_s();
         naive_skin(n, palette, jt, w, pos, nrm, rp, rn);
         double t5 = now_s();
+        skr_skin_job_run(&qjob);
+        double t6 = now_s();
+        skr_skin_job_run(&qijob);
+        double t7 = now_s();
+        skr_skin_job_run(&qsjob);
+        double t8 = now_s();
+        if (have_avx2)
+            skr_skin_job_run_impl(&qjob, SKR_SKIN_IMPL_AVX2);
+        double t9 = now_s();
+        skr_skin_job qpjob = qjob;
+        qpjob.vertex_count = n / 10;
+        skr_skin_job_run_impl(&qpjob, SKR_SKIN_IMPL_PORTABLE);
+        double t10 = now_s();
+        skr_dq_palette_job_run(&dqj);
+        double t11 = now_s();
         t[V_PACKED][rep] = t1 - t0;
         t[V_INTERLEAVED][rep] = t2 - t1;
         t[V_AVX2][rep] = t3 - t2;
         t[V_PORTABLE][rep] = (t4 - t3) * 10.0;
         t[V_NAIVE][rep] = t5 - t4;
+        t[V_DQ_PACKED][rep] = t6 - t5;
+        t[V_DQ_INTERLEAVED][rep] = t7 - t6;
+        t[V_DQ_SCALED][rep] = t8 - t7;
+        t[V_DQ_AVX2][rep] = t9 - t8;
+        t[V_DQ_PORTABLE][rep] = (t10 - t9) * 10.0;
+        t[V_DQ_PALETTE][rep] = t11 - t10;
     }
     /* the packed run came before the others in every repetition, so redo
      * it to compare its own output */
@@ -386,7 +443,32 @@ static void bench_skinning(uint32_t n, int reps)
     printf("  (GB/s counts the 48 bytes read and 24 written per vertex; max difference skr vs "
            "naive %.2g)\n",
            err);
+    const double linear = MVPS(best[V_PACKED]);
+    printf("  dual quaternion, packed     [%-8s] %7.1f (%6.1f)  %5.1f GB/s  %.2fx linear\n",
+           skr_skin_impl_name(best_impl), MVPS(best[V_DQ_PACKED]), MVPS(med[V_DQ_PACKED]),
+           MVPS(best[V_DQ_PACKED]) * 72e-3, MVPS(best[V_DQ_PACKED]) / linear);
+    printf("  dual quaternion, interleaved[%-8s] %7.1f (%6.1f)  %5.1f GB/s  %.2fx linear\n",
+           skr_skin_impl_name(best_impl), MVPS(best[V_DQ_INTERLEAVED]), MVPS(med[V_DQ_INTERLEAVED]),
+           MVPS(best[V_DQ_INTERLEAVED]) * 72e-3,
+           MVPS(best[V_DQ_INTERLEAVED]) / MVPS(best[V_INTERLEAVED]));
+    printf("  dual quaternion with scale  [%-8s] %7.1f (%6.1f)  %5.1f GB/s  %.2fx linear  (K "
+           "blended too)\n",
+           skr_skin_impl_name(best_impl), MVPS(best[V_DQ_SCALED]), MVPS(med[V_DQ_SCALED]),
+           MVPS(best[V_DQ_SCALED]) * 72e-3, MVPS(best[V_DQ_SCALED]) / linear);
+    if (have_avx2)
+        printf("  dual quaternion, AVX2+FMA   [avx2    ] %7.1f (%6.1f)  %5.1f GB/s  %.2fx linear "
+               "AVX2\n",
+               MVPS(best[V_DQ_AVX2]), MVPS(med[V_DQ_AVX2]), MVPS(best[V_DQ_AVX2]) * 72e-3,
+               MVPS(best[V_DQ_AVX2]) / MVPS(best[V_AVX2]));
+    printf("  dual quaternion, portable C [portable] %7.1f (%6.1f)  %5.1f GB/s  %.2fx linear "
+           "portable  (a tenth of the mesh)\n",
+           MVPS(best[V_DQ_PORTABLE]), MVPS(med[V_DQ_PORTABLE]), MVPS(best[V_DQ_PORTABLE]) * 72e-3,
+           MVPS(best[V_DQ_PORTABLE]) / MVPS(best[V_PORTABLE]));
+    printf("  skr_dq_palette_job, %d joints: %.2f us\n", PALETTE_JOINTS, best[V_DQ_PALETTE] * 1e6);
 #undef MVPS
+    free(dq);
+    free(dq_scaled);
+    free(scaled);
 
     free(palette);
     free(pos);

@@ -40,6 +40,7 @@ add_test(NAME test_headers_cpp COMMAND test_headers_cpp)
 # BEGIN pose tests
 skelconv_test(test_blend)
 skelconv_test(test_skin)
+skelconv_test(test_skin_dq)
 skelconv_test(test_root_motion test_pack_builder.c)
 # END pose tests
 

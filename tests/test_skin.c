@@ -1,4 +1,4 @@
-/* test_skin.c - skr_palette_job and skr_skin_job against a plain reference:
+/* test_skin.c - skr_palette_job and linear skr_skin_job against a plain reference:
  * a full 4x4 blend per vertex and an explicit inverse-transpose, in double.
  * The skinning checks run once per implementation this CPU has (portable
  * C, AVX2, AVX-512; see runtime/src/skr_skin_internal.h), so each is
@@ -26,6 +26,8 @@ static skr_skin_impl impl = SKR_SKIN_IMPL_AUTO;
             ++failures;                                                                            \
         }                                                                                          \
     } while (0)
+
+#include "test_skin_layouts.h"
 
 static uint32_t rng_state = 0x12345678u;
 
@@ -156,10 +158,6 @@ static void make_palette(float palette[16 * JOINTS])
     }
 }
 
-typedef struct vertex_in {
-    float p[3], n[3];
-} vertex_in;
-
 static void make_vertex(float p[3], float n[3], uint16_t j[4], float w[4])
 {
     for (int k = 0; k < 3; ++k)
@@ -188,218 +186,26 @@ static void make_vertex(float p[3], float n[3], uint16_t j[4], float w[4])
 
 /* ---- tests -------------------------------------------------------------- */
 
-/* Layout of one test run: byte strides of each stream, 0 for packed. */
-typedef struct layout {
-    const char *name;
-    size_t in_pos, in_nrm, joints, weights, out_pos, out_nrm;
-    int interleaved_in, interleaved_out;
-    int normals;
-    size_t out_offset; /* separate outputs start this many bytes past malloc's alignment */
-} layout;
-
-/* Interleaved vertex as a renderer might hold it: the skin job must leave
- * the other fields alone. */
-typedef struct interleaved {
-    float pos[3];
-    float nrm[3];
-    float uv[2];
-    uint16_t joints[4];
-    float weights[4];
-} interleaved;
-
-typedef struct interleaved_out {
-    float pos[3];
-    uint32_t guard0;
-    float nrm[3];
-    uint32_t guard1;
-} interleaved_out;
-
-#define GUARD 0xA5A5A5A5u
-
 static double max_pos_err, max_nrm_err;
-
-static void run_layout(const layout *lay, const float *palette, uint32_t n)
-{
-    size_t in_pos = lay->in_pos ? lay->in_pos : 12, in_nrm = lay->in_nrm ? lay->in_nrm : 12;
-    size_t js = lay->joints ? lay->joints : 8, ws = lay->weights ? lay->weights : 16;
-    size_t out_pos = lay->out_pos ? lay->out_pos : 12, out_nrm = lay->out_nrm ? lay->out_nrm : 12;
-
-    /* streams in separate buffers (or one interleaved buffer), filled with
-     * guard bytes so padding that the job must not touch can be checked */
-    unsigned char *ip, *inr, *jb, *wb, *op, *onr;
-    unsigned char *in_block = NULL, *out_block = NULL;
-    if (lay->interleaved_in) {
-        in_block = malloc(sizeof(interleaved) * n);
-        interleaved *v = (interleaved *)(void *)in_block;
-        ip = (unsigned char *)v->pos;
-        inr = (unsigned char *)v->nrm;
-        jb = (unsigned char *)v->joints;
-        wb = (unsigned char *)v->weights;
-        in_pos = in_nrm = js = ws = sizeof(interleaved);
-    } else {
-        ip = calloc(n, in_pos);
-        inr = calloc(n, in_nrm);
-        jb = calloc(n, js);
-        wb = calloc(n, ws);
-    }
-    if (lay->interleaved_out) {
-        out_block = malloc(sizeof(interleaved_out) * n);
-        memset(out_block, 0xA5, sizeof(interleaved_out) * n);
-        interleaved_out *v = (interleaved_out *)(void *)out_block;
-        op = (unsigned char *)v->pos;
-        onr = (unsigned char *)v->nrm;
-        out_pos = out_nrm = sizeof(interleaved_out);
-    } else {
-        /* exact sizes: the last element ends the buffer, so ASan sees any
-         * access past it */
-        size_t op_size = out_pos * (n - 1) + 12, on_size = out_nrm * (n - 1) + 12;
-        op = (unsigned char *)malloc(op_size + lay->out_offset) + lay->out_offset;
-        onr = (unsigned char *)malloc(on_size + lay->out_offset) + lay->out_offset;
-        memset(op, 0xA5, op_size);
-        memset(onr, 0xA5, on_size);
-    }
-
-    for (uint32_t i = 0; i < n; ++i) {
-        float p[3], nn[3], w[4];
-        uint16_t j[4];
-        make_vertex(p, nn, j, w);
-        memcpy(ip + i * in_pos, p, 12);
-        memcpy(inr + i * in_nrm, nn, 12);
-        memcpy(jb + i * js, j, 8);
-        memcpy(wb + i * ws, w, 16);
-    }
-    if (lay->interleaved_in)
-        for (uint32_t i = 0; i < n; ++i) {
-            interleaved *v = (interleaved *)(void *)in_block + i;
-            v->uv[0] = 0.25f;
-            v->uv[1] = 0.75f;
-        }
-
-    skr_skin_job job = {0};
-    job.vertex_count = n;
-    job.palette = palette;
-    job.palette_count = JOINTS;
-    job.joints = (const uint16_t *)(const void *)jb;
-    job.joints_stride = lay->interleaved_in ? js : lay->joints;
-    job.weights = (const float *)(const void *)wb;
-    job.weights_stride = lay->interleaved_in ? ws : lay->weights;
-    job.in_positions = (const float *)(const void *)ip;
-    job.in_positions_stride = lay->interleaved_in ? in_pos : lay->in_pos;
-    job.out_positions = (float *)(void *)op;
-    job.out_positions_stride = lay->interleaved_out ? out_pos : lay->out_pos;
-    if (lay->normals) {
-        job.in_normals = (const float *)(const void *)inr;
-        job.in_normals_stride = lay->interleaved_in ? in_nrm : lay->in_nrm;
-        job.out_normals = (float *)(void *)onr;
-        job.out_normals_stride = lay->interleaved_out ? out_nrm : lay->out_nrm;
-    }
-    skr_result r = skr_skin_job_run_impl(&job, impl);
-    CHECK(r == SKR_OK, "%s n=%u [%s]: run returned %d", lay->name, n, skr_skin_impl_name(impl),
-          (int)r);
-
-    int bad = 0, guards_ok = 1;
-    for (uint32_t i = 0; i < n && r == SKR_OK; ++i) {
-        float p[3], nn[3], w[4];
-        uint16_t j[4];
-        memcpy(p, ip + i * in_pos, 12);
-        memcpy(nn, inr + i * in_nrm, 12);
-        memcpy(j, jb + i * js, 8);
-        memcpy(w, wb + i * ws, 16);
-        double rp[3], rn[3];
-        int ok = ref_skin(palette, j, w, p, nn, rp, rn);
-        CHECK(ok, "%s: reference matrix singular at vertex %u", lay->name, i);
-        float gp[3], gn[3];
-        memcpy(gp, op + i * out_pos, 12);
-        for (int k = 0; k < 3; ++k) {
-            double e = fabs(gp[k] - rp[k]) / (1.0 + fabs(rp[k]));
-            if (e > max_pos_err)
-                max_pos_err = e;
-            if (!(e < 1e-5) && bad++ < 5)
-                CHECK(0, "%s n=%u [%s] vertex %u position[%d] %.7g, reference %.7g", lay->name, n,
-                      skr_skin_impl_name(impl), i, k, gp[k], rp[k]);
-        }
-        if (lay->normals) {
-            memcpy(gn, onr + i * out_nrm, 12);
-            for (int k = 0; k < 3; ++k) {
-                double e = fabs(gn[k] - rn[k]);
-                if (e > max_nrm_err)
-                    max_nrm_err = e;
-                if (!(e < 1e-4) && bad++ < 5)
-                    CHECK(0, "%s n=%u [%s] vertex %u normal[%d] %.7g, reference %.7g", lay->name, n,
-                          skr_skin_impl_name(impl), i, k, gn[k], rn[k]);
-            }
-        }
-        if (lay->interleaved_out) {
-            const interleaved_out *v = (const interleaved_out *)(const void *)out_block + i;
-            if (v->guard0 != GUARD || v->guard1 != GUARD)
-                guards_ok = 0;
-            if (!lay->normals && (memcmp(v->nrm, "\xA5\xA5\xA5\xA5", 4) != 0))
-                guards_ok = 0;
-        } else if (i + 1 < n) {
-            /* padding between strided elements stays untouched */
-            for (size_t b = 12; b < out_pos; ++b)
-                if (op[i * out_pos + b] != 0xA5)
-                    guards_ok = 0;
-            for (size_t b = 12; lay->normals && b < out_nrm; ++b)
-                if (onr[i * out_nrm + b] != 0xA5)
-                    guards_ok = 0;
-        }
-        if (lay->interleaved_in) {
-            const interleaved *v = (const interleaved *)(const void *)in_block + i;
-            if (v->uv[0] != 0.25f || v->uv[1] != 0.75f)
-                guards_ok = 0;
-        }
-    }
-    CHECK(guards_ok, "%s n=%u [%s]: bytes outside the output elements were written", lay->name, n,
-          skr_skin_impl_name(impl));
-
-    if (lay->interleaved_in) {
-        free(in_block);
-    } else {
-        free(ip);
-        free(inr);
-        free(jb);
-        free(wb);
-    }
-    if (lay->interleaved_out) {
-        free(out_block);
-    } else {
-        free(op - lay->out_offset);
-        free(onr - lay->out_offset);
-    }
-}
 
 static void test_random_layouts(void)
 {
     float palette[16 * JOINTS];
     make_palette(palette);
-    static const layout layouts[] = {
-        {"packed", 0, 0, 0, 0, 0, 0, 0, 0, 1},
-        {"packed explicit strides", 12, 12, 8, 16, 12, 12, 0, 0, 1},
-        {"positions only", 0, 0, 0, 0, 0, 0, 0, 0, 0},
-        {"padded strides", 20, 16, 12, 24, 16, 28, 0, 0, 1},
-        {"interleaved in, packed out", 0, 0, 0, 0, 0, 0, 1, 0, 1},
-        {"packed in, interleaved out", 0, 0, 0, 0, 0, 0, 0, 1, 1},
-        {"interleaved in and out", 0, 0, 0, 0, 0, 0, 1, 1, 1},
-        {"interleaved, positions only", 0, 0, 0, 0, 0, 0, 1, 1, 0},
-        {"packed, outputs 4 bytes past alignment", 0, 0, 0, 0, 0, 0, 0, 0, 1, 4},
-        {"packed, outputs 36 bytes past alignment", 0, 0, 0, 0, 0, 0, 0, 0, 1, 36},
-    };
-    /* counts around the 8- and 16-vertex batches of the vector paths, and
-     * around 256, where the AVX-512 path starts aligning its stores */
-    static const uint32_t counts[] = {1,  2,  7,  8,   9,   15,  16,   17,
-                                      31, 32, 33, 255, 256, 257, 1000, 4099};
-    int runs = 0;
-    for (size_t l = 0; l < sizeof(layouts) / sizeof(layouts[0]); ++l)
-        for (size_t c = 0; c < sizeof(counts) / sizeof(counts[0]); ++c) {
-            run_layout(&layouts[l], palette, counts[c]);
-            ++runs;
-        }
+    tsl_run run = {.palette = palette,
+                   .palette_count = JOINTS,
+                   .method = SKR_SKINNING_LINEAR,
+                   .impl = impl,
+                   .ref = ref_skin,
+                   .make_vertex = make_vertex};
+    const int runs = tsl_run_all(&run);
+    max_pos_err = run.max_pos_err;
+    max_nrm_err = run.max_nrm_err;
     printf("[%s] random skinning vs 4x4 reference with explicit inverse-transpose: %d runs "
            "(%zu layouts x %zu vertex counts), max position error %.2g (relative), "
            "max normal error %.2g\n",
-           skr_skin_impl_name(impl), runs, sizeof(layouts) / sizeof(layouts[0]),
-           sizeof(counts) / sizeof(counts[0]), max_pos_err, max_nrm_err);
+           skr_skin_impl_name(impl), runs, TSL_LAYOUT_COUNT, TSL_COUNT_COUNT, max_pos_err,
+           max_nrm_err);
 }
 
 static void test_one_joint_identity(void)
@@ -585,6 +391,8 @@ static void test_validation(void)
            bad.in_normals = (const float *)(const void *)((const char *)nrm + 3));
     REJECT("misaligned out_positions", bad.out_positions = (float *)(void *)((char *)op + 2));
     REJECT("misaligned out_normals", bad.out_normals = (float *)(void *)((char *)on + 1));
+    REJECT("method SKR_SKINNING_COUNT", bad.method = SKR_SKINNING_COUNT);
+    REJECT("method -1", bad.method = (skr_skinning)-1);
 #undef REJECT
     CHECK(skr_skin_job_validate(NULL) == SKR_ERR_INVALID_ARGUMENT, "NULL job accepted");
     CHECK(skr_skin_job_run(NULL) == SKR_ERR_INVALID_ARGUMENT, "NULL job run accepted");

@@ -9,7 +9,9 @@
  *   crossfade between two clips, or layered clips with per-joint masks).
  *   skr_model_job (skr.h) turns the result into model-space matrices;
  *   skr_palette_job multiplies those by the inverse bind matrices; and
- *   skr_skin_job deforms a mesh's positions and normals with that palette.
+ *   skr_skin_job deforms a mesh's positions and normals with that palette
+ *   (linear blending), or with the dual quaternions skr_dq_palette_job
+ *   makes of it (dual-quaternion blending).
  *   The skr_root_motion_* calls read the translation of a clip's root joint
  *   so that a player can move the character by the clip's own speed.
  *
@@ -103,15 +105,74 @@ typedef struct skr_palette_job {
 skr_result skr_palette_job_validate(const skr_palette_job *job);
 skr_result skr_palette_job_run(const skr_palette_job *job);
 
-/* Linear-blend skinning on the CPU.
+/* Dual-quaternion palette: each matrix of a skinning palette (from
+ * skr_palette_job) split into the rigid motion that dual-quaternion
+ * skinning blends and the rest, which it blends linearly. Each palette
+ * matrix M = [A | t] (A its upper 3x3) becomes SKR_DQ_PALETTE_FLOATS
+ * floats:
+ *   [0..3]   real part: the unit rotation quaternion R of A (x y z w), the
+ *            rotation skr_mat4_to_trs() finds; a mirror stays in K;
+ *   [4..7]   dual part: 0.5 * (t, 0) * R, so the dual quaternion moves a
+ *            point by R, then by t;
+ *   [8..19]  K = R^-1 * A, the scale and shear left over, as three columns
+ *            of x y z 0. When every element of K is within 1e-6 of the
+ *            identity's it is written as the exact identity, which lets
+ *            skr_skin_job skip it (the rounding of R^-1 * A for a rigid M
+ *            is far smaller than that).
+ * So for every M, R * (K * p) + t = M * p.
+ * output may not overlap palette.
+ * _validate() rejects (SKR_ERR_INVALID_ARGUMENT): palette or output NULL;
+ * palette_count 0. */
+#define SKR_DQ_PALETTE_FLOATS 20
+
+typedef struct skr_dq_palette_job {
+    const float *palette; /* 16 floats per joint, as skr_palette_job writes */
+    uint32_t palette_count;
+    float *output; /* caller-owned, SKR_DQ_PALETTE_FLOATS * palette_count floats */
+} skr_dq_palette_job;
+
+skr_result skr_dq_palette_job_validate(const skr_dq_palette_job *job);
+skr_result skr_dq_palette_job_run(const skr_dq_palette_job *job);
+
+/* How skr_skin_job blends the four influences of a vertex. */
+typedef enum skr_skinning {
+    SKR_SKINNING_DEFAULT = 0, /* linear */
+    SKR_SKINNING_LINEAR = 1,
+    SKR_SKINNING_DUAL_QUATERNION = 2,
+    SKR_SKINNING_COUNT
+} skr_skinning;
+
+/* Skinning on the CPU, linear-blend or dual-quaternion.
  *
- * For each vertex the four palette matrices named by joints are summed with
- * the four weights (used as given; a pack's weights sum to 1) into one
- * matrix M. The output position is M * (position, 1). The output normal is
- * the inverse-transpose of M's upper 3x3 applied to the normal, renormalised
- * (computed exactly, from the 3x3's cofactors, so non-uniform scale and
- * mirroring are handled); a normal that maps to zero length is written as
- * zero. Only the upper three rows of each palette matrix are read.
+ * Linear (SKR_SKINNING_LINEAR, the default): palette holds 16 floats per
+ * joint (skr_palette_job). For each vertex the four palette matrices named
+ * by joints are summed with the four weights (used as given; a pack's
+ * weights sum to 1) into one matrix M. The output position is
+ * M * (position, 1). The output normal is the inverse-transpose of M's
+ * upper 3x3 applied to the normal, renormalised (computed exactly, from the
+ * 3x3's cofactors, so non-uniform scale and mirroring are handled); a
+ * normal that maps to zero length is written as zero. Only the upper three
+ * rows of each palette matrix are read. Where joints twist or bend far,
+ * the blended matrix is no longer a rotation and the skin between them
+ * shrinks (the "candy wrapper").
+ *
+ * Dual quaternion (SKR_SKINNING_DUAL_QUATERNION): palette holds
+ * SKR_DQ_PALETTE_FLOATS floats per joint (skr_dq_palette_job). Per vertex
+ * the four dual quaternions are summed with the weights, each negated
+ * first when its real part lies in the other hemisphere from the first
+ * influence's (dot product below zero, or -0), and the sum is divided by
+ * the length of its real part: a rigid motion, so the skin keeps its
+ * volume at twists and bends (Kavan et al., "Geometric skinning with
+ * approximate dual quaternion blending", 2008). The K matrices are blended
+ * linearly and applied first: position' = DQ(K * position); normal' =
+ * DQ's rotation of the inverse-transpose of K applied to the normal,
+ * renormalised (zero when it maps to zero length). With a palette whose K
+ * are all exactly the identity (rigid joints), the K step is skipped. For
+ * a vertex with one influence of weight 1 both methods give M * position.
+ * A vertex whose blended real part has zero length (its weights are all
+ * zero, which no loaded pack has) is neither rotated nor moved: its output
+ * is its blended K times the input, or the input itself when the K step is
+ * skipped.
  *
  * Streams are pointer + byte stride; a stride of 0 means tightly packed
  * (12 bytes for positions and normals, 8 for joints, 16 for weights), so
@@ -124,21 +185,22 @@ skr_result skr_palette_job_run(const skr_palette_job *job);
  * index). Outputs must not overlap any input or each other.
  *
  * On x86-64 built with GCC or clang, run uses an AVX-512 path (F and VL)
- * or an AVX2+FMA path when the CPU has them, else portable C; all give the
- * same results to float rounding. The AVX-512 path takes about 17 KB of
- * stack (room for a 64-byte aligned copy of a palette of up to 256 joints,
- * made when the palette is not so aligned and the mesh is large enough to
- * gain from it).
+ * or an AVX2+FMA path when the CPU has them, else portable C, for either
+ * method; all give the same results to float rounding. The linear AVX-512
+ * path takes about 17 KB of stack (room for a 64-byte aligned copy of a
+ * palette of up to 256 joints, made when the palette is not so aligned and
+ * the mesh is large enough to gain from it).
  *
  * _validate() rejects (SKR_ERR_INVALID_ARGUMENT): palette NULL;
  * palette_count 0; joints, weights, in_positions or out_positions NULL;
  * exactly one of in_normals and out_normals NULL; a non-zero stride smaller
  * than its element (12, 8 or 16 bytes) or not a multiple of the element's
  * scalar size (4 bytes, 2 for joints); a stream pointer not aligned to its
- * scalar size; palette not aligned to 4 bytes. */
+ * scalar size; palette not aligned to 4 bytes; method not a skr_skinning. */
 typedef struct skr_skin_job {
     uint32_t vertex_count;
-    const float *palette;   /* 16 floats per joint, column-major */
+    const float *palette;   /* per joint: 16 floats (linear), column-major,
+                               or SKR_DQ_PALETTE_FLOATS (dual quaternion) */
     uint32_t palette_count; /* > 0; see above */
 
     const uint16_t *joints; /* 4 per vertex */
@@ -154,6 +216,8 @@ typedef struct skr_skin_job {
     size_t out_positions_stride;
     float *out_normals; /* caller-owned, 3 per vertex, optional */
     size_t out_normals_stride;
+
+    skr_skinning method; /* 0: linear */
 } skr_skin_job;
 
 skr_result skr_skin_job_validate(const skr_skin_job *job);

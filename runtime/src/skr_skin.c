@@ -1,4 +1,5 @@
-/* skr_skin.c - skinning palettes and CPU linear-blend skinning.
+/* skr_skin.c - skinning palettes, CPU linear-blend skinning, and the
+ * dispatch of skr_skin_job to its method and implementation.
  *
  * Per vertex: blend the upper 3x4 of four palette matrices with the
  * weights, transform the position by it, and transform the normal by the
@@ -18,7 +19,9 @@
  *   - skin_range_avx512 (the same, when the CPU has AVX-512 F and VL):
  *     sixteen vertices at a time, a whole palette entry per zmm.
  * skr_skin_job_run_impl (skr_skin_internal.h) picks one; the best one runs
- * the bulk of a mesh and the narrower ones its last few vertices.
+ * the bulk of a mesh and the narrower ones its last few vertices. Jobs
+ * with SKR_SKINNING_DUAL_QUATERNION go to skr_skin_dq.c, whose kernels
+ * share the stream helpers of skr_skin_simd.h.
  *
  * Where the AVX-512 path's time goes (Sapphire Rapids, 100k vertices, about
  * 11 cycles per vertex at 3.5 GHz): per 16 vertices it issues some 190
@@ -32,16 +35,12 @@
  */
 #include "skr_pose.h"
 #include "skr_skin_internal.h"
+#include "skr_skin_simd.h"
 
 #include <math.h>
 #include <string.h>
 
 #include "skr_math.h"
-
-#if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
-#define SKR_SKIN_AVX2 1
-#include <immintrin.h>
-#endif
 
 /* ---- palette ------------------------------------------------------------ */
 
@@ -78,25 +77,11 @@ static int stride_ok(size_t stride, size_t element, size_t scalar, size_t *out)
     return 1;
 }
 
-static int aligned(const void *p, size_t a)
-{
-    return ((uintptr_t)p % a) == 0;
-}
-
-/* The job with every stride made explicit. */
-typedef struct skin_streams {
-    size_t n;
-    const float *palette;
-    const unsigned char *joints, *weights, *in_pos, *in_nrm;
-    unsigned char *out_pos, *out_nrm;
-    size_t joints_stride, weights_stride, in_pos_stride, in_nrm_stride;
-    size_t out_pos_stride, out_nrm_stride;
-} skin_streams;
-
-static skr_result skin_resolve(const skr_skin_job *job, skin_streams *s)
+skr_result skr_skin_resolve(const skr_skin_job *job, skin_streams *s)
 {
     if (!job || !job->palette || job->palette_count == 0 || !job->joints || !job->weights ||
-        !job->in_positions || !job->out_positions || !job->in_normals != !job->out_normals)
+        !job->in_positions || !job->out_positions || !job->in_normals != !job->out_normals ||
+        (unsigned)job->method >= SKR_SKINNING_COUNT)
         return SKR_ERR_INVALID_ARGUMENT;
     if (!aligned(job->palette, 4) || !aligned(job->joints, 2) || !aligned(job->weights, 4) ||
         !aligned(job->in_positions, 4) || !aligned(job->out_positions, 4) ||
@@ -123,7 +108,7 @@ static skr_result skin_resolve(const skr_skin_job *job, skin_streams *s)
 skr_result skr_skin_job_validate(const skr_skin_job *job)
 {
     skin_streams s;
-    return skin_resolve(job, &s);
+    return skr_skin_resolve(job, &s);
 }
 
 /* ---- skinning: portable C ----------------------------------------------- */
@@ -185,94 +170,6 @@ static void skin_range_c(const skin_streams *s, size_t begin, size_t end)
 /* ---- skinning: AVX2 + FMA ----------------------------------------------- */
 
 #ifdef SKR_SKIN_AVX2
-#define SKR_AVX2_FN __attribute__((target("avx2,fma")))
-/* GCC -O2 keeps the per-vertex loops rolled, which costs about 15% here. */
-#define SKR_UNROLL8 _Pragma("GCC unroll 8")
-
-/* Rows r[0..7] (8 floats each) to columns; only columns 0-2 and 4-6 are
- * needed (3 and 7 are the matrices' bottom row). out[0..2] = columns 0-2,
- * out[3..5] = columns 4-6. */
-SKR_AVX2_FN static inline void transpose_8x6(const __m256 r[8], __m256 out[6])
-{
-    __m256 t0 = _mm256_unpacklo_ps(r[0], r[1]);
-    __m256 t1 = _mm256_unpackhi_ps(r[0], r[1]);
-    __m256 t2 = _mm256_unpacklo_ps(r[2], r[3]);
-    __m256 t3 = _mm256_unpackhi_ps(r[2], r[3]);
-    __m256 t4 = _mm256_unpacklo_ps(r[4], r[5]);
-    __m256 t5 = _mm256_unpackhi_ps(r[4], r[5]);
-    __m256 t6 = _mm256_unpacklo_ps(r[6], r[7]);
-    __m256 t7 = _mm256_unpackhi_ps(r[6], r[7]);
-    __m256 s0 = _mm256_shuffle_ps(t0, t2, 0x44);
-    __m256 s1 = _mm256_shuffle_ps(t0, t2, 0xEE);
-    __m256 s2 = _mm256_shuffle_ps(t1, t3, 0x44);
-    __m256 s4 = _mm256_shuffle_ps(t4, t6, 0x44);
-    __m256 s5 = _mm256_shuffle_ps(t4, t6, 0xEE);
-    __m256 s6 = _mm256_shuffle_ps(t5, t7, 0x44);
-    out[0] = _mm256_permute2f128_ps(s0, s4, 0x20);
-    out[1] = _mm256_permute2f128_ps(s1, s5, 0x20);
-    out[2] = _mm256_permute2f128_ps(s2, s6, 0x20);
-    out[3] = _mm256_permute2f128_ps(s0, s4, 0x31);
-    out[4] = _mm256_permute2f128_ps(s1, s5, 0x31);
-    out[5] = _mm256_permute2f128_ps(s2, s6, 0x31);
-}
-
-/* Eight float3 at base + v * stride to SoA x, y, z. Each load takes 16
- * bytes; the caller guarantees a next vertex follows, so the extra 4 bytes
- * lie inside the caller's buffer (and are discarded). */
-SKR_AVX2_FN static inline void load_float3x8(const unsigned char *base, size_t stride, __m256 *x,
-                                             __m256 *y, __m256 *z)
-{
-    __m256 a[4];
-    SKR_UNROLL8
-    for (int v = 0; v < 4; ++v) {
-        __m128 lo = _mm_loadu_ps((const float *)(const void *)(base + (size_t)v * stride));
-        __m128 hi = _mm_loadu_ps((const float *)(const void *)(base + (size_t)(v + 4) * stride));
-        a[v] = _mm256_insertf128_ps(_mm256_castps128_ps256(lo), hi, 1);
-    }
-    __m256 u0 = _mm256_unpacklo_ps(a[0], a[1]);
-    __m256 u1 = _mm256_unpackhi_ps(a[0], a[1]);
-    __m256 u2 = _mm256_unpacklo_ps(a[2], a[3]);
-    __m256 u3 = _mm256_unpackhi_ps(a[2], a[3]);
-    *x = _mm256_shuffle_ps(u0, u2, 0x44);
-    *y = _mm256_shuffle_ps(u0, u2, 0xEE);
-    *z = _mm256_shuffle_ps(u1, u3, 0x44);
-}
-
-/* SoA x, y, z to eight float3 at base + v * stride. With packed data
- * (stride 12) each vertex is one 16-byte store whose last 4 bytes land on
- * the next vertex's x, which is written afterwards (the caller guarantees a
- * next vertex); otherwise 8 + 4 bytes, touching nothing else in an
- * interleaved buffer. */
-SKR_AVX2_FN static inline void store_float3x8(unsigned char *base, size_t stride, __m256 x,
-                                              __m256 y, __m256 z)
-{
-    __m256 u0 = _mm256_unpacklo_ps(x, y);
-    __m256 u1 = _mm256_unpackhi_ps(x, y);
-    __m256 u2 = _mm256_unpacklo_ps(z, z);
-    __m256 u3 = _mm256_unpackhi_ps(z, z);
-    __m256 o[4];
-    o[0] = _mm256_shuffle_ps(u0, u2, 0x44);
-    o[1] = _mm256_shuffle_ps(u0, u2, 0xEE);
-    o[2] = _mm256_shuffle_ps(u1, u3, 0x44);
-    o[3] = _mm256_shuffle_ps(u1, u3, 0xEE);
-    if (stride == 12) {
-        SKR_UNROLL8
-        for (int v = 0; v < 4; ++v)
-            _mm_storeu_ps((float *)(void *)(base + (size_t)v * 12), _mm256_castps256_ps128(o[v]));
-        SKR_UNROLL8
-        for (int v = 0; v < 4; ++v)
-            _mm_storeu_ps((float *)(void *)(base + (size_t)(v + 4) * 12),
-                          _mm256_extractf128_ps(o[v], 1));
-    } else {
-        SKR_UNROLL8
-        for (int v = 0; v < 8; ++v) {
-            __m128 q = v < 4 ? _mm256_castps256_ps128(o[v]) : _mm256_extractf128_ps(o[v - 4], 1);
-            float *d = (float *)(void *)(base + (size_t)v * stride);
-            _mm_storel_pi((__m64 *)(void *)d, q);
-            _mm_store_ss(d + 2, _mm_movehl_ps(q, q));
-        }
-    }
-}
 
 /* Vertices [begin, end); end must be < the vertex count (see the loads). */
 SKR_AVX2_FN static void skin_range_avx2(const skin_streams *s, size_t begin, size_t end)
@@ -357,53 +254,6 @@ SKR_AVX2_FN static void skin_range_avx2(const skin_streams *s, size_t begin, siz
     }
 }
 
-static int have_avx2(void)
-{
-    return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-}
-
-/* ---- skinning: AVX-512 -------------------------------------------------- */
-
-/* avx2 and fma are listed so the 128-bit helpers and FMA contraction are
- * the same as in the AVX2 path; every AVX-512F CPU has both. */
-#define SKR_AVX512_FN __attribute__((target("avx2,fma,avx512f,avx512vl")))
-#define SKR_UNROLL16 _Pragma("GCC unroll 16")
-#define SKR_SKIN_PREFETCH 128 /* vertices */
-/* The helpers pass arrays of vectors; only when inlined do those stay in
- * registers (GCC stops inlining them once the loop has two copies). */
-#define SKR_AVX512_INLINE SKR_AVX512_FN static inline __attribute__((always_inline))
-
-/* vpermt2ps tables for 16 packed float3 (three zmm of 16 floats, f[48]).
- * Loading component c: t = perm(v0, load_idx_a[c], v1) gathers the elements
- * f[3i + c] that lie in v0 and v1, then perm(t, load_idx_b[c], v2) keeps
- * those and fetches the rest from v2. Storing output vector k (f[16k ..
- * 16k + 15]) is the reverse: x and y elements first, then z. Read-only. */
-static const int32_t load_idx_a[3][16] = {
-    {0, 3, 6, 9, 12, 15, 18, 21, 24, 27, 30, 0, 0, 0, 0, 0},
-    {1, 4, 7, 10, 13, 16, 19, 22, 25, 28, 31, 0, 0, 0, 0, 0},
-    {2, 5, 8, 11, 14, 17, 20, 23, 26, 29, 0, 0, 0, 0, 0, 0},
-};
-static const int32_t load_idx_b[3][16] = {
-    {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 17, 20, 23, 26, 29},
-    {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 18, 21, 24, 27, 30},
-    {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 16, 19, 22, 25, 28, 31},
-};
-static const int32_t store_idx_a[3][16] = {
-    {0, 16, 0, 1, 17, 0, 2, 18, 0, 3, 19, 0, 4, 20, 0, 5},
-    {21, 0, 6, 22, 0, 7, 23, 0, 8, 24, 0, 9, 25, 0, 10, 26},
-    {0, 11, 27, 0, 12, 28, 0, 13, 29, 0, 14, 30, 0, 15, 31, 0},
-};
-static const int32_t store_idx_b[3][16] = {
-    {0, 1, 16, 3, 4, 17, 6, 7, 18, 9, 10, 19, 12, 13, 20, 15},
-    {0, 21, 2, 3, 22, 5, 6, 23, 8, 9, 24, 11, 12, 25, 14, 15},
-    {26, 1, 2, 27, 4, 5, 28, 7, 8, 29, 10, 11, 30, 13, 14, 31},
-};
-
-SKR_AVX512_INLINE __m512i idx_load(const int32_t t[16])
-{
-    return _mm512_loadu_si512((const void *)t);
-}
-
 /* Sixteen column-major 4x4 matrices r[v] (one per vertex) to the twelve
  * SoA vectors of their upper three rows: out[4 * q + c] holds component q
  * (x, y, z) of column c (a, b, c, translation) for vertices 0..15. The
@@ -437,88 +287,6 @@ SKR_AVX512_INLINE void transpose_16x12(const __m512 r[16], __m512 out[12])
         out[4 * k + 1] = _mm512_shuffle_f32x4(t0, t2, 0xDD);
         out[4 * k + 2] = _mm512_shuffle_f32x4(t1, t3, 0x88);
         out[4 * k + 3] = _mm512_shuffle_f32x4(t1, t3, 0xDD);
-    }
-}
-
-/* Sixteen float3 at base + v * stride to SoA x, y, z. Packed (stride 12):
- * three 64-byte loads and six permutes. Otherwise one 16-byte load per
- * vertex, as in the AVX2 path: the caller guarantees a next vertex follows,
- * so the extra 4 bytes lie inside the caller's buffer (and are discarded). */
-SKR_AVX512_INLINE void load_float3x16(const unsigned char *base, size_t stride, __m512 *x,
-                                      __m512 *y, __m512 *z)
-{
-    if (stride == 12) {
-        const float *f = (const float *)(const void *)base;
-        const __m512 v0 = _mm512_loadu_ps(f);
-        const __m512 v1 = _mm512_loadu_ps(f + 16);
-        const __m512 v2 = _mm512_loadu_ps(f + 32);
-        __m512 c[3];
-        SKR_UNROLL16
-        for (int k = 0; k < 3; ++k) {
-            __m512 t = _mm512_permutex2var_ps(v0, idx_load(load_idx_a[k]), v1);
-            c[k] = _mm512_permutex2var_ps(t, idx_load(load_idx_b[k]), v2);
-        }
-        *x = c[0];
-        *y = c[1];
-        *z = c[2];
-        return;
-    }
-    /* a[k] holds vertices k, k + 4, k + 8, k + 12 in its four lanes */
-    __m512 a[4];
-    SKR_UNROLL16
-    for (int k = 0; k < 4; ++k) {
-        const unsigned char *p = base + (size_t)k * stride;
-        __m512 t = _mm512_castps128_ps512(_mm_loadu_ps((const float *)(const void *)p));
-        t = _mm512_insertf32x4(t, _mm_loadu_ps((const float *)(const void *)(p + 4 * stride)), 1);
-        t = _mm512_insertf32x4(t, _mm_loadu_ps((const float *)(const void *)(p + 8 * stride)), 2);
-        t = _mm512_insertf32x4(t, _mm_loadu_ps((const float *)(const void *)(p + 12 * stride)), 3);
-        a[k] = t;
-    }
-    const __m512 u0 = _mm512_unpacklo_ps(a[0], a[1]);
-    const __m512 u1 = _mm512_unpackhi_ps(a[0], a[1]);
-    const __m512 u2 = _mm512_unpacklo_ps(a[2], a[3]);
-    const __m512 u3 = _mm512_unpackhi_ps(a[2], a[3]);
-    *x = _mm512_shuffle_ps(u0, u2, 0x44);
-    *y = _mm512_shuffle_ps(u0, u2, 0xEE);
-    *z = _mm512_shuffle_ps(u1, u3, 0x44);
-}
-
-/* SoA x, y, z to sixteen float3 at base + v * stride. Packed: six permutes
- * and three 64-byte stores of exactly the 192 bytes. Otherwise a masked
- * 12-byte store per vertex, touching nothing else in an interleaved
- * buffer. */
-SKR_AVX512_INLINE void store_float3x16(unsigned char *base, size_t stride, __m512 x, __m512 y,
-                                       __m512 z)
-{
-    if (stride == 12) {
-        float *f = (float *)(void *)base;
-        SKR_UNROLL16
-        for (int k = 0; k < 3; ++k) {
-            __m512 t = _mm512_permutex2var_ps(x, idx_load(store_idx_a[k]), y);
-            _mm512_storeu_ps(f + 16 * k, _mm512_permutex2var_ps(t, idx_load(store_idx_b[k]), z));
-        }
-        return;
-    }
-    const __m512 u0 = _mm512_unpacklo_ps(x, y);
-    const __m512 u1 = _mm512_unpackhi_ps(x, y);
-    const __m512 u2 = _mm512_unpacklo_ps(z, z);
-    const __m512 u3 = _mm512_unpackhi_ps(z, z);
-    /* o[e], lane L: x y z z of vertex 4L + e */
-    __m512 o[4];
-    o[0] = _mm512_shuffle_ps(u0, u2, 0x44);
-    o[1] = _mm512_shuffle_ps(u0, u2, 0xEE);
-    o[2] = _mm512_shuffle_ps(u1, u3, 0x44);
-    o[3] = _mm512_shuffle_ps(u1, u3, 0xEE);
-    SKR_UNROLL16
-    for (int e = 0; e < 4; ++e) {
-        _mm_mask_storeu_ps((float *)(void *)(base + (size_t)e * stride), 0x7,
-                           _mm512_castps512_ps128(o[e]));
-        _mm_mask_storeu_ps((float *)(void *)(base + (size_t)(e + 4) * stride), 0x7,
-                           _mm512_extractf32x4_ps(o[e], 1));
-        _mm_mask_storeu_ps((float *)(void *)(base + (size_t)(e + 8) * stride), 0x7,
-                           _mm512_extractf32x4_ps(o[e], 2));
-        _mm_mask_storeu_ps((float *)(void *)(base + (size_t)(e + 12) * stride), 0x7,
-                           _mm512_extractf32x4_ps(o[e], 3));
     }
 }
 
@@ -633,10 +401,6 @@ SKR_AVX512_FN static void skin_range_avx512(const skin_streams *s, const float *
         skin_range_avx512_strides(s, palette, begin, end, s->joints_stride, s->weights_stride);
 }
 
-static int have_avx512(void)
-{
-    return have_avx2() && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
-}
 #endif /* SKR_SKIN_AVX2 */
 
 /* ---- skinning: dispatch ------------------------------------------------- */
@@ -692,47 +456,59 @@ const char *skr_skin_impl_name(skr_skin_impl impl)
 #define SKR_SKIN_ALIGNED_PALETTE_MAX 256
 #endif
 
+/* Linear skinning of the resolved streams with impl (never AUTO). */
+static void skin_linear_run(const skin_streams *s, uint32_t palette_count, skr_skin_impl impl)
+{
+    size_t done = 0;
+#ifdef SKR_SKIN_AVX2
+    /* Whole batches that leave at least one vertex after them, so the
+     * 16-byte loads and packed stores never pass the last vertex. */
+    if (impl == SKR_SKIN_IMPL_AVX512 && s->n > 16) {
+        /* Packed positions: start where the output is 64-byte aligned, so
+         * the 64-byte stores (and in the common case of equally aligned
+         * buffers, the loads) do not straddle cache lines; 4-byte aligned
+         * 12-byte strides reach every 4-byte residue within 16 vertices. */
+        if (s->out_pos_stride == 12 && s->n >= 256)
+            while (!aligned(s->out_pos + done * 12, 64))
+                ++done;
+        skin_range_c(s, 0, done);
+        const size_t end = done + (s->n - 1 - done) / 16 * 16;
+        _Alignas(64) float local[16 * SKR_SKIN_ALIGNED_PALETTE_MAX];
+        const float *palette = s->palette;
+        if (!aligned(palette, 64) && palette_count <= SKR_SKIN_ALIGNED_PALETTE_MAX &&
+            end >= 4 * (size_t)palette_count) {
+            memcpy(local, palette, sizeof(float) * 16 * palette_count);
+            palette = local;
+        }
+        skin_range_avx512(s, palette, done, end);
+        done = end;
+    }
+    if ((impl == SKR_SKIN_IMPL_AVX512 || impl == SKR_SKIN_IMPL_AVX2) && s->n - done > 8) {
+        const size_t end = done + (s->n - done - 1) / 8 * 8;
+        skin_range_avx2(s, done, end);
+        done = end;
+    }
+#else
+    (void)palette_count;
+    (void)impl;
+#endif
+    skin_range_c(s, done, s->n);
+}
+
 skr_result skr_skin_job_run_impl(const skr_skin_job *job, skr_skin_impl impl)
 {
     skin_streams s;
-    skr_result r = skin_resolve(job, &s);
+    skr_result r = skr_skin_resolve(job, &s);
     if (r != SKR_OK)
         return r;
     if ((unsigned)impl >= SKR_SKIN_IMPL_COUNT || !skr_skin_impl_available(impl))
         return SKR_ERR_INVALID_ARGUMENT;
     if (impl == SKR_SKIN_IMPL_AUTO)
         impl = skr_skin_impl_best();
-    size_t done = 0;
-#ifdef SKR_SKIN_AVX2
-    /* Whole batches that leave at least one vertex after them, so the
-     * 16-byte loads and packed stores never pass the last vertex. */
-    if (impl == SKR_SKIN_IMPL_AVX512 && s.n > 16) {
-        /* Packed positions: start where the output is 64-byte aligned, so
-         * the 64-byte stores (and in the common case of equally aligned
-         * buffers, the loads) do not straddle cache lines; 4-byte aligned
-         * 12-byte strides reach every 4-byte residue within 16 vertices. */
-        if (s.out_pos_stride == 12 && s.n >= 256)
-            while (!aligned(s.out_pos + done * 12, 64))
-                ++done;
-        skin_range_c(&s, 0, done);
-        const size_t end = done + (s.n - 1 - done) / 16 * 16;
-        _Alignas(64) float local[16 * SKR_SKIN_ALIGNED_PALETTE_MAX];
-        const float *palette = s.palette;
-        if (!aligned(palette, 64) && job->palette_count <= SKR_SKIN_ALIGNED_PALETTE_MAX &&
-            end >= 4 * (size_t)job->palette_count) {
-            memcpy(local, palette, sizeof(float) * 16 * job->palette_count);
-            palette = local;
-        }
-        skin_range_avx512(&s, palette, done, end);
-        done = end;
-    }
-    if ((impl == SKR_SKIN_IMPL_AVX512 || impl == SKR_SKIN_IMPL_AVX2) && s.n - done > 8) {
-        const size_t end = done + (s.n - done - 1) / 8 * 8;
-        skin_range_avx2(&s, done, end);
-        done = end;
-    }
-#endif
-    skin_range_c(&s, done, s.n);
+    if (job->method == SKR_SKINNING_DUAL_QUATERNION)
+        skr_skin_dq_run(&s, job->palette_count, impl);
+    else
+        skin_linear_run(&s, job->palette_count, impl);
     return SKR_OK;
 }
 

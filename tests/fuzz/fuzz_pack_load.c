@@ -320,6 +320,16 @@ static void fuzz_skin(const skr_pack *pack, const skr_transform *pose, float *mo
     pj.output_count = pack->joint_count;
     FUZZ_CHECK(skr_palette_job_run(&pj) == SKR_OK);
 
+    /* The dual-quaternion palette of the same pose. */
+    float *dq = (float *)malloc((size_t)pack->joint_count * SKR_DQ_PALETTE_FLOATS * sizeof(float));
+    FUZZ_CHECK(dq != NULL);
+    skr_dq_palette_job dj;
+    memset(&dj, 0, sizeof dj);
+    dj.palette = palette;
+    dj.palette_count = pack->joint_count;
+    dj.output = dq;
+    FUZZ_CHECK(skr_dq_palette_job_run(&dj) == SKR_OK);
+
     for (i = 0; i < pack->mesh_count; ++i) {
         const skr_mesh *m = &pack->meshes[i];
         skr_skin_job sj;
@@ -342,6 +352,10 @@ static void fuzz_skin(const skr_pack *pack, const skr_transform *pose, float *mo
         sj.out_positions = out_p;
         sj.out_normals = out_n;
         FUZZ_CHECK(skr_skin_job_run(&sj) == SKR_OK);
+        /* Dual quaternions, same streams. */
+        sj.palette = dq;
+        sj.method = SKR_SKINNING_DUAL_QUATERNION;
+        FUZZ_CHECK(skr_skin_job_run(&sj) == SKR_OK);
         /* Positions only, through explicit strides. */
         sj.in_normals = NULL;
         sj.out_normals = NULL;
@@ -353,6 +367,7 @@ static void fuzz_skin(const skr_pack *pack, const skr_transform *pose, float *mo
         free(out_p);
         free(out_n);
     }
+    free(dq);
 }
 
 static void fuzz_root_motion(const skr_pack *pack, const skr_clip *clip, skr_transform *pose,
