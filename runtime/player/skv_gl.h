@@ -36,6 +36,7 @@
     X(PFNGLPOLYGONOFFSETPROC, PolygonOffset)                                                       \
     X(PFNGLPIXELSTOREIPROC, PixelStorei)                                                           \
     X(PFNGLREADPIXELSPROC, ReadPixels)                                                             \
+    X(PFNGLREADBUFFERPROC, ReadBuffer)                                                             \
     X(PFNGLCREATESHADERPROC, CreateShader)                                                         \
     X(PFNGLSHADERSOURCEPROC, ShaderSource)                                                         \
     X(PFNGLCOMPILESHADERPROC, CompileShader)                                                       \
@@ -52,6 +53,7 @@
     X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation)                                             \
     X(PFNGLUNIFORM1IPROC, Uniform1i)                                                               \
     X(PFNGLUNIFORM1FPROC, Uniform1f)                                                               \
+    X(PFNGLUNIFORM2FPROC, Uniform2f)                                                               \
     X(PFNGLUNIFORM3FVPROC, Uniform3fv)                                                             \
     X(PFNGLUNIFORM4FVPROC, Uniform4fv)                                                             \
     X(PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv)                                                 \

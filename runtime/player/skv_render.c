@@ -16,53 +16,6 @@
 /* Triangles of one bone (a double pyramid on a square) times 3 vertices. */
 #define SKV_BONE_VERTICES 24
 
-static GLuint skv_compile(const skv_gl *gl, GLenum kind, const char *src, char *err,
-                          size_t err_size)
-{
-    const GLuint s = gl->CreateShader(kind);
-    GLint ok = 0;
-    gl->ShaderSource(s, 1, &src, NULL);
-    gl->CompileShader(s);
-    gl->GetShaderiv(s, GL_COMPILE_STATUS, &ok);
-    if (!ok) {
-        char log[1024] = {0};
-        gl->GetShaderInfoLog(s, sizeof(log), NULL, log);
-        snprintf(err, err_size, "shader does not compile: %s", log);
-        gl->DeleteShader(s);
-        return 0;
-    }
-    return s;
-}
-
-static GLuint skv_program(const skv_gl *gl, const char *vs_src, const char *fs_src, char *err,
-                          size_t err_size)
-{
-    const GLuint vs = skv_compile(gl, GL_VERTEX_SHADER, vs_src, err, err_size);
-    if (!vs)
-        return 0;
-    const GLuint fs = skv_compile(gl, GL_FRAGMENT_SHADER, fs_src, err, err_size);
-    if (!fs) {
-        gl->DeleteShader(vs);
-        return 0;
-    }
-    const GLuint p = gl->CreateProgram();
-    GLint ok = 0;
-    gl->AttachShader(p, vs);
-    gl->AttachShader(p, fs);
-    gl->LinkProgram(p);
-    gl->DeleteShader(vs);
-    gl->DeleteShader(fs);
-    gl->GetProgramiv(p, GL_LINK_STATUS, &ok);
-    if (!ok) {
-        char log[1024] = {0};
-        gl->GetProgramInfoLog(p, sizeof(log), NULL, log);
-        snprintf(err, err_size, "shader program does not link: %s", log);
-        gl->DeleteProgram(p);
-        return 0;
-    }
-    return p;
-}
-
 static GLuint skv_stream(const skv_gl *gl, const void *data, size_t size, GLenum usage)
 {
     GLuint b = 0;
@@ -160,9 +113,9 @@ int skv_renderer_init(skv_renderer *r, const skv_gl *gl, const skr_pack *pack,
     memset(r, 0, sizeof(*r));
     r->gl = gl;
     r->pack = pack;
-    r->mesh_program = skv_program(gl, skv_mesh_vs, skv_mesh_fs, err, err_size);
-    r->floor_program = skv_program(gl, skv_floor_vs, skv_floor_fs, err, err_size);
-    r->line_program = skv_program(gl, skv_line_vs, skv_line_fs, err, err_size);
+    r->mesh_program = skv_program_build(gl, skv_mesh_vs, skv_mesh_fs, err, err_size);
+    r->floor_program = skv_program_build(gl, skv_floor_vs, skv_floor_fs, err, err_size);
+    r->line_program = skv_program_build(gl, skv_line_vs, skv_line_fs, err, err_size);
     if (!r->mesh_program || !r->floor_program || !r->line_program) {
         skv_renderer_free(r);
         return -1;
@@ -173,6 +126,7 @@ int skv_renderer_init(skv_renderer *r, const skv_gl *gl, const skr_pack *pack,
     SKV_U(mesh_program, mesh_u, world_normal);
     SKV_U(mesh_program, mesh_u, skinning);
     SKV_U(mesh_program, mesh_u, palette);
+    SKV_U(mesh_program, mesh_u, dq_palette);
     SKV_U(mesh_program, mesh_u, color);
     SKV_U(mesh_program, mesh_u, textured);
     SKV_U(mesh_program, mesh_u, lit);
@@ -224,6 +178,14 @@ int skv_renderer_init(skv_renderer *r, const skv_gl *gl, const skr_pack *pack,
     gl->GenTextures(1, &r->palette_texture);
     gl->BindTexture(GL_TEXTURE_BUFFER, r->palette_texture);
     gl->TexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, r->palette_buffer);
+    gl->GenBuffers(1, &r->dq_buffer);
+    gl->BindBuffer(GL_TEXTURE_BUFFER, r->dq_buffer);
+    gl->BufferData(GL_TEXTURE_BUFFER,
+                   (GLsizeiptr)((pack->joint_count + 1) * SKR_DQ_PALETTE_FLOATS * sizeof(float)),
+                   NULL, GL_STREAM_DRAW);
+    gl->GenTextures(1, &r->dq_texture);
+    gl->BindTexture(GL_TEXTURE_BUFFER, r->dq_texture);
+    gl->TexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, r->dq_buffer);
     gl->BindBuffer(GL_TEXTURE_BUFFER, 0);
 
     const float h = scene->floor_half;
@@ -292,6 +254,8 @@ void skv_renderer_free(skv_renderer *r)
         gl->DeleteProgram(r->line_program);
     gl->DeleteTextures(1, &r->palette_texture);
     gl->DeleteBuffers(1, &r->palette_buffer);
+    gl->DeleteTextures(1, &r->dq_texture);
+    gl->DeleteBuffers(1, &r->dq_buffer);
     const GLuint vaos[3] = {r->floor_vao, r->bone_vao, r->line_vao};
     const GLuint bufs[3] = {r->floor_buffer, r->bone_buffer, r->line_buffer};
     gl->DeleteVertexArrays(3, vaos);
@@ -404,7 +368,7 @@ static skr_result skv_draw_character(skv_renderer *r, const skv_scene *scene,
         if (cpu && lit) {
             /* Skin once per frame, in the lit pass; the shadow pass reuses it. */
             float *pos = r->scratch, *nrm = r->scratch + (size_t)mesh->vertex_count * 3;
-            const skr_result res = skv_scene_skin(scene, m, pos, nrm);
+            const skr_result res = skv_scene_skin(scene, m, o->skinning, pos, nrm);
             if (res != SKR_OK)
                 return res;
             if (!rm->cpu_vao)
@@ -414,7 +378,8 @@ static skr_result skv_draw_character(skv_renderer *r, const skv_scene *scene,
             gl->BindBuffer(GL_ARRAY_BUFFER, rm->cpu_buffers[1]);
             gl->BufferSubData(GL_ARRAY_BUFFER, 0, (GLsizeiptr)(mesh->vertex_count * 12u), nrm);
         }
-        gl->Uniform1i(r->mesh_u.skinning, !cpu && scene->joint_count > 0);
+        const int dq = o->skinning == SKR_SKINNING_DUAL_QUATERNION;
+        gl->Uniform1i(r->mesh_u.skinning, !cpu && scene->joint_count > 0 ? 1 + dq : 0);
         GLuint tex = 0;
         const float *diffuse = color;
         static const float grey[4] = {0.7f, 0.7f, 0.7f, 1.0f};
@@ -479,6 +444,13 @@ skr_result skv_renderer_draw(skv_renderer *r, const skv_scene *scene, const skv_
         gl->BindBuffer(GL_TEXTURE_BUFFER, r->palette_buffer);
         gl->BufferSubData(GL_TEXTURE_BUFFER, 0, (GLsizeiptr)(scene->joint_count * 64u),
                           scene->palette);
+        if (o->skinning == SKR_SKINNING_DUAL_QUATERNION && !o->cpu_skinning) {
+            gl->BindBuffer(GL_TEXTURE_BUFFER, r->dq_buffer);
+            gl->BufferSubData(
+                GL_TEXTURE_BUFFER, 0,
+                (GLsizeiptr)(scene->joint_count * SKR_DQ_PALETTE_FLOATS * sizeof(float)),
+                scene->dq_palette);
+        }
         gl->BindBuffer(GL_TEXTURE_BUFFER, 0);
     }
     uint32_t bone_vertices = 0;
@@ -497,8 +469,11 @@ skr_result skv_renderer_draw(skv_renderer *r, const skv_scene *scene, const skv_
     gl->Uniform1f(r->mesh_u.ambient, 0.25f);
     gl->Uniform1i(r->mesh_u.texture, 0);
     gl->Uniform1i(r->mesh_u.palette, 1);
+    gl->Uniform1i(r->mesh_u.dq_palette, 2);
     gl->ActiveTexture(GL_TEXTURE1);
     gl->BindTexture(GL_TEXTURE_BUFFER, r->palette_texture);
+    gl->ActiveTexture(GL_TEXTURE2);
+    gl->BindTexture(GL_TEXTURE_BUFFER, r->dq_texture);
 
     if (o->wireframe)
         gl->PolygonMode(GL_FRONT_AND_BACK, GL_LINE);

@@ -18,11 +18,12 @@
 #include "skv_scene.h"
 
 typedef struct skv_draw_options {
-    int cpu_skinning; /* skin with skr_skin_job and upload, instead of in the shader */
-    int shadow;       /* planar shadows on the floor */
-    int skeleton;     /* bone lines drawn over everything */
-    int wireframe;    /* character as lines */
-    int hide_model;   /* floor only (for reference images) */
+    int cpu_skinning;      /* skin with skr_skin_job and upload, instead of in the shader */
+    skr_skinning skinning; /* linear (0) or dual quaternion, on either side */
+    int shadow;            /* planar shadows on the floor */
+    int skeleton;          /* bone lines drawn over everything */
+    int wireframe;         /* character as lines */
+    int hide_model;        /* floor only (for reference images) */
 } skv_draw_options;
 
 typedef struct skv_render_mesh {
@@ -38,8 +39,8 @@ typedef struct skv_renderer {
     const skr_pack *pack;
     GLuint mesh_program, floor_program, line_program;
     struct {
-        GLint view_proj, world, world_normal, skinning, palette, color, textured, lit, texture,
-            light_dir, ambient;
+        GLint view_proj, world, world_normal, skinning, palette, dq_palette, color, textured, lit,
+            texture, light_dir, ambient;
     } mesh_u;
     struct {
         GLint view_proj, tile, color_a, color_b;
@@ -51,6 +52,7 @@ typedef struct skv_renderer {
     GLuint *textures; /* per pack texture; 0 where decoding failed */
     uint32_t textures_decoded;
     GLuint palette_buffer, palette_texture;
+    GLuint dq_buffer, dq_texture; /* dual-quaternion palette */
     GLuint floor_vao, floor_buffer;
     GLuint bone_vao, bone_buffer;
     GLuint line_vao, line_buffer;

@@ -80,6 +80,19 @@ int skv_scene_clip_travels(const skv_scene *scene, int clip)
     return travel > SKV_TRAVEL_SHARE * scene->height;
 }
 
+float skv_scene_travel_speed(const skv_scene *scene, int clip)
+{
+    if (!skv_scene_clip_travels(scene, clip))
+        return scene->speed_units;
+    const skr_clip *c = &scene->pack->clips[clip];
+    float up[3], v[3], u[3];
+    skv_root_up(scene, c, up);
+    if (skr_root_motion_velocity(scene->pack, c, up, v) != SKR_OK)
+        return 0.0f;
+    skv_root_to_upright(scene, c, v, u);
+    return sqrtf(u[0] * u[0] + u[2] * u[2]);
+}
+
 /* Sample clip at time into out, with the horizontal root travel removed
  * when the clip travels (the scene moves the character instead). */
 static skr_result skv_sample_clip(const skv_scene *scene, int clip, double time, skr_transform *out)
@@ -137,20 +150,84 @@ static void skv_guess_forward(skv_scene *scene)
     scene->forward[2] = len > 1e-6f ? sum[2] / len : 1.0f;
 }
 
-/* An up axis the pack states in its metadata ("up" or "up_axis": y or z),
- * or 0. skelconv writes none today; packs keep the source's axes. */
-static int skv_meta_up(const skr_pack *pack)
+static const char *const skv_up_names[SKV_UP_COUNT] = {"default", "+y", "-y", "+z",
+                                                       "-z",      "+x", "-x"};
+
+skv_up skv_up_parse(const char *text)
+{
+    if (!text)
+        return SKV_UP_DEFAULT;
+    int negative = 0;
+    if (text[0] == '+' || text[0] == '-') {
+        negative = text[0] == '-';
+        ++text;
+    }
+    if (text[0] == '\0' || text[1] != '\0')
+        return SKV_UP_DEFAULT;
+    switch (tolower((unsigned char)text[0])) {
+    case 'y':
+        return negative ? SKV_UP_NEG_Y : SKV_UP_POS_Y;
+    case 'z':
+        return negative ? SKV_UP_NEG_Z : SKV_UP_POS_Z;
+    case 'x':
+        return negative ? SKV_UP_NEG_X : SKV_UP_POS_X;
+    default:
+        return SKV_UP_DEFAULT;
+    }
+}
+
+const char *skv_up_name(skv_up up)
+{
+    return (unsigned)up < SKV_UP_COUNT ? skv_up_names[up] : "default";
+}
+
+/* The up axis the pack states in its META "up", or SKV_UP_DEFAULT; *bad is
+ * the value when it names none of the six axes. */
+static skv_up skv_meta_up(const skr_pack *pack, const char **bad)
 {
     for (uint32_t i = 0; i < pack->meta_count; ++i) {
-        const char *k = pack->meta[i].key, *v = pack->meta[i].value;
-        if (strcmp(k, "up_axis") != 0 && strcmp(k, "up") != 0)
+        if (strcmp(pack->meta[i].key, "up") != 0)
             continue;
-        if (v[0] == 'y' || v[0] == 'Y')
-            return 1;
-        if (v[0] == 'z' || v[0] == 'Z')
-            return 2;
+        const char *v = pack->meta[i].value;
+        /* the format spells every axis with its sign */
+        const skv_up up = (v[0] == '+' || v[0] == '-') ? skv_up_parse(v) : SKV_UP_DEFAULT;
+        if (up == SKV_UP_DEFAULT)
+            *bad = v;
+        return up;
     }
-    return 0;
+    return SKV_UP_DEFAULT;
+}
+
+/* The rotation that turns the model's up axis into +Y (x y z w). */
+static void skv_up_rotation(skv_up up, float q[4])
+{
+    const float h = 0.70710678f;
+    static const float none[4] = {0, 0, 0, 1};
+    memcpy(q, none, sizeof(none));
+    switch (up) {
+    case SKV_UP_NEG_Y: /* 180 degrees about X */
+        q[0] = 1.0f;
+        q[3] = 0.0f;
+        break;
+    case SKV_UP_POS_Z: /* -90 degrees about X: +Z becomes +Y */
+        q[0] = -h;
+        q[3] = h;
+        break;
+    case SKV_UP_NEG_Z: /* +90 degrees about X */
+        q[0] = h;
+        q[3] = h;
+        break;
+    case SKV_UP_POS_X: /* +90 degrees about Z: +X becomes +Y */
+        q[2] = h;
+        q[3] = h;
+        break;
+    case SKV_UP_NEG_X: /* -90 degrees about Z */
+        q[2] = -h;
+        q[3] = h;
+        break;
+    default:
+        break;
+    }
 }
 
 /* Model-space bounds: the meshes' bind-pose bounds, or for a motion-only
@@ -189,7 +266,8 @@ static skr_result skv_model_bounds(skv_scene *scene, float lo[3], float hi[3])
     return SKR_OK;
 }
 
-int skv_scene_init(skv_scene *scene, const skr_pack *pack, const skv_scene_desc *desc)
+int skv_scene_init(skv_scene *scene, const skr_pack *pack, const skv_scene_desc *desc,
+                   const char **bad_meta_up)
 {
     const skv_scene_desc zero = {0};
     if (!desc)
@@ -203,9 +281,12 @@ int skv_scene_init(skv_scene *scene, const skr_pack *pack, const skv_scene_desc 
     scene->fade_local = calloc(n, sizeof(skr_transform));
     scene->model = calloc(n * 16, sizeof(float));
     scene->palette = calloc(n * 16, sizeof(float));
+    scene->dq_palette = calloc(n * SKR_DQ_PALETTE_FLOATS, sizeof(float));
     scene->bind_model = calloc(n * 16, sizeof(float));
+    if (bad_meta_up)
+        *bad_meta_up = NULL;
     if (!scene->bind || !scene->local || !scene->fade_local || !scene->model || !scene->palette ||
-        !scene->bind_model) {
+        !scene->dq_palette || !scene->bind_model) {
         skv_scene_free(scene);
         return -1;
     }
@@ -221,17 +302,28 @@ int skv_scene_init(skv_scene *scene, const skr_pack *pack, const skv_scene_desc 
      * changes. */
     float lo[3], hi[3];
     skv_model_bounds(scene, lo, hi);
-    int up = desc->up_axis ? desc->up_axis : skv_meta_up(pack);
-    if (up == 0) {
-        /* Characters are taller than they are deep, T-pose or not. */
-        up = (hi[2] - lo[2]) > 1.5f * (hi[1] - lo[1]) ? 2 : 1;
+    const char *bad = NULL;
+    skv_up up = desc->up;
+    scene->up_source = SKV_UP_FROM_OPTION;
+    if (up == SKV_UP_DEFAULT || (unsigned)up >= SKV_UP_COUNT) {
+        up = skv_meta_up(pack, &bad);
+        scene->up_source = SKV_UP_FROM_PACK;
     }
-    if (up == 2) {
-        scene->z_up = 1;
+    if (bad_meta_up)
+        *bad_meta_up = bad;
+    if (up == SKV_UP_DEFAULT) {
+        /* Characters are taller than they are deep, T-pose or not. */
+        up = (hi[2] - lo[2]) > 1.5f * (hi[1] - lo[1]) ? SKV_UP_POS_Z : SKV_UP_POS_Y;
+        scene->up_source = SKV_UP_FROM_BOUNDS;
+    }
+    scene->up = up;
+    if (up != SKV_UP_POS_Y) {
+        const int axis = (up - SKV_UP_POS_Y) / 2; /* 0 y, 1 z, 2 x */
+        const float sign = ((up - SKV_UP_POS_Y) % 2) ? -1.0f : 1.0f;
         scene->model_up[1] = 0.0f;
-        scene->model_up[2] = 1.0f;
-        /* -90 degrees about X: model +Z becomes upright +Y. */
-        const float q[4] = {-0.70710678f, 0.0f, 0.0f, 0.70710678f};
+        scene->model_up[axis == 0 ? 1 : axis == 1 ? 2 : 0] = sign;
+        float q[4];
+        skv_up_rotation(up, q);
         const float t[3] = {0, 0, 0}, s[3] = {1, 1, 1};
         skr_mat4_from_trs(scene->upright, t, q, s);
         skv_model_bounds(scene, lo, hi);
@@ -282,6 +374,7 @@ void skv_scene_free(skv_scene *scene)
     free(scene->fade_local);
     free(scene->model);
     free(scene->palette);
+    free(scene->dq_palette);
     free(scene->bind_model);
     memset(scene, 0, sizeof(*scene));
 }
@@ -370,6 +463,39 @@ void skv_scene_advance(skv_scene *scene, double dt)
         skv_scene_step(scene, dt * scene->playback_speed);
 }
 
+uint32_t skv_scene_sample_index(const skv_scene *scene)
+{
+    if (scene->clip < 0)
+        return 0;
+    const skr_clip *c = &scene->pack->clips[scene->clip];
+    const double i = floor(scene->time * c->sample_rate + 0.5);
+    if (!(i > 0.0))
+        return 0;
+    return i < (double)c->frame_count ? (uint32_t)i : c->frame_count - 1;
+}
+
+void skv_scene_step_samples(skv_scene *scene, int steps)
+{
+    scene->paused = 1;
+    scene->fade_clip = -1;
+    if (scene->clip < 0)
+        return;
+    const skr_clip *c = &scene->pack->clips[scene->clip];
+    if (!(c->sample_rate > 0.0f) || !(c->duration > 0.0f))
+        return;
+    /* to the nearest sample, then steps samples on */
+    const double target = (floor(scene->time * c->sample_rate + 0.5) + steps) / c->sample_rate;
+    skv_scene_step(scene, target - scene->time);
+}
+
+void skv_scene_scrub(skv_scene *scene, double fraction)
+{
+    scene->paused = 1;
+    scene->fade_clip = -1;
+    if (scene->clip >= 0)
+        skv_scene_step(scene, fraction * scene->pack->clips[scene->clip].duration);
+}
+
 skr_result skv_scene_update(skv_scene *scene)
 {
     skr_result r = SKR_OK;
@@ -403,6 +529,12 @@ skr_result skv_scene_update(skv_scene *scene)
                                              .output_count = scene->joint_count};
             r = skr_palette_job_run(&palette);
         }
+        if (r == SKR_OK) {
+            const skr_dq_palette_job dq = {.palette = scene->palette,
+                                           .palette_count = scene->joint_count,
+                                           .output = scene->dq_palette};
+            r = skr_dq_palette_job_run(&dq);
+        }
     }
     /* world = translate(position - origin) * upright */
     float shift[16];
@@ -431,8 +563,8 @@ void skv_scene_joint_world(const skv_scene *scene, uint32_t j, float out[3])
     skr_mat4_transform_point(out, scene->world, scene->model + 16 * (size_t)j + 12);
 }
 
-skr_result skv_scene_skin(const skv_scene *scene, uint32_t mesh_index, float *positions,
-                          float *normals)
+skr_result skv_scene_skin(const skv_scene *scene, uint32_t mesh_index, skr_skinning method,
+                          float *positions, float *normals)
 {
     const skr_mesh *mesh = &scene->pack->meshes[mesh_index];
     if (scene->joint_count == 0) {
@@ -440,14 +572,16 @@ skr_result skv_scene_skin(const skv_scene *scene, uint32_t mesh_index, float *po
         memcpy(normals, mesh->normals, sizeof(float) * 3 * mesh->vertex_count);
         return SKR_OK;
     }
+    const int dq = method == SKR_SKINNING_DUAL_QUATERNION;
     const skr_skin_job job = {.vertex_count = mesh->vertex_count,
-                              .palette = scene->palette,
+                              .palette = dq ? scene->dq_palette : scene->palette,
                               .palette_count = scene->joint_count,
                               .joints = mesh->joints,
                               .weights = mesh->weights,
                               .in_positions = mesh->positions,
                               .in_normals = mesh->normals,
                               .out_positions = positions,
-                              .out_normals = normals};
+                              .out_normals = normals,
+                              .method = method};
     return skr_skin_job_run(&job);
 }
