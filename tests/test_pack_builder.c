@@ -830,3 +830,142 @@ skr_pack *tpb_load(const tpb_pack *p)
     }
     return pack;
 }
+
+/* ---- a skinned tube ------------------------------------------------------ */
+
+void tpb_make_tube(tpb_pack *p, const tpb_tube_options *opt)
+{
+    const float length = opt->length > 0.0f ? opt->length : 2.0f;
+    const float radius = opt->radius > 0.0f ? opt->radius : 0.25f;
+    const float radius_top = opt->radius_top > 0.0f ? opt->radius_top : radius;
+    const uint32_t rings = opt->rings ? opt->rings : 21, sides = opt->sides ? opt->sides : 24;
+    const uint32_t n = rings * sides, index_count = (rings - 1) * sides * 6;
+    const int ax = opt->axis, au = (ax + 1) % 3, av = (ax + 2) % 3;
+    const float sign = opt->negative ? -1.0f : 1.0f;
+    tpb_payload w;
+
+    /* STRS, SKEL and the clip from the builder's clip writer */
+    const double half = 0.5 * opt->twist_degrees * 3.14159265358979323846 / 180.0;
+    float twist[4] = {0, 0, 0, (float)cos(half)};
+    twist[ax] = sign * (float)sin(half);
+    tpb_joint_desc joints[2] = {{"base", -1, {0, 0, 0}, {0, 0, 0, 1}, {1, 1, 1}},
+                                {"twist", 0, {0, 0, 0}, {0, 0, 0, 1}, {1, 1, 1}}};
+    joints[1].t[ax] = sign * 0.5f * length;
+    const tpb_track_desc track = {1, SKP_TRACK_ROTATION, SKP_TRACK_CONSTANT, twist, 0};
+    const tpb_clip_desc clip = {.name = "twist",
+                                .duration = 1.0f,
+                                .sample_rate = 1.0f,
+                                .frame_count = 2,
+                                .flags = SKP_CLIP_LOOP,
+                                .root_joint = SKP_NONE,
+                                .tracks = &track,
+                                .track_count = 1};
+    tpb_make_clips(p, joints, 2, &clip, 1);
+    tpb_buf *strs = &tpb_find(p, SKP_TAG_STRINGS)->payload;
+
+    {
+        skp_meta m[2];
+        const uint32_t count = opt->up ? 2 : 1;
+        tpb_section *s = tpb_add(p, SKP_TAG_META, SKP_ENCODING_RAW);
+        tpb_payload_begin(&w, s, count, sizeof(skp_meta), 0, 0);
+        m[0].key = tpb_string(strs, "converter");
+        m[0].value = tpb_string(strs, "test_pack_builder tube");
+        tpb_record(&w, 0, &m[0], sizeof m[0]);
+        if (opt->up) {
+            m[1].key = tpb_string(strs, "up");
+            m[1].value = tpb_string(strs, opt->up);
+            tpb_record(&w, 1, &m[1], sizeof m[1]);
+        }
+    }
+
+    {
+        float *pos = malloc(sizeof(float) * 3 * n), *nrm = malloc(sizeof(float) * 3 * n);
+        float *uv = malloc(sizeof(float) * 2 * n), *wt = malloc(sizeof(float) * 4 * n);
+        uint16_t *jt = malloc(sizeof(uint16_t) * 4 * n);
+        uint32_t *idx = malloc(sizeof(uint32_t) * index_count);
+        if (!pos || !nrm || !uv || !wt || !jt || !idx)
+            tpb_die("out of memory");
+        skp_mesh m;
+        memset(&m, 0, sizeof m);
+        for (int c = 0; c < 3; ++c) {
+            m.bounds_min[c] = INFINITY;
+            m.bounds_max[c] = -INFINITY;
+        }
+        for (uint32_t r = 0; r < rings; ++r) {
+            const float f = (float)r / (float)(rings - 1);
+            const float h = f * length, rad = radius + (radius_top - radius) * f;
+            float t1 = (f - 0.3f) / 0.4f;
+            t1 = t1 < 0.0f ? 0.0f : t1 > 1.0f ? 1.0f : t1;
+            for (uint32_t k = 0; k < sides; ++k) {
+                const uint32_t i = r * sides + k;
+                const double a = 2.0 * 3.14159265358979323846 * k / sides;
+                float *pp = pos + 3 * i, *nn = nrm + 3 * i;
+                pp[ax] = sign * h;
+                pp[au] = rad * (float)cos(a);
+                pp[av] = rad * (float)sin(a);
+                nn[ax] = 0.0f;
+                nn[au] = (float)cos(a);
+                nn[av] = (float)sin(a);
+                uv[2 * i] = (float)k / (float)sides;
+                uv[2 * i + 1] = f;
+                jt[4 * i] = 0;
+                jt[4 * i + 1] = 1;
+                jt[4 * i + 2] = jt[4 * i + 3] = 0;
+                wt[4 * i] = 1.0f - t1;
+                wt[4 * i + 1] = t1;
+                wt[4 * i + 2] = wt[4 * i + 3] = 0.0f;
+                for (int c = 0; c < 3; ++c) {
+                    if (pp[c] < m.bounds_min[c])
+                        m.bounds_min[c] = pp[c];
+                    if (pp[c] > m.bounds_max[c])
+                        m.bounds_max[c] = pp[c];
+                }
+            }
+        }
+        uint32_t q = 0;
+        for (uint32_t r = 0; r + 1 < rings; ++r)
+            for (uint32_t k = 0; k < sides; ++k) {
+                const uint32_t a = r * sides + k, b = r * sides + (k + 1) % sides;
+                const uint32_t c = a + sides, d = b + sides;
+                /* counter-clockwise seen from outside; along -axis the
+                 * rings run the other way, so the winding flips */
+                const uint32_t tri[6] = {a, b, d, a, d, c}, flip[6] = {a, d, b, a, c, d};
+                memcpy(idx + q, opt->negative ? flip : tri, sizeof tri);
+                q += 6;
+            }
+        tpb_section *s = tpb_add(p, SKP_TAG_MESHES, SKP_ENCODING_RAW);
+        tpb_payload_begin(&w, s, 1, sizeof(skp_mesh), 0, 0);
+        m.name = tpb_string(strs, "tube");
+        m.material = 0;
+        m.vertex_count = n;
+        m.index_count = index_count;
+        m.flags = SKP_MESH_HAS_UVS;
+        m.positions = tpb_blob(&w, pos, sizeof(float) * 3 * n);
+        m.normals = tpb_blob(&w, nrm, sizeof(float) * 3 * n);
+        m.uvs = tpb_blob(&w, uv, sizeof(float) * 2 * n);
+        m.joints = tpb_blob(&w, jt, sizeof(uint16_t) * 4 * n);
+        m.weights = tpb_blob(&w, wt, sizeof(float) * 4 * n);
+        m.indices = tpb_blob(&w, idx, sizeof(uint32_t) * index_count);
+        tpb_record(&w, 0, &m, sizeof m);
+        free(pos);
+        free(nrm);
+        free(uv);
+        free(wt);
+        free(jt);
+        free(idx);
+    }
+
+    {
+        skp_material m;
+        tpb_section *s = tpb_add(p, SKP_TAG_MATERIALS, SKP_ENCODING_RAW);
+        tpb_payload_begin(&w, s, 1, sizeof(skp_material), 0, 0);
+        memset(&m, 0, sizeof m);
+        m.name = tpb_string(strs, "clay");
+        m.texture = SKP_NONE;
+        m.diffuse[0] = 0.85f;
+        m.diffuse[1] = 0.55f;
+        m.diffuse[2] = 0.3f;
+        m.diffuse[3] = 1.0f;
+        tpb_record(&w, 0, &m, sizeof m);
+    }
+}

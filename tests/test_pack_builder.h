@@ -164,4 +164,29 @@ skr_pack *tpb_load(const tpb_pack *p);
 void tpb_lattice_value(const tpb_track_desc *td, uint32_t f, float step, const float bind[4],
                        float out[4]);
 
+/* ---- a skinned tube ----------------------------------------------------
+ * Two joints, "base" at the origin and "twist" halfway along the tube's
+ * axis; a tube (open ends) of rings x sides vertices along that axis from
+ * the origin to length, its radius going from radius at the base to
+ * radius_top at the end (so that a picture shows which end is which); the
+ * weights go linearly from base to twist over the middle 40% of the
+ * length, half and half at the middle ring. One material of a flat colour,
+ * no texture. One clip "twist" (1 s, 2 samples, looping) in which "twist"
+ * turns by twist_degrees about the axis for the whole clip: linear-blend
+ * skinning pinches the middle ring to cos(twist / 2) of its radius, dual
+ * quaternions keep it. META holds "converter" and, when up is not NULL,
+ * "up". */
+typedef struct tpb_tube_options {
+    int axis;              /* model axis of the tube: 0 x, 1 y, 2 z */
+    int negative;          /* 1: along -axis */
+    const char *up;        /* META "up", or NULL for none */
+    float length;          /* 0: 2 */
+    float radius;          /* 0: 0.25 */
+    float radius_top;      /* 0: radius */
+    float twist_degrees;   /* of the clip */
+    uint32_t rings, sides; /* 0: 21 rings, 24 sides */
+} tpb_tube_options;
+
+void tpb_make_tube(tpb_pack *p, const tpb_tube_options *opt);
+
 #endif /* TEST_PACK_BUILDER_H */

@@ -173,6 +173,59 @@ static inline char *tp_path(const char *dir, const char *name)
     return p;
 }
 
+/* ---- silhouettes ------------------------------------------------------------ */
+
+/* The character's silhouette in im: pixels that differ from the floor-only
+ * picture floor by more than 24. Per row, its width (leftmost to rightmost
+ * covered pixel, 0 for none) into widths[im->h]; returns the first and
+ * last covered rows in *top, *bottom (-1 when none). */
+static inline void tp_row_widths(const tp_image *im, const tp_image *floor, int *widths, int *top,
+                                 int *bottom)
+{
+    *top = *bottom = -1;
+    for (int y = 0; y < im->h; ++y) {
+        int x0 = -1, x1 = -1;
+        for (int x = 0; x < im->w; ++x)
+            if (tp_pixel_diff(im, floor, (size_t)y * im->w + x) > 24) {
+                if (x0 < 0)
+                    x0 = x;
+                x1 = x;
+            }
+        widths[y] = x0 < 0 ? 0 : x1 - x0 + 1;
+        if (x0 >= 0) {
+            if (*top < 0)
+                *top = y;
+            *bottom = y;
+        }
+    }
+}
+
+/* Mean width over rows from fraction a to b of the way from top to bottom. */
+static inline double tp_mean_width(const int *widths, int top, int bottom, double a, double b)
+{
+    const int r0 = top + (int)((bottom - top) * a), r1 = top + (int)((bottom - top) * b);
+    double sum = 0.0;
+    int n = 0;
+    for (int y = r0; y <= r1; ++y, ++n)
+        sum += widths[y];
+    return n ? sum / n : 0.0;
+}
+
+/* Pixels differing by more than 40, and the mean difference, of two
+ * pictures of the same size. */
+static inline void tp_compare(const tp_image *a, const tp_image *b, size_t *big, double *mean)
+{
+    const size_t n = (size_t)a->w * a->h;
+    double sum = 0.0;
+    *big = 0;
+    for (size_t i = 0; i < n; ++i) {
+        const int d = tp_pixel_diff(a, b, i);
+        sum += d;
+        *big += d > 40;
+    }
+    *mean = n ? sum / (double)n : 0.0;
+}
+
 /* ---- texture colours ------------------------------------------------------ */
 
 /* Chromaticity bins: (r, g) / (r + g + b) quantised to TP_BINS steps. Light
