@@ -160,7 +160,7 @@ if(SKELCONV_BUILD_PLAYER AND TARGET player)
            $<TARGET_FILE:player> ${player_work}/cli ${player_skelconv} ${player_sample}/sample.x)
   # The HUD, labels, dual quaternions, GIFs and the up axis, on
   # baked/sample.pack and on packs the tests build (test_pack_builder).
-  foreach(player_test test_player_dq test_player_hud test_player_up)
+  foreach(player_test test_player_dq test_player_hud test_player_up test_player_gif)
     add_executable(${player_test} ${player_test}.c test_pack_builder.c)
     target_link_libraries(${player_test} PRIVATE skr PkgConfig::STB PkgConfig::ZSTD m)
     target_compile_definitions(${player_test} PRIVATE _POSIX_C_SOURCE=200809L)
@@ -169,8 +169,13 @@ if(SKELCONV_BUILD_PLAYER AND TARGET player)
     add_test(NAME ${player_test} COMMAND ${player_display} $<TARGET_FILE:${player_test}>
              $<TARGET_FILE:player> ${player_work}/${player_test})
   endforeach()
+  # test_player_gif reads the GIFs back with giflib.
+  if(NOT TARGET PkgConfig::GIF)
+    pkg_check_modules(GIF REQUIRED IMPORTED_TARGET libgif)
+  endif()
+  target_link_libraries(test_player_gif PRIVATE PkgConfig::GIF)
   set_tests_properties(test_player test_player_seed test_player_cli test_player_dq test_player_hud
-                       test_player_up PROPERTIES
+                       test_player_up test_player_gif PROPERTIES
     ENVIRONMENT "SKELCONV_SOURCE_DIR=${CMAKE_SOURCE_DIR};SKELCONV_SEED_DIR=${SKELCONV_SEED_DIR};LIBGL_ALWAYS_SOFTWARE=1"
     SKIP_RETURN_CODE 77)
   # END player tests

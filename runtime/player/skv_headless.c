@@ -241,8 +241,9 @@ static int skv_shoot(skv_app *app, skv_renderer *r, skv_text *text, const skv_gl
         skv_hud_layout_label(&lab, &app->scene, w, h);
         skv_hud_draw(text, &lab, w, h);
     }
-    app->frame_ms = (skv_now_s() - t0) * 1e3;
+    /* the frame's time includes reading it back, which waits for it */
     skv_target_read(gl, target, rgba, rgb, stride, x0, y0);
+    app->frame_ms = (skv_now_s() - t0) * 1e3;
     if (app->opt->print_text) {
         skv_hud_print(&app->layout, x0, y0, stdout);
         skv_hud_print(&lab, x0, y0, stdout);
