@@ -34,6 +34,11 @@ xvfb-run -a -s "-screen 0 1280x1024x24" \
     "$player" "$out/sample.pack" --clip walk --contact-sheet "$sheet" --frames 12
 xvfb-run -a -s "-screen 0 1280x1024x24" \
     "$player" "$out/sample.pack" --clip wave --contact-sheet "${sheet%walk.png}wave.png" --frames 6
+# One loop of the walk as an animated GIF, small enough for the README
+# (docs/images/sample-walk.gif is this file).
+xvfb-run -a -s "-screen 0 1280x1024x24" \
+    "$player" "$out/sample.pack" --clip walk --gif "${sheet%.png}.gif" --size 200x150 --fps 10
 echo "demo: no display, so the sample was rendered instead:"
 echo "  $sheet (its walk, retargeted from sample_walk.bvh)"
 echo "  ${sheet%walk.png}wave.png (its own clip)"
+echo "  ${sheet%.png}.gif (one loop of the walk)"

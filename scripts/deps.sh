@@ -6,8 +6,9 @@ set -euo pipefail
 skelconv_packages=(
     build-essential cmake pkg-config
     libzstd-dev              # runtime and converter
-    libassimp-dev libcjson-dev libstb-dev   # converter
+    libassimp-dev libcjson-dev libstb-dev   # converter; the player's images and HUD font
     libglfw3-dev libgl-dev libgl1-mesa-dri  # player (Mesa)
+    libgif-dev               # player: --gif
     xvfb xauth               # headless rendering and its tests
     clang-format             # the format target and format_check
     clang libclang-rt-dev    # the short libFuzzer pass in scripts/test.sh

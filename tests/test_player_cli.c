@@ -1,6 +1,7 @@
 /*
  * test_player_cli.c - the player's command line without a display: --help
- * lists every flag and key; bad packs, bad options and a missing display
+ * lists every flag and key; bad packs, bad options (each new one too:
+ * --skinning, --up, --gif, --fps, --seconds, --keys) and a missing display
  * give "player: error: ..." and a non-zero exit, never a crash; a failed
  * screenshot leaves no file behind.
  *
@@ -49,6 +50,15 @@ int main(int argc, char **argv)
                                          "--bench-frames",
                                          "--no-model",
                                          "--print-joints",
+                                         "--skinning linear|dq",
+                                         "--gif OUT.gif",
+                                         "--seconds",
+                                         "--fps",
+                                         "--hud",
+                                         "--no-labels",
+                                         "--keys",
+                                         "--print-text",
+                                         "--window-shot",
                                          "UP / DOWN",
                                          "LEFT / RIGHT",
                                          "SPACE / X",
@@ -59,6 +69,10 @@ int main(int argc, char **argv)
                                          "B ",
                                          "W ",
                                          "C ",
+                                         "Q ",
+                                         "H ",
+                                         ", / .",
+                                         "[ / ]",
                                          "ESC"};
     int missing = 0;
     for (size_t i = 0; i < sizeof(listed) / sizeof(listed[0]); ++i)
@@ -114,6 +128,24 @@ int main(int argc, char **argv)
     const char *a10[] = {player,  garbage, "--screenshot", "a.png", "--contact-sheet",
                          "b.png", NULL};
     expect_error("two outputs", a10, 2, "not both");
+    const char *a14[] = {player, garbage, "--gif", "a.gif", "--screenshot", "b.png", NULL};
+    expect_error("--gif and --screenshot", a14, 2, "not both");
+    const char *a15[] = {player, garbage, "--skinning", "cubic", NULL};
+    expect_error("bad --skinning", a15, 2, "--skinning wants linear or dq, not 'cubic'");
+    const char *a16[] = {player, garbage, "--up", "w", NULL};
+    expect_error("bad --up", a16, 2, "--up wants +y, -y, +z, -z, +x or -x, not 'w'");
+    const char *a17[] = {player, garbage, "--gif", "a.gif", "--fps", "60", NULL};
+    expect_error("bad --fps", a17, 2, "--fps wants frames per second 1..50");
+    const char *a18[] = {player, garbage, "--gif", "a.gif", "--seconds", "-1", NULL};
+    expect_error("bad --seconds", a18, 2, "--seconds wants a length > 0");
+    const char *a19[] = {player, garbage, "--seconds", "2", NULL};
+    expect_error("--seconds without --gif", a19, 2, "--seconds and --fps are for --gif");
+    const char *a20[] = {player, garbage, "--keys", "P?", NULL};
+    expect_error("bad --keys", a20, 2, "--keys: '?' is not a key the player knows");
+    const char *a21[] = {player, garbage, "--gif", "a.gif", "--frames", "3", NULL};
+    expect_error("--gif with --frames", a21, 2, "--gif takes its frames from --fps");
+    const char *a22[] = {player, garbage, "--window-shot", "a.png", "--screenshot", "b.png", NULL};
+    expect_error("--window-shot with --screenshot", a22, 2, "--window-shot is for the window");
     const char *a12[] = {player, garbage, "--bench-frames", "0", NULL};
     expect_error("bad --bench-frames", a12, 2, "--bench-frames wants a count");
     const char *a13[] = {player, garbage, "--bench-frames", "3", "--frames", "3", NULL};
