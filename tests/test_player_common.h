@@ -450,4 +450,36 @@ static inline void tp_require_display(void)
     }
 }
 
+/* The start of a test run as "NAME PLAYER WORKDIR" (under xvfb-run):
+ * exits 1 with the usage on other arguments, SKIPs without a display, and
+ * makes WORKDIR. */
+static inline tp_context tp_start(int argc, char **argv, const char *name)
+{
+    if (argc != 3) {
+        fprintf(stderr, "usage: %s PLAYER WORKDIR\n", name);
+        exit(1);
+    }
+    tp_require_display();
+    const tp_context c = {argv[1], NULL, argv[2]};
+    tp_mkdirs(c.work);
+    return c;
+}
+
+/* The committed baked/sample.pack, under $SKELCONV_SOURCE_DIR (else the
+ * current directory). */
+static inline const char *tp_baked_sample(void)
+{
+    static char path[4096];
+    const char *src = getenv("SKELCONV_SOURCE_DIR");
+    snprintf(path, sizeof(path), "%s/baked/sample.pack", src ? src : ".");
+    return path;
+}
+
+/* The end of a run: the failure count, and the exit status. */
+static inline int tp_finish(const char *name)
+{
+    printf("%s: %d failure(s)\n", name, tp_failures);
+    return tp_failures ? 1 : 0;
+}
+
 #endif /* TEST_PLAYER_COMMON_H */

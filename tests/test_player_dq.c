@@ -178,19 +178,9 @@ static void check_sample(const char *work, const char *pack)
 
 int main(int argc, char **argv)
 {
-    if (argc != 3) {
-        fprintf(stderr, "usage: test_player_dq PLAYER WORKDIR\n");
-        return 1;
-    }
-    tp_require_display();
-    const tp_context c = {argv[1], NULL, argv[2]};
+    const tp_context c = tp_start(argc, argv, "test_player_dq");
     ctx = &c;
-    tp_mkdirs(c.work);
     check_tube(c.work);
-    const char *src = getenv("SKELCONV_SOURCE_DIR");
-    char sample[4096];
-    snprintf(sample, sizeof(sample), "%s/baked/sample.pack", src ? src : ".");
-    check_sample(c.work, sample);
-    printf("%s: %d failure(s)\n", argv[0], tp_failures);
-    return tp_failures ? 1 : 0;
+    check_sample(c.work, tp_baked_sample());
+    return tp_finish(argv[0]);
 }

@@ -246,18 +246,9 @@ static void check_options(void)
 
 int main(int argc, char **argv)
 {
-    if (argc != 3) {
-        fprintf(stderr, "usage: test_player_gif PLAYER WORKDIR\n");
-        return 1;
-    }
-    tp_require_display();
-    const tp_context c = {argv[1], NULL, argv[2]};
+    const tp_context c = tp_start(argc, argv, "test_player_gif");
     ctx = &c;
-    tp_mkdirs(c.work);
-    const char *src = getenv("SKELCONV_SOURCE_DIR");
-    static char sample[4096];
-    snprintf(sample, sizeof(sample), "%s/baked/sample.pack", src ? src : ".");
-    pack = sample;
+    pack = tp_baked_sample();
     skr_pack *pk = NULL;
     TP_CHECK(skr_pack_load_file(pack, NULL, &pk) == SKR_OK && skr_pack_find_clip(pk, "walk") >= 0,
              "%s loads, with a walk", pack);
@@ -266,6 +257,5 @@ int main(int argc, char **argv)
         check_options();
     }
     skr_pack_free(pk);
-    printf("%s: %d failure(s)\n", argv[0], tp_failures);
-    return tp_failures ? 1 : 0;
+    return tp_finish(argv[0]);
 }

@@ -271,18 +271,9 @@ static void check_stepping(const skr_pack *pk)
 
 int main(int argc, char **argv)
 {
-    if (argc != 3) {
-        fprintf(stderr, "usage: test_player_hud PLAYER WORKDIR\n");
-        return 1;
-    }
-    tp_require_display();
-    const tp_context c = {argv[1], NULL, argv[2]};
+    const tp_context c = tp_start(argc, argv, "test_player_hud");
     ctx = &c;
-    tp_mkdirs(c.work);
-    const char *src = getenv("SKELCONV_SOURCE_DIR");
-    static char sample[4096];
-    snprintf(sample, sizeof(sample), "%s/baked/sample.pack", src ? src : ".");
-    pack = sample;
+    pack = tp_baked_sample();
     skr_pack *pk = NULL;
     TP_CHECK(skr_pack_load_file(pack, NULL, &pk) == SKR_OK, "%s loads", pack);
     if (pk) {
@@ -291,6 +282,5 @@ int main(int argc, char **argv)
         check_stepping(pk);
     }
     skr_pack_free(pk);
-    printf("%s: %d failure(s)\n", argv[0], tp_failures);
-    return tp_failures ? 1 : 0;
+    return tp_finish(argv[0]);
 }

@@ -114,14 +114,8 @@ static int lying(const shape *s, const shape *standing)
 
 int main(int argc, char **argv)
 {
-    if (argc != 3) {
-        fprintf(stderr, "usage: test_player_up PLAYER WORKDIR\n");
-        return 1;
-    }
-    tp_require_display();
-    const tp_context c = {argv[1], NULL, argv[2]};
+    const tp_context c = tp_start(argc, argv, "test_player_up");
     ctx = &c;
-    tp_mkdirs(c.work);
 
     static const char *const axes[6] = {"+y", "-y", "+z", "-z", "+x", "-x"};
     char line[256], err[4096];
@@ -176,6 +170,5 @@ int main(int argc, char **argv)
     free(plain);
     free(z_plain);
     free(bad);
-    printf("%s: %d failure(s)\n", argv[0], tp_failures);
-    return tp_failures ? 1 : 0;
+    return tp_finish(argv[0]);
 }

@@ -29,16 +29,6 @@ static skr_skin_impl impl = SKR_SKIN_IMPL_AUTO;
 
 #include "test_skin_layouts.h"
 
-static uint32_t rng_state = 0x12345678u;
-
-static float frand(float lo, float hi)
-{
-    rng_state ^= rng_state << 13;
-    rng_state ^= rng_state >> 17;
-    rng_state ^= rng_state << 5;
-    return lo + (hi - lo) * (float)(rng_state >> 8) / 16777216.0f;
-}
-
 /* ---- reference ---------------------------------------------------------- */
 
 /* 4x4 inverse by cofactor expansion, column-major, double. Returns 0 when
@@ -116,33 +106,19 @@ static int ref_skin(const float *palette, const uint16_t j[4], const float w[4],
 #define JOINTS 8
 #define MIRRORED_FIRST 6 /* joints 6 and 7 mirror (negative x scale) */
 
-static void quat_to_mat3(double m[9], const double q[4])
-{
-    double x = q[0], y = q[1], z = q[2], w = q[3];
-    m[0] = 1 - 2 * (y * y + z * z);
-    m[1] = 2 * (x * y + z * w);
-    m[2] = 2 * (x * z - y * w);
-    m[3] = 2 * (x * y - z * w);
-    m[4] = 1 - 2 * (x * x + z * z);
-    m[5] = 2 * (y * z + x * w);
-    m[6] = 2 * (x * z + y * w);
-    m[7] = 2 * (y * z - x * w);
-    m[8] = 1 - 2 * (x * x + y * y);
-}
-
 /* Rotations within about 50 degrees of each other (neighbouring bones), so
  * blended matrices stay well conditioned; non-uniform scale; translation. */
 static void make_palette(float palette[16 * JOINTS])
 {
     for (int j = 0; j < JOINTS; ++j) {
-        double axis[3] = {frand(-1, 1), frand(-1, 1), frand(-1, 1)};
+        double axis[3] = {tsl_frand(-1, 1), tsl_frand(-1, 1), tsl_frand(-1, 1)};
         double al = sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]) + 1e-9;
-        double angle = frand(-0.45f, 0.45f);
+        double angle = tsl_frand(-0.45f, 0.45f);
         double q[4] = {axis[0] / al * sin(angle), axis[1] / al * sin(angle),
                        axis[2] / al * sin(angle), cos(angle)};
         double r[9];
-        quat_to_mat3(r, q);
-        double s[3] = {frand(0.6f, 1.6f), frand(0.6f, 1.6f), frand(0.6f, 1.6f)};
+        tsl_quat_to_mat3(r, q);
+        double s[3] = {tsl_frand(0.6f, 1.6f), tsl_frand(0.6f, 1.6f), tsl_frand(0.6f, 1.6f)};
         if (j >= MIRRORED_FIRST)
             s[0] = -s[0];
         float *m = palette + 16 * j;
@@ -151,37 +127,20 @@ static void make_palette(float palette[16 * JOINTS])
                 m[c * 4 + row] = (float)(r[c * 3 + row] * s[c]);
             m[c * 4 + 3] = 0.0f;
         }
-        m[12] = frand(-2, 2);
-        m[13] = frand(-2, 2);
-        m[14] = frand(-2, 2);
+        m[12] = tsl_frand(-2, 2);
+        m[13] = tsl_frand(-2, 2);
+        m[14] = tsl_frand(-2, 2);
         m[15] = 1.0f;
     }
 }
 
 static void make_vertex(float p[3], float n[3], uint16_t j[4], float w[4])
 {
-    for (int k = 0; k < 3; ++k)
-        p[k] = frand(-3, 3);
-    double nl = 0;
-    for (int k = 0; k < 3; ++k) {
-        n[k] = frand(-1, 1);
-        nl += n[k] * n[k];
-    }
-    nl = sqrt(nl) + 1e-9;
-    for (int k = 0; k < 3; ++k)
-        n[k] = (float)(n[k] / nl);
-    int mirrored = frand(0, 1) < 0.2f;
-    float sum = 0;
-    for (int k = 0; k < 4; ++k) {
-        j[k] = mirrored ? (uint16_t)(MIRRORED_FIRST + (int)frand(0, 1.999f))
-                        : (uint16_t)frand(0, MIRRORED_FIRST - 0.001f);
-        w[k] = frand(0, 1);
-        if (k >= 2 && frand(0, 1) < 0.3f)
-            w[k] = 0.0f; /* some vertices with fewer influences */
-        sum += w[k];
-    }
-    for (int k = 0; k < 4; ++k)
-        w[k] /= sum;
+    tsl_random_point_normal(p, n);
+    if (tsl_frand(0, 1) < 0.2f)
+        tsl_random_influences(j, w, MIRRORED_FIRST, JOINTS - MIRRORED_FIRST, 0.0f);
+    else
+        tsl_random_influences(j, w, 0, MIRRORED_FIRST, 0.0f);
 }
 
 /* ---- tests -------------------------------------------------------------- */
@@ -216,7 +175,7 @@ static void test_one_joint_identity(void)
     uint16_t j[N * 4] = {0};
     for (int i = 0; i < N; ++i) {
         for (int k = 0; k < 3; ++k)
-            pos[i * 3 + k] = frand(-10, 10);
+            pos[i * 3 + k] = tsl_frand(-10, 10);
         nrm[i * 3 + 0] = 0.0f;
         nrm[i * 3 + 1] = (i % 2) ? 1.0f : -1.0f;
         nrm[i * 3 + 2] = 0.0f;
@@ -287,10 +246,10 @@ static void test_palette_job(void)
     memset(joints, 0, sizeof(joints));
     float model[32];
     for (int i = 0; i < 16; ++i) {
-        joints[0].inverse_bind[i] = frand(-1, 1);
-        joints[1].inverse_bind[i] = frand(-1, 1);
-        model[i] = frand(-1, 1);
-        model[16 + i] = frand(-1, 1);
+        joints[0].inverse_bind[i] = tsl_frand(-1, 1);
+        joints[1].inverse_bind[i] = tsl_frand(-1, 1);
+        model[i] = tsl_frand(-1, 1);
+        model[16 + i] = tsl_frand(-1, 1);
     }
     skr_pack pack;
     memset(&pack, 0, sizeof(pack));

@@ -22,18 +22,7 @@
 /* internal: run one skinning implementation */
 #include "../runtime/src/skr_skin_internal.h"
 
-static int failures;
-
-#define CHECK(cond, ...)                                                                           \
-    do {                                                                                           \
-        if (!(cond)) {                                                                             \
-            printf("FAIL %s:%d: ", __FILE__, __LINE__);                                            \
-            printf(__VA_ARGS__);                                                                   \
-            printf("\n");                                                                          \
-            ++failures;                                                                            \
-        }                                                                                          \
-    } while (0)
-
+#include "test_check.h"
 #include "test_skin_layouts.h"
 
 #define JOINTS 8
@@ -41,49 +30,25 @@ static int failures;
 #define DQF SKR_DQ_PALETTE_FLOATS
 #define TS_PI 3.14159265358979323846
 
-static uint32_t rng_state = 0x2468ACE1u;
-
-static float frand(float lo, float hi)
-{
-    rng_state ^= rng_state << 13;
-    rng_state ^= rng_state >> 17;
-    rng_state ^= rng_state << 5;
-    return lo + (hi - lo) * (float)(rng_state >> 8) / 16777216.0f;
-}
-
-static void quat_to_mat3(double m[9], const double q[4])
-{
-    const double x = q[0], y = q[1], z = q[2], w = q[3];
-    m[0] = 1 - 2 * (y * y + z * z);
-    m[1] = 2 * (x * y + z * w);
-    m[2] = 2 * (x * z - y * w);
-    m[3] = 2 * (x * y - z * w);
-    m[4] = 1 - 2 * (x * x + z * z);
-    m[5] = 2 * (y * z + x * w);
-    m[6] = 2 * (x * z + y * w);
-    m[7] = 2 * (y * z - x * w);
-    m[8] = 1 - 2 * (x * x + y * y);
-}
-
 /* A palette matrix: rotation of up to max_angle radians about a random
  * axis, scale s (columns), translation. */
 static void make_matrix(float m[16], double max_angle, const double s[3])
 {
-    double axis[3] = {frand(-1, 1), frand(-1, 1), frand(-1, 1)};
+    double axis[3] = {tsl_frand(-1, 1), tsl_frand(-1, 1), tsl_frand(-1, 1)};
     const double al = sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]) + 1e-9;
-    const double half = 0.5 * frand(-1, 1) * max_angle;
+    const double half = 0.5 * tsl_frand(-1, 1) * max_angle;
     const double q[4] = {axis[0] / al * sin(half), axis[1] / al * sin(half),
                          axis[2] / al * sin(half), cos(half)};
     double r[9];
-    quat_to_mat3(r, q);
+    tsl_quat_to_mat3(r, q);
     for (int c = 0; c < 3; ++c) {
         for (int row = 0; row < 3; ++row)
             m[c * 4 + row] = (float)(r[c * 3 + row] * s[c]);
         m[c * 4 + 3] = 0.0f;
     }
-    m[12] = frand(-2, 2);
-    m[13] = frand(-2, 2);
-    m[14] = frand(-2, 2);
+    m[12] = tsl_frand(-2, 2);
+    m[13] = tsl_frand(-2, 2);
+    m[14] = tsl_frand(-2, 2);
     m[15] = 1.0f;
 }
 
@@ -96,7 +61,7 @@ static void make_palette(float palette[16 * JOINTS], int scaled)
         double s[3] = {1, 1, 1};
         if (scaled) {
             for (int k = 0; k < 3; ++k)
-                s[k] = frand(0.6f, 1.6f);
+                s[k] = tsl_frand(0.6f, 1.6f);
             if (j >= MIRRORED_FIRST)
                 s[0] = -s[0];
         }
@@ -114,30 +79,13 @@ static int mirrored_palette; /* make_vertex: whether joints >= MIRRORED_FIRST ex
 
 static void make_vertex(float p[3], float n[3], uint16_t j[4], float w[4])
 {
-    for (int k = 0; k < 3; ++k)
-        p[k] = frand(-3, 3);
-    double nl = 0;
-    for (int k = 0; k < 3; ++k) {
-        n[k] = frand(-1, 1);
-        nl += n[k] * n[k];
-    }
-    nl = sqrt(nl) + 1e-9;
-    for (int k = 0; k < 3; ++k)
-        n[k] = (float)(n[k] / nl);
+    tsl_random_point_normal(p, n);
     /* mirrored joints only blend with each other (a blend of mirrored and
      * unmirrored K can be singular) */
-    const int mirrored = mirrored_palette && frand(0, 1) < 0.2f;
-    float sum = 0;
-    for (int k = 0; k < 4; ++k) {
-        j[k] = mirrored ? (uint16_t)(MIRRORED_FIRST + (int)frand(0, 1.999f))
-                        : (uint16_t)frand(0, MIRRORED_FIRST - 0.001f);
-        w[k] = frand(0.05f, 1);
-        if (k >= 2 && frand(0, 1) < 0.3f)
-            w[k] = 0.0f; /* some vertices with fewer influences */
-        sum += w[k];
-    }
-    for (int k = 0; k < 4; ++k)
-        w[k] /= sum;
+    if (mirrored_palette && tsl_frand(0, 1) < 0.2f)
+        tsl_random_influences(j, w, MIRRORED_FIRST, JOINTS - MIRRORED_FIRST, 0.05f);
+    else
+        tsl_random_influences(j, w, 0, MIRRORED_FIRST, 0.05f);
 }
 
 /* ---- reference ---------------------------------------------------------- */
@@ -153,7 +101,7 @@ static void cross(double o[3], const double a[3], const double b[3])
 static void rotate(double o[3], const double r[4], const double v[3])
 {
     double m[9];
-    quat_to_mat3(m, r);
+    tsl_quat_to_mat3(m, r);
     for (int i = 0; i < 3; ++i)
         o[i] = m[i] * v[0] + m[3 + i] * v[1] + m[6 + i] * v[2];
 }
@@ -254,7 +202,7 @@ static void test_palette_job(void)
         for (int i = 0; i < 3; ++i)
             t[i] = 2.0 * (r[3] * dv[i] - q[7] * r[i] + rd[i]);
         for (int trial = 0; trial < 8; ++trial) {
-            const double p[3] = {frand(-3, 3), frand(-3, 3), frand(-3, 3)};
+            const double p[3] = {tsl_frand(-3, 3), tsl_frand(-3, 3), tsl_frand(-3, 3)};
             double kp[3], rp[3];
             for (int i = 0; i < 3; ++i)
                 kp[i] = q[8 + i] * p[0] + q[12 + i] * p[1] + q[16 + i] * p[2];
@@ -337,8 +285,8 @@ static void test_one_influence(skr_skin_impl impl)
     uint16_t j[N * 4];
     for (int i = 0; i < N; ++i) {
         for (int k = 0; k < 3; ++k) {
-            pos[3 * i + k] = frand(-3, 3);
-            nrm[3 * i + k] = frand(-1, 1);
+            pos[3 * i + k] = tsl_frand(-3, 3);
+            nrm[3 * i + k] = tsl_frand(-1, 1);
         }
         for (int k = 0; k < 4; ++k) {
             j[4 * i + k] = (uint16_t)(i % JOINTS);
@@ -435,7 +383,7 @@ static void test_antipodal(skr_skin_impl impl)
     uint16_t j[N * 4];
     for (int i = 0; i < N; ++i) {
         for (int k = 0; k < 3; ++k) {
-            pos[3 * i + k] = frand(-3, 3);
+            pos[3 * i + k] = tsl_frand(-3, 3);
             nrm[3 * i + k] = k == 1 ? 1.0f : 0.0f;
         }
         const uint16_t jj[4] = {(uint16_t)(i & 1), (uint16_t)(1 - (i & 1)), 0, 0};
@@ -491,6 +439,7 @@ static void test_validation(void)
 
 int main(void)
 {
+    tsl_rng = 0x2468ACE1u;
     test_palette_job();
     int tested = 0;
     for (int i = 1; i < SKR_SKIN_IMPL_COUNT; ++i) {
@@ -508,10 +457,5 @@ int main(void)
     }
     printf("dual-quaternion skinning tested with %d implementations\n", tested);
     test_validation();
-    if (failures) {
-        printf("test_skin_dq: %d failure(s)\n", failures);
-        return 1;
-    }
-    printf("test_skin_dq: all passed\n");
-    return 0;
+    return tc_summary("test_skin_dq");
 }

@@ -4,6 +4,7 @@
  * vertices in many stream layouts (packed, padded strides, interleaved
  * inputs and outputs, odd output alignment) and compare each output with a
  * reference, checking that nothing outside the outputs is written.
+ * Also the random numbers, rotations and vertices both draw from.
  * Header-only (static functions); the including file defines CHECK(cond,
  * fmt, ...) before including it.
  */
@@ -18,6 +19,68 @@
 #include "skr_pose.h"
 /* internal: run one skinning implementation */
 #include "../runtime/src/skr_skin_internal.h"
+
+/* ---- random data ---------------------------------------------------------- */
+
+/* xorshift32; a file may reseed it. */
+static uint32_t tsl_rng = 0x12345678u;
+
+static float tsl_frand(float lo, float hi)
+{
+    tsl_rng ^= tsl_rng << 13;
+    tsl_rng ^= tsl_rng >> 17;
+    tsl_rng ^= tsl_rng << 5;
+    return lo + (hi - lo) * (float)(tsl_rng >> 8) / 16777216.0f;
+}
+
+/* The rotation matrix (column-major 3x3) of a unit quaternion x y z w. */
+static void tsl_quat_to_mat3(double m[9], const double q[4])
+{
+    const double x = q[0], y = q[1], z = q[2], w = q[3];
+    m[0] = 1 - 2 * (y * y + z * z);
+    m[1] = 2 * (x * y + z * w);
+    m[2] = 2 * (x * z - y * w);
+    m[3] = 2 * (x * y - z * w);
+    m[4] = 1 - 2 * (x * x + z * z);
+    m[5] = 2 * (y * z + x * w);
+    m[6] = 2 * (x * z + y * w);
+    m[7] = 2 * (y * z - x * w);
+    m[8] = 1 - 2 * (x * x + y * y);
+}
+
+/* A position in [-3, 3]^3 and a unit normal. */
+static void tsl_random_point_normal(float p[3], float n[3])
+{
+    for (int k = 0; k < 3; ++k)
+        p[k] = tsl_frand(-3, 3);
+    double nl = 0;
+    for (int k = 0; k < 3; ++k) {
+        n[k] = tsl_frand(-1, 1);
+        nl += n[k] * n[k];
+    }
+    nl = sqrt(nl) + 1e-9;
+    for (int k = 0; k < 3; ++k)
+        n[k] = (float)(n[k] / nl);
+}
+
+/* Four influences: joints from [first, first + count), weights from
+ * [min_weight, 1) (the third and fourth are 0 three times in ten), summing
+ * to 1. */
+static void tsl_random_influences(uint16_t j[4], float w[4], int first, int count, float min_weight)
+{
+    float sum = 0;
+    for (int k = 0; k < 4; ++k) {
+        j[k] = (uint16_t)(first + (int)tsl_frand(0, (float)count - 0.001f));
+        w[k] = tsl_frand(min_weight, 1);
+        if (k >= 2 && tsl_frand(0, 1) < 0.3f)
+            w[k] = 0.0f; /* some vertices with fewer influences */
+        sum += w[k];
+    }
+    for (int k = 0; k < 4; ++k)
+        w[k] /= sum;
+}
+
+/* ---- layouts -------------------------------------------------------------- */
 
 /* Layout of one test run: byte strides of each stream, 0 for packed. */
 typedef struct tsl_layout {

@@ -174,10 +174,6 @@ static void skin_range_c(const skin_streams *s, size_t begin, size_t end)
 /* Vertices [begin, end); end must be < the vertex count (see the loads). */
 SKR_AVX2_FN static void skin_range_avx2(const skin_streams *s, size_t begin, size_t end)
 {
-    const __m256 sign_mask = _mm256_set1_ps(-0.0f);
-    const __m256 half = _mm256_set1_ps(0.5f);
-    const __m256 three_halves = _mm256_set1_ps(1.5f);
-    const __m256 zero = _mm256_setzero_ps();
 
     for (size_t i = begin; i + 8 <= end; i += 8) {
         /* blend: lo = columns 0,1; hi = columns 2,3 of each vertex's matrix */
@@ -242,15 +238,7 @@ SKR_AVX2_FN static void skin_range_avx2(const skin_streams *s, size_t begin, siz
         __m256 vx = _mm256_fmadd_ps(r0x, nx, _mm256_fmadd_ps(r1x, ny, _mm256_mul_ps(r2x, nz)));
         __m256 vy = _mm256_fmadd_ps(r0y, nx, _mm256_fmadd_ps(r1y, ny, _mm256_mul_ps(r2y, nz)));
         __m256 vz = _mm256_fmadd_ps(r0z, nx, _mm256_fmadd_ps(r1z, ny, _mm256_mul_ps(r2z, nz)));
-        __m256 len2 = _mm256_fmadd_ps(vx, vx, _mm256_fmadd_ps(vy, vy, _mm256_mul_ps(vz, vz)));
-        /* rsqrt (12 bits) and one Newton step (about 23 bits) */
-        __m256 e = _mm256_rsqrt_ps(len2);
-        e = _mm256_mul_ps(
-            e, _mm256_fnmadd_ps(_mm256_mul_ps(half, len2), _mm256_mul_ps(e, e), three_halves));
-        e = _mm256_and_ps(e, _mm256_cmp_ps(len2, zero, _CMP_GT_OQ));
-        e = _mm256_xor_ps(e, _mm256_and_ps(det, sign_mask));
-        store_float3x8(s->out_nrm + i * s->out_nrm_stride, s->out_nrm_stride, _mm256_mul_ps(vx, e),
-                       _mm256_mul_ps(vy, e), _mm256_mul_ps(vz, e));
+        store_normals_x8(s->out_nrm + i * s->out_nrm_stride, s->out_nrm_stride, vx, vy, vz, det);
     }
 }
 
@@ -300,10 +288,6 @@ SKR_AVX512_INLINE void skin_range_avx512_strides(const skin_streams *s, const fl
                                                  size_t begin, size_t end, size_t joints_stride,
                                                  size_t weights_stride)
 {
-    const __m512i sign_mask = _mm512_set1_epi32((int32_t)0x80000000u);
-    const __m512 half = _mm512_set1_ps(0.5f);
-    const __m512 three_halves = _mm512_set1_ps(1.5f);
-    const __m512 zero = _mm512_setzero_ps();
 
     for (size_t i = begin; i + 16 <= end; i += 16) {
         __m512 m[16];
@@ -374,18 +358,7 @@ SKR_AVX512_INLINE void skin_range_avx512_strides(const skin_streams *s, const fl
         const __m512 vx = _mm512_fmadd_ps(r2x, nz, _mm512_fmsub_ps(cy, dz, _mm512_mul_ps(cz, dy)));
         const __m512 vy = _mm512_fmadd_ps(r2y, nz, _mm512_fmsub_ps(cz, dx, _mm512_mul_ps(cx, dz)));
         const __m512 vz = _mm512_fmadd_ps(r2z, nz, _mm512_fmsub_ps(cx, dy, _mm512_mul_ps(cy, dx)));
-        const __m512 len2 = _mm512_fmadd_ps(vx, vx, _mm512_fmadd_ps(vy, vy, _mm512_mul_ps(vz, vz)));
-        /* rsqrt14 (14 bits) and one Newton step (about 27 bits); zero
-         * where len2 is not > 0, and the sign of det */
-        __m512 e = _mm512_rsqrt14_ps(len2);
-        e = _mm512_maskz_mul_ps(
-            _mm512_cmp_ps_mask(len2, zero, _CMP_GT_OQ), e,
-            _mm512_fnmadd_ps(_mm512_mul_ps(half, len2), _mm512_mul_ps(e, e), three_halves));
-        /* e ^ (det & sign_mask) in one instruction */
-        e = _mm512_castsi512_ps(_mm512_ternarylogic_epi32(
-            _mm512_castps_si512(e), _mm512_castps_si512(det), sign_mask, 0x78));
-        store_float3x16(s->out_nrm + i * s->out_nrm_stride, s->out_nrm_stride, _mm512_mul_ps(vx, e),
-                        _mm512_mul_ps(vy, e), _mm512_mul_ps(vz, e));
+        store_normals_x16(s->out_nrm + i * s->out_nrm_stride, s->out_nrm_stride, vx, vy, vz, det);
     }
 }
 
@@ -456,8 +429,8 @@ const char *skr_skin_impl_name(skr_skin_impl impl)
 #define SKR_SKIN_ALIGNED_PALETTE_MAX 256
 #endif
 
-/* Linear skinning of the resolved streams with impl (never AUTO). */
-static void skin_linear_run(const skin_streams *s, uint32_t palette_count, skr_skin_impl impl)
+void skr_skin_batches(const skin_streams *s, skr_skin_impl impl, const skin_kernels *k,
+                      const void *ctx)
 {
     size_t done = 0;
 #ifdef SKR_SKIN_AVX2
@@ -471,28 +444,61 @@ static void skin_linear_run(const skin_streams *s, uint32_t palette_count, skr_s
         if (s->out_pos_stride == 12 && s->n >= 256)
             while (!aligned(s->out_pos + done * 12, 64))
                 ++done;
-        skin_range_c(s, 0, done);
+        k->c(s, ctx, 0, done);
         const size_t end = done + (s->n - 1 - done) / 16 * 16;
-        _Alignas(64) float local[16 * SKR_SKIN_ALIGNED_PALETTE_MAX];
-        const float *palette = s->palette;
-        if (!aligned(palette, 64) && palette_count <= SKR_SKIN_ALIGNED_PALETTE_MAX &&
-            end >= 4 * (size_t)palette_count) {
-            memcpy(local, palette, sizeof(float) * 16 * palette_count);
-            palette = local;
-        }
-        skin_range_avx512(s, palette, done, end);
+        k->avx512(s, ctx, done, end);
         done = end;
     }
     if ((impl == SKR_SKIN_IMPL_AVX512 || impl == SKR_SKIN_IMPL_AVX2) && s->n - done > 8) {
         const size_t end = done + (s->n - done - 1) / 8 * 8;
-        skin_range_avx2(s, done, end);
+        k->avx2(s, ctx, done, end);
         done = end;
     }
 #else
-    (void)palette_count;
     (void)impl;
 #endif
-    skin_range_c(s, done, s->n);
+    k->c(s, ctx, done, s->n);
+}
+
+/* The linear kernels as skin_kernels; ctx is the palette the AVX-512 path
+ * reads (s->palette or an aligned copy). */
+static void linear_c(const skin_streams *s, const void *ctx, size_t begin, size_t end)
+{
+    (void)ctx;
+    skin_range_c(s, begin, end);
+}
+
+#ifdef SKR_SKIN_AVX2
+static void linear_avx2(const skin_streams *s, const void *ctx, size_t begin, size_t end)
+{
+    (void)ctx;
+    skin_range_avx2(s, begin, end);
+}
+
+static void linear_avx512(const skin_streams *s, const void *ctx, size_t begin, size_t end)
+{
+    skin_range_avx512(s, (const float *)ctx, begin, end);
+}
+#endif
+
+/* Linear skinning of the resolved streams with impl (never AUTO). */
+static void skin_linear_run(const skin_streams *s, uint32_t palette_count, skr_skin_impl impl)
+{
+#ifdef SKR_SKIN_AVX2
+    static const skin_kernels kernels = {linear_c, linear_avx2, linear_avx512};
+    _Alignas(64) float local[16 * SKR_SKIN_ALIGNED_PALETTE_MAX];
+    const float *palette = s->palette;
+    if (impl == SKR_SKIN_IMPL_AVX512 && !aligned(palette, 64) &&
+        palette_count <= SKR_SKIN_ALIGNED_PALETTE_MAX && s->n >= 4 * (size_t)palette_count + 32) {
+        memcpy(local, palette, sizeof(float) * 16 * palette_count);
+        palette = local;
+    }
+    skr_skin_batches(s, impl, &kernels, palette);
+#else
+    static const skin_kernels kernels = {linear_c, NULL, NULL};
+    (void)palette_count;
+    skr_skin_batches(s, impl, &kernels, NULL);
+#endif
 }
 
 skr_result skr_skin_job_run_impl(const skr_skin_job *job, skr_skin_impl impl)

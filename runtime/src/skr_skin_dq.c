@@ -260,10 +260,6 @@ SKR_AVX2_FN static inline __attribute__((always_inline)) void
 dq_range_avx2_body(const skin_streams *s, const int rigid, size_t begin, size_t end)
 {
     const __m128 sign4 = _mm_set1_ps(-0.0f);
-    const __m256 sign_mask = _mm256_set1_ps(-0.0f);
-    const __m256 half = _mm256_set1_ps(0.5f);
-    const __m256 three_halves = _mm256_set1_ps(1.5f);
-    const __m256 zero = _mm256_setzero_ps();
 
     for (size_t i = begin; i + 8 <= end; i += 8) {
         __m256 b[8], klo[8], khi[8];
@@ -313,11 +309,7 @@ dq_range_avx2_body(const skin_streams *s, const int rigid, size_t begin, size_t 
         const __m256 len2 = _mm256_fmadd_ps(
             c[0], c[0],
             _mm256_fmadd_ps(c[1], c[1], _mm256_fmadd_ps(c[2], c[2], _mm256_mul_ps(c[3], c[3]))));
-        /* rsqrt (12 bits) and one Newton step; 0 where len2 is not > 0 */
-        __m256 inv = _mm256_rsqrt_ps(len2);
-        inv = _mm256_mul_ps(inv, _mm256_fnmadd_ps(_mm256_mul_ps(half, len2),
-                                                  _mm256_mul_ps(inv, inv), three_halves));
-        inv = _mm256_and_ps(inv, _mm256_cmp_ps(len2, zero, _CMP_GT_OQ));
+        const __m256 inv = rsqrt_x8(len2);
         const __m256 rx = _mm256_mul_ps(c[0], inv), ry = _mm256_mul_ps(c[1], inv);
         const __m256 rz = _mm256_mul_ps(c[2], inv), rw = _mm256_mul_ps(c[3], inv);
         const __m256 dx = _mm256_mul_ps(c[4], inv), dy = _mm256_mul_ps(c[5], inv);
@@ -365,14 +357,7 @@ dq_range_avx2_body(const skin_streams *s, const int rigid, size_t begin, size_t 
             nz = _mm256_fmadd_ps(r0z, x, _mm256_fmadd_ps(r1z, y, _mm256_mul_ps(r2z, z)));
         }
         DQ_ROTATE(__m256, _mm256, rx, ry, rz, rw, nx, ny, nz);
-        const __m256 l2 = _mm256_fmadd_ps(nx, nx, _mm256_fmadd_ps(ny, ny, _mm256_mul_ps(nz, nz)));
-        __m256 e = _mm256_rsqrt_ps(l2);
-        e = _mm256_mul_ps(
-            e, _mm256_fnmadd_ps(_mm256_mul_ps(half, l2), _mm256_mul_ps(e, e), three_halves));
-        e = _mm256_and_ps(e, _mm256_cmp_ps(l2, zero, _CMP_GT_OQ));
-        e = _mm256_xor_ps(e, _mm256_and_ps(det, sign_mask));
-        store_float3x8(s->out_nrm + i * s->out_nrm_stride, s->out_nrm_stride, _mm256_mul_ps(nx, e),
-                       _mm256_mul_ps(ny, e), _mm256_mul_ps(nz, e));
+        store_normals_x8(s->out_nrm + i * s->out_nrm_stride, s->out_nrm_stride, nx, ny, nz, det);
     }
 }
 
@@ -430,8 +415,6 @@ SKR_AVX512_INLINE void dq_range_avx512_body(const skin_streams *s, const int rig
                                             size_t end)
 {
     const __m512i sign_mask = _mm512_set1_epi32((int32_t)0x80000000u);
-    const __m512 half = _mm512_set1_ps(0.5f);
-    const __m512 three_halves = _mm512_set1_ps(1.5f);
     const __m512 zero = _mm512_setzero_ps();
     /* lane k of each vertex's weights to its half: weights of v sit in
      * lanes 0..3, those of v + 8 in lanes 8..11 */
@@ -498,11 +481,7 @@ SKR_AVX512_INLINE void dq_range_avx512_body(const skin_streams *s, const int rig
         const __m512 len2 = _mm512_fmadd_ps(
             c[0], c[0],
             _mm512_fmadd_ps(c[1], c[1], _mm512_fmadd_ps(c[2], c[2], _mm512_mul_ps(c[3], c[3]))));
-        /* rsqrt14 and one Newton step; 0 where len2 is not > 0 */
-        __m512 inv = _mm512_rsqrt14_ps(len2);
-        inv = _mm512_maskz_mul_ps(
-            _mm512_cmp_ps_mask(len2, zero, _CMP_GT_OQ), inv,
-            _mm512_fnmadd_ps(_mm512_mul_ps(half, len2), _mm512_mul_ps(inv, inv), three_halves));
+        const __m512 inv = rsqrt_x16(len2);
         const __m512 rx = _mm512_mul_ps(c[0], inv), ry = _mm512_mul_ps(c[1], inv);
         const __m512 rz = _mm512_mul_ps(c[2], inv), rw = _mm512_mul_ps(c[3], inv);
         const __m512 dx = _mm512_mul_ps(c[4], inv), dy = _mm512_mul_ps(c[5], inv);
@@ -550,15 +529,7 @@ SKR_AVX512_INLINE void dq_range_avx512_body(const skin_streams *s, const int rig
             nz = _mm512_fmadd_ps(r0z, x, _mm512_fmadd_ps(r1z, y, _mm512_mul_ps(r2z, z)));
         }
         DQ_ROTATE(__m512, _mm512, rx, ry, rz, rw, nx, ny, nz);
-        const __m512 l2 = _mm512_fmadd_ps(nx, nx, _mm512_fmadd_ps(ny, ny, _mm512_mul_ps(nz, nz)));
-        __m512 e = _mm512_rsqrt14_ps(l2);
-        e = _mm512_maskz_mul_ps(
-            _mm512_cmp_ps_mask(l2, zero, _CMP_GT_OQ), e,
-            _mm512_fnmadd_ps(_mm512_mul_ps(half, l2), _mm512_mul_ps(e, e), three_halves));
-        e = _mm512_castsi512_ps(_mm512_ternarylogic_epi32(
-            _mm512_castps_si512(e), _mm512_castps_si512(det), sign_mask, 0x78));
-        store_float3x16(s->out_nrm + i * s->out_nrm_stride, s->out_nrm_stride, _mm512_mul_ps(nx, e),
-                        _mm512_mul_ps(ny, e), _mm512_mul_ps(nz, e));
+        store_normals_x16(s->out_nrm + i * s->out_nrm_stride, s->out_nrm_stride, nx, ny, nz, det);
     }
 }
 
@@ -574,30 +545,30 @@ SKR_AVX512_FN static void dq_range_avx512(const skin_streams *s, int rigid, size
 
 /* ---- dispatch ----------------------------------------------------------- */
 
+/* The kernels as skin_kernels; ctx points to the palette's rigid flag. */
+static void dq_c(const skin_streams *s, const void *ctx, size_t begin, size_t end)
+{
+    dq_range_c(s, *(const int *)ctx, begin, end);
+}
+
+#ifdef SKR_SKIN_AVX2
+static void dq_avx2(const skin_streams *s, const void *ctx, size_t begin, size_t end)
+{
+    dq_range_avx2(s, *(const int *)ctx, begin, end);
+}
+
+static void dq_avx512(const skin_streams *s, const void *ctx, size_t begin, size_t end)
+{
+    dq_range_avx512(s, *(const int *)ctx, begin, end);
+}
+
+static const skin_kernels dq_kernels = {dq_c, dq_avx2, dq_avx512};
+#else
+static const skin_kernels dq_kernels = {dq_c, NULL, NULL};
+#endif
+
 void skr_skin_dq_run(const skin_streams *s, uint32_t palette_count, skr_skin_impl impl)
 {
     const int rigid = dq_palette_rigid(s->palette, palette_count);
-    size_t done = 0;
-#ifdef SKR_SKIN_AVX2
-    /* Whole batches that leave at least one vertex after them, so the
-     * 16-byte loads and packed stores never pass the last vertex; packed
-     * outputs start where they are 64-byte aligned, as in the linear path. */
-    if (impl == SKR_SKIN_IMPL_AVX512 && s->n > 16) {
-        if (s->out_pos_stride == 12 && s->n >= 256)
-            while (!aligned(s->out_pos + done * 12, 64))
-                ++done;
-        dq_range_c(s, rigid, 0, done);
-        const size_t end = done + (s->n - 1 - done) / 16 * 16;
-        dq_range_avx512(s, rigid, done, end);
-        done = end;
-    }
-    if ((impl == SKR_SKIN_IMPL_AVX512 || impl == SKR_SKIN_IMPL_AVX2) && s->n - done > 8) {
-        const size_t end = done + (s->n - done - 1) / 8 * 8;
-        dq_range_avx2(s, rigid, done, end);
-        done = end;
-    }
-#else
-    (void)impl;
-#endif
-    dq_range_c(s, rigid, done, s->n);
+    skr_skin_batches(s, impl, &dq_kernels, &rigid);
 }

@@ -32,6 +32,22 @@ typedef struct skin_streams {
 /* Checks the job (the rules skr_skin_job_validate() lists) and fills s. */
 skr_result skr_skin_resolve(const skr_skin_job *job, skin_streams *s);
 
+/* The kernels of one skinning method, each skinning vertices [begin, end)
+ * of s with the method's own ctx; avx2 and avx512 (unused without
+ * SKR_SKIN_AVX2) need end < s->n, since their loads read a little past a
+ * vertex. */
+typedef struct skin_kernels {
+    void (*c)(const skin_streams *s, const void *ctx, size_t begin, size_t end);
+    void (*avx2)(const skin_streams *s, const void *ctx, size_t begin, size_t end);
+    void (*avx512)(const skin_streams *s, const void *ctx, size_t begin, size_t end);
+} skin_kernels;
+
+/* All of s's vertices with impl (never AUTO): the AVX-512 kernel over
+ * batches of 16 from where packed outputs are 64-byte aligned, AVX2 over
+ * batches of 8, portable C over the rest. */
+void skr_skin_batches(const skin_streams *s, skr_skin_impl impl, const skin_kernels *k,
+                      const void *ctx);
+
 /* Dual-quaternion skinning of the resolved streams with impl (never AUTO,
  * and available); skr_skin_job_run_impl() calls it for
  * SKR_SKINNING_DUAL_QUATERNION. */
@@ -130,6 +146,26 @@ SKR_AVX2_FN static inline void store_float3x8(unsigned char *base, size_t stride
             _mm_store_ss(d + 2, _mm_movehl_ps(q, q));
         }
     }
+}
+
+/* 1 / sqrt(x): rsqrt (12 bits) and one Newton step (about 23 bits); 0
+ * where x is not > 0. */
+SKR_AVX2_FN static inline __m256 rsqrt_x8(__m256 x)
+{
+    const __m256 e = _mm256_rsqrt_ps(x);
+    const __m256 r = _mm256_mul_ps(e, _mm256_fnmadd_ps(_mm256_mul_ps(_mm256_set1_ps(0.5f), x),
+                                                       _mm256_mul_ps(e, e), _mm256_set1_ps(1.5f)));
+    return _mm256_and_ps(r, _mm256_cmp_ps(x, _mm256_setzero_ps(), _CMP_GT_OQ));
+}
+
+/* Eight normals v, made unit length (zero where v is) and given the sign
+ * of det, stored as float3 at base + i * stride. */
+SKR_AVX2_FN static inline void store_normals_x8(unsigned char *base, size_t stride, __m256 vx,
+                                                __m256 vy, __m256 vz, __m256 det)
+{
+    const __m256 len2 = _mm256_fmadd_ps(vx, vx, _mm256_fmadd_ps(vy, vy, _mm256_mul_ps(vz, vz)));
+    const __m256 e = _mm256_xor_ps(rsqrt_x8(len2), _mm256_and_ps(det, _mm256_set1_ps(-0.0f)));
+    store_float3x8(base, stride, _mm256_mul_ps(vx, e), _mm256_mul_ps(vy, e), _mm256_mul_ps(vz, e));
 }
 
 static inline int have_avx2(void)
@@ -259,6 +295,29 @@ SKR_AVX512_INLINE void store_float3x16(unsigned char *base, size_t stride, __m51
         _mm_mask_storeu_ps((float *)(void *)(base + (size_t)(e + 12) * stride), 0x7,
                            _mm512_extractf32x4_ps(o[e], 3));
     }
+}
+
+/* 1 / sqrt(x): rsqrt14 (14 bits) and one Newton step (about 27 bits); 0
+ * where x is not > 0. */
+SKR_AVX512_INLINE __m512 rsqrt_x16(__m512 x)
+{
+    const __m512 e = _mm512_rsqrt14_ps(x);
+    return _mm512_maskz_mul_ps(_mm512_cmp_ps_mask(x, _mm512_setzero_ps(), _CMP_GT_OQ), e,
+                               _mm512_fnmadd_ps(_mm512_mul_ps(_mm512_set1_ps(0.5f), x),
+                                                _mm512_mul_ps(e, e), _mm512_set1_ps(1.5f)));
+}
+
+/* Sixteen normals v, made unit length (zero where v is) and given the
+ * sign of det, stored as float3 at base + i * stride. */
+SKR_AVX512_INLINE void store_normals_x16(unsigned char *base, size_t stride, __m512 vx, __m512 vy,
+                                         __m512 vz, __m512 det)
+{
+    const __m512 len2 = _mm512_fmadd_ps(vx, vx, _mm512_fmadd_ps(vy, vy, _mm512_mul_ps(vz, vz)));
+    /* e ^ (det & sign bit) in one instruction */
+    const __m512 e = _mm512_castsi512_ps(
+        _mm512_ternarylogic_epi32(_mm512_castps_si512(rsqrt_x16(len2)), _mm512_castps_si512(det),
+                                  _mm512_set1_epi32((int32_t)0x80000000u), 0x78));
+    store_float3x16(base, stride, _mm512_mul_ps(vx, e), _mm512_mul_ps(vy, e), _mm512_mul_ps(vz, e));
 }
 
 static inline int have_avx512(void)
