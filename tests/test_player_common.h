@@ -173,6 +173,59 @@ static inline char *tp_path(const char *dir, const char *name)
     return p;
 }
 
+/* ---- silhouettes ------------------------------------------------------------ */
+
+/* The character's silhouette in im: pixels that differ from the floor-only
+ * picture floor by more than 24. Per row, its width (leftmost to rightmost
+ * covered pixel, 0 for none) into widths[im->h]; returns the first and
+ * last covered rows in *top, *bottom (-1 when none). */
+static inline void tp_row_widths(const tp_image *im, const tp_image *floor, int *widths, int *top,
+                                 int *bottom)
+{
+    *top = *bottom = -1;
+    for (int y = 0; y < im->h; ++y) {
+        int x0 = -1, x1 = -1;
+        for (int x = 0; x < im->w; ++x)
+            if (tp_pixel_diff(im, floor, (size_t)y * im->w + x) > 24) {
+                if (x0 < 0)
+                    x0 = x;
+                x1 = x;
+            }
+        widths[y] = x0 < 0 ? 0 : x1 - x0 + 1;
+        if (x0 >= 0) {
+            if (*top < 0)
+                *top = y;
+            *bottom = y;
+        }
+    }
+}
+
+/* Mean width over rows from fraction a to b of the way from top to bottom. */
+static inline double tp_mean_width(const int *widths, int top, int bottom, double a, double b)
+{
+    const int r0 = top + (int)((bottom - top) * a), r1 = top + (int)((bottom - top) * b);
+    double sum = 0.0;
+    int n = 0;
+    for (int y = r0; y <= r1; ++y, ++n)
+        sum += widths[y];
+    return n ? sum / n : 0.0;
+}
+
+/* Pixels differing by more than 40, and the mean difference, of two
+ * pictures of the same size. */
+static inline void tp_compare(const tp_image *a, const tp_image *b, size_t *big, double *mean)
+{
+    const size_t n = (size_t)a->w * a->h;
+    double sum = 0.0;
+    *big = 0;
+    for (size_t i = 0; i < n; ++i) {
+        const int d = tp_pixel_diff(a, b, i);
+        sum += d;
+        *big += d > 40;
+    }
+    *mean = n ? sum / (double)n : 0.0;
+}
+
 /* ---- texture colours ------------------------------------------------------ */
 
 /* Chromaticity bins: (r, g) / (r + g + b) quantised to TP_BINS steps. Light
@@ -395,6 +448,38 @@ static inline void tp_require_display(void)
         printf("SKIP: no X display (install xvfb so ctest runs this under xvfb-run)\n");
         exit(77);
     }
+}
+
+/* The start of a test run as "NAME PLAYER WORKDIR" (under xvfb-run):
+ * exits 1 with the usage on other arguments, SKIPs without a display, and
+ * makes WORKDIR. */
+static inline tp_context tp_start(int argc, char **argv, const char *name)
+{
+    if (argc != 3) {
+        fprintf(stderr, "usage: %s PLAYER WORKDIR\n", name);
+        exit(1);
+    }
+    tp_require_display();
+    const tp_context c = {argv[1], NULL, argv[2]};
+    tp_mkdirs(c.work);
+    return c;
+}
+
+/* The committed baked/sample.pack, under $SKELCONV_SOURCE_DIR (else the
+ * current directory). */
+static inline const char *tp_baked_sample(void)
+{
+    static char path[4096];
+    const char *src = getenv("SKELCONV_SOURCE_DIR");
+    snprintf(path, sizeof(path), "%s/baked/sample.pack", src ? src : ".");
+    return path;
+}
+
+/* The end of a run: the failure count, and the exit status. */
+static inline int tp_finish(const char *name)
+{
+    printf("%s: %d failure(s)\n", name, tp_failures);
+    return tp_failures ? 1 : 0;
 }
 
 #endif /* TEST_PLAYER_COMMON_H */
