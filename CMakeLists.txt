@@ -16,6 +16,10 @@ endif()
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+# The runtime decodes 2.0 mesh streams with meshoptimizer's decoders and the
+# converter encodes them with it (Debian's libmeshoptimizer-dev ships a CMake
+# package, no pkg-config file).
+find_package(meshoptimizer REQUIRED CONFIG)
 
 # Warnings are per target, never global.
 function(skelconv_warnings target)
@@ -29,7 +33,7 @@ function(skelconv_warnings target)
   endif()
 endfunction()
 
-# ---- runtime: libc, libm, zstd only ----------------------------------------
+# ---- runtime: libc, libm, zstd and meshoptimizer only ---------------------
 add_library(skr STATIC
   runtime/src/skr_result.c
   runtime/src/skr_crc32.c
@@ -37,6 +41,7 @@ add_library(skr STATIC
   runtime/src/skr_pack.c
   runtime/src/skr_payload.c
   runtime/src/skr_pack_mesh.c
+  runtime/src/skr_mesh_decode.c
   runtime/src/skr_pack_clip.c
   runtime/src/skr_clip_decode.c
   runtime/src/skr_zstd.c
@@ -46,7 +51,7 @@ add_library(skr STATIC
   runtime/src/skr_skin.c
   runtime/src/skr_root_motion.c)
 target_include_directories(skr PUBLIC runtime/include formats)
-target_link_libraries(skr PUBLIC PkgConfig::ZSTD m)
+target_link_libraries(skr PUBLIC PkgConfig::ZSTD meshoptimizer::meshoptimizer m)
 skelconv_warnings(skr)
 
 # ---- converter -------------------------------------------------------------
@@ -65,6 +70,9 @@ if(SKELCONV_BUILD_CONVERTER)
     tools/skelconv/skc_validate.c
     tools/skelconv/skc_anim_error.c
     tools/skelconv/skc_anim_encode.c
+    tools/skelconv/skc_mesh_quant.c
+    tools/skelconv/skc_mesh_error.c
+    tools/skelconv/skc_mesh_encode.c
     tools/skelconv/skc_write.c
     tools/skelconv/skc_dump.c
     tools/skelconv/skc_map.c

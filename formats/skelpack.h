@@ -25,6 +25,7 @@
 #ifndef SKELPACK_H
 #define SKELPACK_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #ifdef __cplusplus
@@ -84,6 +85,10 @@ extern "C" {
 #define SKP_MAX_FRAMES (1u << 20) /* per clip */
 #define SKP_MAX_META 256u
 #define SKP_MAX_INFLUENCES 4u /* joint influences per vertex */
+/* A section entry's decoded_size (2.0): at most this, and at most
+ * SKP_MAX_DECODE_RATIO times the section's stored bytes. */
+#define SKP_MAX_DECODED_BYTES (1u << 31)
+#define SKP_MAX_DECODE_RATIO 4096u
 
 /* ---- file header and section table ------------------------------------- */
 
@@ -112,7 +117,11 @@ typedef struct skp_section_entry {
     uint32_t checksum;    /* CRC-32 of the stored bytes */
     uint32_t item_count;  /* records in the section (see each section) */
     uint32_t aux_count;   /* secondary records (tracks for CLIP), else 0 */
-    uint32_t reserved;    /* 0 */
+    /* 2.0: bytes the section's encoded streams decode to beyond raw_size, as
+     * the section defines (MESH only; see SKP_MESH_* below), else 0; at most
+     * SKP_MAX_DECODED_BYTES and SKP_MAX_DECODE_RATIO * stored_size. 1.0:
+     * reserved, 0. */
+    uint32_t decoded_size;
 } skp_section_entry;
 
 /* ---- payloads ------------------------------------------------------------
@@ -150,10 +159,59 @@ typedef struct skp_joint {
     float inverse_bind[16]; /* column-major; model space -> joint space; row 3 is 0 0 0 1 */
 } skp_joint;
 
-/* MESH: triangle lists. Each stream is a blob of vertex_count elements. */
+/* MESH: triangle lists. Each stream is a blob of vertex_count elements
+ * (indices: index_count). In a 1.0 file a record is the first 72 bytes
+ * below and every stream is in its 1.0 format, uncoded; in a 2.0 file a
+ * record is at least sizeof(skp_mesh) and streams[] says how each blob is
+ * stored. */
 enum skp_mesh_flags {
     SKP_MESH_HAS_UVS = 1u << 0 /* uvs hold texture coordinates; else they are 0 */
 };
+
+/* The order of skp_mesh's blob fields and of streams[]. */
+enum skp_stream_kind {
+    SKP_STREAM_POSITIONS = 0,
+    SKP_STREAM_NORMALS = 1,
+    SKP_STREAM_UVS = 2,
+    SKP_STREAM_JOINTS = 3,
+    SKP_STREAM_WEIGHTS = 4,
+    SKP_STREAM_INDICES = 5,
+    SKP_STREAM_COUNT = 6
+};
+
+/* What one element of a stream is (formats/pack.md, MESH). The 1.0 formats
+ * come first; each stream allows its 1.0 format and the 2.0 ones named. */
+enum skp_stream_format {
+    SKP_FORMAT_INVALID = 0,
+    SKP_FORMAT_F32X3 = 1,     /* 12 B: positions, normals (1.0) */
+    SKP_FORMAT_F32X2 = 2,     /* 8 B: uvs (1.0) */
+    SKP_FORMAT_U16X4 = 3,     /* 8 B: joints (1.0) */
+    SKP_FORMAT_F32X4 = 4,     /* 16 B: weights (1.0) */
+    SKP_FORMAT_U32 = 5,       /* 4 B: indices (1.0) */
+    SKP_FORMAT_UNORM16X4 = 6, /* 8 B: positions in bounds_min..bounds_max, 4th 0 (2.0) */
+    SKP_FORMAT_OCT8 = 7,      /* 4 B: normals, octahedral snorm8 x y, 2 zero bytes (2.0) */
+    SKP_FORMAT_OCT16 = 8,     /* 4 B: normals, octahedral snorm16 x y (2.0) */
+    SKP_FORMAT_UNORM16X2 = 9, /* 4 B: uvs in uv_min..uv_max (2.0) */
+    SKP_FORMAT_U8X4 = 10,     /* 4 B: joints (2.0) */
+    SKP_FORMAT_UNORM8X4 = 11, /* 4 B: weights / 255, summing to exactly 255 (2.0) */
+    SKP_FORMAT_U16 = 12,      /* 2 B: indices, vertex_count <= 65536 (2.0) */
+    SKP_FORMAT_COUNT = 13
+};
+
+/* How a stream's blob holds its elements (2.0). */
+enum skp_stream_codec {
+    SKP_CODEC_INVALID = 0,
+    SKP_CODEC_NONE = 1,           /* the elements as they are */
+    SKP_CODEC_MESHOPT_VERTEX = 2, /* meshoptimizer vertex buffer encoding v0 (vertex streams) */
+    SKP_CODEC_MESHOPT_INDEX = 3   /* meshoptimizer index buffer encoding v0/v1 (indices) */
+};
+
+typedef struct skp_stream {
+    uint8_t format;    /* enum skp_stream_format */
+    uint8_t codec;     /* enum skp_stream_codec */
+    uint16_t reserved; /* 0 */
+    uint32_t size;     /* bytes of the blob; codec NONE: count * element size */
+} skp_stream;
 
 typedef struct skp_mesh {
     uint32_t name;         /* string offset */
@@ -161,16 +219,23 @@ typedef struct skp_mesh {
     uint32_t vertex_count; /* 1 .. SKP_MAX_VERTICES */
     uint32_t index_count;  /* multiple of 3, 3 .. SKP_MAX_INDICES */
     uint32_t flags;        /* enum skp_mesh_flags */
-    uint32_t positions;    /* blob: float[3] per vertex, bind pose, model space */
-    uint32_t normals;      /* blob: float[3] per vertex, unit length */
-    uint32_t uvs;          /* blob: float[2] per vertex, origin top-left (v down) */
-    uint32_t joints;       /* blob: uint16[4] per vertex, indices into SKEL */
-    uint32_t weights;      /* blob: float[4] per vertex, >= 0, sum to 1 (1e-3) */
-    uint32_t indices;      /* blob: uint32 per index, each < vertex_count */
+    uint32_t positions;    /* blob: bind pose, model space */
+    uint32_t normals;      /* blob: unit length */
+    uint32_t uvs;          /* blob: origin top-left (v down) */
+    uint32_t joints;       /* blob: indices into SKEL */
+    uint32_t weights;      /* blob: >= 0, sum to 1 (1e-3) */
+    uint32_t indices;      /* blob: each < vertex_count */
     uint32_t reserved;     /* 0 */
     float bounds_min[3];   /* of positions */
     float bounds_max[3];
+    /* ---- 2.0 ---- */
+    skp_stream streams[SKP_STREAM_COUNT]; /* indexed by enum skp_stream_kind */
+    float uv_min[2];                      /* range of a UNORM16X2 uvs stream */
+    float uv_max[2];
 } skp_mesh;
+
+/* Bytes of a 1.0 mesh record. */
+#define SKP_MESH_RECORD_SIZE_1 72u
 
 /* MATL */
 typedef struct skp_material {
@@ -286,7 +351,10 @@ SKP_STATIC_ASSERT(sizeof(skp_section_entry) == 48, "skp_section_entry is 48 byte
 SKP_STATIC_ASSERT(sizeof(skp_payload_header) == 16, "skp_payload_header is 16 bytes");
 SKP_STATIC_ASSERT(sizeof(skp_meta) == 8, "skp_meta is 8 bytes");
 SKP_STATIC_ASSERT(sizeof(skp_joint) == 112, "skp_joint is 112 bytes");
-SKP_STATIC_ASSERT(sizeof(skp_mesh) == 72, "skp_mesh is 72 bytes");
+SKP_STATIC_ASSERT(sizeof(skp_stream) == 8, "skp_stream is 8 bytes");
+SKP_STATIC_ASSERT(sizeof(skp_mesh) == 136, "skp_mesh is 136 bytes");
+SKP_STATIC_ASSERT(offsetof(skp_mesh, streams) == SKP_MESH_RECORD_SIZE_1,
+                  "streams follow the 1.0 record");
 SKP_STATIC_ASSERT(sizeof(skp_material) == 32, "skp_material is 32 bytes");
 SKP_STATIC_ASSERT(sizeof(skp_texture) == 32, "skp_texture is 32 bytes");
 SKP_STATIC_ASSERT(sizeof(skp_clip) == 48, "skp_clip is 48 bytes");

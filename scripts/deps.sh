@@ -6,6 +6,7 @@ set -euo pipefail
 skelconv_packages=(
     build-essential cmake pkg-config
     libzstd-dev              # runtime and converter
+    libmeshoptimizer-dev     # runtime (2.0 mesh decoders) and converter (mesh encoder)
     libassimp-dev libcjson-dev libstb-dev   # converter
     libglfw3-dev libgl-dev libgl1-mesa-dri  # player (Mesa)
     xvfb xauth               # headless rendering and its tests

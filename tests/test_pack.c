@@ -658,10 +658,11 @@ static void test_layout(uint32_t enc)
 
     file = tpb_assemble(&p, &size);
     e = tpb_entry_get(file, 2);
-    e.reserved = 1;
+    e.decoded_size = 1;
     tpb_entry_set(file, 2, &e);
-    expect_file("table entry reserved field 1", file, size, SKR_ERR_CORRUPT_SECTION);
-    e.reserved = 0;
+    expect_file("table entry decoded_size 1 (1.0 file: reserved)", file, size,
+                SKR_ERR_CORRUPT_SECTION);
+    e.decoded_size = 0;
     e.encoding = 9;
     tpb_entry_set(file, 2, &e);
     expect_file("unknown encoding on SKEL", file, size, SKR_ERR_CORRUPT_SECTION);

@@ -174,6 +174,7 @@ uint8_t *tpb_assemble(const tpb_pack *p, size_t *size)
         e->raw_size = s->payload.size;
         e->item_count = s->item_count;
         e->aux_count = s->aux_count;
+        e->decoded_size = s->decoded_size;
         if (s->encoding == SKP_ENCODING_ZSTD) {
             const size_t bound = ZSTD_compressBound(s->payload.size);
             void *z = malloc(bound);
@@ -233,6 +234,11 @@ const uint16_t tpb_joints[TPB_VERTEX_COUNT][4] = {
 const float tpb_weights[TPB_VERTEX_COUNT][4] = {
     {0.5f, 0.5f, 0, 0}, {1, 0, 0, 0}, {0.75f, 0.25f, 0, 0}, {1, 0, 0, 0}};
 const uint32_t tpb_indices[TPB_INDEX_COUNT] = {0, 1, 2, 0, 2, 3};
+const uint16_t tpb_q_positions[TPB_VERTEX_COUNT][4] = {
+    {0, 0, 0, 0}, {65535, 0, 0, 0}, {65535, 65535, 0, 0}, {0, 65535, 0, 0}};
+const uint16_t tpb_q_uvs[TPB_VERTEX_COUNT][2] = {{0, 0}, {65535, 0}, {65535, 65535}, {0, 65535}};
+const uint8_t tpb_q_weights[TPB_VERTEX_COUNT][4] = {
+    {128, 127, 0, 0}, {255, 0, 0, 0}, {191, 64, 0, 0}, {255, 0, 0, 0}};
 
 const char *const tpb_material_name = "skin";
 const float tpb_diffuse[4] = {0.8f, 0.6f, 0.4f, 1.0f};
@@ -383,12 +389,53 @@ void tpb_make_sample(tpb_pack *p, const tpb_options *opt)
         m.vertex_count = TPB_VERTEX_COUNT;
         m.index_count = TPB_INDEX_COUNT;
         m.flags = SKP_MESH_HAS_UVS;
-        m.positions = tpb_blob(&w, tpb_positions, sizeof tpb_positions);
-        m.normals = tpb_blob(&w, tpb_normals, sizeof tpb_normals);
-        m.uvs = tpb_blob(&w, tpb_uvs, sizeof tpb_uvs);
-        m.joints = tpb_blob(&w, tpb_joints, sizeof tpb_joints);
-        m.weights = tpb_blob(&w, tpb_weights, sizeof tpb_weights);
-        m.indices = tpb_blob(&w, tpb_indices, sizeof tpb_indices);
+        if (opt && opt->quantized_mesh) {
+            /* Normals (0 0 1) are octahedral (0, 0); joints fit a byte. */
+            static const int8_t oct[TPB_VERTEX_COUNT][4] = {{0}};
+            uint8_t joints[TPB_VERTEX_COUNT][4];
+            uint16_t indices[TPB_INDEX_COUNT];
+            static const uint8_t formats[SKP_STREAM_COUNT] = {SKP_FORMAT_UNORM16X4, SKP_FORMAT_OCT8,
+                                                              SKP_FORMAT_UNORM16X2, SKP_FORMAT_U8X4,
+                                                              SKP_FORMAT_UNORM8X4,  SKP_FORMAT_U16};
+            static const uint32_t sizes[SKP_STREAM_COUNT] = {
+                sizeof tpb_q_positions, sizeof oct,           sizeof tpb_q_uvs,
+                sizeof joints,          sizeof tpb_q_weights, sizeof indices};
+            for (i = 0; i < TPB_VERTEX_COUNT * 4; ++i)
+                joints[i / 4][i % 4] = (uint8_t)tpb_joints[i / 4][i % 4];
+            for (i = 0; i < TPB_INDEX_COUNT; ++i)
+                indices[i] = (uint16_t)tpb_indices[i];
+            m.positions = tpb_blob(&w, tpb_q_positions, sizeof tpb_q_positions);
+            m.normals = tpb_blob(&w, oct, sizeof oct);
+            m.uvs = tpb_blob(&w, tpb_q_uvs, sizeof tpb_q_uvs);
+            m.joints = tpb_blob(&w, joints, sizeof joints);
+            m.weights = tpb_blob(&w, tpb_q_weights, sizeof tpb_q_weights);
+            m.indices = tpb_blob(&w, indices, sizeof indices);
+            for (i = 0; i < SKP_STREAM_COUNT; ++i) {
+                m.streams[i].format = formats[i];
+                m.streams[i].codec = SKP_CODEC_NONE;
+                m.streams[i].size = sizes[i];
+            }
+            m.uv_max[0] = m.uv_max[1] = 1.0f;
+            s->decoded_size = TPB_Q_DECODED_SIZE;
+        } else {
+            static const uint8_t formats[SKP_STREAM_COUNT] = {SKP_FORMAT_F32X3, SKP_FORMAT_F32X3,
+                                                              SKP_FORMAT_F32X2, SKP_FORMAT_U16X4,
+                                                              SKP_FORMAT_F32X4, SKP_FORMAT_U32};
+            static const uint32_t sizes[SKP_STREAM_COUNT] = {
+                sizeof tpb_positions, sizeof tpb_normals, sizeof tpb_uvs,
+                sizeof tpb_joints,    sizeof tpb_weights, sizeof tpb_indices};
+            m.positions = tpb_blob(&w, tpb_positions, sizeof tpb_positions);
+            m.normals = tpb_blob(&w, tpb_normals, sizeof tpb_normals);
+            m.uvs = tpb_blob(&w, tpb_uvs, sizeof tpb_uvs);
+            m.joints = tpb_blob(&w, tpb_joints, sizeof tpb_joints);
+            m.weights = tpb_blob(&w, tpb_weights, sizeof tpb_weights);
+            m.indices = tpb_blob(&w, tpb_indices, sizeof tpb_indices);
+            for (i = 0; i < SKP_STREAM_COUNT; ++i) {
+                m.streams[i].format = formats[i];
+                m.streams[i].codec = SKP_CODEC_NONE;
+                m.streams[i].size = sizes[i];
+            }
+        }
         m.bounds_min[0] = 0;
         m.bounds_min[1] = 0;
         m.bounds_min[2] = 0;

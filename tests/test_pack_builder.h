@@ -37,7 +37,8 @@ typedef struct tpb_section {
     uint32_t encoding;   /* SKP_ENCODING_RAW or _ZSTD (others stored raw) */
     uint32_t item_count; /* written to the table as is */
     uint32_t aux_count;
-    tpb_buf payload; /* decoded bytes */
+    uint32_t decoded_size; /* written to the table as is */
+    tpb_buf payload;       /* decoded bytes */
 } tpb_section;
 
 typedef struct tpb_pack {
@@ -72,6 +73,10 @@ void tpb_fix_table_checksum(uint8_t *file);
 typedef struct tpb_options {
     uint32_t encoding;           /* 0: RAW */
     uint32_t extra_record_bytes; /* appended to every record, as a newer minor might */
+    /* 1: the mesh in the 2.0 quantised formats (UNORM16X4, OCT8, UNORM16X2,
+     * U8X4, UNORM8X4, U16), uncoded, quantised here independently of the
+     * converter; 0: its streams in the 1.0 formats. */
+    int quantized_mesh;
 } tpb_options;
 
 void tpb_make_sample(tpb_pack *p, const tpb_options *opt);
@@ -96,6 +101,13 @@ extern const float tpb_uvs[TPB_VERTEX_COUNT][2];
 extern const uint16_t tpb_joints[TPB_VERTEX_COUNT][4];
 extern const float tpb_weights[TPB_VERTEX_COUNT][4];
 extern const uint32_t tpb_indices[TPB_INDEX_COUNT];
+/* What quantized_mesh stores, and what it decodes to (the bounds are
+ * (0 0 0)..(1 2 0), the uv range (0 0)..(1 1); the weights 0.5 0.5 become
+ * 128 127, 0.75 0.25 become 191 64). */
+extern const uint16_t tpb_q_positions[TPB_VERTEX_COUNT][4];
+extern const uint16_t tpb_q_uvs[TPB_VERTEX_COUNT][2];
+extern const uint8_t tpb_q_weights[TPB_VERTEX_COUNT][4];
+#define TPB_Q_DECODED_SIZE 256u /* decoded_size of the quantised MESH */
 
 extern const char *const tpb_material_name;
 extern const float tpb_diffuse[4];

@@ -21,6 +21,7 @@
 #include "skelpack.h"
 #include "skr.h"
 #include "test_check.h"
+#include "test_mesh_match.h"
 
 static void print_log(void *user, skc_level level, skc_msg id, const char *file,
                       const char *message)
@@ -83,26 +84,16 @@ static void compare(const char *name, const skc_model *m, const skr_pack *p)
     for (uint32_t i = 0; i < p->mesh_count && i < m->mesh_count; ++i) {
         const skr_mesh *a = &p->meshes[i];
         const skc_mesh *b = &m->meshes[i];
-        size_t n = b->vertex_count;
         CHECK(strcmp(a->name, b->name ? b->name : "") == 0, "%s: mesh %u name", name, i);
-        CHECK(a->material == b->material && a->vertex_count == b->vertex_count &&
+        CHECK(a->material == b->material && a->vertex_count <= b->vertex_count &&
                   a->index_count == b->index_count,
               "%s: mesh %u header", name, i);
-        if (a->vertex_count != b->vertex_count || a->index_count != b->index_count) {
-            continue;
-        }
-        CHECK(same(a->positions, b->positions, n * 12), "%s: mesh %u positions", name, i);
-        CHECK(same(a->normals, b->normals, n * 12), "%s: mesh %u normals", name, i);
-        if (b->uvs) {
-            CHECK(a->flags & SKP_MESH_HAS_UVS, "%s: mesh %u uv flag", name, i);
-            CHECK(same(a->uvs, b->uvs, n * 8), "%s: mesh %u uvs", name, i);
-        } else {
-            CHECK(!(a->flags & SKP_MESH_HAS_UVS), "%s: mesh %u no uv flag", name, i);
-        }
-        CHECK(same(a->joints, b->joints, n * 8), "%s: mesh %u joints", name, i);
-        CHECK(same(a->weights, b->weights, n * 16), "%s: mesh %u weights", name, i);
-        CHECK(same(a->indices, b->indices, (size_t)b->index_count * 4), "%s: mesh %u indices", name,
-              i);
+        CHECK(!(a->flags & SKP_MESH_HAS_UVS) == !b->uvs, "%s: mesh %u uv flag", name, i);
+        /* Quantised, merged and reordered (formats/pack.md, MESH). */
+        const tmm_source src = {b->vertex_count, b->index_count, b->positions, b->normals,
+                                b->uvs,          b->joints,      b->weights,   b->indices};
+        const char *why = tmm_check(&src, a);
+        CHECK(why == NULL, "%s: mesh %u holds the model's mesh: %s", name, i, why ? why : "");
     }
     CHECK(p->material_count == m->material_count, "%s: materials", name);
     for (uint32_t i = 0; i < p->material_count && i < m->material_count; ++i) {
@@ -141,7 +132,7 @@ static void compare(const char *name, const skc_model *m, const skr_pack *p)
                   "%s: clip %u track %u samples", name, i, t);
         }
     }
-    CHECK(p->meta_count == m->meta_count, "%s: meta", name);
+    CHECK(p->meta_count == m->meta_count + m->mesh_count, "%s: meta (+ mesh.N.source_cache)", name);
     for (uint32_t i = 0; i < p->meta_count && i < m->meta_count; ++i) {
         CHECK(strcmp(p->meta[i].key, m->meta[i].key) == 0 &&
                   strcmp(p->meta[i].value, m->meta[i].value) == 0,

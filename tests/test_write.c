@@ -27,6 +27,7 @@
 #include "skr.h"
 #include "skr_math.h"
 #include "test_check.h"
+#include "test_mesh_match.h"
 #include "test_spawn.h"
 
 /* ---- a logger that remembers the last message ---------------------------- */
@@ -272,27 +273,19 @@ static void compare_pack(const skc_model *m, const skr_pack *p)
     for (uint32_t i = 0; i < p->mesh_count && i < m->mesh_count; ++i) {
         const skr_mesh *a = &p->meshes[i];
         const skc_mesh *b = &m->meshes[i];
-        size_t n = b->vertex_count;
         CHECK(strcmp(a->name, b->name) == 0, "mesh %u name", i);
         CHECK(a->material == b->material, "mesh %u material", i);
-        CHECK(a->vertex_count == b->vertex_count, "mesh %u vertex_count", i);
+        CHECK(a->vertex_count <= b->vertex_count, "mesh %u vertex_count", i);
         CHECK(a->index_count == b->index_count, "mesh %u index_count", i);
         CHECK(a->flags == (b->uvs ? (uint32_t)SKP_MESH_HAS_UVS : 0u), "mesh %u flags", i);
-        if (a->vertex_count != b->vertex_count || a->index_count != b->index_count) {
-            continue;
-        }
-        CHECK(same_floats(a->positions, b->positions, n * 3), "mesh %u positions", i);
-        CHECK(same_floats(a->normals, b->normals, n * 3), "mesh %u normals", i);
-        if (b->uvs) {
-            CHECK(same_floats(a->uvs, b->uvs, n * 2), "mesh %u uvs", i);
-        }
-        CHECK(memcmp(a->joints, b->joints, n * 4 * sizeof(uint16_t)) == 0, "mesh %u joints", i);
-        CHECK(same_floats(a->weights, b->weights, n * 4), "mesh %u weights", i);
-        CHECK(memcmp(a->indices, b->indices, b->index_count * sizeof(uint32_t)) == 0,
-              "mesh %u indices", i);
+        /* Quantised, merged and reordered (formats/pack.md, MESH). */
+        const tmm_source src = {b->vertex_count, b->index_count, b->positions, b->normals,
+                                b->uvs,          b->joints,      b->weights,   b->indices};
+        const char *why = tmm_check(&src, a);
+        CHECK(why == NULL, "mesh %u holds the model's mesh: %s", i, why ? why : "");
         for (int k = 0; k < 3; ++k) {
             float lo = b->positions[k], hi = b->positions[k];
-            for (size_t v = 1; v < n; ++v) {
+            for (size_t v = 1; v < b->vertex_count; ++v) {
                 lo = fminf(lo, b->positions[v * 3 + k]);
                 hi = fmaxf(hi, b->positions[v * 3 + k]);
             }
@@ -338,7 +331,17 @@ static void compare_pack(const skc_model *m, const skr_pack *p)
                   i, t);
         }
     }
-    CHECK(p->meta_count == m->meta_count, "meta_count %u", p->meta_count);
+    /* The model's pairs, then the writer's mesh.N.source_cache ones. */
+    CHECK(p->meta_count == m->meta_count + m->mesh_count, "meta_count %u", p->meta_count);
+    for (uint32_t i = 0; i < m->mesh_count && m->meta_count + i < p->meta_count; ++i) {
+        char key[48];
+        double acmr = 0.0, atvr = 0.0;
+        snprintf(key, sizeof(key), "mesh.%u.source_cache", i);
+        CHECK(strcmp(p->meta[m->meta_count + i].key, key) == 0 &&
+                  sscanf(p->meta[m->meta_count + i].value, "%lf %lf", &acmr, &atvr) == 2 &&
+                  acmr >= 0.5 && acmr <= 3.0 && atvr >= 1.0 && atvr <= 6.0,
+              "meta %s = '%s'", key, p->meta[m->meta_count + i].value);
+    }
     for (uint32_t i = 0; i < p->meta_count && i < m->meta_count; ++i) {
         CHECK(strcmp(p->meta[i].key, m->meta[i].key) == 0 &&
                   strcmp(p->meta[i].value, m->meta[i].value) == 0,

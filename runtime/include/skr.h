@@ -12,8 +12,9 @@
  *   wrong, or *_run(), which validates first and does nothing on failure.
  *
  * Build
- *   Needs libc, libm and libzstd's decompressor; never OpenGL, assimp or the
- *   converter. Link the static library `skr`.
+ *   Needs libc, libm, libzstd's decompressor and libmeshoptimizer's
+ *   decoders (2.0 mesh streams); never OpenGL, assimp or the converter.
+ *   Link the static library `skr`.
  *
  * Lifetime
  *   skr_pack_load_*() returns a pack that owns all the memory every pointer
@@ -90,6 +91,48 @@ typedef struct skr_joint {
     float inverse_bind[16]; /* column-major */
 } skr_joint;
 
+/* The scalar type of a stream's components. */
+typedef enum skr_scalar {
+    SKR_SCALAR_INVALID = 0,
+    SKR_SCALAR_F32 = 1,
+    SKR_SCALAR_U8 = 2,
+    SKR_SCALAR_S8 = 3,
+    SKR_SCALAR_U16 = 4,
+    SKR_SCALAR_S16 = 5,
+    SKR_SCALAR_U32 = 6
+} skr_scalar;
+
+/* One stream of a mesh as the pack stores it, after any codec: what a
+ * renderer uploads as it is (formats/pack.md, MESH). A component's value is
+ * offset[c] + scale[c] * v, where v is the stored number as a GPU reads it:
+ * a float as it is, an integer divided by its type's maximum when
+ * normalized (u16 / 65535, u8 / 255, s8 / 127 and s16 / 32767 clamped to
+ * -1), a plain integer otherwise (joints, indices). Identity: offset 0,
+ * scale 1. When octahedral is 1, the two components (after offset and
+ * scale) are an octahedral unit vector: n = (x, y, 1 - |x| - |y|); if
+ * n.z < 0, (n.x, n.y) = ((1 - |y|) * sign(x), (1 - |x|) * sign(y)) with
+ * sign(0) = 1; then normalise n. A 1.0 pack's streams are its floats
+ * (F32X3 ...), with identity offset and scale. */
+typedef struct skr_stream {
+    const void *data;     /* count elements, stride bytes each, 16-aligned */
+    uint32_t count;       /* vertex_count, or index_count for the indices */
+    uint32_t stride;      /* bytes per element */
+    uint32_t format;      /* enum skp_stream_format */
+    uint32_t scalar;      /* enum skr_scalar */
+    uint32_t components;  /* components that carry data (UNORM16X4 positions: 3 of 4) */
+    uint32_t normalized;  /* 1: read integers as normalized (see above) */
+    uint32_t octahedral;  /* 1: OCT8 / OCT16 normals */
+    uint32_t codec;       /* enum skp_stream_codec the pack stored it with */
+    uint32_t stored_size; /* bytes of it in the decoded section payload */
+    float offset[4];
+    float scale[4];
+} skr_stream;
+
+/* A mesh in both forms. The float arrays (positions ... indices) are the
+ * 1.0 form, which CPU work (skinning, picking) reads; for a 2.0 pack they
+ * are decoded from the quantised streams at load time, within the decoded
+ * error bounds of formats/pack.md. streams[] (indexed by enum
+ * skp_stream_kind) is the form the pack stores, for a renderer. */
 typedef struct skr_mesh {
     const char *name;
     uint32_t material; /* index into pack->materials, or SKP_NONE */
@@ -104,6 +147,7 @@ typedef struct skr_mesh {
     const uint32_t *indices;
     float bounds_min[3];
     float bounds_max[3];
+    skr_stream streams[SKP_STREAM_COUNT];
 } skr_mesh;
 
 typedef struct skr_material {
@@ -223,7 +267,10 @@ skr_load_desc skr_load_desc_defaults(const skr_load_desc *desc);
  * On success *out is a pack to release with skr_pack_free().
  * The pack is one allocation from desc->allocator, sized with
  * skr_pack_size() and made only after every check that needs no decoding
- * has passed; nothing is allocated for a file that exceeds a limit. (For
+ * has passed; nothing is allocated for a file that exceeds a limit. It
+ * holds the decoded payloads and, for a 2.0 pack, the decoded mesh streams
+ * in both forms (skr_mesh), whose size the section table states
+ * (decoded_size). (For
  * compressed sections zstd allocates one decoding context per load, about
  * 100 KB, with malloc, and frees it before returning; SKR_ERR_OUT_OF_MEMORY
  * if that fails.) Unknown sections are checked and listed in
@@ -302,6 +349,10 @@ typedef struct skr_track_lattice {
  * range or the track is not quantized. */
 skr_result skr_track_quantization(const skr_clip *clip, uint32_t track_index,
                                   skr_track_lattice *out);
+
+/* The octahedral decode of skr_stream (OCT8, OCT16 normals): (x, y), each
+ * in [-1, 1], to a unit vector in out. */
+void skr_oct_decode(float x, float y, float out[3]);
 
 /* Tag as four characters and a NUL, e.g. "SKEL"; bytes outside printable
  * ASCII become '?'. */

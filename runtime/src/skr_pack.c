@@ -12,7 +12,8 @@
  *   fill: decode the known sections into the block, then check each payload
  *         while building the descriptor arrays that point into it.
  * The block holds, each 16-aligned: the skr_pack, the section infos, the
- * descriptor arrays and the decoded payloads. */
+ * descriptor arrays, the decoded payloads and the decoded mesh streams
+ * (MESH's decoded_size). */
 #include "skr_clip_internal.h"
 
 #include <assert.h>
@@ -53,7 +54,7 @@ static const skr_known_section skr_known[SKR_K_COUNT] = {
     {SKP_TAG_STRINGS, 0, 0, 0, 0, 0, 0},
     {SKP_TAG_META, sizeof(skp_meta), 0, sizeof(skp_meta), 0, SKP_MAX_META, 0},
     {SKP_TAG_SKELETON, sizeof(skp_joint), 0, sizeof(skp_joint), 0, SKP_MAX_JOINTS, 0},
-    {SKP_TAG_MESHES, sizeof(skp_mesh), 0, sizeof(skp_mesh), 0, SKP_MAX_MESHES, 0},
+    {SKP_TAG_MESHES, sizeof(skp_mesh), 0, SKP_MESH_RECORD_SIZE_1, 0, SKP_MAX_MESHES, 0},
     {SKP_TAG_MATERIALS, sizeof(skp_material), 0, sizeof(skp_material), 0, SKP_MAX_MATERIALS, 0},
     {SKP_TAG_TEXTURES, sizeof(skp_texture), 0, sizeof(skp_texture), 0, SKP_MAX_TEXTURES, 0},
     {SKP_TAG_CLIPS, sizeof(skp_clip), sizeof(skp_track), SKP_CLIP_V1_SIZE, SKP_TRACK_V1_SIZE,
@@ -98,6 +99,7 @@ typedef struct skr_plan {
     uint64_t at_sections, at_joints, at_meshes, at_materials, at_textures, at_clips, at_tracks,
         at_track_data, at_streams, at_meta, at_bind;
     uint64_t at_payload[SKR_K_COUNT];
+    uint64_t at_mesh_decoded; /* MESH's decoded_size bytes */
     uint64_t total;
 } skr_plan;
 
@@ -210,8 +212,14 @@ static skr_result skr_scan(const uint8_t *data, size_t size, skr_ctx *ctx, skr_p
         const skp_section_entry e = skr_read_entry(data, i);
         const uint64_t entry_at = sizeof h + (uint64_t)i * sizeof e;
 
-        if (e.reserved != 0)
+        /* decoded_size: reserved (0) in 1.0; in 2.0 only MESH has one. */
+        if (e.decoded_size != 0 &&
+            (h.version_major < 2 || (e.tag != SKP_TAG_MESHES && skr_known_index(e.tag) >= 0)))
             return skr_fail(ctx, SKR_ERR_CORRUPT_SECTION, e.tag, entry_at + 44);
+        if (e.tag == SKP_TAG_MESHES &&
+            (e.decoded_size > SKP_MAX_DECODED_BYTES ||
+             e.decoded_size > (uint64_t)SKP_MAX_DECODE_RATIO * e.stored_size))
+            return skr_fail(ctx, SKR_ERR_LIMIT_EXCEEDED, e.tag, entry_at + 44);
         if (e.stored_size > SKP_MAX_SECTION_BYTES)
             return skr_fail(ctx, SKR_ERR_LIMIT_EXCEEDED, e.tag, entry_at + 16);
         if (e.raw_size > SKP_MAX_SECTION_BYTES)
@@ -291,8 +299,12 @@ static skr_result skr_scan(const uint8_t *data, size_t size, skr_ctx *ctx, skr_p
         if (plan->table_index[k] >= 0)
             at = skr_align16(at + plan->entry[k].raw_size);
     }
-    /* At most seven payloads of 2^30 bytes plus bounded arrays: no wrap in
-     * 64 bits, but it may not fit a 32-bit size_t. */
+    plan->at_mesh_decoded = at;
+    if (plan->table_index[SKR_K_MESH] >= 0)
+        at = skr_align16(at + plan->entry[SKR_K_MESH].decoded_size);
+    /* At most seven payloads of 2^30 bytes, 2^31 decoded mesh bytes and
+     * bounded arrays: no wrap in 64 bits, but it may not fit a 32-bit
+     * size_t. */
     if (at > (uint64_t)SIZE_MAX)
         return skr_fail(ctx, SKR_ERR_OUT_OF_MEMORY, 0, 0);
     plan->total = at;
@@ -550,8 +562,11 @@ static skr_result skr_fill(const uint8_t *data, const skr_plan *plan, skr_ctx *c
                                 (skr_texture *)(void *)(block + plan->at_textures)));
     SKR_CHECK(skr_load_materials(ctx, &pl[SKR_K_STRS], &pl[SKR_K_MATL], pl[SKR_K_TEXS].count,
                                  (skr_material *)(void *)(block + plan->at_materials)));
-    SKR_CHECK(skr_load_meshes(ctx, &pl[SKR_K_STRS], &pl[SKR_K_MESH], pl[SKR_K_MATL].count,
-                              pl[SKR_K_SKEL].count, (skr_mesh *)(void *)(block + plan->at_meshes)));
+    SKR_CHECK(skr_load_meshes(
+        ctx, &pl[SKR_K_STRS], &pl[SKR_K_MESH], pl[SKR_K_MATL].count, pl[SKR_K_SKEL].count,
+        block + plan->at_mesh_decoded,
+        plan->table_index[SKR_K_MESH] >= 0 ? plan->entry[SKR_K_MESH].decoded_size : 0,
+        (skr_mesh *)(void *)(block + plan->at_meshes)));
     SKR_CHECK(skr_load_clips(ctx, &pl[SKR_K_STRS], &pl[SKR_K_CLIP], pl[SKR_K_SKEL].count,
                              (skr_clip *)(void *)(block + plan->at_clips),
                              (skr_track *)(void *)(block + plan->at_tracks),

@@ -4,7 +4,8 @@
  * skr_pack.c scans the table and builds the block; the section loaders
  * (skr_pack_mesh.c, skr_pack_clip.c and the small ones in skr_pack.c) check
  * one decoded payload each through the helpers of skr_payload.c; skr_zstd.c
- * is the only file that calls zstd. */
+ * is the only file that calls zstd, skr_mesh_decode.c (skr_mesh_decode.h)
+ * the only one that calls meshoptimizer. */
 #ifndef SKR_PACK_INTERNAL_H
 #define SKR_PACK_INTERNAL_H
 
@@ -69,9 +70,12 @@ int skr_unit_quat(const float q[4]);
 
 /* ---- section loaders ---------------------------------------------------- */
 
-/* MESH (skr_pack_mesh.c): records into out[p->count]. */
+/* MESH (skr_pack_mesh.c): records into out[p->count]; the streams that
+ * need decoding go to decoded (decoded_size bytes, 16-aligned, the section
+ * entry's decoded_size), which they must fill exactly. */
 skr_result skr_load_meshes(const skr_ctx *ctx, const skr_payload *strs, const skr_payload *p,
-                           uint32_t material_count, uint32_t joint_count, skr_mesh *out);
+                           uint32_t material_count, uint32_t joint_count, uint8_t *decoded,
+                           uint64_t decoded_size, skr_mesh *out);
 /* CLIP (skr_pack_clip.c): clip records into out[p->count] and
  * streams[p->count], track records into tracks[p->aux_count] and
  * track_data[p->aux_count] (skr_clip_internal.h). */

@@ -19,6 +19,7 @@
 #include "fuzz_check.h"
 #include "skc_pipeline.h"
 #include "skr.h"
+#include "../test_mesh_match.h"
 
 const char *const fuzz_target_name = "fuzz_roundtrip";
 
@@ -508,25 +509,26 @@ static void rt_compare(const skc_model *m, const skr_pack *p)
     for (i = 0; i < m->mesh_count; ++i) {
         const skc_mesh *a = &m->meshes[i];
         const skr_mesh *b = &p->meshes[i];
-        const size_t n = a->vertex_count;
         FUZZ_CHECK(strcmp(a->name, b->name) == 0);
         FUZZ_CHECK(a->material == b->material);
-        FUZZ_CHECK(a->vertex_count == b->vertex_count && a->index_count == b->index_count);
+        FUZZ_CHECK(b->vertex_count <= a->vertex_count && a->index_count == b->index_count);
         FUZZ_CHECK(b->flags == (a->uvs ? (uint32_t)SKP_MESH_HAS_UVS : 0u));
-        FUZZ_CHECK(memcmp(a->positions, b->positions, n * 12) == 0);
-        FUZZ_CHECK(memcmp(a->normals, b->normals, n * 12) == 0);
-        if (a->uvs) {
-            FUZZ_CHECK(memcmp(a->uvs, b->uvs, n * 8) == 0);
-        } else {
-            for (k = 0; k < n * 2; ++k)
+        if (!a->uvs) {
+            for (k = 0; k < (size_t)b->vertex_count * 2; ++k)
                 FUZZ_CHECK(b->uvs[k] == 0.0f);
         }
-        FUZZ_CHECK(memcmp(a->joints, b->joints, n * 8) == 0);
-        FUZZ_CHECK(memcmp(a->weights, b->weights, n * 16) == 0);
-        FUZZ_CHECK(memcmp(a->indices, b->indices, (size_t)a->index_count * 4) == 0);
-        for (k = 0; k < n * 3; ++k) {
-            FUZZ_CHECK(a->positions[k] >= b->bounds_min[k % 3]);
-            FUZZ_CHECK(a->positions[k] <= b->bounds_max[k % 3]);
+        {
+            /* Quantised, merged and reordered (formats/pack.md, MESH). */
+            const tmm_source src = {a->vertex_count, a->index_count, a->positions, a->normals,
+                                    a->uvs,          a->joints,      a->weights,   a->indices};
+            FUZZ_CHECK(tmm_check(&src, b) == NULL);
+        }
+        for (k = 0; k < a->index_count; ++k) {
+            const uint32_t v = a->indices[k];
+            for (size_t c = 0; c < 3; ++c) {
+                FUZZ_CHECK(a->positions[3 * v + c] >= b->bounds_min[c]);
+                FUZZ_CHECK(a->positions[3 * v + c] <= b->bounds_max[c]);
+            }
         }
     }
     FUZZ_CHECK(p->material_count == m->material_count);
@@ -562,7 +564,7 @@ static void rt_compare(const skc_model *m, const skr_pack *p)
             FUZZ_CHECK(fuzz_same_samples(p, b, (uint32_t)k, ta->values, width, count));
         }
     }
-    FUZZ_CHECK(p->meta_count == m->meta_count);
+    FUZZ_CHECK(p->meta_count == m->meta_count + m->mesh_count); /* + mesh.N.source_cache */
     for (i = 0; i < m->meta_count; ++i) {
         FUZZ_CHECK(strcmp(m->meta[i].key, p->meta[i].key) == 0);
         FUZZ_CHECK(strcmp(m->meta[i].value, p->meta[i].value) == 0);

@@ -48,6 +48,7 @@ typedef enum skc_msg {
     SKC_MSG_BAD_NUMBER = 306,            /* NaN or infinite value in the source */
     SKC_MSG_MESH_PLACED_BY_BONES = 307,  /* note: bones' offsets, not the mesh node, place a mesh */
     SKC_MSG_SKELETON_MESH_DROPPED = 308, /* note: assimp's stand-in stick figure left out */
+    SKC_MSG_MESH_ENCODED = 309,          /* note: a mesh's 2.0 streams, sizes and errors */
     /* 400: materials and textures */
     SKC_MSG_TEXTURE_MISSING = 400,
     SKC_MSG_TEXTURE_UNDECODABLE = 401,

@@ -4,11 +4,13 @@
  * Outline:
  *   1. check the whole model against every limit and rule the reader
  *      enforces (skc_validate.c);
- *   2. build each payload (META, SKEL, MESH, MATL, TEXS, CLIP) in memory,
- *      interning strings into one table in a fixed order;
+ *   2. encode every mesh (skc_mesh_encode.c), then build each payload
+ *      (META, SKEL, MESH, MATL, TEXS, CLIP) in memory, interning strings
+ *      into one table in a fixed order;
  *   3. compress each section with zstd unless that does not shrink it;
  *   4. lay out header, table and sections, fill in checksums;
- *   5. load the result with the runtime as a self-check.
+ *   5. load the result with the runtime as a self-check, and measure each
+ *      mesh it decoded against the model (a note under --verbose).
  *
  * The output depends only on the model: no clocks, no pointers, every pad
  * and reserved byte zero, one zstd level.
@@ -29,6 +31,8 @@
 #include <zstd.h>
 
 #include "skc_buf.h"
+#include "skc_mesh_encode.h"
+#include "skc_mesh_error.h"
 #include "skc_validate.h"
 #include "skelpack.h"
 #include "skr.h"
@@ -55,14 +59,17 @@ static void payload_header(skc_buf *b, uint32_t count, uint32_t record_size, uin
     skc_buf_append(b, &h, sizeof(h));
 }
 
-static void build_meta(skc_buf *b, skc_strtab *st, const skc_model *m)
+/* The model's pairs, then the writer's own (mesh_meta). */
+static void build_meta(skc_buf *b, skc_strtab *st, const skc_model *m, const skc_meta *extra,
+                       size_t extra_count)
 {
-    payload_header(b, (uint32_t)m->meta_count, sizeof(skp_meta), 0, 0);
-    for (size_t i = 0; i < m->meta_count; ++i) {
+    payload_header(b, (uint32_t)(m->meta_count + extra_count), sizeof(skp_meta), 0, 0);
+    for (size_t i = 0; i < m->meta_count + extra_count; ++i) {
+        const skc_meta *pair = i < m->meta_count ? &m->meta[i] : &extra[i - m->meta_count];
         skp_meta r;
         memset(&r, 0, sizeof(r));
-        r.key = skc_strtab_add(st, m->meta[i].key);
-        r.value = skc_strtab_add(st, m->meta[i].value);
+        r.key = skc_strtab_add(st, pair->key);
+        r.value = skc_strtab_add(st, pair->value);
         skc_buf_append(b, &r, sizeof(r));
     }
 }
@@ -87,44 +94,143 @@ static void build_skeleton(skc_buf *b, skc_strtab *st, const skc_model *m)
     }
 }
 
-static void build_meshes(skc_buf *b, skc_strtab *st, const skc_model *m)
+/* ---- meshes ------------------------------------------------------------------ */
+
+/* Every mesh encoded (skc_mesh_encode.c) before the payloads are built, so
+ * that META can carry their source-order cache figures and the table
+ * their decoded size. */
+typedef struct mesh_set {
+    skc_encoded_mesh *meshes;
+    size_t count;
+    uint64_t decoded_size;
+    skc_meta *meta; /* "mesh.N.source_cache" pairs, one per mesh */
+    size_t meta_count;
+} mesh_set;
+
+static void mesh_set_free(mesh_set *ms)
+{
+    for (size_t i = 0; i < ms->count; ++i) {
+        skc_encoded_mesh_free(&ms->meshes[i]);
+    }
+    for (size_t i = 0; i < ms->meta_count; ++i) {
+        free(ms->meta[i].key);
+        free(ms->meta[i].value);
+    }
+    free(ms->meshes);
+    free(ms->meta);
+    memset(ms, 0, sizeof(*ms));
+}
+
+/* 0, or -1 when out of memory. */
+static int encode_meshes(const skc_model *m, mesh_set *ms)
+{
+    memset(ms, 0, sizeof(*ms));
+    if (m->mesh_count == 0) {
+        return 0;
+    }
+    ms->meshes = calloc(m->mesh_count, sizeof(*ms->meshes));
+    ms->meta = calloc(m->mesh_count, sizeof(*ms->meta));
+    if (!ms->meshes || !ms->meta) {
+        return -1;
+    }
+    skc_mesh_encode_desc desc;
+    memset(&desc, 0, sizeof(desc));
+    desc.joint_count = (uint32_t)m->joint_count;
+    for (size_t i = 0; i < m->mesh_count; ++i) {
+        if (skc_mesh_encode(&m->meshes[i], &desc, &ms->meshes[i]) != 0) {
+            return -1;
+        }
+        ms->count = i + 1;
+        ms->decoded_size += ms->meshes[i].decoded_size;
+        char key[48], value[64];
+        snprintf(key, sizeof(key), "mesh.%zu.source_cache", i);
+        snprintf(value, sizeof(value), "%.3f %.3f", ms->meshes[i].before.acmr,
+                 ms->meshes[i].before.atvr);
+        ms->meta[i].key = skc_strdup(key);
+        ms->meta[i].value = skc_strdup(value);
+        ms->meta_count = i + 1;
+        if (!ms->meta[i].key || !ms->meta[i].value) {
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static void build_meshes(skc_buf *b, skc_strtab *st, const skc_model *m, const mesh_set *ms)
 {
     payload_header(b, (uint32_t)m->mesh_count, sizeof(skp_mesh), 0, 0);
     size_t records = skc_buf_zeros(b, m->mesh_count * sizeof(skp_mesh));
     for (size_t i = 0; i < m->mesh_count && !b->failed; ++i) {
         const skc_mesh *me = &m->meshes[i];
-        size_t n = me->vertex_count;
+        const skc_encoded_mesh *en = &ms->meshes[i];
+        uint32_t blob[SKP_STREAM_COUNT];
         skp_mesh r;
         memset(&r, 0, sizeof(r));
         r.name = skc_strtab_add(st, me->name);
         r.material = me->material;
-        r.vertex_count = me->vertex_count;
-        r.index_count = me->index_count;
+        r.vertex_count = en->vertex_count;
+        r.index_count = en->index_count;
         r.flags = me->uvs ? SKP_MESH_HAS_UVS : 0;
-        r.positions = skc_buf_blob(b, me->positions, n * 3 * sizeof(float));
-        r.normals = skc_buf_blob(b, me->normals, n * 3 * sizeof(float));
-        if (me->uvs) {
-            r.uvs = skc_buf_blob(b, me->uvs, n * 2 * sizeof(float));
-        } else {
-            /* The stream is always present; without the flag it is zeros. */
-            skc_buf_align(b);
-            r.uvs = (uint32_t)skc_buf_zeros(b, n * 2 * sizeof(float));
+        for (int k = 0; k < SKP_STREAM_COUNT; ++k) {
+            const skc_encoded_stream *es = &en->streams[k];
+            blob[k] = skc_buf_blob(b, es->data, es->size);
+            r.streams[k].format = es->format;
+            r.streams[k].codec = es->codec;
+            r.streams[k].size = (uint32_t)es->size;
         }
-        r.joints = skc_buf_blob(b, me->joints, n * 4 * sizeof(uint16_t));
-        r.weights = skc_buf_blob(b, me->weights, n * 4 * sizeof(float));
-        r.indices = skc_buf_blob(b, me->indices, (size_t)me->index_count * sizeof(uint32_t));
-        for (int k = 0; k < 3; ++k) {
-            r.bounds_min[k] = me->positions[k];
-            r.bounds_max[k] = me->positions[k];
-        }
-        for (size_t v = 1; v < n; ++v) {
-            for (int k = 0; k < 3; ++k) {
-                float p = me->positions[v * 3 + k];
-                r.bounds_min[k] = p < r.bounds_min[k] ? p : r.bounds_min[k];
-                r.bounds_max[k] = p > r.bounds_max[k] ? p : r.bounds_max[k];
-            }
-        }
+        r.positions = blob[SKP_STREAM_POSITIONS];
+        r.normals = blob[SKP_STREAM_NORMALS];
+        r.uvs = blob[SKP_STREAM_UVS];
+        r.joints = blob[SKP_STREAM_JOINTS];
+        r.weights = blob[SKP_STREAM_WEIGHTS];
+        r.indices = blob[SKP_STREAM_INDICES];
+        memcpy(r.bounds_min, en->bounds_min, sizeof(r.bounds_min));
+        memcpy(r.bounds_max, en->bounds_max, sizeof(r.bounds_max));
+        memcpy(r.uv_min, en->uv_min, sizeof(r.uv_min));
+        memcpy(r.uv_max, en->uv_max, sizeof(r.uv_max));
         skc_buf_put(b, records + i * sizeof(r), &r, sizeof(r));
+    }
+}
+
+/* The bake's own check of each mesh: the errors of what the runtime
+ * decoded from the pack against the model's floats (skc_mesh_error.c),
+ * reported as a note with the mesh's sizes and cache figures. */
+static void report_meshes(const skc_model *m, const mesh_set *ms, const skr_pack *pack,
+                          skc_logger *log, const char *file)
+{
+    for (size_t i = 0; i < m->mesh_count && i < pack->mesh_count; ++i) {
+        const skc_mesh *src = &m->meshes[i];
+        const skc_encoded_mesh *en = &ms->meshes[i];
+        const skr_mesh *dst = &pack->meshes[i];
+        skc_mesh_error e;
+        memset(&e, 0, sizeof(e));
+        for (uint32_t v = 0; v < src->vertex_count; ++v) {
+            const uint32_t d = en->remap[v];
+            if (d == UINT32_MAX || d >= dst->vertex_count) {
+                continue;
+            }
+            const skc_mesh_vertex a = {src->positions + 3 * (size_t)v, src->normals + 3 * (size_t)v,
+                                       src->uvs ? src->uvs + 2 * (size_t)v : NULL,
+                                       src->joints + 4 * (size_t)v, src->weights + 4 * (size_t)v};
+            const skc_mesh_vertex b = {dst->positions + 3 * (size_t)d, dst->normals + 3 * (size_t)d,
+                                       src->uvs ? dst->uvs + 2 * (size_t)d : NULL,
+                                       dst->joints + 4 * (size_t)d, dst->weights + 4 * (size_t)d};
+            skc_mesh_error_add(&e, &a, &b);
+        }
+        size_t gpu = 0, stored = 0;
+        for (int k = 0; k < SKP_STREAM_INDICES; ++k) {
+            gpu += dst->streams[k].stride;
+            stored += dst->streams[k].stored_size;
+        }
+        skc_log(log, SKC_LEVEL_INFO, SKC_MSG_MESH_ENCODED, file,
+                "mesh %zu '%s': %u -> %u vertices, %u B/vertex to upload (%u as floats), %.2f "
+                "B/vertex and %.2f B/triangle stored before zstd; ACMR %.3f -> %.3f, ATVR %.3f -> "
+                "%.3f; max error: position %.3g, normal %.3g deg, uv %.3g, weight %.3g",
+                i, src->name ? src->name : "", src->vertex_count, dst->vertex_count, (unsigned)gpu,
+                56u, (double)stored / dst->vertex_count,
+                (double)dst->streams[SKP_STREAM_INDICES].stored_size / (dst->index_count / 3),
+                en->before.acmr, en->after.acmr, en->before.atvr, en->after.atvr, e.position,
+                e.normal, e.uv, e.weight);
     }
 }
 
@@ -228,6 +334,7 @@ typedef struct skc_section {
     uint32_t tag;
     uint32_t item_count;
     uint32_t aux_count;
+    uint32_t decoded_size;
     skc_buf raw;
     uint8_t *zstd; /* compressed bytes, NULL when stored RAW */
     size_t zstd_size;
@@ -250,8 +357,12 @@ static int compress_section(skc_section *s)
         return -1;
     }
     size_t n = ZSTD_compress(dst, bound, s->raw.data, s->raw.size, SKC_ZSTD_LEVEL);
-    if (ZSTD_isError(n) || n >= s->raw.size) {
-        free(dst); /* incompressible (images): store as is */
+    /* Store as is what zstd does not shrink (images), and a section whose
+     * decoded size would exceed the ratio to its stored bytes that readers
+     * enforce (formats/pack.md; only a degenerate mesh gets there). */
+    if (ZSTD_isError(n) || n >= s->raw.size ||
+        (uint64_t)s->decoded_size > (uint64_t)SKP_MAX_DECODE_RATIO * n) {
+        free(dst);
         return 0;
     }
     s->zstd = dst;
@@ -282,10 +393,24 @@ static int write_memory(const skc_model *model, uint8_t **out, size_t *out_size,
     memset(sec, 0, sizeof(sec));
     int rc = -1;
     uint8_t *bytes = NULL;
+    mesh_set ms;
+    if (encode_meshes(model, &ms) != 0) {
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, file, "out of memory encoding meshes");
+        mesh_set_free(&ms);
+        return -1;
+    }
+    if (ms.decoded_size > SKP_MAX_DECODED_BYTES) {
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_LIMIT_EXCEEDED, file,
+                "the meshes decode to %llu bytes, over the pack limit of %u",
+                (unsigned long long)ms.decoded_size, SKP_MAX_DECODED_BYTES);
+        mesh_set_free(&ms);
+        return -1;
+    }
     if (skc_strtab_init(&st) != 0) {
         skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, file,
                 "out of memory building the string table");
         skc_strtab_free(&st);
+        mesh_set_free(&ms);
         return -1;
     }
 
@@ -295,14 +420,16 @@ static int write_memory(const skc_model *model, uint8_t **out, size_t *out_size,
     sec[0].tag = SKP_TAG_STRINGS;
     sec[count].tag = SKP_TAG_META;
     sec[count].item_count = (uint32_t)model->meta_count;
-    build_meta(&sec[count++].raw, &st, model);
+    sec[count].item_count += (uint32_t)ms.meta_count;
+    build_meta(&sec[count++].raw, &st, model, ms.meta, ms.meta_count);
     sec[count].tag = SKP_TAG_SKELETON;
     sec[count].item_count = (uint32_t)model->joint_count;
     build_skeleton(&sec[count++].raw, &st, model);
     if (model->mesh_count) {
         sec[count].tag = SKP_TAG_MESHES;
         sec[count].item_count = (uint32_t)model->mesh_count;
-        build_meshes(&sec[count++].raw, &st, model);
+        sec[count].decoded_size = (uint32_t)ms.decoded_size;
+        build_meshes(&sec[count++].raw, &st, model, &ms);
     }
     if (model->material_count) {
         sec[count].tag = SKP_TAG_MATERIALS;
@@ -365,6 +492,7 @@ static int write_memory(const skc_model *model, uint8_t **out, size_t *out_size,
         entries[i].checksum = skr_crc32(0, stored, stored_size);
         entries[i].item_count = sec[i].item_count;
         entries[i].aux_count = sec[i].aux_count;
+        entries[i].decoded_size = sec[i].decoded_size;
         total += align16(stored_size);
     }
 
@@ -408,6 +536,7 @@ static int write_memory(const skc_model *model, uint8_t **out, size_t *out_size,
                 (unsigned long long)report.offset);
         goto done;
     }
+    report_meshes(model, &ms, pack, log, file);
     skr_pack_free(pack);
 
     *out = bytes;
@@ -422,6 +551,7 @@ done:
         free(sec[i].zstd);
     }
     skc_strtab_free(&st);
+    mesh_set_free(&ms);
     return rc;
 }
 
