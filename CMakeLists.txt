@@ -94,6 +94,11 @@ if(SKELCONV_BUILD_CONVERTER)
   add_executable(mksample tools/mksample/mksample.c tools/mksample/mksample_mocap.c)
   target_link_libraries(mksample PRIVATE skr PkgConfig::STB m)
   skelconv_warnings(mksample)
+
+  # Mean grey-level difference of two pictures (tools/shotdiff/shotdiff.c).
+  add_executable(shotdiff tools/shotdiff/shotdiff.c)
+  target_link_libraries(shotdiff PRIVATE PkgConfig::STB m)
+  skelconv_warnings(shotdiff)
 endif()
 
 # ---- player ----------------------------------------------------------------

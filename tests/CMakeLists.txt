@@ -140,7 +140,7 @@ if(SKELCONV_BUILD_PLAYER AND TARGET player)
   endif()
   set(player_work ${CMAKE_BINARY_DIR}/player-tests)
   set(player_sample ${CMAKE_SOURCE_DIR}/assets/sample)
-  foreach(player_test test_player test_player_seed test_player_cli)
+  foreach(player_test test_player test_player_seed test_player_cli test_player_mesh)
     add_executable(${player_test} ${player_test}.c)
     target_link_libraries(${player_test} PRIVATE skr PkgConfig::STB m)
     target_compile_definitions(${player_test} PRIVATE _POSIX_C_SOURCE=200809L)
@@ -157,7 +157,10 @@ if(SKELCONV_BUILD_PLAYER AND TARGET player)
            $<TARGET_FILE:player> ${player_skelconv} ${player_work}/seed)
   add_test(NAME test_player_cli COMMAND $<TARGET_FILE:test_player_cli>
            $<TARGET_FILE:player> ${player_work}/cli ${player_skelconv} ${player_sample}/sample.x)
-  set_tests_properties(test_player test_player_seed test_player_cli PROPERTIES
+  add_test(NAME test_player_mesh COMMAND ${player_display} $<TARGET_FILE:test_player_mesh>
+           $<TARGET_FILE:player> ${player_skelconv} ${player_work}/mesh ${player_sample}
+           ${CMAKE_SOURCE_DIR}/assets/maps ${CMAKE_SOURCE_DIR}/baked/sample.pack)
+  set_tests_properties(test_player test_player_seed test_player_cli test_player_mesh PROPERTIES
     ENVIRONMENT "SKELCONV_SOURCE_DIR=${CMAKE_SOURCE_DIR};SKELCONV_SEED_DIR=${SKELCONV_SEED_DIR};LIBGL_ALWAYS_SOFTWARE=1"
     SKIP_RETURN_CODE 77)
   # END player tests

@@ -81,35 +81,91 @@ static void skv_float_attrib(const skv_gl *gl, GLuint index, GLuint buffer, GLin
                             (const void *)(uintptr_t)offset);
 }
 
-/* Attributes shared by the GPU and CPU vertex arrays of a mesh. */
-static void skv_mesh_common_attribs(const skv_gl *gl, const skv_render_mesh *m)
+/* The GL type of a stored stream's scalars. */
+static GLenum skv_gl_type(uint32_t scalar)
 {
-    skv_float_attrib(gl, SKV_ATTRIB_UV, m->buffers[2], 2, 0, 0);
-    gl->BindBuffer(GL_ARRAY_BUFFER, m->buffers[3]);
-    gl->EnableVertexAttribArray(SKV_ATTRIB_JOINTS);
-    gl->VertexAttribIPointer(SKV_ATTRIB_JOINTS, 4, GL_UNSIGNED_SHORT, 0, NULL);
-    skv_float_attrib(gl, SKV_ATTRIB_WEIGHTS, m->buffers[4], 4, 0, 0);
+    switch (scalar) {
+    case SKR_SCALAR_U8:
+        return GL_UNSIGNED_BYTE;
+    case SKR_SCALAR_S8:
+        return GL_BYTE;
+    case SKR_SCALAR_U16:
+        return GL_UNSIGNED_SHORT;
+    case SKR_SCALAR_S16:
+        return GL_SHORT;
+    case SKR_SCALAR_U32:
+        return GL_UNSIGNED_INT;
+    default:
+        return GL_FLOAT;
+    }
+}
+
+/* A stored stream as a vertex attribute: floats as they are, unsigned
+ * normalized integers normalized, octahedral ones as plain integers (the
+ * shader scales them, see skv_shaders.c), joints as integers. */
+static void skv_stream_attrib(const skv_gl *gl, GLuint index, GLuint buffer, const skr_stream *s)
+{
+    gl->BindBuffer(GL_ARRAY_BUFFER, buffer);
+    gl->EnableVertexAttribArray(index);
+    if (index == SKV_ATTRIB_JOINTS)
+        gl->VertexAttribIPointer(index, 4, skv_gl_type(s->scalar), (GLsizei)s->stride, NULL);
+    else
+        gl->VertexAttribPointer(index, (GLint)s->components, skv_gl_type(s->scalar),
+                                s->normalized && !s->octahedral ? GL_TRUE : GL_FALSE,
+                                (GLsizei)s->stride, NULL);
+}
+
+/* Attributes shared by the GPU and CPU vertex arrays of a mesh. */
+static void skv_mesh_common_attribs(const skv_gl *gl, const skv_render_mesh *m,
+                                    const skr_mesh *mesh)
+{
+    skv_stream_attrib(gl, SKV_ATTRIB_UV, m->buffers[2], &mesh->streams[SKP_STREAM_UVS]);
+    skv_stream_attrib(gl, SKV_ATTRIB_JOINTS, m->buffers[3], &mesh->streams[SKP_STREAM_JOINTS]);
+    skv_stream_attrib(gl, SKV_ATTRIB_WEIGHTS, m->buffers[4], &mesh->streams[SKP_STREAM_WEIGHTS]);
     gl->BindBuffer(GL_ELEMENT_ARRAY_BUFFER, m->index_buffer);
 }
 
+/* The mesh's streams as the pack stores them (a 2.0 pack's are quantised:
+ * 24 bytes a vertex instead of 56). */
 static void skv_upload_mesh(const skv_gl *gl, skv_render_mesh *m, const skr_mesh *mesh)
 {
-    const size_t n = mesh->vertex_count;
+    const skr_stream *st = mesh->streams;
     gl->GenVertexArrays(1, &m->vao);
     gl->BindVertexArray(m->vao);
-    m->buffers[0] = skv_stream(gl, mesh->positions, n * 12, GL_STATIC_DRAW);
-    m->buffers[1] = skv_stream(gl, mesh->normals, n * 12, GL_STATIC_DRAW);
-    m->buffers[2] = skv_stream(gl, mesh->uvs, n * 8, GL_STATIC_DRAW);
-    m->buffers[3] = skv_stream(gl, mesh->joints, n * 8, GL_STATIC_DRAW);
-    m->buffers[4] = skv_stream(gl, mesh->weights, n * 16, GL_STATIC_DRAW);
+    for (int k = 0; k < 5; ++k)
+        m->buffers[k] =
+            skv_stream(gl, st[k].data, (size_t)st[k].count * st[k].stride, GL_STATIC_DRAW);
     gl->GenBuffers(1, &m->index_buffer);
     gl->BindBuffer(GL_ELEMENT_ARRAY_BUFFER, m->index_buffer);
-    gl->BufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)(mesh->index_count * 4u), mesh->indices,
-                   GL_STATIC_DRAW);
-    skv_float_attrib(gl, SKV_ATTRIB_POSITION, m->buffers[0], 3, 0, 0);
-    skv_float_attrib(gl, SKV_ATTRIB_NORMAL, m->buffers[1], 3, 0, 0);
-    skv_mesh_common_attribs(gl, m);
+    gl->BufferData(GL_ELEMENT_ARRAY_BUFFER,
+                   (GLsizeiptr)((size_t)mesh->index_count * st[SKP_STREAM_INDICES].stride),
+                   st[SKP_STREAM_INDICES].data, GL_STATIC_DRAW);
+    m->index_type = skv_gl_type(st[SKP_STREAM_INDICES].scalar);
+    memcpy(m->pos_offset, st[SKP_STREAM_POSITIONS].offset, sizeof(m->pos_offset));
+    memcpy(m->pos_scale, st[SKP_STREAM_POSITIONS].scale, sizeof(m->pos_scale));
+    memcpy(m->uv_offset, st[SKP_STREAM_UVS].offset, sizeof(m->uv_offset));
+    memcpy(m->uv_scale, st[SKP_STREAM_UVS].scale, sizeof(m->uv_scale));
+    m->normal_oct = !st[SKP_STREAM_NORMALS].octahedral               ? 0.0f
+                    : st[SKP_STREAM_NORMALS].scalar == SKR_SCALAR_S8 ? 1.0f / 127.0f
+                                                                     : 1.0f / 32767.0f;
+    skv_stream_attrib(gl, SKV_ATTRIB_POSITION, m->buffers[0], &st[SKP_STREAM_POSITIONS]);
+    skv_stream_attrib(gl, SKV_ATTRIB_NORMAL, m->buffers[1], &st[SKP_STREAM_NORMALS]);
+    skv_mesh_common_attribs(gl, m, mesh);
     gl->BindVertexArray(0);
+}
+
+/* How the vertex shader decodes positions, normals and uvs: as stored, or
+ * (mesh NULL) as plain floats (CPU-skinned meshes, bones). uvs keep the
+ * mesh's own decoding either way. */
+static void skv_set_decoding(const skv_renderer *r, const skv_render_mesh *m, int floats)
+{
+    static const float zero[3] = {0.0f, 0.0f, 0.0f}, one[3] = {1.0f, 1.0f, 1.0f};
+    const skv_gl *gl = r->gl;
+    gl->Uniform3fv(r->mesh_u.pos_offset, 1, floats ? zero : m->pos_offset);
+    gl->Uniform3fv(r->mesh_u.pos_scale, 1, floats ? one : m->pos_scale);
+    gl->Uniform1f(r->mesh_u.normal_oct, floats ? 0.0f : m->normal_oct);
+    gl->Uniform2fv(r->mesh_u.uv_offset, 1, m ? m->uv_offset : zero);
+    gl->Uniform2fv(r->mesh_u.uv_scale, 1, m ? m->uv_scale : one);
 }
 
 static void skv_make_cpu_vao(const skv_gl *gl, skv_render_mesh *m, const skr_mesh *mesh)
@@ -120,7 +176,7 @@ static void skv_make_cpu_vao(const skv_gl *gl, skv_render_mesh *m, const skr_mes
     skv_float_attrib(gl, SKV_ATTRIB_POSITION, m->cpu_buffers[0], 3, 0, 0);
     m->cpu_buffers[1] = skv_stream(gl, NULL, mesh->vertex_count * 12u, GL_STREAM_DRAW);
     skv_float_attrib(gl, SKV_ATTRIB_NORMAL, m->cpu_buffers[1], 3, 0, 0);
-    skv_mesh_common_attribs(gl, m);
+    skv_mesh_common_attribs(gl, m, mesh);
     gl->BindVertexArray(0);
 }
 
@@ -179,6 +235,11 @@ int skv_renderer_init(skv_renderer *r, const skv_gl *gl, const skr_pack *pack,
     SKV_U(mesh_program, mesh_u, texture);
     SKV_U(mesh_program, mesh_u, light_dir);
     SKV_U(mesh_program, mesh_u, ambient);
+    SKV_U(mesh_program, mesh_u, pos_offset);
+    SKV_U(mesh_program, mesh_u, pos_scale);
+    SKV_U(mesh_program, mesh_u, uv_offset);
+    SKV_U(mesh_program, mesh_u, uv_scale);
+    SKV_U(mesh_program, mesh_u, normal_oct);
     SKV_U(floor_program, floor_u, view_proj);
     SKV_U(floor_program, floor_u, tile);
     SKV_U(floor_program, floor_u, color_a);
@@ -393,6 +454,7 @@ static skr_result skv_draw_character(skv_renderer *r, const skv_scene *scene,
         gl->Uniform1i(r->mesh_u.skinning, 0);
         gl->Uniform1i(r->mesh_u.textured, 0);
         gl->Uniform4fv(r->mesh_u.color, 1, lit ? bone_color : color);
+        skv_set_decoding(r, NULL, 1);
         gl->BindVertexArray(r->bone_vao);
         gl->DrawArrays(GL_TRIANGLES, 0, (GLsizei)bone_vertices);
         return SKR_OK;
@@ -431,8 +493,9 @@ static skr_result skv_draw_character(skv_renderer *r, const skv_scene *scene,
         gl->Uniform1i(r->mesh_u.textured, tex != 0);
         gl->ActiveTexture(GL_TEXTURE0);
         gl->BindTexture(GL_TEXTURE_2D, tex);
+        skv_set_decoding(r, rm, cpu);
         gl->BindVertexArray(cpu ? rm->cpu_vao : rm->vao);
-        gl->DrawElements(GL_TRIANGLES, (GLsizei)mesh->index_count, GL_UNSIGNED_INT, NULL);
+        gl->DrawElements(GL_TRIANGLES, (GLsizei)mesh->index_count, rm->index_type, NULL);
     }
     return SKR_OK;
 }

@@ -26,11 +26,17 @@ typedef struct skv_draw_options {
 } skv_draw_options;
 
 typedef struct skv_render_mesh {
-    GLuint vao;        /* bind-pose streams, skinned in the shader */
-    GLuint cpu_vao;    /* CPU-skinned positions and normals; 0 until used */
+    GLuint vao;        /* bind-pose streams as the pack stores them, skinned in the shader */
+    GLuint cpu_vao;    /* CPU-skinned float positions and normals; 0 until used */
     GLuint buffers[5]; /* positions, normals, uvs, joints, weights */
     GLuint cpu_buffers[2];
     GLuint index_buffer;
+    GLenum index_type;   /* GL_UNSIGNED_SHORT or GL_UNSIGNED_INT */
+    float pos_offset[3]; /* of the stored positions (skr_stream) */
+    float pos_scale[3];
+    float uv_offset[2];
+    float uv_scale[2];
+    float normal_oct; /* 1 / 127 or 1 / 32767 for octahedral normals, 0 for floats */
 } skv_render_mesh;
 
 typedef struct skv_renderer {
@@ -39,7 +45,7 @@ typedef struct skv_renderer {
     GLuint mesh_program, floor_program, line_program;
     struct {
         GLint view_proj, world, world_normal, skinning, palette, color, textured, lit, texture,
-            light_dir, ambient;
+            light_dir, ambient, pos_offset, pos_scale, uv_offset, uv_scale, normal_oct;
     } mesh_u;
     struct {
         GLint view_proj, tile, color_a, color_b;

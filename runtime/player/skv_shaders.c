@@ -13,16 +13,32 @@ const char *const skv_mesh_vs =
     "uniform mat4 u_world_normal;\n"
     "uniform int u_skinning;\n"
     "uniform samplerBuffer u_palette;\n"
+    /* Stored streams as the pack has them (skr_stream): positions and uvs
+     * are offset + scale * value; octahedral normals come as plain
+     * integers (GL 3.3 maps signed normalized ones as (2c + 1) / 255, not
+     * the format's c / 127), scaled by u_normal_oct. */
+    "uniform vec3 u_pos_offset;\n"
+    "uniform vec3 u_pos_scale;\n"
+    "uniform vec2 u_uv_offset;\n"
+    "uniform vec2 u_uv_scale;\n"
+    "uniform float u_normal_oct;\n"
     "out vec3 v_normal;\n"
     "out vec2 v_uv;\n"
+    "vec3 oct_decode(vec2 e) {\n"
+    "    e = max(e, vec2(-1.0));\n"
+    "    vec3 n = vec3(e, 1.0 - abs(e.x) - abs(e.y));\n"
+    "    if (n.z < 0.0)\n"
+    "        n.xy = (1.0 - abs(e.yx)) * vec2(e.x >= 0.0 ? 1.0 : -1.0, e.y >= 0.0 ? 1.0 : -1.0);\n"
+    "    return normalize(n);\n"
+    "}\n"
     "mat4 joint_matrix(uint j) {\n"
     "    int b = int(j) * 4;\n"
     "    return mat4(texelFetch(u_palette, b), texelFetch(u_palette, b + 1),\n"
     "                texelFetch(u_palette, b + 2), texelFetch(u_palette, b + 3));\n"
     "}\n"
     "void main() {\n"
-    "    vec4 p = vec4(a_position, 1.0);\n"
-    "    vec3 n = a_normal;\n"
+    "    vec4 p = vec4(u_pos_offset + u_pos_scale * a_position, 1.0);\n"
+    "    vec3 n = u_normal_oct > 0.0 ? oct_decode(a_normal.xy * u_normal_oct) : a_normal;\n"
     "    if (u_skinning != 0) {\n"
     "        mat4 m = a_weights.x * joint_matrix(a_joints.x)\n"
     "               + a_weights.y * joint_matrix(a_joints.y)\n"
@@ -32,7 +48,7 @@ const char *const skv_mesh_vs =
     "        n = mat3(m) * n;\n"
     "    }\n"
     "    v_normal = mat3(u_world_normal) * n;\n"
-    "    v_uv = a_uv;\n"
+    "    v_uv = u_uv_offset + u_uv_scale * a_uv;\n"
     "    gl_Position = u_view_proj * (u_world * p);\n"
     "}\n";
 
