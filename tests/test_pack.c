@@ -1079,6 +1079,229 @@ static void test_semantics(uint32_t enc)
     tpb_pack_free(&base);
 }
 
+/* ---- 2.0 mesh encodings ------------------------------------------------- */
+
+#define STREAM_AT(k, field)                                                                        \
+    (16 + offsetof(skp_mesh, streams) + (k) * sizeof(skp_stream) + offsetof(skp_stream, field))
+
+static void wr8(tpb_pack *p, uint32_t tag, size_t at, uint8_t v)
+{
+    *(uint8_t *)tpb_at(p, tag, at) = v;
+}
+
+/* The quantised sample (uncoded, or with meshopt codecs) loads with both
+ * forms of every stream as the builder made them. */
+static void check_quantized_sample(const skr_pack *pack, int coded)
+{
+    const skr_mesh *m = &pack->meshes[0];
+    const skr_stream *st = m->streams;
+    uint32_t v, c;
+    int ok = 1;
+
+    for (v = 0; v < TPB_VERTEX_COUNT; ++v) {
+        for (c = 0; c < 3; ++c)
+            ok &= m->positions[3 * v + c] == tpb_positions[v][c];
+        for (c = 0; c < 3; ++c)
+            ok &= m->normals[3 * v + c] == tpb_normals[v][c];
+        for (c = 0; c < 2; ++c)
+            ok &= m->uvs[2 * v + c] == tpb_uvs[v][c];
+        for (c = 0; c < 4; ++c) {
+            ok &= m->joints[4 * v + c] == tpb_joints[v][c];
+            ok &= m->weights[4 * v + c] == (float)tpb_q_weights[v][c] / 255.0f;
+            ok &= fabsf(m->weights[4 * v + c] - tpb_weights[v][c]) < 1.0f / 255.0f;
+        }
+    }
+    for (v = 0; v < TPB_INDEX_COUNT; ++v)
+        ok &= m->indices[v] == tpb_indices[v];
+    CHECK(ok, "quantised sample (%s): the float form decodes as built",
+          coded ? "meshopt" : "plain");
+    CHECK(st[SKP_STREAM_POSITIONS].format == SKP_FORMAT_UNORM16X4 &&
+              st[SKP_STREAM_POSITIONS].scalar == SKR_SCALAR_U16 &&
+              st[SKP_STREAM_POSITIONS].components == 3 && st[SKP_STREAM_POSITIONS].stride == 8 &&
+              st[SKP_STREAM_POSITIONS].normalized &&
+              memcmp(st[SKP_STREAM_POSITIONS].data, tpb_q_positions, sizeof tpb_q_positions) == 0,
+          "positions stream as stored");
+    CHECK(st[SKP_STREAM_POSITIONS].offset[1] == 0.0f && st[SKP_STREAM_POSITIONS].scale[0] == 1.0f &&
+              st[SKP_STREAM_POSITIONS].scale[1] == 2.0f &&
+              st[SKP_STREAM_POSITIONS].scale[2] == 0.0f,
+          "positions offset and scale are the bounds");
+    CHECK(st[SKP_STREAM_NORMALS].octahedral && st[SKP_STREAM_NORMALS].scalar == SKR_SCALAR_S8 &&
+              st[SKP_STREAM_NORMALS].components == 2,
+          "normals stream octahedral");
+    CHECK(st[SKP_STREAM_UVS].scale[0] == 1.0f && st[SKP_STREAM_UVS].offset[0] == 0.0f &&
+              memcmp(st[SKP_STREAM_UVS].data, tpb_q_uvs, sizeof tpb_q_uvs) == 0,
+          "uvs stream and range");
+    CHECK(memcmp(st[SKP_STREAM_WEIGHTS].data, tpb_q_weights, sizeof tpb_q_weights) == 0 &&
+              st[SKP_STREAM_WEIGHTS].normalized && st[SKP_STREAM_JOINTS].scalar == SKR_SCALAR_U8 &&
+              !st[SKP_STREAM_JOINTS].normalized,
+          "weights and joints streams");
+    CHECK(st[SKP_STREAM_INDICES].scalar == SKR_SCALAR_U16 && st[SKP_STREAM_INDICES].stride == 2 &&
+              st[SKP_STREAM_INDICES].count == TPB_INDEX_COUNT,
+          "indices stream u16");
+    for (c = 0; c < SKP_STREAM_COUNT; ++c) {
+        CHECK(((uintptr_t)st[c].data & 15u) == 0, "stream %u 16-aligned", c);
+        CHECK(st[c].codec == (coded ? (c == SKP_STREAM_INDICES ? SKP_CODEC_MESHOPT_INDEX
+                                                               : SKP_CODEC_MESHOPT_VERTEX)
+                                    : SKP_CODEC_NONE),
+              "stream %u codec", c);
+    }
+}
+
+static void test_mesh_v2(uint32_t enc)
+{
+    tpb_pack base, coded, q;
+    tpb_options opt = {0};
+    const float nan = nanf("");
+    size_t size;
+    uint8_t *file;
+    skr_pack *pack = NULL;
+
+    printf("2.0 mesh encodings, %s sections\n", enc_name(enc));
+    opt.encoding = enc;
+    opt.quantized_mesh = 1;
+    tpb_make_sample(&base, &opt);
+    opt.quantized_mesh = 2;
+    tpb_make_sample(&coded, &opt);
+    expect("quantised, uncoded", &base, SKR_OK, 0);
+    expect("quantised, meshopt codecs", &coded, SKR_OK, 0);
+    for (int which = 0; which < 2; ++which) {
+        size_t need = 0;
+        file = tpb_assemble(which ? &coded : &base, &size);
+        CHECK(load(file, size, NULL, &pack) == SKR_OK);
+        CHECK(skr_pack_size(file, size, &need) == SKR_OK);
+        if (pack) {
+            check_quantized_sample(pack, which);
+            skr_pack_free(pack);
+            pack = NULL;
+        }
+        free(file);
+    }
+
+#define CASE2(what, src, code, tag, edit)                                                          \
+    do {                                                                                           \
+        tpb_pack_copy(&q, (src));                                                                  \
+        edit;                                                                                      \
+        expect(what, &q, code, tag);                                                               \
+        tpb_pack_free(&q);                                                                         \
+    } while (0)
+
+    /* the table and the record */
+    CASE2("decoded_size 16 short", &base, SKR_ERR_CORRUPT_SECTION, SKP_TAG_MESHES,
+          tpb_find(&q, SKP_TAG_MESHES)->decoded_size -= 16);
+    CASE2("decoded_size 16 over", &base, SKR_ERR_CORRUPT_SECTION, SKP_TAG_MESHES,
+          tpb_find(&q, SKP_TAG_MESHES)->decoded_size += 16);
+    CASE2("decoded_size 0 (the float form has no room)", &coded, SKR_ERR_CORRUPT_SECTION,
+          SKP_TAG_MESHES, tpb_find(&q, SKP_TAG_MESHES)->decoded_size = 0);
+    CASE2("decoded_size 2^31 + 16", &base, SKR_ERR_LIMIT_EXCEEDED, SKP_TAG_MESHES,
+          tpb_find(&q, SKP_TAG_MESHES)->decoded_size = (1u << 31) + 16);
+    CASE2("decoded_size above 4096 x stored", &base, SKR_ERR_LIMIT_EXCEEDED, SKP_TAG_MESHES,
+          tpb_find(&q, SKP_TAG_MESHES)->decoded_size = 1u << 30);
+    CASE2("decoded_size on SKEL", &base, SKR_ERR_CORRUPT_SECTION, SKP_TAG_SKELETON,
+          tpb_find(&q, SKP_TAG_SKELETON)->decoded_size = 16);
+    CASE2("2.0 encodings in a 1.0 file", &base, SKR_ERR_CORRUPT_SECTION, SKP_TAG_MESHES,
+          q.version_major = 1);
+    CASE2("2.0 file, 72-byte mesh records", &base, SKR_ERR_CORRUPT_SECTION, SKP_TAG_MESHES,
+          wr32(&q, SKP_TAG_MESHES, 4, SKP_MESH_RECORD_SIZE_1));
+    CASE2("uv_min NaN", &base, SKR_ERR_CORRUPT_SECTION, SKP_TAG_MESHES,
+          wrf(&q, SKP_TAG_MESHES, MESH_AT(uv_min), nan));
+    CASE2("uv_min above uv_max", &base, SKR_ERR_CORRUPT_SECTION, SKP_TAG_MESHES,
+          wrf(&q, SKP_TAG_MESHES, MESH_AT(uv_min) + 4, 2.0f));
+    CASE2("positions bounds decode to infinity", &base, SKR_ERR_CORRUPT_SECTION, SKP_TAG_MESHES,
+          (wrf(&q, SKP_TAG_MESHES, MESH_AT(bounds_min), -3e38f),
+           wrf(&q, SKP_TAG_MESHES, MESH_AT(bounds_max), 3e38f)));
+
+    /* stream descriptors */
+    CASE2("positions format OCT8", &base, SKR_ERR_CORRUPT_SECTION, SKP_TAG_MESHES,
+          wr8(&q, SKP_TAG_MESHES, STREAM_AT(0, format), SKP_FORMAT_OCT8));
+    CASE2("normals format 0", &base, SKR_ERR_CORRUPT_SECTION, SKP_TAG_MESHES,
+          wr8(&q, SKP_TAG_MESHES, STREAM_AT(1, format), 0));
+    CASE2("uvs format 13 (unknown)", &base, SKR_ERR_CORRUPT_SECTION, SKP_TAG_MESHES,
+          wr8(&q, SKP_TAG_MESHES, STREAM_AT(2, format), SKP_FORMAT_COUNT));
+    CASE2("joints format U16 (an index format)", &base, SKR_ERR_CORRUPT_SECTION, SKP_TAG_MESHES,
+          wr8(&q, SKP_TAG_MESHES, STREAM_AT(3, format), SKP_FORMAT_U16));
+    CASE2("weights codec 0", &base, SKR_ERR_CORRUPT_SECTION, SKP_TAG_MESHES,
+          wr8(&q, SKP_TAG_MESHES, STREAM_AT(4, codec), 0));
+    CASE2("positions codec meshopt index", &coded, SKR_ERR_CORRUPT_SECTION, SKP_TAG_MESHES,
+          wr8(&q, SKP_TAG_MESHES, STREAM_AT(0, codec), SKP_CODEC_MESHOPT_INDEX));
+    CASE2("indices codec meshopt vertex", &coded, SKR_ERR_CORRUPT_SECTION, SKP_TAG_MESHES,
+          wr8(&q, SKP_TAG_MESHES, STREAM_AT(5, codec), SKP_CODEC_MESHOPT_VERTEX));
+    CASE2("codec 4 (unknown)", &base, SKR_ERR_CORRUPT_SECTION, SKP_TAG_MESHES,
+          wr8(&q, SKP_TAG_MESHES, STREAM_AT(2, codec), 4));
+    CASE2("stream reserved 1", &base, SKR_ERR_CORRUPT_SECTION, SKP_TAG_MESHES,
+          wr8(&q, SKP_TAG_MESHES, STREAM_AT(3, reserved), 1));
+    CASE2("uncoded size one element short", &base, SKR_ERR_CORRUPT_SECTION, SKP_TAG_MESHES,
+          wr32(&q, SKP_TAG_MESHES, STREAM_AT(0, size), 3 * 8));
+    CASE2("uncoded blob past the payload", &base, SKR_ERR_OUT_OF_RANGE, SKP_TAG_MESHES,
+          wr32(&q, SKP_TAG_MESHES, MESH_AT(indices),
+               (uint32_t)tpb_find(&q, SKP_TAG_MESHES)->payload.size));
+    CASE2("coded blob size past the payload", &coded, SKR_ERR_OUT_OF_RANGE, SKP_TAG_MESHES,
+          wr32(&q, SKP_TAG_MESHES, STREAM_AT(1, size), 0x7FFFFFF0u));
+
+    /* values */
+    CASE2("positions 4th u16 not 0", &base, SKR_ERR_CORRUPT_SECTION, SKP_TAG_MESHES,
+          wr8(&q, SKP_TAG_MESHES, rd32(&q, SKP_TAG_MESHES, MESH_AT(positions)) + 8 * 2 + 6, 1));
+    CASE2("OCT8 padding not 0", &base, SKR_ERR_CORRUPT_SECTION, SKP_TAG_MESHES,
+          wr8(&q, SKP_TAG_MESHES, rd32(&q, SKP_TAG_MESHES, MESH_AT(normals)) + 4 * 3 + 2, 1));
+    CASE2("OCT8 -128 decodes (clamped to -1)", &base, SKR_OK, 0,
+          wr8(&q, SKP_TAG_MESHES, rd32(&q, SKP_TAG_MESHES, MESH_AT(normals)), 0x80));
+    CASE2("weights sum 254", &base, SKR_ERR_CORRUPT_SECTION, SKP_TAG_MESHES,
+          wr8(&q, SKP_TAG_MESHES, rd32(&q, SKP_TAG_MESHES, MESH_AT(weights)) + 4, 254));
+    CASE2("weights sum 256 (wraps in no byte)", &base, SKR_ERR_CORRUPT_SECTION, SKP_TAG_MESHES,
+          wr8(&q, SKP_TAG_MESHES, rd32(&q, SKP_TAG_MESHES, MESH_AT(weights)) + 4 * 3 + 1, 1));
+    CASE2("U8X4 joint 3 of 3", &base, SKR_ERR_OUT_OF_RANGE, SKP_TAG_MESHES,
+          wr8(&q, SKP_TAG_MESHES, rd32(&q, SKP_TAG_MESHES, MESH_AT(joints)) + 5, 3));
+    CASE2("U16 index 4 of 4", &base, SKR_ERR_OUT_OF_RANGE, SKP_TAG_MESHES,
+          wr8(&q, SKP_TAG_MESHES, rd32(&q, SKP_TAG_MESHES, MESH_AT(indices)) + 2 * 5, 4));
+
+    /* meshopt blobs */
+    CASE2("meshopt vertex blob one byte short", &coded, SKR_ERR_CORRUPT_SECTION, SKP_TAG_MESHES,
+          wr32(&q, SKP_TAG_MESHES, STREAM_AT(0, size),
+               rd32(&q, SKP_TAG_MESHES, STREAM_AT(0, size)) - 1));
+    CASE2("meshopt vertex blob one byte long", &coded, SKR_ERR_CORRUPT_SECTION, SKP_TAG_MESHES,
+          wr32(&q, SKP_TAG_MESHES, STREAM_AT(0, size),
+               rd32(&q, SKP_TAG_MESHES, STREAM_AT(0, size)) + 1));
+    CASE2("meshopt vertex blob version 1 (0xA1)", &coded, SKR_ERR_CORRUPT_SECTION, SKP_TAG_MESHES,
+          wr8(&q, SKP_TAG_MESHES, rd32(&q, SKP_TAG_MESHES, MESH_AT(weights)), 0xA1));
+    CASE2("meshopt vertex blob size 0", &coded, SKR_ERR_CORRUPT_SECTION, SKP_TAG_MESHES,
+          wr32(&q, SKP_TAG_MESHES, STREAM_AT(2, size), 0));
+    CASE2("meshopt index blob one byte short", &coded, SKR_ERR_CORRUPT_SECTION, SKP_TAG_MESHES,
+          wr32(&q, SKP_TAG_MESHES, STREAM_AT(5, size),
+               rd32(&q, SKP_TAG_MESHES, STREAM_AT(5, size)) - 1));
+    CASE2("meshopt index blob header 0xE2", &coded, SKR_ERR_CORRUPT_SECTION, SKP_TAG_MESHES,
+          wr8(&q, SKP_TAG_MESHES, rd32(&q, SKP_TAG_MESHES, MESH_AT(indices)), 0xE2));
+    CASE2("meshopt index decodes out of range (3 vertices)", &coded, SKR_ERR_OUT_OF_RANGE,
+          SKP_TAG_MESHES, wr32(&q, SKP_TAG_MESHES, MESH_AT(vertex_count), 3));
+#undef CASE2
+
+    /* Every byte of the coded mesh payload changed in turn: refused or
+     * loaded, never a crash or a read past the buffers (ASan). */
+    {
+        const tpb_section *ms = tpb_find(&coded, SKP_TAG_MESHES);
+        size_t accepted = 0, refused = 0;
+        for (size_t at = 16; at < ms->payload.size; ++at) {
+            for (int flip = 0; flip < 2; ++flip) {
+                tpb_pack_copy(&q, &coded);
+                *(uint8_t *)tpb_at(&q, SKP_TAG_MESHES, at) ^= flip ? 0xFF : 0x01;
+                file = tpb_assemble(&q, &size);
+                if (load(file, size, NULL, &pack) == SKR_OK) {
+                    ++accepted;
+                    skr_pack_free(pack);
+                    pack = NULL;
+                } else {
+                    ++refused;
+                }
+                free(file);
+                tpb_pack_free(&q);
+            }
+        }
+        CHECK(refused > 0);
+        printf("  every byte of the coded MESH payload changed: %zu refused, %zu loaded\n", refused,
+               accepted);
+    }
+    tpb_pack_free(&base);
+    tpb_pack_free(&coded);
+}
+
 static void test_baked(void)
 {
     const char *dir = getenv("SKELCONV_SOURCE_DIR");
@@ -1164,6 +1387,8 @@ int main(void)
     test_semantics(SKP_ENCODING_ZSTD);
     test_damage(SKP_ENCODING_RAW);
     test_damage(SKP_ENCODING_ZSTD);
+    test_mesh_v2(SKP_ENCODING_RAW);
+    test_mesh_v2(SKP_ENCODING_ZSTD);
     test_baked();
     return tc_summary("test_pack");
 }

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <meshoptimizer.h>
 #include <zstd.h>
 
 #include "skr_math.h"
@@ -404,19 +405,37 @@ void tpb_make_sample(tpb_pack *p, const tpb_options *opt)
                 joints[i / 4][i % 4] = (uint8_t)tpb_joints[i / 4][i % 4];
             for (i = 0; i < TPB_INDEX_COUNT; ++i)
                 indices[i] = (uint16_t)tpb_indices[i];
-            m.positions = tpb_blob(&w, tpb_q_positions, sizeof tpb_q_positions);
-            m.normals = tpb_blob(&w, oct, sizeof oct);
-            m.uvs = tpb_blob(&w, tpb_q_uvs, sizeof tpb_q_uvs);
-            m.joints = tpb_blob(&w, joints, sizeof joints);
-            m.weights = tpb_blob(&w, tpb_q_weights, sizeof tpb_q_weights);
-            m.indices = tpb_blob(&w, indices, sizeof indices);
+            const void *data[SKP_STREAM_COUNT] = {tpb_q_positions, oct,           tpb_q_uvs,
+                                                  joints,          tpb_q_weights, indices};
+            uint32_t *blobs[SKP_STREAM_COUNT] = {&m.positions, &m.normals, &m.uvs,
+                                                 &m.joints,    &m.weights, &m.indices};
             for (i = 0; i < SKP_STREAM_COUNT; ++i) {
                 m.streams[i].format = formats[i];
                 m.streams[i].codec = SKP_CODEC_NONE;
                 m.streams[i].size = sizes[i];
+                if (opt->quantized_mesh == 2) {
+                    unsigned char coded[512];
+                    size_t n;
+                    if (i == SKP_STREAM_INDICES) {
+                        n = meshopt_encodeIndexBuffer(coded, sizeof coded, tpb_indices,
+                                                      TPB_INDEX_COUNT);
+                        m.streams[i].codec = SKP_CODEC_MESHOPT_INDEX;
+                    } else {
+                        n = meshopt_encodeVertexBuffer(coded, sizeof coded, data[i],
+                                                       TPB_VERTEX_COUNT,
+                                                       sizes[i] / TPB_VERTEX_COUNT);
+                        m.streams[i].codec = SKP_CODEC_MESHOPT_VERTEX;
+                    }
+                    if (n == 0)
+                        tpb_die("meshopt encoding failed");
+                    m.streams[i].size = (uint32_t)n;
+                    *blobs[i] = tpb_blob(&w, coded, n);
+                } else {
+                    *blobs[i] = tpb_blob(&w, data[i], sizes[i]);
+                }
             }
             m.uv_max[0] = m.uv_max[1] = 1.0f;
-            s->decoded_size = TPB_Q_DECODED_SIZE;
+            s->decoded_size = opt->quantized_mesh == 2 ? TPB_QM_DECODED_SIZE : TPB_Q_DECODED_SIZE;
         } else {
             static const uint8_t formats[SKP_STREAM_COUNT] = {SKP_FORMAT_F32X3, SKP_FORMAT_F32X3,
                                                               SKP_FORMAT_F32X2, SKP_FORMAT_U16X4,

@@ -75,7 +75,9 @@ typedef struct tpb_options {
     uint32_t extra_record_bytes; /* appended to every record, as a newer minor might */
     /* 1: the mesh in the 2.0 quantised formats (UNORM16X4, OCT8, UNORM16X2,
      * U8X4, UNORM8X4, U16), uncoded, quantised here independently of the
-     * converter; 0: its streams in the 1.0 formats. */
+     * converter; 2: the same, every stream with its meshopt codec (encoded
+     * here with meshoptimizer, to craft inputs for the reader); 0: its
+     * streams in the 1.0 formats. */
     int quantized_mesh;
 } tpb_options;
 
@@ -107,7 +109,8 @@ extern const uint32_t tpb_indices[TPB_INDEX_COUNT];
 extern const uint16_t tpb_q_positions[TPB_VERTEX_COUNT][4];
 extern const uint16_t tpb_q_uvs[TPB_VERTEX_COUNT][2];
 extern const uint8_t tpb_q_weights[TPB_VERTEX_COUNT][4];
-#define TPB_Q_DECODED_SIZE 256u /* decoded_size of the quantised MESH */
+#define TPB_Q_DECODED_SIZE 256u  /* decoded_size of the quantised MESH */
+#define TPB_QM_DECODED_SIZE 368u /* ... with meshopt codecs (+ the stored forms) */
 
 extern const char *const tpb_material_name;
 extern const float tpb_diffuse[4];

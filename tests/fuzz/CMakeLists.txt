@@ -42,7 +42,12 @@ if(SKELCONV_BUILD_TESTS)
   skelconv_warnings(test_pack_every_byte)
   add_test(NAME test_pack_every_byte COMMAND test_pack_every_byte
            ${CMAKE_SOURCE_DIR}/baked/sample.pack)
-  set_tests_properties(test_pack_every_byte PROPERTIES SKIP_RETURN_CODE 77)
+  # The same over a 2.0 pack with quantised, meshopt-coded meshes, baked
+  # by skelconv from assets/sample/sample.x (corpus/pack_load).
+  add_test(NAME test_pack_every_byte_2_0 COMMAND test_pack_every_byte
+           ${fuzz_dir}/corpus/pack_load/skelconv_sample_2_0.pack)
+  set_tests_properties(test_pack_every_byte test_pack_every_byte_2_0 PROPERTIES
+                       SKIP_RETURN_CODE 77)
 
   # Writes the synthetic seeds of corpus/pack_load (run by hand; see
   # docs/fuzzing.md). Not a test.

@@ -84,6 +84,23 @@ int main(int argc, char **argv)
     failed |= write_seed(argv[1], "builder_raw_unknown_section.pack", &p);
     tpb_pack_free(&p);
 
+    /* 2.0 mesh encodings: quantised streams, uncoded and with the meshopt
+     * codecs, raw (so mutations reach the decoders) and zstd. */
+    opt.quantized_mesh = 1;
+    tpb_make_sample(&p, &opt);
+    failed |= write_seed(argv[1], "builder_raw_mesh_quantized.pack", &p);
+    tpb_pack_free(&p);
+    opt.quantized_mesh = 2;
+    tpb_make_sample(&p, &opt);
+    failed |= write_seed(argv[1], "builder_raw_mesh_meshopt.pack", &p);
+    tpb_pack_free(&p);
+    opt.encoding = SKP_ENCODING_ZSTD;
+    tpb_make_sample(&p, &opt);
+    failed |= write_seed(argv[1], "builder_zstd_mesh_meshopt.pack", &p);
+    tpb_pack_free(&p);
+    opt.encoding = SKP_ENCODING_RAW;
+    opt.quantized_mesh = 0;
+
     /* Strings and a skeleton only. */
     tpb_make_sample(&p, &opt);
     tpb_remove(&p, SKP_TAG_MESHES);

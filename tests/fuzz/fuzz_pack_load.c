@@ -146,6 +146,33 @@ static void fuzz_check_structure(const skr_pack *pack)
             FUZZ_CHECK(m->weights[j] >= 0.0f && isfinite(m->weights[j]));
         }
         FUZZ_CHECK(fuzz_finite(m->positions, (size_t)m->vertex_count * 3));
+        /* The stored form: every stream lies in the pack (its last byte is
+         * read; ASan checks), has its count, and its indices are in range;
+         * quantised positions decode by offset and scale to the floats. */
+        for (j = 0; j < SKP_STREAM_COUNT; ++j) {
+            const skr_stream *st = &m->streams[j];
+            const uint32_t count = j == SKP_STREAM_INDICES ? m->index_count : m->vertex_count;
+            FUZZ_CHECK(st->data != NULL && st->count == count && st->stride >= 2);
+            FUZZ_CHECK(((const uint8_t *)st->data)[(size_t)count * st->stride - 1] ==
+                       ((const uint8_t *)st->data)[(size_t)count * st->stride - 1]);
+        }
+        {
+            const skr_stream *ix = &m->streams[SKP_STREAM_INDICES];
+            for (j = 0; j < m->index_count; ++j) {
+                const uint32_t x = ix->scalar == SKR_SCALAR_U16 ? ((const uint16_t *)ix->data)[j]
+                                                                : ((const uint32_t *)ix->data)[j];
+                FUZZ_CHECK(x == m->indices[j]);
+            }
+        }
+        if (m->streams[SKP_STREAM_POSITIONS].format == SKP_FORMAT_UNORM16X4) {
+            const skr_stream *ps = &m->streams[SKP_STREAM_POSITIONS];
+            const uint16_t *q = (const uint16_t *)ps->data;
+            for (j = 0; j < m->vertex_count * 3u; ++j) {
+                const float want = ps->offset[j % 3] +
+                                   ps->scale[j % 3] * ((float)q[4 * (j / 3) + j % 3] / 65535.0f);
+                FUZZ_CHECK(m->positions[j] == want);
+            }
+        }
     }
     for (i = 0; i < pack->material_count; ++i) {
         FUZZ_CHECK(pack->materials[i].name != NULL);
