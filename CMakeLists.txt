@@ -83,7 +83,8 @@ if(SKELCONV_BUILD_CONVERTER)
     Threads::Threads)
   skelconv_warnings(skc_core)
 
-  add_library(skc_import STATIC tools/skelconv/skc_import.c tools/skelconv/skc_verify.c)
+  add_library(skc_import STATIC tools/skelconv/skc_import.c tools/skelconv/skc_verify.c
+    tools/skelconv/skc_verify_mesh.c)
   target_link_libraries(skc_import PUBLIC skc_core PRIVATE PkgConfig::ASSIMP)
   skelconv_warnings(skc_import)
 

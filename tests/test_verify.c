@@ -696,6 +696,42 @@ static int test_seeds(void)
     return 1;
 }
 
+/* The mesh part: the sample's quantised mesh against its source, each
+ * error measured (not zero: the pack is quantised) and within the bound of
+ * its format. */
+static void test_sample_meshes(const char *src_dir)
+{
+    char sample[1024], walk[1024], map[1024];
+    if (!sample_files(src_dir, "sample mesh tests", sample, walk, map)) {
+        return;
+    }
+    const char *pack = path_in("sample_meshes.pack");
+    cJSON *doc =
+        verify_json("sample meshes",
+                    (const char *const[]){sample, "-o", pack, "--verify", "--json", "-q", NULL}, 0);
+    if (!doc) {
+        return;
+    }
+    const cJSON *meshes = cJSON_GetObjectItemCaseSensitive(doc, "meshes");
+    const cJSON *list = cJSON_GetObjectItemCaseSensitive(meshes, "list");
+    CHECK(json_true(meshes, "checked") && json_true(meshes, "pass"), "sample: meshes pass");
+    CHECK(cJSON_GetArraySize(list) == 1, "sample: one mesh in the report");
+    const cJSON *m = cJSON_GetArrayItem(list, 0);
+    if (m) {
+        static const char *const keys[4] = {"position", "normal_deg", "uv", "weight"};
+        static const char *const bounds[4] = {"bound_position", "bound_normal_deg", "bound_uv",
+                                              "bound_weight"};
+        for (int k = 0; k < 4; ++k) {
+            const double e = cJSON_GetObjectItemCaseSensitive(m, keys[k])->valuedouble;
+            const double b = cJSON_GetObjectItemCaseSensitive(m, bounds[k])->valuedouble;
+            CHECK(e > 0.0 && e <= b, "sample mesh %s error %g within (0, %g]", keys[k], e, b);
+        }
+        CHECK(cJSON_GetObjectItemCaseSensitive(m, "unmatched")->valuedouble == 0.0,
+              "sample: every source vertex matched");
+    }
+    cJSON_Delete(doc);
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 2) {
@@ -714,6 +750,7 @@ int main(int argc, char **argv)
     test_source_eval();
     test_parse_tolerance();
     test_sample(src_dir);
+    test_sample_meshes(src_dir);
     test_own_map(src_dir);
     test_seeds();
     spawn_remove_tree(dir);

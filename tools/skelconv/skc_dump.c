@@ -15,6 +15,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "skc_mesh_encode.h"
 #include "skr.h"
 #include "skr_math.h"
 
@@ -105,6 +106,60 @@ static unsigned max_influences(const skr_mesh *m)
         best = n > best ? n : best;
     }
     return best;
+}
+
+/* ---- mesh figures --------------------------------------------------------- */
+
+typedef struct mesh_stats {
+    unsigned gpu_bytes;  /* per vertex, as stored (what a renderer uploads) */
+    double stored;       /* bytes per vertex of the vertex streams, before zstd */
+    double index_stored; /* bytes per triangle of the indices, before zstd */
+    skc_mesh_cache after;
+    int has_source; /* META mesh.N.source_cache was there */
+    double source_acmr, source_atvr;
+} mesh_stats;
+
+static mesh_stats mesh_stats_of(const skr_pack *p, uint32_t index)
+{
+    const skr_mesh *m = &p->meshes[index];
+    mesh_stats s;
+    memset(&s, 0, sizeof(s));
+    uint64_t stored = 0;
+    for (int k = 0; k < SKP_STREAM_INDICES; ++k) {
+        s.gpu_bytes += m->streams[k].stride;
+        stored += m->streams[k].stored_size;
+    }
+    s.stored = (double)stored / m->vertex_count;
+    s.index_stored = (double)m->streams[SKP_STREAM_INDICES].stored_size / (m->index_count / 3);
+    s.after = skc_mesh_cache_of(m->indices, m->index_count, m->vertex_count);
+    char key[48];
+    snprintf(key, sizeof(key), "mesh.%u.source_cache", index);
+    for (uint32_t i = 0; i < p->meta_count; ++i) {
+        if (strcmp(p->meta[i].key, key) == 0 &&
+            sscanf(p->meta[i].value, "%lf %lf", &s.source_acmr, &s.source_atvr) == 2) {
+            s.has_source = 1;
+        }
+    }
+    return s;
+}
+
+static const char *const stream_format_names[SKP_FORMAT_COUNT] = {
+    "invalid", "f32x3", "f32x2",     "u16x4", "f32x4",    "u32", "unorm16x4",
+    "oct8",    "oct16", "unorm16x2", "u8x4",  "unorm8x4", "u16"};
+
+static const char *const stream_kind_names[SKP_STREAM_COUNT] = {"positions", "normals", "uvs",
+                                                                "joints",    "weights", "indices"};
+
+static const char *stream_format_name(uint32_t format)
+{
+    return format < SKP_FORMAT_COUNT ? stream_format_names[format] : "unknown";
+}
+
+static const char *codec_name(uint32_t codec)
+{
+    return codec == SKP_CODEC_MESHOPT_VERTEX  ? "meshopt-vertex"
+           : codec == SKP_CODEC_MESHOPT_INDEX ? "meshopt-index"
+                                              : "none";
 }
 
 typedef struct clip_stats {
@@ -256,10 +311,28 @@ static int dump_text(const char *path, const skr_pack *p, FILE *out)
         const char *mat =
             m->material < p->material_count ? p->materials[m->material].name : "(none)";
         const unsigned influences = max_influences(m);
+        const mesh_stats ms = mesh_stats_of(p, i);
         fprintf(out, "  %s: %u %s, %u triangle%s, max %u influence%s, material %s%s\n", m->name,
                 m->vertex_count, m->vertex_count == 1 ? "vertex" : "vertices", m->index_count / 3,
                 plural(m->index_count / 3), influences, plural(influences), mat,
                 (m->flags & SKP_MESH_HAS_UVS) ? "" : ", no uvs");
+        fprintf(out,
+                "    %u B/vertex to upload (56 as floats), %.2f B/vertex and %.2f B/triangle "
+                "stored before zstd\n",
+                ms.gpu_bytes, ms.stored, ms.index_stored);
+        if (ms.has_source) {
+            fprintf(out, "    ACMR %.3f -> %.3f, ATVR %.3f -> %.3f (source order -> pack)\n",
+                    ms.source_acmr, ms.after.acmr, ms.source_atvr, ms.after.atvr);
+        } else {
+            fprintf(out, "    ACMR %.3f, ATVR %.3f (no source figures in META)\n", ms.after.acmr,
+                    ms.after.atvr);
+        }
+        fprintf(out, "    streams:");
+        for (int k = 0; k < SKP_STREAM_COUNT; ++k) {
+            fprintf(out, " %s %s/%s %u B%s", stream_kind_names[k],
+                    stream_format_name(m->streams[k].format), codec_name(m->streams[k].codec),
+                    m->streams[k].stored_size, k + 1 < SKP_STREAM_COUNT ? "," : "\n");
+        }
     }
 
     fprintf(out, "materials: %u\n", p->material_count);
@@ -385,6 +458,25 @@ static cJSON *pack_to_json(const skr_pack *p)
                                                       : NULL));
         cJSON_AddItemToObject(o, "bounds_min", json_floats(m->bounds_min, 3));
         cJSON_AddItemToObject(o, "bounds_max", json_floats(m->bounds_max, 3));
+        const mesh_stats ms = mesh_stats_of(p, i);
+        cJSON_AddNumberToObject(o, "gpu_bytes_per_vertex", ms.gpu_bytes);
+        cJSON_AddNumberToObject(o, "stored_bytes_per_vertex", ms.stored);
+        cJSON_AddNumberToObject(o, "stored_index_bytes_per_triangle", ms.index_stored);
+        cJSON_AddNumberToObject(o, "acmr", ms.after.acmr);
+        cJSON_AddNumberToObject(o, "atvr", ms.after.atvr);
+        if (ms.has_source) {
+            cJSON_AddNumberToObject(o, "source_acmr", ms.source_acmr);
+            cJSON_AddNumberToObject(o, "source_atvr", ms.source_atvr);
+        }
+        cJSON *streams = cJSON_AddArrayToObject(o, "streams");
+        for (int k = 0; k < SKP_STREAM_COUNT; ++k) {
+            cJSON *so = cJSON_CreateObject();
+            cJSON_AddStringToObject(so, "stream", stream_kind_names[k]);
+            cJSON_AddStringToObject(so, "format", stream_format_name(m->streams[k].format));
+            cJSON_AddStringToObject(so, "codec", codec_name(m->streams[k].codec));
+            cJSON_AddNumberToObject(so, "stored_bytes", m->streams[k].stored_size);
+            cJSON_AddItemToArray(streams, so);
+        }
         cJSON_AddItemToArray(meshes, o);
     }
 

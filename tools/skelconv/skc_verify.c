@@ -1238,6 +1238,10 @@ int skc_verify(const skc_verify_desc *desc, skc_verify_report *report, skc_logge
     for (size_t i = 0; i < report->clip_count; ++i) {
         report->pass &= report->clips[i].pass;
     }
+    if (skc_verify_meshes_run(v.pack, desc->model, &id, &report->meshes, &quiet) != 0) {
+        goto done;
+    }
+    report->pass &= report->meshes.pass;
     rc = 0;
 
 done:
@@ -1277,6 +1281,7 @@ void skc_verify_report_free(skc_verify_report *report)
         free(report->clips[i].anim);
         free(report->clips[i].travel_joint);
     }
+    skc_verify_meshes_free(&report->meshes);
     for (size_t i = 0; i < report->unverified_count; ++i) {
         free(report->unverified[i]);
     }
@@ -1337,6 +1342,7 @@ static void print_json(const skc_verify_report *r, FILE *out)
             r->height, r->height_from_skeleton ? "skeleton" : "meshes", r->units_per_metre,
             r->units_guessed ? "true" : "false", r->vertex_distance, r->ticks_per_second,
             r->pass ? "true" : "false");
+    skc_verify_meshes_print(&r->meshes, out, 1);
     fprintf(out, "  \"tolerances\": {");
     for (int b = 0; b < 2; ++b) {
         const skc_verify_limits *l = b ? &r->between : &r->keys;
@@ -1480,6 +1486,7 @@ void skc_verify_print(const skc_verify_report *r, FILE *out, int json)
     for (size_t i = 0; i < r->unverified_count; ++i) {
         fprintf(out, "\nclip '%s': not verified (no source given for it)\n", r->unverified[i]);
     }
+    skc_verify_meshes_print(&r->meshes, out, 0);
     fprintf(out, "\nverify: %s (%zu clip%s checked, %zu not verified)\n", r->pass ? "PASS" : "FAIL",
             r->clip_count, r->clip_count == 1 ? "" : "s", r->unverified_count);
 }

@@ -28,6 +28,7 @@
 
 #include "skc_log.h"
 #include "skc_pipeline.h"
+#include "skc_verify_mesh.h"
 #include "skr.h"
 
 #ifdef __cplusplus
@@ -213,7 +214,8 @@ typedef struct skc_verify_report {
     size_t clip_count;
     char **unverified; /* pack clips no source explains */
     size_t unverified_count;
-    int pass; /* every clip verified and within tolerance (1 for no clips) */
+    int pass; /* every clip verified and within tolerance (1 for no clips), and meshes.pass */
+    skc_verify_meshes meshes; /* the meshes against the source (skc_verify_mesh.h) */
 } skc_verify_report;
 
 /* Check desc->pack against its sources. Returns 0 when the check ran (then
