@@ -1,8 +1,9 @@
 /* bench_runtime.c - runtime figures: sampling cost per joint, CPU skinning
  * throughput (every implementation this CPU has) against a naive loop
- * measured in the same run, pack load time, and "load to first frame": the
- * CPU work before a player can show the pack (the player's own frame times
- * come from `player --bench-frames`, which the bench target also runs).
+ * measured in the same run, pack load time, "load to first frame" (the CPU
+ * work before a player can show the pack; the player's own frame times come
+ * from `player --bench-frames`, which the bench target also runs), and the
+ * decode throughput of each 2.0 mesh stream (meshopt codec, dequantisation).
  *
  * Usage: bench_runtime [PACK]
  *        bench_runtime --json PACK
@@ -24,8 +25,12 @@
 
 #include "skr_math.h"
 #include "skr_pose.h"
-/* internal: run one skinning implementation (tests and this bench only) */
+/* internal: the mesh stream decoders, and one skinning implementation
+ * (tests and this bench only) */
+#include "../runtime/src/skr_mesh_decode.h"
 #include "../runtime/src/skr_skin_internal.h"
+
+#include <meshoptimizer.h>
 
 #include "test_pack_builder.h"
 
@@ -556,6 +561,150 @@ static void bench_first_frame(const char *path)
            read_best * 1e3, best / read_best);
 }
 
+/* ---- mesh stream decoding ----------------------------------------------- */
+
+/* Seconds per call of fn(arg), best of 5 runs of enough calls to take 20 ms. */
+typedef void (*bench_fn)(void *arg);
+
+static double time_per_call(bench_fn fn, void *arg)
+{
+    int calls = 1;
+    double best = 1e30;
+    for (;;) {
+        const double t0 = now_s();
+        for (int i = 0; i < calls; ++i)
+            fn(arg);
+        if (now_s() - t0 > 0.02 || calls > (1 << 20))
+            break;
+        calls *= 2;
+    }
+    for (int rep = 0; rep < 5; ++rep) {
+        const double t0 = now_s();
+        for (int i = 0; i < calls; ++i)
+            fn(arg);
+        const double t = (now_s() - t0) / calls;
+        best = t < best ? t : best;
+    }
+    return best;
+}
+
+typedef struct decode_arg {
+    const skr_mesh *mesh;
+    int kind;
+    const uint8_t *coded; /* meshopt encoding of the stream */
+    size_t coded_size;
+    void *dst;
+} decode_arg;
+
+static void run_codec(void *p)
+{
+    decode_arg *a = (decode_arg *)p;
+    const skr_stream *s = &a->mesh->streams[a->kind];
+    skr_result r =
+        a->kind == SKP_STREAM_INDICES
+            ? skr_mesh_decode_indices(a->dst, s->count, s->stride, a->coded, a->coded_size)
+            : skr_mesh_decode_vertices(a->dst, s->count, s->stride, a->coded, a->coded_size);
+    sink += (float)r;
+}
+
+static void run_unpack(void *p)
+{
+    decode_arg *a = (decode_arg *)p;
+    const skr_mesh *m = a->mesh;
+    const skr_stream *s = &m->streams[a->kind];
+    switch (s->format) {
+    case SKP_FORMAT_UNORM16X4:
+        skr_mesh_unpack_positions((float *)a->dst, (const uint16_t *)s->data, s->count,
+                                  m->bounds_min, m->bounds_max);
+        break;
+    case SKP_FORMAT_OCT8:
+        skr_mesh_unpack_oct8((float *)a->dst, (const int8_t *)s->data, s->count);
+        break;
+    case SKP_FORMAT_OCT16:
+        skr_mesh_unpack_oct16((float *)a->dst, (const int16_t *)s->data, s->count);
+        break;
+    case SKP_FORMAT_UNORM16X2: {
+        const float max[2] = {s->offset[0] + s->scale[0], s->offset[1] + s->scale[1]};
+        skr_mesh_unpack_uvs((float *)a->dst, (const uint16_t *)s->data, s->count, s->offset, max);
+        break;
+    }
+    case SKP_FORMAT_U8X4:
+        skr_mesh_unpack_joints((uint16_t *)a->dst, (const uint8_t *)s->data, s->count);
+        break;
+    case SKP_FORMAT_UNORM8X4:
+        skr_mesh_unpack_weights((float *)a->dst, (const uint8_t *)s->data, s->count);
+        break;
+    case SKP_FORMAT_U16:
+        skr_mesh_unpack_indices((uint32_t *)a->dst, (const uint16_t *)s->data, s->count);
+        break;
+    default:
+        break;
+    }
+    sink += ((const float *)a->dst)[0];
+}
+
+/* Decode throughput of each stream of the pack's largest mesh: meshopt's
+ * codec (re-encoded here from the stored form, so every stream is timed
+ * whatever codec the writer picked) and the dequantisation to floats, in
+ * MB/s of the bytes each step writes. */
+static void bench_mesh_decode(const char *path)
+{
+    static const char *const kinds[SKP_STREAM_COUNT] = {"positions", "normals", "uvs",
+                                                        "joints",    "weights", "indices"};
+    static const size_t float_size[SKP_STREAM_COUNT] = {12, 12, 8, 8, 16, 4};
+    static const char *const formats[13] = {"?",    "f32x3",     "f32x2", "u16x4", "f32x4",
+                                            "u32",  "unorm16x4", "oct8",  "oct16", "unorm16x2",
+                                            "u8x4", "unorm8x4",  "u16"};
+    skr_pack *pack = NULL;
+    if (skr_pack_load_file(path, NULL, &pack) != SKR_OK || pack->mesh_count == 0) {
+        printf("mesh decode: %s has no meshes to decode\n", path);
+        skr_pack_free(pack);
+        return;
+    }
+    const skr_mesh *m = &pack->meshes[0];
+    for (uint32_t i = 1; i < pack->mesh_count; ++i) {
+        if (pack->meshes[i].vertex_count > m->vertex_count)
+            m = &pack->meshes[i];
+    }
+    printf("mesh decode (%s, its largest mesh: %u vertices, %u triangles), best of 5:\n", path,
+           m->vertex_count, m->index_count / 3);
+    printf("  %-9s  %-9s  %-9s  %12s  %13s\n", "stream", "format", "stored as", "meshopt MB/s",
+           "to float MB/s");
+    for (int k = 0; k < SKP_STREAM_COUNT; ++k) {
+        const skr_stream *s = &m->streams[k];
+        const size_t bytes = (size_t)s->count * s->stride;
+        const size_t fbytes = (size_t)s->count * float_size[k];
+        decode_arg a = {m, k, NULL, 0, malloc(fbytes > bytes ? fbytes : bytes)};
+        size_t bound = k == SKP_STREAM_INDICES
+                           ? meshopt_encodeIndexBufferBound(s->count, m->vertex_count)
+                           : meshopt_encodeVertexBufferBound(s->count, s->stride);
+        uint8_t *coded = malloc(bound);
+        double codec_mbs = 0.0, unpack_mbs = 0.0;
+        if (a.dst && coded) {
+            if (k == SKP_STREAM_INDICES) {
+                a.coded_size = meshopt_encodeIndexBuffer(coded, bound, m->indices, s->count);
+            } else {
+                a.coded_size =
+                    meshopt_encodeVertexBuffer(coded, bound, s->data, s->count, s->stride);
+            }
+            a.coded = coded;
+            if (a.coded_size > 0)
+                codec_mbs = bytes / time_per_call(run_codec, &a) * 1e-6;
+            if (s->format >= SKP_FORMAT_UNORM16X4)
+                unpack_mbs = fbytes / time_per_call(run_unpack, &a) * 1e-6;
+        }
+        printf("  %-9s  %-9s  %-9s  %12.0f  ", kinds[k], formats[s->format < 13 ? s->format : 0],
+               s->codec == SKP_CODEC_NONE ? "plain" : "meshopt", codec_mbs);
+        if (unpack_mbs > 0.0)
+            printf("%13.0f\n", unpack_mbs);
+        else
+            printf("%13s\n", "(1.0 format)");
+        free(coded);
+        free(a.dst);
+    }
+    skr_pack_free(pack);
+}
+
 int main(int argc, char **argv)
 {
     char default_path[4096];
@@ -601,6 +750,18 @@ int main(int argc, char **argv)
         bench_load(path, "pack");
         printf("\n");
         bench_first_frame(path);
+        printf("\n");
+        /* baked/sample.pack is a 1.0 pack: its streams are floats, so the
+         * decoders are timed on the 2.0 sample of the fuzz corpus. */
+        if (pack->version_major >= 2 || argc > 1) {
+            bench_mesh_decode(path);
+        } else {
+            char v2[4096];
+            const char *src = getenv("SKELCONV_SOURCE_DIR");
+            snprintf(v2, sizeof(v2), "%s/tests/fuzz/corpus/pack_load/skelconv_sample_2_0.pack",
+                     src ? src : ".");
+            bench_mesh_decode(v2);
+        }
     } else {
         tpb_pack tp;
         tpb_options opt = {SKP_ENCODING_ZSTD, 0};
