@@ -20,6 +20,7 @@ skelconv_test(test_math)
 skelconv_test(test_pack test_pack_builder.c)
 skelconv_test(test_sample test_pack_builder.c)
 skelconv_test(test_clip_decode test_pack_builder.c)
+skelconv_test(test_mesh_decode)
 # END runtime tests
 
 # ---- formatting: the tree is as clang-format leaves it ----
@@ -50,6 +51,8 @@ if(SKELCONV_BUILD_CONVERTER)
   target_link_libraries(test_process PRIVATE skc_core)
   skelconv_test(test_resample)
   target_link_libraries(test_resample PRIVATE skc_core)
+  skelconv_test(test_mesh_encode)
+  target_link_libraries(test_mesh_encode PRIVATE skc_core)
   # test_import also reads $SKELCONV_SEED_DIR and assets/sample when present.
   skelconv_test(test_import)
   target_link_libraries(test_import PRIVATE skc_import skc_core)
