@@ -9,8 +9,11 @@ root=$(pwd)
 build=${BUILD_DIR:-build}
 jobs=$(nproc)
 
-# The runtime alone, without assimp, cJSON, GLFW or GL: it must build and
-# pass its tests.
+# The runtime alone, without assimp, cJSON, GLFW or GL (it needs libzstd
+# and libmeshoptimizer, whose decoders read 2.0 mesh streams): it must build
+# and pass its tests, runtime_deps among them, which checks that a program
+# linked with the runtime needs nothing but libc, libm, libzstd and
+# libmeshoptimizer.
 cmake -S . -B "$build/runtime-only" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSKELCONV_WERROR=ON \
     -DSKELCONV_BUILD_CONVERTER=OFF -DSKELCONV_BUILD_PLAYER=OFF >/dev/null
 cmake --build "$build/runtime-only" -j "$jobs"

@@ -23,6 +23,14 @@ skelconv_test(test_clip_decode test_pack_builder.c)
 skelconv_test(test_mesh_decode)
 # END runtime tests
 
+# ---- the runtime's dependencies: libc, libm, libzstd, libmeshoptimizer ----
+find_program(SKELCONV_READELF NAMES readelf)
+if(SKELCONV_READELF AND NOT WIN32 AND NOT APPLE)
+  add_test(NAME runtime_deps
+    COMMAND ${CMAKE_COMMAND} -DREADELF=${SKELCONV_READELF} -DPROGRAM=$<TARGET_FILE:test_pack>
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_runtime_deps.cmake)
+endif()
+
 # ---- formatting: the tree is as clang-format leaves it ----
 if(SKELCONV_CLANG_FORMAT)
   add_test(NAME format_check
