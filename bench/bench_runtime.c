@@ -637,10 +637,10 @@ static void run_unpack(void *p)
     case SKP_FORMAT_U16:
         skr_mesh_unpack_indices((uint32_t *)a->dst, (const uint16_t *)s->data, s->count);
         break;
-    default:
-        break;
+    default: /* a 1.0 format: nothing to unpack (never timed) */
+        return;
     }
-    sink += ((const float *)a->dst)[0];
+    sink += (float)((const uint8_t *)a->dst)[0];
 }
 
 /* Decode throughput of each stream of the pack's largest mesh: meshopt's
