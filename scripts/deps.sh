@@ -6,6 +6,7 @@ set -euo pipefail
 skelconv_packages=(
     build-essential cmake pkg-config
     libzstd-dev              # runtime and converter
+    libmeshoptimizer-dev     # runtime (2.0 mesh decoders) and converter (mesh encoder)
     libassimp-dev libcjson-dev libstb-dev   # converter; the player's images and HUD font
     libglfw3-dev libgl-dev libgl1-mesa-dri  # player (Mesa)
     libgif-dev               # player: --gif

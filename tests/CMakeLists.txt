@@ -20,7 +20,16 @@ skelconv_test(test_math)
 skelconv_test(test_pack test_pack_builder.c)
 skelconv_test(test_sample test_pack_builder.c)
 skelconv_test(test_clip_decode test_pack_builder.c)
+skelconv_test(test_mesh_decode)
 # END runtime tests
+
+# ---- the runtime's dependencies: libc, libm, libzstd, libmeshoptimizer ----
+find_program(SKELCONV_READELF NAMES readelf)
+if(SKELCONV_READELF AND NOT WIN32 AND NOT APPLE)
+  add_test(NAME runtime_deps
+    COMMAND ${CMAKE_COMMAND} -DREADELF=${SKELCONV_READELF} -DPROGRAM=$<TARGET_FILE:test_pack>
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_runtime_deps.cmake)
+endif()
 
 # ---- formatting: the tree is as clang-format leaves it ----
 if(SKELCONV_CLANG_FORMAT)
@@ -51,6 +60,8 @@ if(SKELCONV_BUILD_CONVERTER)
   target_link_libraries(test_process PRIVATE skc_core)
   skelconv_test(test_resample)
   target_link_libraries(test_resample PRIVATE skc_core)
+  skelconv_test(test_mesh_encode)
+  target_link_libraries(test_mesh_encode PRIVATE skc_core)
   # test_import also reads $SKELCONV_SEED_DIR and assets/sample when present.
   skelconv_test(test_import)
   target_link_libraries(test_import PRIVATE skc_import skc_core)
@@ -141,7 +152,7 @@ if(SKELCONV_BUILD_PLAYER AND TARGET player)
   endif()
   set(player_work ${CMAKE_BINARY_DIR}/player-tests)
   set(player_sample ${CMAKE_SOURCE_DIR}/assets/sample)
-  foreach(player_test test_player test_player_seed test_player_cli)
+  foreach(player_test test_player test_player_seed test_player_cli test_player_mesh)
     add_executable(${player_test} ${player_test}.c)
     target_link_libraries(${player_test} PRIVATE skr PkgConfig::STB m)
     target_compile_definitions(${player_test} PRIVATE _POSIX_C_SOURCE=200809L)
@@ -174,8 +185,11 @@ if(SKELCONV_BUILD_PLAYER AND TARGET player)
     pkg_check_modules(GIF REQUIRED IMPORTED_TARGET libgif)
   endif()
   target_link_libraries(test_player_gif PRIVATE PkgConfig::GIF)
+  add_test(NAME test_player_mesh COMMAND ${player_display} $<TARGET_FILE:test_player_mesh>
+           $<TARGET_FILE:player> ${player_skelconv} ${player_work}/mesh ${player_sample}
+           ${CMAKE_SOURCE_DIR}/assets/maps ${CMAKE_SOURCE_DIR}/baked/sample.pack)
   set_tests_properties(test_player test_player_seed test_player_cli test_player_dq test_player_hud
-                       test_player_up test_player_gif PROPERTIES
+                       test_player_up test_player_gif test_player_mesh PROPERTIES
     ENVIRONMENT "SKELCONV_SOURCE_DIR=${CMAKE_SOURCE_DIR};SKELCONV_SEED_DIR=${SKELCONV_SEED_DIR};LIBGL_ALWAYS_SOFTWARE=1"
     SKIP_RETURN_CODE 77)
   # END player tests

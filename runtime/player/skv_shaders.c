@@ -51,8 +51,10 @@ GLuint skv_program_build(const skv_gl *gl, const char *vs_src, const char *fs_sr
 }
 
 /* Everything that reads the vertex attributes is skv_vertex_inputs(): the
- * one place that knows how a stream is stored (floats today), so a change
- * of vertex format changes it and skv_render.c's attribute setup only. */
+ * one place that knows how a stream is stored (the pack's quantized
+ * streams, or floats for CPU skinning, with offset 0 and scale 1), so a
+ * change of vertex format changes it and skv_render.c's attribute setup
+ * only. */
 const char *const skv_mesh_vs =
     "#version 330 core\n"
     "layout(location = 0) in vec3 a_position;\n"
@@ -66,12 +68,28 @@ const char *const skv_mesh_vs =
     "uniform int u_skinning;\n" /* 0 none, 1 linear, 2 dual quaternion */
     "uniform samplerBuffer u_palette;\n"
     "uniform samplerBuffer u_dq_palette;\n"
+    /* Stored streams as the pack has them (skr_stream): positions and uvs
+     * are offset + scale * value; octahedral normals come as plain
+     * integers (GL 3.3 maps signed normalized ones as (2c + 1) / 255, not
+     * the format's c / 127), scaled by u_normal_oct. */
+    "uniform vec3 u_pos_offset;\n"
+    "uniform vec3 u_pos_scale;\n"
+    "uniform vec2 u_uv_offset;\n"
+    "uniform vec2 u_uv_scale;\n"
+    "uniform float u_normal_oct;\n"
     "out vec3 v_normal;\n"
     "out vec2 v_uv;\n"
+    "vec3 oct_decode(vec2 e) {\n"
+    "    e = max(e, vec2(-1.0));\n"
+    "    vec3 n = vec3(e, 1.0 - abs(e.x) - abs(e.y));\n"
+    "    if (n.z < 0.0)\n"
+    "        n.xy = (1.0 - abs(e.yx)) * vec2(e.x >= 0.0 ? 1.0 : -1.0, e.y >= 0.0 ? 1.0 : -1.0);\n"
+    "    return normalize(n);\n"
+    "}\n"
     "void skv_vertex_inputs(out vec3 p, out vec3 n, out vec2 uv, out uvec4 j, out vec4 w) {\n"
-    "    p = a_position;\n"
-    "    n = a_normal;\n"
-    "    uv = a_uv;\n"
+    "    p = u_pos_offset + u_pos_scale * a_position;\n"
+    "    n = u_normal_oct > 0.0 ? oct_decode(a_normal.xy * u_normal_oct) : a_normal;\n"
+    "    uv = u_uv_offset + u_uv_scale * a_uv;\n"
     "    j = a_joints;\n"
     "    w = a_weights;\n"
     "}\n"

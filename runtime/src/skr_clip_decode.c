@@ -57,6 +57,12 @@ static uint32_t skr_popcount(uint32_t v)
 
 /* ---- segment layout ------------------------------------------------------ */
 
+/* The mask of a keys-mode header's frames 1 .. S - 1 (S = 2 .. 32). */
+static uint32_t skr_inner_mask(uint32_t S)
+{
+    return S >= 2 && S <= 32 ? (uint32_t)(((uint64_t)1 << (S - 1u)) - 1u) : 0u;
+}
+
 /* Nodes per level of a segment with L real intervals: ceil(L / 2h). */
 static void skr_level_counts(uint32_t g, uint32_t L, uint32_t counts[SKP_MAX_SEGMENT_LOG2 + 1])
 {
@@ -66,7 +72,7 @@ static void skr_level_counts(uint32_t g, uint32_t L, uint32_t counts[SKP_MAX_SEG
     if (g > SKP_MAX_SEGMENT_LOG2) /* the loader refused it; a hand-made stream */
         return;
     for (d = 1; d <= g; ++d) {
-        const uint32_t span = 2u * ((1u << g) >> d); /* >= 2 for d <= g */
+        const uint32_t span = 2u << (g - d); /* 2 h, h = S / 2^d */
         counts[d] = (L + span - 1u) / span;
     }
 }
@@ -377,7 +383,7 @@ SKR_INLINE void skr_positions(const skr_cursor *cur, uint64_t H, uint64_t bit, c
     {
         /* Keys: the track's keys pk <= u0 < qk of the segment (u1 <= qk). */
         const uint32_t w = (uint32_t)(H >> 1) & 31u;
-        const uint32_t mask = (uint32_t)(H >> 6) & ((1u << (S - 1u)) - 1u);
+        const uint32_t mask = (uint32_t)(H >> 6) & skr_inner_mask(S);
         /* Bit j - 1 of mask is frame j: frames 1 .. u0 are at or before u0. */
         const uint32_t upto = u0 ? mask & (((uint32_t)2u << (u0 - 1u)) - 1u) : 0u;
         const uint32_t after = u0 < S - 1u ? mask >> u0 : 0u; /* bit 0: frame u0 + 1 */
@@ -456,7 +462,7 @@ SKR_INLINE uint64_t skr_data_bits(const skr_cursor *cur, uint64_t H, uint32_t co
     uint32_t d;
 
     if (H & 1u)
-        return (uint64_t)skr_popcount((uint32_t)(H >> 6) & ((1u << (cur->S - 1u)) - 1u)) * comps *
+        return (uint64_t)skr_popcount((uint32_t)(H >> 6) & skr_inner_mask(cur->S)) * comps *
                ((uint32_t)(H >> 1) & 31u);
     for (d = 1; d <= cur->g; ++d)
         bits += (uint64_t)cur->counts[d] * comps * ((uint32_t)(H >> (5u * d - 4u)) & 31u);
