@@ -295,7 +295,8 @@ static void code_keys(enc_clip *e, const enc_code *c, uint32_t s, double delta, 
     uint32_t nk = 0;
     const uint32_t last_inner = L < S - 1 ? L : S - 1;
     uint32_t p = 0;
-    for (;;) {
+    /* At most S - 1 inner keys: each is past the one before, below S. */
+    while (nk < S - 1 && p < S - 1) {
         if (keys_reach(e, c, a0, L, p, S, K1, delta))
             break;
         uint32_t best = p + 1;
