@@ -54,3 +54,12 @@ add_custom_target(bench
   USES_TERMINAL
   VERBATIM
   COMMENT "Running the runtime bench")
+
+# A measuring tool for docs/compression.md: decodes gltfpack's compressed
+# glb output so bench/gltf_anim_error.py can measure it (needs cJSON and
+# meshoptimizer, which the converter build has anyway).
+if(SKELCONV_BUILD_CONVERTER)
+  add_executable(gltf_unmeshopt gltf_unmeshopt.c)
+  target_link_libraries(gltf_unmeshopt PRIVATE PkgConfig::CJSON meshoptimizer::meshoptimizer)
+  skelconv_warnings(gltf_unmeshopt)
+endif()
