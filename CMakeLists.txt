@@ -77,7 +77,12 @@ if(SKELCONV_BUILD_CONVERTER)
     tools/skelconv/skc_write.c
     tools/skelconv/skc_dump.c
     tools/skelconv/skc_map.c
-    tools/skelconv/skc_retarget.c)
+    tools/skelconv/skc_pose.c
+    tools/skelconv/skc_travel.c
+    tools/skelconv/skc_retarget.c
+    tools/skelconv/skc_retarget_name.c
+    tools/skelconv/skc_retarget_own.c
+    tools/skelconv/skc_retarget_result.c)
   target_include_directories(skc_core PUBLIC tools/skelconv)
   find_package(Threads REQUIRED)
   target_link_libraries(skc_core PUBLIC skr PkgConfig::ZSTD PkgConfig::CJSON PkgConfig::STB m

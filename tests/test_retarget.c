@@ -1,5 +1,6 @@
 /*
- * test_retarget.c - applying retarget maps (tools/skelconv/skc_retarget.c).
+ * test_retarget.c - applying retarget maps (tools/skelconv/skc_retarget*.c,
+ * skc_travel.c).
  *
  * Synthetic skeletons are built here, so every expected value is known:
  * identity on identical skeletons, a T-pose arm driving an A-pose arm,

@@ -71,7 +71,7 @@ typedef enum skc_msg {
     SKC_MSG_CLIP_NOT_FOUND = 701,
     /* 800: command line */
     SKC_MSG_USAGE = 800,
-    /* 900: retarget maps (skc_map.c, skc_retarget.c) */
+    /* 900: retarget maps (skc_map.c, skc_retarget*.c, skc_travel.c) */
     SKC_MSG_MAP_SYNTAX = 900,             /* not JSON; the message gives line and column */
     SKC_MSG_MAP_TYPE = 901,               /* a key holds the wrong kind of value */
     SKC_MSG_MAP_UNKNOWN_KEY = 902,        /* a key the schema does not have (a typo?) */

@@ -31,8 +31,11 @@ static void skc_mesh_free(skc_mesh *mesh)
     free(mesh->weights);
 }
 
-static void skc_anim_free(skc_anim *anim)
+void skc_anim_free(skc_anim *anim)
 {
+    if (!anim) {
+        return;
+    }
     free(anim->name);
     for (size_t i = 0; i < anim->channel_count; ++i) {
         free(anim->channels[i].translation);
@@ -40,6 +43,7 @@ static void skc_anim_free(skc_anim *anim)
         free(anim->channels[i].scale);
     }
     free(anim->channels);
+    memset(anim, 0, sizeof(*anim));
 }
 
 static void skc_clip_free(skc_clip *clip)

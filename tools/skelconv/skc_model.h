@@ -164,6 +164,9 @@ typedef struct skc_model {
 } skc_model;
 
 void skc_model_free(skc_model *model);
+/* Release what anim owns and zero it (anim itself is not freed; NULL is
+ * accepted). */
+void skc_anim_free(skc_anim *anim);
 
 /* Helpers that keep the model's invariants; each returns 0 on success and
  * -1 when out of memory. */

@@ -22,10 +22,13 @@
  *     skc_retarget_apply(target, &result)   loop flags and root joints
  *     skc_retarget_result_free(&result)
  *
- * (tools/skelconv/skelconv_main.c does exactly this.) A clip's "speed":
- * "auto" is measured on the target after the clip is built, from the map's
- * "feet" (docs/retarget-maps.md, "Speed from the feet"), then added like a
- * given speed.
+ * (tools/skelconv/skelconv_main.c does exactly this.) One file each:
+ * skc_retarget.c applies a map, skc_retarget_name.c applies by name,
+ * skc_retarget_own.c the model's own clips, skc_retarget_result.c keeps the
+ * clip settings and applies them. A clip's "speed": "auto" is measured on
+ * the target after the clip is built, from the map's "feet"
+ * (docs/retarget-maps.md, "Speed from the feet"), then added like a given
+ * speed (skc_travel.h).
  *
  * Clip settings wait in a skc_retarget_result because skc_anim has no field
  * for them; skc_retarget_apply copies them onto the resampled clips of the
