@@ -76,6 +76,7 @@ if(SKELCONV_BUILD_CONVERTER)
     tools/skelconv/skc_mesh_encode.c
     tools/skelconv/skc_write.c
     tools/skelconv/skc_dump.c
+    tools/skelconv/skc_json_scan.c
     tools/skelconv/skc_map.c
     tools/skelconv/skc_pose.c
     tools/skelconv/skc_travel.c
