@@ -68,6 +68,7 @@ if(SKELCONV_BUILD_CONVERTER)
     tools/skelconv/skc_process.c
     tools/skelconv/skc_resample.c
     tools/skelconv/skc_buf.c
+    tools/skelconv/skc_file.c
     tools/skelconv/skc_validate.c
     tools/skelconv/skc_anim_error.c
     tools/skelconv/skc_anim_encode.c

@@ -19,18 +19,15 @@
 
 #include "skc_pipeline.h"
 
-#include <errno.h>
-#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <zstd.h>
 
 #include "skc_buf.h"
+#include "skc_file.h"
 #include "skc_mesh_encode.h"
 #include "skc_mesh_error.h"
 #include "skc_validate.h"
@@ -560,34 +557,6 @@ int skc_write_pack_memory(const skc_model *model, uint8_t **out, size_t *size, s
     return write_memory(model, out, size, log, NULL);
 }
 
-/* ---- file output ---------------------------------------------------------- */
-
-static int write_all(int fd, const uint8_t *data, size_t size)
-{
-    while (size) {
-        ssize_t n = write(fd, data, size);
-        if (n < 0) {
-            if (errno == EINTR) {
-                continue;
-            }
-            return -1;
-        }
-        data += n;
-        size -= (size_t)n;
-    }
-    return 0;
-}
-
-/* mkstemp creates 0600; a pack is an ordinary file, so honour the umask as
- * fopen would. The converter is single-threaded, so the umask round trip is
- * safe. */
-static mode_t file_mode(void)
-{
-    mode_t mask = umask(022);
-    umask(mask);
-    return (mode_t)(0666 & ~mask);
-}
-
 int skc_write_pack(const skc_model *model, const char *path, skc_logger *log)
 {
     if (!path || !*path) {
@@ -599,73 +568,7 @@ int skc_write_pack(const skc_model *model, const char *path, skc_logger *log)
     if (write_memory(model, &bytes, &size, log, path) != 0) {
         return -1;
     }
-
-    size_t tmp_len = strlen(path) + sizeof(".tmp-XXXXXX");
-    char *tmp = malloc(tmp_len);
-    if (!tmp) {
-        free(bytes);
-        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, path, "out of memory");
-        return -1;
-    }
-    snprintf(tmp, tmp_len, "%s.tmp-XXXXXX", path);
-
-    int fd = mkstemp(tmp);
-    if (fd < 0) {
-        int err = errno;
-        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_WRITE_FAILED, path,
-                "cannot create a temporary file next to it: %s", strerror(err));
-        free(tmp);
-        free(bytes);
-        return -1;
-    }
-
-    const char *step = NULL;
-    int err = 0;
-    if (fchmod(fd, file_mode()) != 0) {
-        step = "cannot set the permissions of";
-    } else if (write_all(fd, bytes, size) != 0) {
-        step = "cannot write";
-    } else if (fsync(fd) != 0) {
-        step = "cannot flush";
-    }
-    if (step) {
-        err = errno;
-    }
-    if (close(fd) != 0 && !step) {
-        step = "cannot close";
-        err = errno;
-    }
-    if (!step && rename(tmp, path) != 0) {
-        step = "cannot rename into place";
-        err = errno;
-    }
-    if (step) {
-        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_WRITE_FAILED, path, "%s '%s': %s", step, tmp,
-                strerror(err));
-        unlink(tmp);
-        free(tmp);
-        free(bytes);
-        return -1;
-    }
-
-    /* Make the rename itself durable; not every file system allows fsync on
-     * a directory, so failure here is not an error. */
-    char *dir = skc_strdup(path);
-    if (dir) {
-        char *slash = strrchr(dir, '/');
-        const char *dir_path = ".";
-        if (slash) {
-            slash[slash == dir ? 1 : 0] = '\0';
-            dir_path = dir;
-        }
-        int dfd = open(dir_path, O_RDONLY);
-        if (dfd >= 0) {
-            (void)fsync(dfd);
-            close(dfd);
-        }
-        free(dir);
-    }
-    free(tmp);
+    int rc = skc_file_write_atomic(path, bytes, size, log);
     free(bytes);
-    return 0;
+    return rc;
 }
