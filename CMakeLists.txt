@@ -84,7 +84,11 @@ if(SKELCONV_BUILD_CONVERTER)
     tools/skelconv/skc_retarget.c
     tools/skelconv/skc_retarget_name.c
     tools/skelconv/skc_retarget_own.c
-    tools/skelconv/skc_retarget_result.c)
+    tools/skelconv/skc_retarget_result.c
+    tools/skelconv/skc_names.c
+    tools/skelconv/skc_body.c
+    tools/skelconv/skc_automap.c
+    tools/skelconv/skc_automap_write.c)
   target_include_directories(skc_core PUBLIC tools/skelconv)
   find_package(Threads REQUIRED)
   target_link_libraries(skc_core PUBLIC skr PkgConfig::ZSTD PkgConfig::CJSON PkgConfig::STB m

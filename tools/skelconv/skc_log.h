@@ -84,6 +84,11 @@ typedef enum skc_msg {
     SKC_MSG_MAP_NO_MATCH = 909,           /* nothing in the motion drives the target */
     SKC_MSG_MAP_DUPLICATE_KEY = 910,      /* a JSON object gives the same key twice */
     SKC_MSG_MAP_SPEED_MEASURED = 911,     /* note: "speed": "auto" measured from the feet */
+    /* 912..: --suggest-map (skc_automap.c, skc_body.c) */
+    SKC_MSG_SUGGEST_NO_BODY = 912,  /* no legs and hips found in a skeleton */
+    SKC_MSG_SUGGEST_LEFT_OUT = 913, /* warning: a part found on both sides, not paired */
+    SKC_MSG_SUGGEST_MIRRORED = 914, /* note: a file whose names put left on the right */
+    SKC_MSG_SUGGEST_GUESSED = 915,  /* warning: a facing neither geometry nor names show */
     /* 1000: verification (skc_verify.c, skelconv --verify) */
     SKC_MSG_VERIFY_FAILED = 1000,    /* an error exceeds its tolerance, or clips are unverified */
     SKC_MSG_VERIFY_NO_SOURCE = 1001, /* warning: a pack clip none of the sources explains */

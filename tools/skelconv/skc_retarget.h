@@ -93,6 +93,16 @@ int skc_retarget(skc_model *target, const skc_model *source, const skc_map *map,
 int skc_retarget_by_name(skc_model *target, const skc_model *source, const char *source_file,
                          skc_retarget_result *result, skc_logger *log);
 
+/* A clip name for anim `index` of motion file `file`: wanted, if neither
+ * an anim of target nor one of made[0..made_count) has it; else the file's
+ * base name without its extension ("anim" and the index when that is empty
+ * or longer than 200 characters), then that with _2, _3, ... until free
+ * (FBX files often all call their take "Take 001"). wanted may be NULL.
+ * malloc'ed; NULL when out of memory. skc_retarget_by_name names its clips
+ * so, and the map suggestion (skc_automap.h) its clip. */
+char *skc_retarget_unique_name(const skc_model *target, const skc_anim *made, size_t made_count,
+                               const char *wanted, const char *file, size_t index);
+
 /* For a map given before any --anim (skelconv MODEL --map MAP.json): set
  * the model's own clips' speed, direction, loop and name. map must have
  * passed skc_map_validate_own against model. A clip with "speed" gets

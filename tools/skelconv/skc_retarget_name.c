@@ -43,10 +43,8 @@ static int name_taken(const skc_model *model, const skc_anim *made, size_t made_
     return 0;
 }
 
-/* The source anim's name if free, else the motion file's base name, else
- * that with _2, _3, ... (FBX files often all call their take "Take 001"). */
-static char *unique_name(const skc_model *target, const skc_anim *made, size_t made_count,
-                         const char *wanted, const char *file, size_t index)
+char *skc_retarget_unique_name(const skc_model *target, const skc_anim *made, size_t made_count,
+                               const char *wanted, const char *file, size_t index)
 {
     char buf[256];
     if (wanted && wanted[0] && !name_taken(target, made, made_count, wanted)) {
@@ -104,7 +102,7 @@ int skc_retarget_by_name(skc_model *target, const skc_model *source, const char 
         const skc_anim *sa = &source->anims[a];
         skc_anim *out = &made[a];
         built = a + 1;
-        out->name = unique_name(target, made, a, sa->name, file, a);
+        out->name = skc_retarget_unique_name(target, made, a, sa->name, file, a);
         out->duration = sa->duration;
         out->source_ticks_per_second = sa->source_ticks_per_second;
         out->ticks_per_second = sa->ticks_per_second;

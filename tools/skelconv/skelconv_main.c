@@ -1,6 +1,6 @@
 /*
- * skelconv_main.c - the command line: bake a character into a pack, or
- * dump a pack.
+ * skelconv_main.c - the command line: bake a character into a pack, dump a
+ * pack, verify one, or suggest a retarget map.
  *
  * Messages follow compilers: "skelconv: error: FILE: what is wrong" on
  * stderr. Exit status 0 is success, 1 a failed bake or dump, 2 bad usage.
@@ -19,7 +19,9 @@
 #include <sys/stat.h>
 
 #include "skc_anim_error.h"
+#include "skc_automap.h"
 #include "skc_dump.h"
+#include "skc_file.h"
 #include "skc_map.h"
 #include "skc_pipeline.h"
 #include "skc_retarget.h"
@@ -38,7 +40,8 @@ typedef enum skc_mode {
     SKC_MODE_DUMP = 1,
     SKC_MODE_HELP = 2,
     SKC_MODE_VERSION = 3,
-    SKC_MODE_VERIFY = 4
+    SKC_MODE_VERIFY = 4,
+    SKC_MODE_SUGGEST = 5
 } skc_mode;
 
 /* One --anim FILE and the --map after it (NULL: apply by joint name). */
@@ -77,6 +80,7 @@ typedef struct skc_cli {
     double max_error;       /* --max-error: fraction of the height; 0: the default */
     const char *max_error_text;
     int lossless;
+    int suggest; /* --suggest-map MODEL MOTION: input and second_input */
 } skc_cli;
 
 /* ---- messages ------------------------------------------------------------ */
@@ -138,6 +142,7 @@ static void print_usage(FILE *out)
             "       skelconv --verify PACK INPUT [--map MAP.json]\n"
             "                [--anim FILE [--map MAP.json]]... [verify options]\n"
             "       skelconv --dump PACK [--json] [--pose CLIP@SECONDS]\n"
+            "       skelconv --suggest-map MODEL MOTION [-o MAP.json] [-v]\n"
             "       skelconv --help | --version\n"
             "\n"
             "Convert a rigged, skinned, animated character (.x, .fbx, .bvh or\n"
@@ -177,6 +182,13 @@ static void print_usage(FILE *out)
             "      --json                 print the description as one JSON document\n"
             "      --pose CLIP@SECONDS    print the model-space pose of CLIP at SECONDS\n"
             "                             as JSON (joint positions and rotations)\n"
+            "\n"
+            "Suggest a map (docs/retarget-maps.md, \"Suggested maps\"):\n"
+            "      --suggest-map          write a retarget map for MOTION's motion on\n"
+            "                             MODEL, found from both skeletons' names,\n"
+            "                             topology and rest poses, to -o MAP.json (or\n"
+            "                             standard output); -v also prints the two\n"
+            "                             skeletons side by side with the pairs\n"
             "\n"
             "Verify options (docs/verify.md):\n"
             "      --verify               with -o: verify the pack after the bake;\n"
@@ -390,6 +402,14 @@ static int opt_lossless(skc_cli *cli, const char *flag, const char *value)
     return EXIT_OK;
 }
 
+static int opt_suggest(skc_cli *cli, const char *flag, const char *value)
+{
+    (void)flag;
+    (void)value;
+    cli->suggest = 1;
+    return EXIT_OK;
+}
+
 static int opt_help(skc_cli *cli, const char *flag, const char *value)
 {
     (void)flag;
@@ -425,6 +445,7 @@ static const cli_option cli_options[] = {
     {"--units-per-metre", NULL, 1, opt_units},
     {"--max-error", NULL, 1, opt_max_error},
     {"--lossless", NULL, 0, opt_lossless},
+    {"--suggest-map", NULL, 0, opt_suggest},
     {"--help", "-h", 0, opt_help},
     {"--version", NULL, 0, opt_version},
 };
@@ -496,6 +517,23 @@ static int parse_args(int argc, char **argv, skc_cli *cli)
             cli->own_map) {
             return usage_error("--dump cannot be combined with bake options "
                                "(-o, --anim, --map, --rate, --ticks-per-second, --strict)");
+        }
+        return EXIT_OK;
+    }
+    if (cli->suggest) {
+        cli->mode = SKC_MODE_SUGGEST;
+        if (!cli->input || !cli->second_input) {
+            return usage_error("--suggest-map needs two files: skelconv --suggest-map MODEL "
+                               "MOTION [-o MAP.json]");
+        }
+        if (cli->verify || cli->json || cli->pose || cli->rate_text || cli->anim_count ||
+            cli->own_map || cli->tolerance_given || cli->units_per_metre > 0.0 ||
+            cli->max_error_text || cli->lossless) {
+            return usage_error("--suggest-map takes only -o, --ticks-per-second, --strict, "
+                               "--quiet and --verbose");
+        }
+        if (cli->output && !*cli->output) {
+            return usage_error("-o: the output path is empty");
         }
         return EXIT_OK;
     }
@@ -810,6 +848,71 @@ done:
     return rc;
 }
 
+/* ---- suggest a map ------------------------------------------------------------ */
+
+/* Import MODEL and MOTION, suggest a map (skc_automap.h), check that it
+ * reads back, and write it to -o or standard output. */
+static int suggest_map(const skc_cli *cli, skc_logger *log)
+{
+    const char *files[2] = {cli->input, cli->second_input};
+    for (int k = 0; cli->output && k < 2; ++k) {
+        if (same_file(files[k], cli->output)) {
+            skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_USAGE, cli->output,
+                    "is an input file; refusing to overwrite it");
+            return EXIT_FAIL;
+        }
+    }
+    skc_model models[2];
+    memset(models, 0, sizeof(models));
+    skc_automap map;
+    memset(&map, 0, sizeof(map));
+    char *text = NULL;
+    size_t size = 0;
+    int rc = EXIT_FAIL;
+    for (int k = 0; k < 2; ++k) {
+        skc_import_desc desc;
+        memset(&desc, 0, sizeof(desc));
+        desc.ticks_per_second = k == 0 ? cli->ticks_per_second : 0.0;
+        if (skc_import_file(files[k], &desc, &models[k], log) != 0 || log->error_count) {
+            goto done;
+        }
+    }
+    skc_automap_desc desc = {files[0], files[1]};
+    if (skc_automap_suggest(&models[0], &models[1], &desc, &map, log) != 0 || log->error_count) {
+        goto done;
+    }
+    if (skc_automap_write(&map, &text, &size) != 0) {
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, files[0], "out of memory");
+        goto done;
+    }
+    if (skc_automap_check(&map, text, size, log) != 0) {
+        goto done;
+    }
+    if (cli->verbose) {
+        skc_automap_report(&map, cli->output ? stdout : stderr);
+    }
+    if (cli->output) {
+        if (skc_file_write_atomic(cli->output, text, size, log) != 0) {
+            goto done;
+        }
+        if (!cli->quiet) {
+            printf("skelconv: wrote %s: %zu bone pair%s, %zu left out\n", cli->output,
+                   map.pair_count, map.pair_count == 1 ? "" : "s", map.left_out_count);
+        }
+    } else if (fwrite(text, 1, size, stdout) != size) {
+        print_message("error", NULL, "cannot write to standard output");
+        goto done;
+    }
+    rc = EXIT_OK;
+
+done:
+    free(text);
+    skc_automap_free(&map);
+    skc_model_free(&models[0]);
+    skc_model_free(&models[1]);
+    return rc;
+}
+
 /* ---- dump ------------------------------------------------------------------- */
 
 static int dump(const skc_cli *cli, skc_logger *log)
@@ -912,6 +1015,8 @@ int main(int argc, char **argv)
 
     if (cli.mode == SKC_MODE_VERIFY) {
         rc = verify(&cli, cli.input, cli.second_input, &log);
+    } else if (cli.mode == SKC_MODE_SUGGEST) {
+        rc = suggest_map(&cli, &log);
     } else {
         rc = cli.mode == SKC_MODE_DUMP ? dump(&cli, &log) : bake(&cli, &log);
         if (rc == EXIT_OK && cli.mode == SKC_MODE_BAKE && cli.verify) {
