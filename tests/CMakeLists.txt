@@ -73,6 +73,10 @@ if(SKELCONV_BUILD_CONVERTER)
   # test_retarget also runs assets/maps/sample.json through the importer.
   skelconv_test(test_retarget)
   target_link_libraries(test_retarget PRIVATE skc_import skc_core)
+  # test_automap also suggests maps for the sample and, when present, the
+  # seed characters, through the importer.
+  skelconv_test(test_automap)
+  target_link_libraries(test_automap PRIVATE skc_import skc_core)
   # END retarget tests
 
   # ---- CLI and seed-asset tests ----

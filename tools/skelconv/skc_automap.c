@@ -384,8 +384,9 @@ static int check(skc_automap *map, const candidate *c, skc_logger *log)
                      "their rest directions differ by %.0f degrees (more than %.0f for a %s)",
                      (double)degrees, (double)direction_limit(c->part), skc_part_name(c->part));
         }
+        /* Limbs only: where a spine's pivots sit says little. */
         float rt = tj->length / tb->leg_length, rs = sj->length / sb->leg_length;
-        if (!why[0] && (rt > LENGTH_FACTOR * rs || rs > LENGTH_FACTOR * rt)) {
+        if (!why[0] && !is_torso(c->part) && (rt > LENGTH_FACTOR * rs || rs > LENGTH_FACTOR * rt)) {
             snprintf(why, sizeof(why),
                      "their lengths are out of proportion (%.2f and %.2f of the legs)", (double)rt,
                      (double)rs);

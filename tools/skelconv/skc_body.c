@@ -122,16 +122,10 @@ static int build_tree(finder *f)
         free(used);
         return -1;
     }
-    /* Relevant: animated, skinned or with a bind matrix, and everything
-     * above such a joint. Mesh holder nodes and other leaves are not. */
+    /* Relevant: skinned or with a bind matrix, animated, and everything
+     * above such a joint; mesh holder nodes and other leaves are not. In a
+     * file that skins nothing (a motion file) every joint is. */
     int any = 0;
-    for (size_t a = 0; a < m->anim_count; ++a) {
-        for (size_t c = 0; c < m->anims[a].channel_count; ++c) {
-            if (m->anims[a].channels[c].joint < f->n) {
-                used[m->anims[a].channels[c].joint] = 1;
-            }
-        }
-    }
     for (size_t k = 0; k < m->mesh_count; ++k) {
         for (size_t i = 0; i < m->meshes[k].influence_count; ++i) {
             if (m->meshes[k].influences[i].joint < f->n) {
@@ -142,6 +136,13 @@ static int build_tree(finder *f)
     for (size_t j = 0; j < f->n; ++j) {
         used[j] |= (unsigned char)(m->joints[j].has_inverse_bind != 0);
         any |= used[j];
+    }
+    for (size_t a = 0; any && a < m->anim_count; ++a) {
+        for (size_t c = 0; c < m->anims[a].channel_count; ++c) {
+            if (m->anims[a].channels[c].joint < f->n) {
+                used[m->anims[a].channels[c].joint] = 1;
+            }
+        }
     }
     for (size_t j = f->n; j-- > 0;) {
         if (used[j] || !any) {
@@ -241,6 +242,17 @@ typedef struct limb_pair {
     int leg_votes, arm_votes;
 } limb_pair;
 
+static int subtree_size(const finder *f, int j)
+{
+    int n = 1;
+    for (int c = f->first_child[j]; c >= 0; c = f->next_sibling[c]) {
+        if (f->allowed[c]) {
+            n += subtree_size(f, c);
+        }
+    }
+    return n;
+}
+
 static int mirror_pair(const finder *f, int parent, int a, int b, limb_pair *out)
 {
     chain ca, cb;
@@ -249,8 +261,13 @@ static int mirror_pair(const finder *f, int parent, int a, int b, limb_pair *out
     float la = chain_length(f, &ca) + dist(pos(f, parent), pos(f, a));
     float lb = chain_length(f, &cb) + dist(pos(f, parent), pos(f, b));
     float len = fmaxf(la, lb);
-    if (ca.count < 2 || cb.count < 2 || len < LIMB_MIN_FRACTION * f->extent ||
-        fminf(la, lb) < 0.7f * len) {
+    if (ca.count < 2 || cb.count < 2 || abs(ca.count - cb.count) > 1 ||
+        len < LIMB_MIN_FRACTION * f->extent || fminf(la, lb) < 0.7f * len) {
+        return 0;
+    }
+    /* Mirror images branch alike: about as many joints below each. */
+    int na = subtree_size(f, a), nb = subtree_size(f, b);
+    if (na < 0.6f * nb || nb < 0.6f * na) {
         return 0;
     }
     enum { SAMPLES = 5 };
@@ -503,7 +520,7 @@ static void cut_leg(const finder *f, const chain *c, int out[SKC_LEG_SLOTS])
                 if (!(l1 > 0.05f * leg) || !(l2 > 0.05f * leg)) {
                     continue;
                 }
-                float cost = ratio_cost(l1, l2);
+                float cost = 2.0f * ratio_cost(l1, l2);
                 float d1[3], d2[3];
                 skc_v3_sub(d1, ps, pt);
                 skc_v3_sub(d2, pf, ps);
@@ -564,7 +581,7 @@ static void cut_arm(const finder *f, const chain *c, int out[SKC_ARM_SLOTS])
                 if (!(lu > 0.05f * arm) || !(lf > 0.05f * arm)) {
                     continue;
                 }
-                float cost = ratio_cost(lu, lf);
+                float cost = 2.0f * ratio_cost(lu, lf);
                 cost += fmaxf(0.0f, f->far[c->j[h]] / lf - 1.2f);
                 cost += skip_cost(f, c, u, fo, arm, arm_family) +
                         skip_cost(f, c, fo, h, arm, arm_family);
@@ -575,9 +592,13 @@ static void cut_arm(const finder *f, const chain *c, int out[SKC_ARM_SLOTS])
                         name_cost(f, c->j[h], SKC_PART_HAND, arm_family);
                 /* The clavicle, if any: a joint before the upper arm that
                  * starts near the midline and is no longer than it. */
+                /* The upper arm starts at the shoulder, away from the
+                 * midline; a clavicle starts near it. */
                 float d[3];
                 skc_v3_sub(d, pu, base);
                 float side_u = fabsf(skc_v3_dot(d, f->across));
+                skc_v3_sub(d, pf, base);
+                cost += side_u < 0.3f * fabsf(skc_v3_dot(d, f->across)) ? 1.0f : 0.0f;
                 for (int k = -1; k < u; ++k) {
                     float ck = cost;
                     if (k < 0) {
@@ -782,14 +803,19 @@ static void find_torso(finder *f)
         }
     }
     const char *how = "named head, on the chain that rises from the torso";
+    const unsigned neck_bit = SKC_PART_BIT(SKC_PART_NECK);
     if (head < 0) {
-        head = count - 1;
+        /* Unnamed, the top of the chain is the head, unless it is named
+         * the neck (a motion file without a head bone). */
+        head = b->joints[chain_j[count - 1]].name.parts == neck_bit ? count : count - 1;
         how = "the top of the chain that rises from the torso";
     }
-    b->head = chain_j[head];
-    label(f, b->head, SKC_PART_HEAD, SKC_SIDE_NONE, 0, how);
+    if (head < count) {
+        b->head = chain_j[head];
+        label(f, b->head, SKC_PART_HEAD, SKC_SIDE_NONE, 0, how);
+    }
     const float base = n > 0 ? height(f, b->chest) : height(f, root);
-    const float span = height(f, b->head) - base;
+    const float span = height(f, chain_j[head < count ? head : count - 1]) - base;
     for (int i = 0; i < head; ++i) {
         label(f, chain_j[i], SKC_PART_NECK, SKC_SIDE_NONE, i, "between the torso and the head");
         b->joints[chain_j[i]].fraction = span > 0.0f ? (height(f, chain_j[i]) - base) / span : 0.0f;

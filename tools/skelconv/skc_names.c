@@ -127,7 +127,7 @@ static const word vocabulary[] = {
     {"head", W_PART, P(HEAD)},
     {"skull", W_PART, P(HEAD)},
     {"neck", W_PART, P(NECK)},
-    {"chest", W_PART, P(CHEST)},
+    {"chest", W_PART, P(CHEST) | P(SPINE)},
     {"thorax", W_PART, P(CHEST)},
     {"ribcage", W_PART, P(CHEST)},
     {"ribs", W_PART, P(CHEST)},
