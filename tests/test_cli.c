@@ -7,7 +7,8 @@
  * format and that no output (and no temporary file) is left behind. The
  * success cases bake a small BVH the test writes itself, plus the project's
  * sample character from assets/sample/ when it is there, and read the
- * dumps back: text, --json (parsed with cJSON) and --pose.
+ * dumps back: text, --json (parsed with cJSON) and --pose; --suggest-map
+ * on the sample (its map, report and bake).
  */
 #define _POSIX_C_SOURCE 200809L
 
@@ -652,6 +653,106 @@ static void test_bake(const char *what, const char *input)
     unlink(rated);
 }
 
+/* --suggest-map: usage, refusals (nothing written), and on the sample: the
+ * map on stdout and in a file, the -v report, and the bake with the map. */
+static void test_suggest_map(const char *sample)
+{
+    char map[512];
+    snprintf(map, sizeof(map), "%s", path_in("suggested.json"));
+    spawn_result r = run("--suggest-map", path_in("tiny.bvh"), NULL);
+    expect_error("--suggest-map with one file", &r, 2, NULL, "needs two files");
+    spawn_result_free(&r);
+    r = run("--suggest-map", path_in("tiny.bvh"), path_in("tiny.bvh"), "--anim",
+            path_in("tiny.bvh"), NULL);
+    expect_error("--suggest-map with --anim", &r, 2, NULL, "--suggest-map takes only");
+    spawn_result_free(&r);
+    r = run("--suggest-map", path_in("tiny.bvh"), path_in("tiny.bvh"), "-o", "", NULL);
+    expect_error("--suggest-map -o ''", &r, 2, NULL, "empty");
+    spawn_result_free(&r);
+    /* tiny.bvh is a spine and a head: no legs to pair. */
+    r = run("--suggest-map", path_in("tiny.bvh"), path_in("tiny.bvh"), "-o", map, NULL);
+    expect_error("--suggest-map without legs", &r, 1, path_in("tiny.bvh"), "no body found");
+    spawn_result_free(&r);
+    CHECK(!spawn_exists(map) && spawn_count_entries(dir, ".tmp-") == 0,
+          "--suggest-map without legs: nothing written");
+    r = run("--suggest-map", path_in("tiny.bvh"), path_in("missing.bvh"), "-o", map, NULL);
+    expect_error("--suggest-map, a missing motion", &r, 1, path_in("missing.bvh"), NULL);
+    spawn_result_free(&r);
+    if (!sample) {
+        printf("SKIP: (--suggest-map on the sample) no sample character\n");
+        return;
+    }
+    char motion[8192];
+    snprintf(motion, sizeof(motion), "%.*s/sample_walk.bvh", (int)(strrchr(sample, '/') - sample),
+             sample);
+    if (!spawn_exists(motion)) {
+        printf("SKIP: (--suggest-map on the sample) no %s\n", motion);
+        return;
+    }
+    r = run("--suggest-map", sample, motion, "-o", sample, NULL);
+    expect_error("--suggest-map -o MODEL", &r, 1, sample, "refusing to overwrite");
+    spawn_result_free(&r);
+    r = run("--suggest-map", sample, motion, "-o", "/nonexistent-dir/map.json", NULL);
+    expect_error("--suggest-map -o in a missing folder", &r, 1, "/nonexistent-dir/map.json",
+                 "cannot create a temporary file");
+    spawn_result_free(&r);
+
+    /* To standard output: the map and nothing else. */
+    r = run("--suggest-map", sample, motion, NULL);
+    cJSON *doc = r.status == 0 ? cJSON_Parse(r.out) : NULL;
+    const cJSON *bones = cJSON_GetObjectItemCaseSensitive(doc, "bones");
+    const cJSON *root = cJSON_GetObjectItemCaseSensitive(doc, "root");
+    const cJSON *clips = cJSON_GetObjectItemCaseSensitive(doc, "clips");
+    const cJSON *clip0 = cJSON_IsArray(clips) ? cJSON_GetArrayItem(clips, 0) : NULL;
+    const cJSON *name = cJSON_GetObjectItemCaseSensitive(clip0, "name");
+    CHECK(doc && cJSON_GetArraySize(bones) == 19 && cJSON_IsString(root) &&
+              strcmp(root->valuestring, "pelvis") == 0 && cJSON_IsString(name) &&
+              strcmp(name->valuestring, "sample_walk") == 0,
+          "--suggest-map to stdout: 19 bones, root pelvis, clip sample_walk (exit %d: %s)",
+          r.status, r.err);
+    const cJSON *thigh = cJSON_GetObjectItemCaseSensitive(bones, "thigh_l");
+    const cJSON *source = cJSON_GetObjectItemCaseSensitive(thigh, "source");
+    CHECK(cJSON_IsString(source) && strcmp(source->valuestring, "LeftHip") == 0 &&
+              cJSON_IsString(cJSON_GetObjectItemCaseSensitive(thigh, "comment")),
+          "--suggest-map: thigh_l <- LeftHip, with a comment");
+    cJSON_Delete(doc);
+    spawn_result_free(&r);
+
+    /* To a file, with the report. */
+    r = run("--suggest-map", sample, motion, "-o", map, "-v", NULL);
+    CHECK(r.status == 0 && strstr(r.out, "skelconv: wrote ") && strstr(r.out, "19 bone pairs") &&
+              strstr(r.out, "<- LeftHip") && strstr(r.out, "source joints not paired"),
+          "--suggest-map -o -v: the report and the summary on stdout (%s)", r.err);
+    spawn_result_free(&r);
+    size_t size = 0;
+    char *text = spawn_slurp(map, &size);
+    doc = text ? cJSON_Parse(text) : NULL;
+    CHECK(doc != NULL && spawn_count_entries(dir, ".tmp-") == 0,
+          "--suggest-map -o: a JSON file, no temporary left");
+    cJSON_Delete(doc);
+    free(text);
+
+    /* The map bakes. */
+    char out[512];
+    snprintf(out, sizeof(out), "%s", path_in("suggested.pack"));
+    r = run(sample, "--anim", motion, "--map", map, "-o", out, "-q", NULL);
+    CHECK(r.status == 0, "the suggested map bakes (exit %d: %s)", r.status, r.err);
+    spawn_result_free(&r);
+    skr_pack *pack = NULL;
+    int walk = 0;
+    if (skr_pack_load_file(out, NULL, &pack) == SKR_OK) {
+        for (uint32_t i = 0; i < pack->clip_count; ++i) {
+            walk |=
+                strcmp(pack->clips[i].name, "sample_walk") == 0 && pack->clips[i].duration > 2.0f;
+        }
+    }
+    CHECK(walk, "the baked pack has the clip sample_walk, 2.2 s");
+    skr_pack_free(pack);
+    unlink(out);
+    unlink(map);
+    printf("--suggest-map: the sample's map to stdout and a file, -v report, baked\n");
+}
+
 /* The first model file in assets/sample/, or NULL. */
 static const char *find_sample(char *buf, size_t size)
 {
@@ -705,8 +806,10 @@ int main(int argc, char **argv)
     char sample[8192];
     if (find_sample(sample, sizeof(sample))) {
         test_bake("sample", sample);
+        test_suggest_map(sample);
     } else {
         printf("SKIP: no sample character (.x) in assets/sample/\n");
+        test_suggest_map(NULL);
     }
     check_nothing_left("end");
 

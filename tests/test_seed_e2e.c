@@ -9,7 +9,9 @@
  * Always: assets/sample/sample.x + sample_walk.bvh + assets/maps/sample.json
  * (what the demo shows). With $SKELCONV_SEED_DIR: ArmyPilot.x +
  * armypilot.json, mannequin.fbx + run.fbx, dwarf.x + avatar_walk.bvh +
- * dwarf.json and dwarf-full.json, each baked into a temporary directory
+ * dwarf.json and dwarf-full.json, and each seed character with
+ * avatar_walk.bvh through the map skelconv --suggest-map finds for it, each
+ * baked into a temporary directory
  * (packs baked from seed assets are never kept). A missing seed asset prints
  * a SKIP line; the sample always runs.
  *
@@ -308,14 +310,33 @@ static float stance_slide(poser *ps, const skr_clip *clip, const int *feet, int 
     return len3(median);
 }
 
+/* The clip's horizontal root velocity in model space: root motion is in
+ * the root joint's parent's space (an FBX armature may turn and scale it),
+ * so it goes through the parent's bind matrix first. */
 static void velocity(const char *label, const skr_pack *p, const skr_clip *clip, float out[3])
 {
     memset(out, 0, sizeof(float) * 3);
     if (clip->root_joint == SKP_NONE) {
         return;
     }
-    skr_result r = skr_root_motion_velocity(p, clip, UP, out);
+    float v[3];
+    skr_result r = skr_root_motion_velocity(p, clip, NULL, v);
     CHECK(r == SKR_OK, "%s: skr_root_motion_velocity: %s", label, skr_result_str(r));
+    if (r != SKR_OK) {
+        return;
+    }
+    memcpy(out, v, sizeof(v));
+    const int32_t parent = p->joints[clip->root_joint].parent;
+    poser ps;
+    if (parent >= 0 && poser_init(&ps, p) == 0) {
+        poser_pose(&ps, NULL, 0.0f);
+        const float *m = ps.model + 16 * (size_t)parent;
+        for (int k = 0; k < 3; ++k) {
+            out[k] = m[k] * v[0] + m[4 + k] * v[1] + m[8 + k] * v[2];
+        }
+        poser_free(&ps);
+    }
+    horizontal(out);
 }
 
 /* The way the character faces: from its ankle to its toe, bind pose. */
@@ -867,6 +888,46 @@ static void check_dwarf(const char *src, const char *seed_dir, const char *map_n
     skr_pack_free(p);
 }
 
+/* skelconv --suggest-map MODEL avatar_walk.bvh -o MAP, then the bake with
+ * that map: the walk (named after the motion file) must pass the same
+ * checks as the hand-written maps' walks. The map lives in the temporary
+ * directory only. */
+static void check_suggested(const char *seed_dir, const char *model_file, const char *root,
+                            const char *const feet[4], const char *limb)
+{
+    char label[128], model[4096], walk[4096], map[4200], out[4200];
+    snprintf(label, sizeof(label), "%s+suggested map", model_file);
+    if (seed_path(model, sizeof(model), seed_dir, model_file) != 0 ||
+        seed_path(walk, sizeof(walk), seed_dir, "dwarf/avatar_walk.bvh") != 0) {
+        return;
+    }
+    snprintf(map, sizeof(map), "%s/suggested.json", dir);
+    snprintf(out, sizeof(out), "%s/suggested.pack", dir);
+    const char *suggest[] = {"--suggest-map", model, walk, "-o", map, "-q", NULL};
+    const char *args[] = {model, "--anim", walk, "--map", map, "-o", out, "-q", NULL};
+    if (bake(label, suggest) != 0 || bake(label, args) != 0) {
+        return;
+    }
+    skr_pack *p = load(out);
+    if (!p) {
+        return;
+    }
+    poser ps;
+    float face[3] = {0, 0, 1};
+    if (poser_init(&ps, p) == 0) {
+        int ankle = joint_of(label, p, feet[2]), toe = joint_of(label, p, feet[0]);
+        if (ankle >= 0 && toe >= 0) {
+            facing(&ps, ankle, toe, face);
+        }
+        poser_free(&ps);
+    }
+    const clip_expect clips[] = {{"avatar_walk", 1, limb}};
+    check_motion(label, p, root, feet, 4, 2, face, clips, 1);
+    skr_pack_free(p);
+    unlink(out);
+    unlink(map);
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 2) {
@@ -892,6 +953,12 @@ int main(int argc, char **argv)
         check_mannequin(seed_dir);
         check_dwarf(src, seed_dir, "dwarf.json", NULL);
         check_dwarf(src, seed_dir, "dwarf-full.json", "lelbo");
+        const char *dwarf_feet[4] = {"ltoe", "rtoe", "lankle", "rankle"};
+        check_suggested(seed_dir, "dwarf/dwarf.x", "middle", dwarf_feet, "lelbo");
+        const char *mannequin_feet[4] = {"toe.L", "toe.R", "foot.L", "foot.R"};
+        check_suggested(seed_dir, "mannequin/mannequin.fbx", "hips", mannequin_feet, "forearm.L");
+        const char *pilot_feet[4] = {"LLegToe1", "RLegToe1", "LLegAnkle", "RLegAnkle"};
+        check_suggested(seed_dir, "armypilot/ArmyPilot.x", "Pelvis", pilot_feet, "LArmForearm1");
     }
     spawn_remove_tree(dir);
     return tc_summary("test_seed_e2e");
