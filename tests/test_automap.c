@@ -1098,6 +1098,31 @@ static void test_errors(void)
           "a motion without legs is refused too");
     skc_automap_free(&map);
     skc_model_free(&snake);
+
+    /* A rest pose that does not stand: legs out sideways along the hips'
+     * axis, standing only through the motion (some BVH files do this). */
+    body flat;
+    build(&flat, &schemes[1], &so);
+    for (int side = 0; side < 2; ++side) {
+        const int slots[3] = {S_SHIN, S_FOOT, S_TOE};
+        for (int k = 0; k < 3; ++k) {
+            skc_joint *j = &flat.m.joints[flat.joint[slots[k]][side]];
+            float len = sqrtf(j->translation[0] * j->translation[0] +
+                              j->translation[1] * j->translation[1] +
+                              j->translation[2] * j->translation[2]);
+            j->translation[0] = side == 0 ? len : -len;
+            j->translation[1] = j->translation[2] = 0.0f;
+        }
+    }
+    reset_log();
+    desc.target_file = "target.x";
+    desc.source_file = "flat.bvh";
+    CHECK(skc_automap_suggest(&t.m, &flat.m, &desc, &map, &logger) != 0 &&
+              cap.count[SKC_MSG_SUGGEST_NO_BODY] == 1 && strstr(cap.last_error, "does not stand"),
+          "a rest pose with the legs out sideways is refused, not half mapped: '%s'",
+          cap.last_error);
+    skc_automap_free(&map);
+    free_body(&flat);
     free_body(&t);
     free_body(&s);
 }

@@ -407,11 +407,21 @@ static int find_limbs(finder *f, char *why, size_t why_size)
     main_chain(f, lp->a, &f->legs[0]);
     main_chain(f, lp->b, &f->legs[1]);
 
-    /* Up: from the feet to the hips. */
+    /* Up: from the feet to the hips. Legs that do not hang below the hips
+     * (some BVH files keep every offset along one axis and stand only
+     * through their motion) leave nothing to measure the body by. */
     float up[3];
     for (int k = 0; k < 3; ++k) {
         up[k] = 2.0f * pos(f, lp->parent)[k] - pos(f, f->legs[0].j[f->legs[0].count - 1])[k] -
                 pos(f, f->legs[1].j[f->legs[1].count - 1])[k];
+    }
+    if (skc_v3_len(up) < 0.5f * (chain_length(f, &f->legs[0]) + chain_length(f, &f->legs[1]))) {
+        snprintf(why, why_size,
+                 "its rest pose does not stand: the legs from '%s' and '%s' do not hang below "
+                 "'%s'",
+                 f->m->joints[lp->a].name, f->m->joints[lp->b].name, f->m->joints[lp->parent].name);
+        free(pairs);
+        return -1;
     }
     normalize(up);
     snap_axis(up);
