@@ -118,6 +118,25 @@ static void test_names(void)
     CHECK(n.number == 2, "RArmForearm2 has number 2");
     skc_name_read(NULL, &n);
     CHECK(n.parts == 0 && n.side == SKC_SIDE_NONE, "no name says nothing");
+    /* Any bytes at all, short and long: read without going out of bounds
+     * (the sanitizer runs of scripts/test.sh watch this). */
+    unsigned seed = 12345u;
+    char junk[300];
+    int odd = 0;
+    for (int i = 0; i < 20000; ++i) {
+        size_t len = (size_t)(i % 290);
+        for (size_t k = 0; k < len; ++k) {
+            seed = seed * 1103515245u + 12345u;
+            unsigned c = (seed >> 16) & 0xffu;
+            /* Mostly letters, so that the word splitter gets work. */
+            static const char letters[] = "lrLRabcdeghiklmnoprstuwLeftRight_.:0123";
+            junk[k] = c < 200 ? letters[c % (sizeof(letters) - 1)] : (char)(c ? c : 1u);
+        }
+        junk[len] = '\0';
+        skc_name_read(junk, &n);
+        odd += n.side > SKC_SIDE_RIGHT || strlen(n.words) >= sizeof(n.words);
+    }
+    CHECK(odd == 0, "20000 random names read into well-formed results");
 }
 
 /* ---- building bodies -------------------------------------------------------------- */
@@ -1011,6 +1030,30 @@ static void test_no_names(void)
     free_body(&s);
 }
 
+static void test_awkward_names(void)
+{
+    printf("-- joint names that JSON must escape\n");
+    body t, s;
+    build_opts to = {0}, so = {0};
+    so.anim = 1;
+    build(&t, &schemes[2], &to);
+    build(&s, &schemes[0], &so);
+    free(t.m.joints[t.joint[S_HIPS][0]].name);
+    t.m.joints[t.joint[S_HIPS][0]].name = skc_strdup("hips \"main\"\\\n\t");
+    free(s.m.joints[s.joint[S_THIGH][0]].name);
+    s.m.joints[s.joint[S_THIGH][0]].name = skc_strdup("lThigh/\u00e9\"");
+    skc_automap map;
+    char *text = NULL;
+    if (run_case("quotes, backslashes, control characters", &t, &s, &map, &text) == 0) {
+        CHECK(text && strstr(text, "\"hips \\\"main\\\"\\\\\\u000a\\u0009\"") != NULL,
+              "the name is escaped in the JSON");
+    }
+    free(text);
+    skc_automap_free(&map);
+    free_body(&t);
+    free_body(&s);
+}
+
 static void test_travel_and_clip(void)
 {
     printf("-- the clip: named after the motion file; speed from the feet when in place\n");
@@ -1333,6 +1376,7 @@ int main(void)
     test_axes();
     test_disagreement();
     test_no_names();
+    test_awkward_names();
     test_travel_and_clip();
     test_errors();
     test_sample();

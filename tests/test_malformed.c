@@ -316,6 +316,64 @@ static void test_corpus(const char *dir, const char *sample_x)
     }
 }
 
+/* --suggest-map with every corpus file as the motion (on the sample) and
+ * as the model (under the sample's walk): never a crash, exit 0 or 1, and
+ * on failure the existing -o file untouched and no temporary left. */
+static void test_suggest_map(const char *dir, const char *sample_x, const char *sample_bvh)
+{
+    static const char *const files[] = {"valid_tiny.x",
+                                        "nan_key.x",
+                                        "inf_key.x",
+                                        "nan_position.x",
+                                        "zero_quat.x",
+                                        "zero_weights.x",
+                                        "no_faces.x",
+                                        "valid_tiny.bvh",
+                                        "short_frame.bvh",
+                                        "bad_channel_count.bvh",
+                                        "nan_motion.bvh",
+                                        "inf_motion.bvh",
+                                        "huge_frame_count.bvh",
+                                        "truncated_ascii.fbx"};
+    static const char previous[] = "{\"version\": 1}\n";
+    char map[512];
+    work_path(map, sizeof map, "suggested.json");
+    printf("--suggest-map on tests/malformed/\n");
+    for (size_t i = 0; i < sizeof files / sizeof files[0]; ++i) {
+        char path[1024];
+        snprintf(path, sizeof path, "%s/%s", dir, files[i]);
+        for (int as_model = 0; as_model < 2; ++as_model) {
+            char *argv[8] = {unconst(g_skelconv),
+                             (char *)"--suggest-map",
+                             unconst(as_model ? path : sample_x),
+                             unconst(as_model ? sample_bvh : path),
+                             (char *)"-o",
+                             map,
+                             NULL};
+            char how[96], line[400];
+            write_bytes(map, previous, sizeof previous - 1);
+            spawn_result r = spawn_run_timeout(argv, TIMEOUT_S);
+            printf("  %-30s as %-6s -> %s: %s\n", files[i], as_model ? "model" : "motion",
+                   spawn_describe(&r, how, sizeof how),
+                   spawn_first_line(r.status == 0 ? r.out : r.err, line, sizeof line));
+            CHECK(!r.timed_out && r.signal == 0, "%s", how);
+            CHECK(r.status == 0 || r.status == 1, "exit %d", r.status);
+            size_t size = 0;
+            char *now = spawn_slurp(map, &size);
+            if (r.status == 1) {
+                CHECK(strncmp(r.err, "skelconv: error: ", 17) == 0, "an error line: %s", r.err);
+                CHECK(now && size == sizeof previous - 1 && memcmp(now, previous, size) == 0,
+                      "the existing map file was changed");
+            } else {
+                CHECK(now && size > 2 && now[0] == '{', "a map was written");
+            }
+            free(now);
+            CHECK(spawn_count_entries(g_work, ".tmp-") == 0, "a temporary file was left");
+            spawn_result_free(&r);
+        }
+    }
+}
+
 /* ---- packs given to --dump ------------------------------------------------ */
 
 static void test_dump(const char *baked)
@@ -411,6 +469,7 @@ int main(int argc, char **argv)
     }
     test_too_many_joints();
     test_corpus(malformed, sample_x);
+    test_suggest_map(malformed, sample_x, sample_bvh);
     test_dump(baked);
 
     free(g_previous);
