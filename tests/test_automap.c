@@ -28,6 +28,7 @@
 #include "skc_retarget.h"
 #include "skr_math.h"
 #include "test_check.h"
+#include "test_model_build.h"
 #include "test_log_capture.h"
 
 #define PI 3.14159265358979323846
@@ -498,30 +499,6 @@ static int parent_slot(const scheme *sc, int s)
         return s == S_FORE ? S_UPPER : S_FORE;
     }
     return slot_parent[s];
-}
-
-static void quat_axis(float out[4], float x, float y, float z, double degrees)
-{
-    double h = degrees * PI / 360.0;
-    float len = sqrtf(x * x + y * y + z * z);
-    out[0] = (float)(x / len * sin(h));
-    out[1] = (float)(y / len * sin(h));
-    out[2] = (float)(z / len * sin(h));
-    out[3] = (float)cos(h);
-}
-
-static skc_channel *channel_for(skc_anim *a, int joint)
-{
-    for (size_t i = 0; i < a->channel_count; ++i) {
-        if (a->channels[i].joint == (uint32_t)joint) {
-            return &a->channels[i];
-        }
-    }
-    a->channels = realloc(a->channels, (a->channel_count + 1) * sizeof(*a->channels));
-    skc_channel *ch = &a->channels[a->channel_count++];
-    memset(ch, 0, sizeof(*ch));
-    ch->joint = (uint32_t)joint;
-    return ch;
 }
 
 #define KEYS 21
@@ -1178,16 +1155,6 @@ static const char *env_dir(const char *name)
     return v && v[0] ? v : NULL;
 }
 
-static int file_exists(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (f) {
-        fclose(f);
-        return 1;
-    }
-    return 0;
-}
-
 /* The made walk walks: the feet take turns in front (along the target's
  * forward), the knees bend, and the clip travels. */
 static void check_walks(const char *what, skc_model *target, const skc_automap *map, size_t anim,
@@ -1246,7 +1213,15 @@ typedef struct expect {
 static void seed_case(const char *what, const char *model_path, const char *motion_path,
                       const expect *expected, size_t expected_count, double ticks)
 {
-    if (!file_exists(model_path) || !file_exists(motion_path)) {
+    FILE *fm = fopen(model_path, "rb"), *fa = fopen(motion_path, "rb");
+    const int present = fm && fa;
+    if (fm) {
+        fclose(fm);
+    }
+    if (fa) {
+        fclose(fa);
+    }
+    if (!present) {
         printf("SKIP: (this part only) %s or %s is missing\n", model_path, motion_path);
         return;
     }

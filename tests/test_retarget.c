@@ -23,6 +23,7 @@
 #include "skr_math.h"
 #define TEST_CHECK_VERBOSE
 #include "test_check.h"
+#include "test_model_build.h"
 
 #define PI 3.14159265358979323846
 
@@ -75,16 +76,6 @@ static int count_id(skc_msg id)
 
 /* ---- building models -------------------------------------------------- */
 
-static void quat_axis(float out[4], float x, float y, float z, double degrees)
-{
-    double h = degrees * PI / 360.0;
-    float len = sqrtf(x * x + y * y + z * z);
-    out[0] = (float)(x / len * sin(h));
-    out[1] = (float)(y / len * sin(h));
-    out[2] = (float)(z / len * sin(h));
-    out[3] = (float)cos(h);
-}
-
 static int add_joint_r(skc_model *m, const char *name, int parent, float x, float y, float z,
                        const float r[4])
 {
@@ -120,20 +111,6 @@ static skc_anim *add_anim(skc_model *m, const char *name, double duration)
     a->ticks_per_second = 30.0;
     a->source_ticks_per_second = 30.0;
     return a;
-}
-
-static skc_channel *channel_for(skc_anim *a, int joint)
-{
-    for (size_t i = 0; i < a->channel_count; ++i) {
-        if (a->channels[i].joint == (uint32_t)joint) {
-            return &a->channels[i];
-        }
-    }
-    a->channels = realloc(a->channels, (a->channel_count + 1) * sizeof(*a->channels));
-    skc_channel *ch = &a->channels[a->channel_count++];
-    memset(ch, 0, sizeof(*ch));
-    ch->joint = (uint32_t)joint;
-    return ch;
 }
 
 /* n rotation keys at times[i]: a turn of degrees[i] about axis. */

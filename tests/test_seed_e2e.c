@@ -356,6 +356,22 @@ static void facing(poser *ps, int ankle, int toe, float out[3])
     }
 }
 
+/* The same for a pack and the joints' names; +Z when either is missing. */
+static void facing_of(const char *label, const skr_pack *p, const char *ankle_name,
+                      const char *toe_name, float out[3])
+{
+    out[0] = out[1] = 0.0f;
+    out[2] = 1.0f;
+    poser ps;
+    if (poser_init(&ps, p) == 0) {
+        int ankle = joint_of(label, p, ankle_name), toe = joint_of(label, p, toe_name);
+        if (ankle >= 0 && toe >= 0) {
+            facing(&ps, ankle, toe, out);
+        }
+        poser_free(&ps);
+    }
+}
+
 typedef struct clip_expect {
     const char *name;
     int travel;       /* 1 along facing, -1 against it, 0 none, 2 across (sideways) */
@@ -713,15 +729,8 @@ static void check_pilot(const char *src, const char *seed_dir)
     if (!p) {
         return;
     }
-    poser ps;
-    float face[3] = {0, 0, 1};
-    if (poser_init(&ps, p) == 0) {
-        int ankle = joint_of(label, p, "LLegAnkle"), toe = joint_of(label, p, "LLegToe1");
-        if (ankle >= 0 && toe >= 0) {
-            facing(&ps, ankle, toe, face);
-        }
-        poser_free(&ps);
-    }
+    float face[3];
+    facing_of(label, p, "LLegAnkle", "LLegToe1", face);
     const char *feet[] = {"LLegToe1", "RLegToe1", "LLegAnkle", "RLegAnkle"};
     const clip_expect clips[] = {
         {"Run_Forwards", 1, "LLegAnkle"},
@@ -785,15 +794,8 @@ static void check_mannequin(const char *seed_dir)
     if (!p) {
         return;
     }
-    poser ps;
-    float face[3] = {0, 0, 1};
-    if (poser_init(&ps, p) == 0) {
-        int ankle = joint_of(label, p, "foot.L"), toe = joint_of(label, p, "toe.L");
-        if (ankle >= 0 && toe >= 0) {
-            facing(&ps, ankle, toe, face);
-        }
-        poser_free(&ps);
-    }
+    float face[3];
+    facing_of(label, p, "foot.L", "toe.L", face);
     const char *feet[] = {"toe.L", "toe.R", "foot.L", "foot.R"};
     const clip_expect clips[] = {{"mixamo.com", 1, "foot.L"}};
     check_motion(label, p, "hips", feet, 4, 2, face, clips, 1);
@@ -830,15 +832,8 @@ static void check_dwarf(const char *src, const char *seed_dir, const char *map_n
     if (!p) {
         return;
     }
-    poser ps;
-    float face[3] = {0, 0, 1};
-    if (poser_init(&ps, p) == 0) {
-        int ankle = joint_of(label, p, "lankle"), toe = joint_of(label, p, "ltoe");
-        if (ankle >= 0 && toe >= 0) {
-            facing(&ps, ankle, toe, face);
-        }
-        poser_free(&ps);
-    }
+    float face[3];
+    facing_of(label, p, "lankle", "ltoe", face);
     const char *feet[] = {"ltoe", "rtoe", "lankle", "rankle"};
     /* The embedded clip kneels and swings the axe, without going anywhere. */
     const clip_expect clips[] = {{"AnimationSet0", 0, NULL}, {"walk", 1, "lknee"}};
@@ -912,15 +907,8 @@ static void check_suggested(const char *seed_dir, const char *model_file, const 
     if (!p) {
         return;
     }
-    poser ps;
-    float face[3] = {0, 0, 1};
-    if (poser_init(&ps, p) == 0) {
-        int ankle = joint_of(label, p, feet[2]), toe = joint_of(label, p, feet[0]);
-        if (ankle >= 0 && toe >= 0) {
-            facing(&ps, ankle, toe, face);
-        }
-        poser_free(&ps);
-    }
+    float face[3];
+    facing_of(label, p, feet[2], feet[0], face);
     const clip_expect clips[] = {{"avatar_walk", 1, limb}};
     check_motion(label, p, root, feet, 4, 2, face, clips, 1);
     skr_pack_free(p);
