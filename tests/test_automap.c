@@ -1119,6 +1119,33 @@ static void test_errors(void)
     skc_automap_free(&map);
     skc_model_free(&snake);
 
+    /* 4000 joints in a star, and 4000 in one chain: refused (no legs),
+     * in no more work than a body takes. */
+    for (int shape = 0; shape < 2; ++shape) {
+        skc_model big = {0};
+        big.joint_count = 4000;
+        big.joints = calloc(big.joint_count, sizeof(*big.joints));
+        for (size_t j = 0; j < big.joint_count; ++j) {
+            skc_joint *jt = &big.joints[j];
+            jt->name = malloc(32);
+            snprintf(jt->name, 32, "j%u", (unsigned)j);
+            jt->parent = j == 0 ? -1 : shape == 0 ? 0 : (int32_t)j - 1;
+            float a = (float)j * 0.01f;
+            jt->translation[0] = j ? cosf(a) : 0.0f;
+            jt->translation[1] = j ? (shape ? 0.01f : -1.0f) : 0.0f;
+            jt->translation[2] = j ? sinf(a) : 0.0f;
+            jt->rotation[3] = 1.0f;
+            jt->scale[0] = jt->scale[1] = jt->scale[2] = 1.0f;
+        }
+        reset_log();
+        desc.target_file = shape ? "chain.x" : "star.x";
+        CHECK(skc_automap_suggest(&big, &s.m, &desc, &map, &logger) != 0 &&
+                  cap.count[SKC_MSG_SUGGEST_NO_BODY] == 1,
+              "%s of 4000 joints: no body found", shape ? "a chain" : "a star");
+        skc_automap_free(&map);
+        skc_model_free(&big);
+    }
+
     /* A rest pose that does not stand: legs out sideways along the hips'
      * axis, standing only through the motion (some BVH files do this). */
     body flat;

@@ -26,6 +26,8 @@
 #define SNAP_DEGREES 25.0f
 
 #define MAX_CHAIN 64
+/* Children of one joint tried as limbs, the longest first. */
+#define MAX_LIMB_CANDIDATES 16
 
 typedef struct chain {
     int j[MAX_CHAIN];
@@ -367,10 +369,37 @@ static int find_limbs(finder *f, char *why, size_t why_size)
         if (!f->allowed[p]) {
             continue;
         }
-        for (int a = f->first_child[p]; a >= 0; a = f->next_sibling[a]) {
-            for (int b = f->next_sibling[a]; b >= 0 && f->allowed[a]; b = f->next_sibling[b]) {
+        /* Only children with a chain long enough for a limb, and of those
+         * the MAX_LIMB_CANDIDATES longest: a joint with thousands of
+         * children (a hostile file) costs no more than a body. */
+        int cand[MAX_LIMB_CANDIDATES], nc = 0;
+        for (int c = f->first_child[(int)p]; c >= 0; c = f->next_sibling[c]) {
+            float len = f->far[c] + dist(pos(f, (int)p), pos(f, c));
+            if (!f->allowed[c] || len < LIMB_MIN_FRACTION * f->extent) {
+                continue;
+            }
+            int at;
+            if (nc < MAX_LIMB_CANDIDATES) {
+                at = nc++;
+            } else if (f->far[c] > f->far[cand[MAX_LIMB_CANDIDATES - 1]]) {
+                at = MAX_LIMB_CANDIDATES - 1;
+            } else {
+                continue;
+            }
+            cand[at] = c;
+            for (; at > 0 && f->far[cand[at - 1]] < f->far[cand[at]]; --at) {
+                int t = cand[at];
+                cand[at] = cand[at - 1];
+                cand[at - 1] = t;
+            }
+        }
+        for (int ia = 0; ia < nc; ++ia) {
+            for (int ib = ia + 1; ib < nc; ++ib) {
+                /* Keep the tree's order: a is the earlier joint. */
+                int a = cand[ia] < cand[ib] ? cand[ia] : cand[ib];
+                int b = cand[ia] < cand[ib] ? cand[ib] : cand[ia];
                 limb_pair lp;
-                if (!f->allowed[b] || !mirror_pair(f, (int)p, a, b, &lp)) {
+                if (!mirror_pair(f, (int)p, a, b, &lp)) {
                     continue;
                 }
                 if (count == cap) {
@@ -1141,14 +1170,11 @@ static void set_directions(skc_body *b)
         int next = -1;
         for (size_t k = j + 1; k < b->joint_count && next < 0; ++k) {
             const skc_body_joint *bk = &b->joints[k];
-            if (!skc_body_is_ancestor(b, (int)j, (int)k)) {
-                continue;
-            }
             int torso =
                 bj->part <= SKC_PART_HEAD && bk->part > SKC_PART_ROOT && bk->part <= SKC_PART_HEAD;
             int finger = bj->part >= SKC_PART_THUMB && bk->part == bj->part &&
                          bk->side == bj->side && bk->index == bj->index + 1;
-            if (torso || finger) {
+            if ((torso || finger) && skc_body_is_ancestor(b, (int)j, (int)k)) {
                 next = (int)k;
             }
         }
