@@ -231,7 +231,7 @@ set(valgrind_sample ${CMAKE_SOURCE_DIR}/assets/sample)
 set(valgrind_tests "")
 if(TARGET skelconv)
   list(APPEND valgrind_tests valgrind_skelconv_bake valgrind_skelconv_dump
-       valgrind_skelconv_pose valgrind_skelconv_error)
+       valgrind_skelconv_pose valgrind_skelconv_error valgrind_skelconv_suggest)
 endif()
 if(TARGET player)
   list(APPEND valgrind_tests valgrind_player_screenshot)
@@ -248,6 +248,10 @@ if(SKELCONV_VALGRIND AND TARGET skelconv)
                    --anim ${valgrind_sample}/sample_walk.bvh
                    --map ${CMAKE_SOURCE_DIR}/assets/maps/sample.json
                    -o ${valgrind_work}/sample.pack)
+  add_test(NAME valgrind_skelconv_suggest
+           COMMAND ${SKELCONV_VALGRIND} ${valgrind_flags} --error-exitcode=1
+                   $<TARGET_FILE:skelconv> --suggest-map ${valgrind_sample}/sample.x
+                   ${valgrind_sample}/sample_walk.bvh -v -o ${valgrind_work}/suggested.json)
   add_test(NAME valgrind_skelconv_dump
            COMMAND ${SKELCONV_VALGRIND} ${valgrind_flags} --error-exitcode=1
                    $<TARGET_FILE:skelconv> --dump ${CMAKE_SOURCE_DIR}/baked/sample.pack --json)
