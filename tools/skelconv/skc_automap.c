@@ -247,6 +247,7 @@ static void chain_candidates(skc_automap *map, list *l, skc_part part)
     /* cost[i][j]: a[0..i] matched within b[0..j], a[i] to b[j] or earlier. */
     float cost[MAX + 1][MAX + 1];
     unsigned char take[MAX + 1][MAX + 1];
+    memset(take, 0, sizeof(take));
     for (int j = 0; j <= nb; ++j) {
         cost[0][j] = 0.0f;
     }
@@ -260,9 +261,11 @@ static void chain_candidates(skc_automap *map, list *l, skc_part part)
             cost[i][j] = take[i][j] ? with : without;
         }
     }
+    /* Back from the end; once as many joints are left on both sides,
+     * each takes the next. */
     int match[MAX];
     for (int i = na, j = nb; i > 0; --j) {
-        if (take[i][j]) {
+        if (j == i || take[i][j]) {
             match[i - 1] = j - 1;
             --i;
         }
