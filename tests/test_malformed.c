@@ -321,20 +321,13 @@ static void test_corpus(const char *dir, const char *sample_x)
  * on failure the existing -o file untouched and no temporary left. */
 static void test_suggest_map(const char *dir, const char *sample_x, const char *sample_bvh)
 {
-    static const char *const files[] = {"valid_tiny.x",
-                                        "nan_key.x",
-                                        "inf_key.x",
-                                        "nan_position.x",
-                                        "zero_quat.x",
-                                        "zero_weights.x",
-                                        "no_faces.x",
-                                        "valid_tiny.bvh",
-                                        "short_frame.bvh",
-                                        "bad_channel_count.bvh",
-                                        "nan_motion.bvh",
-                                        "inf_motion.bvh",
-                                        "huge_frame_count.bvh",
-                                        "truncated_ascii.fbx"};
+    /* The files that import reach the matcher; one of each kind of import
+     * failure shows the error is still the importer's. (huge_frame_count.bvh
+     * is left out: under the sanitizers assimp takes most of the timeout
+     * to reach its end, and the bake cases above already run it.) */
+    static const char *const files[] = {"valid_tiny.x",   "zero_quat.x",        "zero_weights.x",
+                                        "valid_tiny.bvh", "nan_motion.bvh",     "short_frame.bvh",
+                                        "no_faces.x",     "truncated_ascii.fbx"};
     static const char previous[] = "{\"version\": 1}\n";
     char map[512];
     work_path(map, sizeof map, "suggested.json");
