@@ -71,6 +71,8 @@ int main(int argc, char **argv)
         if (len > size - off - 8)
             die("a chunk runs past the file");
         if (type == 0x4E4F534Au) {
+            if (json)
+                die("two JSON chunks");
             json = malloc((size_t)len + 1);
             if (!json)
                 die("out of memory");
