@@ -62,4 +62,13 @@ if(SKELCONV_BUILD_CONVERTER)
   add_executable(gltf_unmeshopt gltf_unmeshopt.c)
   target_link_libraries(gltf_unmeshopt PRIVATE PkgConfig::CJSON meshoptimizer::meshoptimizer)
   skelconv_warnings(gltf_unmeshopt)
+
+  # The baseline bench/bake_time.sh measures bakes against: assimp's own
+  # aiImportFile of the same files.
+  add_executable(bench_import bench_import.c)
+  target_link_libraries(bench_import PRIVATE PkgConfig::ASSIMP)
+  skelconv_warnings(bench_import)
+  if(NOT MSVC)
+    target_compile_options(bench_import PRIVATE -O2)
+  endif()
 endif()

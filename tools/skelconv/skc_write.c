@@ -7,13 +7,14 @@
  *   2. encode every mesh (skc_mesh_encode.c), then build each payload
  *      (META, SKEL, MESH, MATL, TEXS, CLIP) in memory, interning strings
  *      into one table in a fixed order;
- *   3. compress each section with zstd unless that does not shrink it;
+ *   3. compress each section with zstd where that shrinks it, on several
+ *      threads (skc_sections.c);
  *   4. lay out header, table and sections, fill in checksums;
  *   5. load the result with the runtime as a self-check, and measure each
  *      mesh it decoded against the model (a note under --verbose).
  *
  * The output depends only on the model: no clocks, no pointers, every pad
- * and reserved byte zero, one zstd level.
+ * and reserved byte zero, the same zstd levels whatever the threads.
  */
 #define _POSIX_C_SOURCE 200809L
 
@@ -24,12 +25,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <zstd.h>
-
 #include "skc_buf.h"
 #include "skc_file.h"
 #include "skc_mesh_encode.h"
 #include "skc_mesh_error.h"
+#include "skc_sections.h"
 #include "skc_validate.h"
 #include "skelpack.h"
 #include "skr.h"
@@ -37,10 +37,6 @@
 #if defined(__BYTE_ORDER__) && __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
 #error "skc_write.c copies records as they are in memory; it needs a little-endian host"
 #endif
-
-/* Level 19 compresses a 3 MB character in well under a second here; the
- * long-range levels above it gain almost nothing on float streams. */
-#define SKC_ZSTD_LEVEL 19
 
 /* ---- payloads ------------------------------------------------------------- */
 
@@ -327,16 +323,6 @@ static void build_clips(skc_buf *b, skc_strtab *st, const skc_model *m)
 
 enum { SKC_SECTION_SLOTS = 7 };
 
-typedef struct skc_section {
-    uint32_t tag;
-    uint32_t item_count;
-    uint32_t aux_count;
-    uint32_t decoded_size;
-    skc_buf raw;
-    uint8_t *zstd; /* compressed bytes, NULL when stored RAW */
-    size_t zstd_size;
-} skc_section;
-
 static const char *tag_name(uint32_t tag, char out[5])
 {
     for (int i = 0; i < 4; ++i) {
@@ -344,27 +330,6 @@ static const char *tag_name(uint32_t tag, char out[5])
     }
     out[4] = '\0';
     return out;
-}
-
-static int compress_section(skc_section *s)
-{
-    size_t bound = ZSTD_compressBound(s->raw.size);
-    uint8_t *dst = malloc(bound ? bound : 1);
-    if (!dst) {
-        return -1;
-    }
-    size_t n = ZSTD_compress(dst, bound, s->raw.data, s->raw.size, SKC_ZSTD_LEVEL);
-    /* Store as is what zstd does not shrink (images), and a section whose
-     * decoded size would exceed the ratio to its stored bytes that readers
-     * enforce (formats/pack.md; only a degenerate mesh gets there). */
-    if (ZSTD_isError(n) || n >= s->raw.size ||
-        (uint64_t)s->decoded_size > (uint64_t)SKP_MAX_DECODE_RATIO * n) {
-        free(dst);
-        return 0;
-    }
-    s->zstd = dst;
-    s->zstd_size = n;
-    return 0;
 }
 
 static size_t align16(size_t n)
@@ -467,11 +432,11 @@ static int write_memory(const skc_model *model, uint8_t **out, size_t *out_size,
                     tag_name(sec[i].tag, tag), SKP_MAX_SECTION_BYTES);
             goto done;
         }
-        if (compress_section(&sec[i]) != 0) {
-            skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, file,
-                    "out of memory compressing section %s", tag_name(sec[i].tag, tag));
-            goto done;
-        }
+    }
+    if (skc_sections_compress(sec, count, 0) != 0) {
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, file,
+                "out of memory compressing the sections");
+        goto done;
     }
 
     size_t table_end = sizeof(skp_file_header) + count * sizeof(skp_section_entry);

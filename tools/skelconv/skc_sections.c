@@ -1,0 +1,132 @@
+/*
+ * skc_sections.c - compresses a pack's sections, each on its own, on
+ * several threads (skc_sections.h).
+ *
+ * The threads take sections largest first from one counter; each keeps one
+ * zstd context for every section it compresses, so the slow level's tables
+ * are allocated once per thread rather than once per section. A section's
+ * bytes depend only on its payload and the two levels, never on which
+ * thread compressed it or in which order.
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include "skc_sections.h"
+
+#include <pthread.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <zstd.h>
+
+#include "skelpack.h"
+
+typedef struct sections_job {
+    skc_section *sec;
+    size_t order[SKP_MAX_SECTIONS]; /* indices, largest payload first */
+    size_t count;
+    size_t next;
+    int failed;
+    pthread_mutex_t lock;
+} sections_job;
+
+/* Compresses one section with cctx; returns -1 only when memory ran out. */
+static int section_compress(ZSTD_CCtx *cctx, skc_section *s)
+{
+    size_t bound = ZSTD_compressBound(s->raw.size);
+    uint8_t *dst = malloc(bound ? bound : 1);
+    if (!dst) {
+        return -1;
+    }
+    size_t n = 0;
+    if (s->raw.size >= SKC_SECTIONS_PROBE_SIZE) {
+        n = ZSTD_compressCCtx(cctx, dst, bound, s->raw.data, s->raw.size, SKC_ZSTD_PROBE_LEVEL);
+    }
+    if (s->raw.size < SKC_SECTIONS_PROBE_SIZE ||
+        (!ZSTD_isError(n) && n < s->raw.size &&
+         s->raw.size - n >= s->raw.size / SKC_SECTIONS_MIN_GAIN)) {
+        const int level = s->tag == SKP_TAG_CLIPS ? SKC_ZSTD_CLIP_LEVEL : SKC_ZSTD_LEVEL;
+        n = ZSTD_compressCCtx(cctx, dst, bound, s->raw.data, s->raw.size, level);
+    } else {
+        n = s->raw.size; /* not worth the slow level: stored raw */
+    }
+    /* Store as is what zstd does not shrink, and a section whose decoded size
+     * would exceed the ratio to its stored bytes that readers enforce
+     * (formats/pack.md; only a degenerate mesh gets there). */
+    if (ZSTD_isError(n) || n >= s->raw.size ||
+        (uint64_t)s->decoded_size > (uint64_t)SKP_MAX_DECODE_RATIO * n) {
+        free(dst);
+        return 0;
+    }
+    s->zstd = dst;
+    s->zstd_size = n;
+    return 0;
+}
+
+static void *sections_worker(void *arg)
+{
+    sections_job *job = arg;
+    ZSTD_CCtx *cctx = ZSTD_createCCtx();
+    for (;;) {
+        pthread_mutex_lock(&job->lock);
+        size_t at = job->next < job->count && !job->failed ? job->next++ : job->count;
+        if (!cctx) {
+            job->failed = 1;
+        }
+        pthread_mutex_unlock(&job->lock);
+        if (at >= job->count || !cctx) {
+            break;
+        }
+        if (section_compress(cctx, &job->sec[job->order[at]]) != 0) {
+            pthread_mutex_lock(&job->lock);
+            job->failed = 1;
+            pthread_mutex_unlock(&job->lock);
+        }
+    }
+    ZSTD_freeCCtx(cctx);
+    return NULL;
+}
+
+int skc_sections_compress(skc_section *sec, size_t count, int threads)
+{
+    if (count > SKP_MAX_SECTIONS) {
+        return -1;
+    }
+    sections_job job;
+    job.sec = sec;
+    job.count = count;
+    job.next = 0;
+    job.failed = 0;
+    /* Largest first (ties by index), so the longest section starts at once
+     * and the small ones fill in around it. */
+    for (size_t i = 0; i < count; ++i) {
+        size_t j = i;
+        while (j > 0 && sec[job.order[j - 1]].raw.size < sec[i].raw.size) {
+            job.order[j] = job.order[j - 1];
+            --j;
+        }
+        job.order[j] = i;
+    }
+
+    long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    size_t want = threads > 0 ? (size_t)threads : (cores > 0 ? (size_t)cores : 1);
+    if (want > SKC_SECTIONS_MAX_THREADS) {
+        want = SKC_SECTIONS_MAX_THREADS;
+    }
+    if (want > count) {
+        want = count;
+    }
+    pthread_mutex_init(&job.lock, NULL);
+    pthread_t tid[SKC_SECTIONS_MAX_THREADS];
+    size_t started = 0;
+    for (size_t i = 1; i < want; ++i) {
+        if (pthread_create(&tid[started], NULL, sections_worker, &job) == 0) {
+            ++started;
+        }
+    }
+    sections_worker(&job);
+    for (size_t i = 0; i < started; ++i) {
+        pthread_join(tid[i], NULL);
+    }
+    pthread_mutex_destroy(&job.lock);
+    return job.failed ? -1 : 0;
+}
