@@ -21,8 +21,10 @@
 #include <unistd.h>
 
 #include <stb/stb_image_write.h>
+#include <zstd.h>
 
 #include "skc_pipeline.h"
+#include "skc_sections.h"
 #include "skelpack.h"
 #include "skr.h"
 #include "skr_math.h"
@@ -920,6 +922,83 @@ static void test_model_helpers(void)
     CHECK(counting.error_count == 1, "NULL fn still counts");
 }
 
+/* ---- section compression (skc_sections.c) ---------------------------------------- */
+
+/* Fills a section with n bytes: kind 0 compresses well (a slow ramp with
+ * repeats), 1 is noise (an image already compressed), 2 noise with a
+ * compressible tail of 1/100 of it (gains less than the probe asks). */
+static void section_fill(skc_section *s, uint32_t tag, size_t n, int kind, uint32_t seed)
+{
+    memset(s, 0, sizeof(*s));
+    s->tag = tag;
+    s->raw.data = malloc(n);
+    s->raw.size = s->raw.cap = n;
+    for (size_t i = 0; i < n; ++i) {
+        seed = seed * 1664525u + 1013904223u;
+        uint8_t noise = (uint8_t)(seed >> 24);
+        uint8_t ramp = (uint8_t)((i / 97) ^ (i % 7));
+        s->raw.data[i] = kind == 0 ? ramp : kind == 1 ? noise : (i < n - n / 100 ? noise : 0);
+    }
+}
+
+static void sections_free(skc_section *s, size_t n)
+{
+    for (size_t i = 0; i < n; ++i) {
+        free(s->raw.data);
+        free(s->zstd);
+        ++s;
+    }
+}
+
+static void test_sections(void)
+{
+    enum { N = 6 };
+    static const uint32_t tags[N] = {SKP_TAG_STRINGS,  SKP_TAG_META,     SKP_TAG_MESHES,
+                                     SKP_TAG_TEXTURES, SKP_TAG_TEXTURES, SKP_TAG_CLIPS};
+    static const size_t sizes[N] = {300, 40, 400000, 300000, 200000, 120000};
+    static const int kinds[N] = {0, 1, 0, 1, 2, 0};
+    skc_section one[N], many[N];
+    for (size_t i = 0; i < N; ++i) {
+        section_fill(&one[i], tags[i], sizes[i], kinds[i], 7u + (uint32_t)i);
+        section_fill(&many[i], tags[i], sizes[i], kinds[i], 7u + (uint32_t)i);
+    }
+    CHECK(skc_sections_compress(one, N, 1) == 0, "sections: compressed on one thread");
+    CHECK(skc_sections_compress(many, N, 4) == 0, "sections: compressed on four threads");
+    int same = 1;
+    for (size_t i = 0; i < N; ++i) {
+        same &= (one[i].zstd == NULL) == (many[i].zstd == NULL) &&
+                one[i].zstd_size == many[i].zstd_size &&
+                (!one[i].zstd || memcmp(one[i].zstd, many[i].zstd, one[i].zstd_size) == 0);
+    }
+    CHECK(same, "sections: the same bytes on one thread and on four");
+    CHECK(one[0].zstd && one[2].zstd && one[5].zstd,
+          "sections: compressible sections are compressed, small ones without the probe");
+    CHECK(!one[1].zstd, "sections: 40 bytes of noise stay raw (zstd does not shrink them)");
+    CHECK(!one[3].zstd, "sections: a large incompressible section is stored raw");
+    CHECK(!one[4].zstd && one[4].raw.size == 200000,
+          "sections: one that would gain 1 %% (under the probe's 1/%d) is stored raw",
+          SKC_SECTIONS_MIN_GAIN);
+    for (size_t i = 0; i < N; ++i) {
+        if (one[i].zstd) {
+            uint8_t *back = malloc(one[i].raw.size);
+            size_t n = ZSTD_decompress(back, one[i].raw.size, one[i].zstd, one[i].zstd_size);
+            CHECK(n == one[i].raw.size && memcmp(back, one[i].raw.data, n) == 0,
+                  "sections: section %zu decompresses to its payload", i);
+            free(back);
+        }
+    }
+    /* A mesh section whose decoded size would break the reader's ratio to its
+     * stored bytes stays raw. */
+    skc_section mesh;
+    section_fill(&mesh, SKP_TAG_MESHES, 100000, 0, 3u);
+    mesh.decoded_size = SKP_MAX_DECODED_BYTES;
+    CHECK(skc_sections_compress(&mesh, 1, 0) == 0 && !mesh.zstd,
+          "sections: a mesh section over the decode ratio when compressed is stored raw");
+    sections_free(&mesh, 1);
+    sections_free(one, N);
+    sections_free(many, N);
+}
+
 int main(void)
 {
     test_model_helpers();
@@ -928,5 +1007,6 @@ int main(void)
     test_no_uvs();
     test_refusals();
     test_files();
+    test_sections();
     return tc_summary("test_write");
 }
