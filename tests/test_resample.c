@@ -211,6 +211,60 @@ static void test_default_rate(void)
     }
 }
 
+static int cmp_gap(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y ? 1 : 0;
+}
+
+/* The median gap is selected, not sorted for: shuffled gaps of a few sizes
+ * (many equal, as real keys are), odd and even counts, against the median
+ * a full sort gives. The rates are off every common rate so none snaps. */
+static void test_default_rate_median(void)
+{
+    static const double hz[] = {33, 37, 41, 53, 67, 83, 107};
+    uint32_t seed = 12345u;
+    int all = 1;
+    for (int trial = 0; trial < 200; ++trial) {
+        const size_t n = 2 + (size_t)(trial * 37 % 500); /* gaps = keys - 1 */
+        double *gaps = malloc(n * sizeof(double));
+        double *sorted = malloc(n * sizeof(double));
+        skc_key3 *k = calloc(n + 1, sizeof(skc_key3));
+        const int kinds = 1 + trial % 7;
+        double t = 0.0;
+        for (size_t i = 0; i < n; ++i) {
+            seed = seed * 1664525u + 1013904223u;
+            gaps[i] = 1.0 / hz[(seed >> 16) % (uint32_t)kinds];
+            if (trial % 5 == 0) {
+                gaps[i] = 1.0 / hz[i * kinds / n]; /* sorted runs */
+            }
+            sorted[i] = gaps[i];
+            t += gaps[i];
+            k[i + 1].time = t;
+        }
+        qsort(sorted, n, sizeof(double), cmp_gap);
+        skc_anim a = {0};
+        skc_channel ch = {0};
+        ch.translation = k;
+        ch.translation_count = n + 1;
+        a.channels = &ch;
+        a.channel_count = 1;
+        a.duration = t;
+        const double r = skc_resample_default_rate(&a);
+        /* Sums of gaps round, so a recomputed gap may differ in its last bits. */
+        const double want = 1.0 / sorted[(n - 1) / 2];
+        if (!near_d(r, want, want * 1e-9)) {
+            CHECK(0, "rate: median of %zu shuffled gaps (trial %d): %g, a sort says %g", n, trial,
+                  r, want);
+            all = 0;
+        }
+        free(gaps);
+        free(sorted);
+        free(k);
+    }
+    CHECK(all, "rate: the median gap equals a full sort's in 200 shuffled trials");
+}
+
 static void test_resample_clip(void)
 {
     skc_model m;
@@ -404,6 +458,7 @@ int main(void)
     test_sample_key3();
     test_sample_key4();
     test_default_rate();
+    test_default_rate_median();
     test_resample_clip();
     test_root_choice();
     test_duplicate_channel();

@@ -96,10 +96,43 @@ void skc_sample_key4(const skc_key4 *keys, size_t count, double t, float out[4])
 
 /* ---- default rate -------------------------------------------------------- */
 
-static int cmp_double(const void *a, const void *b)
+/* The k-th smallest of v[0..n) (Hoare's selection, O(n) on average; the
+ * middle element as pivot, so sorted and constant runs stay linear). v is
+ * reordered. A long clip has a hundred thousand gaps, and sorting them all
+ * for one median was a tenth of a bake. */
+static double select_kth(double *v, size_t n, size_t k)
 {
-    const double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y ? 1 : 0;
+    size_t lo = 0, hi = n - 1;
+    while (lo < hi) {
+        const double pivot = v[lo + (hi - lo) / 2];
+        size_t i = lo, j = hi;
+        while (i <= j) {
+            while (v[i] < pivot) {
+                ++i;
+            }
+            while (v[j] > pivot) {
+                --j;
+            }
+            if (i <= j) {
+                const double t = v[i];
+                v[i] = v[j];
+                v[j] = t;
+                ++i;
+                if (j == 0) {
+                    break;
+                }
+                --j;
+            }
+        }
+        if (k <= j) {
+            hi = j;
+        } else if (k >= i) {
+            lo = i;
+        } else {
+            break; /* v[k] equals the pivot */
+        }
+    }
+    return v[k];
 }
 
 /* Append the positive gaps between consecutive key times; keys has stride
@@ -143,8 +176,7 @@ double skc_resample_default_rate(const skc_anim *anim)
             n = add_gaps(ch->scale, ch->scale_count, sizeof(skc_key3), gaps, n);
         }
         if (n > 0) {
-            qsort(gaps, n, sizeof(double), cmp_double);
-            gap = gaps[(n - 1) / 2];
+            gap = select_kth(gaps, n, (n - 1) / 2);
         }
         free(gaps);
     }
