@@ -163,28 +163,7 @@ static skr_pack *bake(skc_model *m, const skc_compress_desc *desc, uint8_t **byt
  * ref (float tracks), at whole samples and at thirds between them. */
 static double measure(const skr_pack *pack, const skr_pack *ref, double shell)
 {
-    skr_transform a[JOINTS], b[JOINTS];
-    skc_xform la[JOINTS], lb[JOINTS], ma[JOINTS], mb[JOINTS];
-    int32_t parents[JOINTS];
-    double worst = 0.0;
-    for (int j = 0; j < JOINTS; ++j)
-        parents[j] = pack->joints[j].parent;
-    for (int i = 0; i <= 3 * (FRAMES - 1); ++i) {
-        const float t = (float)i / (3.0f * k_rate);
-        skr_sample_job ja = {pack, &pack->clips[0], t, SKR_WRAP_CLAMP, a, JOINTS};
-        skr_sample_job jb = {ref, &ref->clips[0], t, SKR_WRAP_CLAMP, b, JOINTS};
-        skr_sample_job_run(&ja);
-        skr_sample_job_run(&jb);
-        for (int j = 0; j < JOINTS; ++j) {
-            skc_xform_from_trs(&la[j], a[j].translation, a[j].rotation, a[j].scale);
-            skc_xform_from_trs(&lb[j], b[j].translation, b[j].rotation, b[j].scale);
-        }
-        skc_model_space(parents, JOINTS, la, ma);
-        skc_model_space(parents, JOINTS, lb, mb);
-        for (int j = 0; j < JOINTS; ++j)
-            worst = fmax(worst, skc_vertex_error(&mb[j], &ma[j], shell));
-    }
-    return worst;
+    return skc_clip_error(pack, &pack->clips[0], ref, &ref->clips[0], shell, 2);
 }
 
 static const skr_track *find(const skr_clip *c, uint16_t joint, uint8_t kind)

@@ -178,3 +178,59 @@ double skc_pack_height(const skr_pack *pack)
     }
     return h > 0.0 ? h : 1.0;
 }
+
+double skc_clip_error(const skr_pack *pack, const skr_clip *clip, const skr_pack *ref,
+                      const skr_clip *ref_clip, double shell, int between)
+{
+    if (!pack || !clip || !ref || !ref_clip || between < 0 ||
+        pack->joint_count != ref->joint_count || clip->frame_count != ref_clip->frame_count ||
+        fabsf(clip->duration - ref_clip->duration) > 1e-6f * fmaxf(1.0f, ref_clip->duration)) {
+        return -1.0;
+    }
+    for (uint32_t j = 0; j < pack->joint_count; ++j) {
+        if (pack->joints[j].parent != ref->joints[j].parent) {
+            return -1.0;
+        }
+    }
+    const size_t n = pack->joint_count ? pack->joint_count : 1;
+    skr_transform *a = malloc(n * sizeof(*a));
+    skr_transform *b = malloc(n * sizeof(*b));
+    skc_xform *x = malloc(4 * n * sizeof(*x));
+    int32_t *parents = malloc(n * sizeof(*parents));
+    double worst = -1.0;
+    if (!a || !b || !x || !parents) {
+        goto done;
+    }
+    for (uint32_t j = 0; j < pack->joint_count; ++j) {
+        parents[j] = pack->joints[j].parent;
+    }
+    worst = 0.0;
+    /* Sample i at duration x i / (frames - 1), as the writer placed it. */
+    const uint32_t steps =
+        clip->frame_count > 1 ? (clip->frame_count - 1) * (uint32_t)(between + 1) : 0;
+    for (uint32_t i = 0; i <= steps; ++i) {
+        const float t = steps ? (float)((double)clip->duration * i / steps) : 0.0f;
+        skr_sample_job ja = {pack, clip, t, SKR_WRAP_CLAMP, a, pack->joint_count};
+        skr_sample_job jb = {ref, ref_clip, t, SKR_WRAP_CLAMP, b, ref->joint_count};
+        if (skr_sample_job_run(&ja) != SKR_OK || skr_sample_job_run(&jb) != SKR_OK) {
+            worst = -1.0;
+            goto done;
+        }
+        skc_xform *la = x, *lb = x + n, *ma = x + 2 * n, *mb = x + 3 * n;
+        for (uint32_t j = 0; j < pack->joint_count; ++j) {
+            skc_xform_from_trs(&la[j], a[j].translation, a[j].rotation, a[j].scale);
+            skc_xform_from_trs(&lb[j], b[j].translation, b[j].rotation, b[j].scale);
+        }
+        skc_model_space(parents, pack->joint_count, la, ma);
+        skc_model_space(parents, pack->joint_count, lb, mb);
+        for (uint32_t j = 0; j < pack->joint_count; ++j) {
+            worst = fmax(worst, skc_vertex_error(&mb[j], &ma[j], shell));
+        }
+    }
+done:
+    free(a);
+    free(b);
+    free(x);
+    free(parents);
+    return worst;
+}

@@ -1,7 +1,7 @@
 /*
  * skc_anim_error.h - the error metric of animation compression, one piece
  * of code for the encoder's search (skc_anim_encode.c) and for --verify
- * (skc_verify.c).
+ * (skc_verify_codec.c).
  *
  * The metric is ACL's: every joint carries three virtual vertices at the
  * shell distance along its axes, placed in the reference pose, and the
@@ -61,6 +61,15 @@ void skc_model_space(const int32_t *parents, size_t joint_count, const skc_xform
  * meshes' bounds; 1 when both are empty. */
 double skc_model_height(const skc_model *model);
 double skc_pack_height(const skr_pack *pack);
+
+/* The metric's largest error of clip (of pack) against ref_clip (of ref:
+ * the same clip baked --lossless), both sampled through the runtime at
+ * every sample and at between evenly spaced times between each two (0:
+ * the samples only), in model units with virtual vertices shell from each
+ * joint. -1 when the two do not match (joint count or hierarchy, frame
+ * count, duration), an argument is NULL or memory runs out. */
+double skc_clip_error(const skr_pack *pack, const skr_clip *clip, const skr_pack *ref,
+                      const skr_clip *ref_clip, double shell, int between);
 
 #ifdef __cplusplus
 }
