@@ -170,7 +170,10 @@ static void test_default_rate(void)
     r = rate_of(31, 30.0);
     CHECK(r == 30.0, "rate: a 30 Hz source stays 30 Hz (%g)", r);
     r = rate_of(16, 14.9999);
-    CHECK(r == 30.0, "rate: 14.9999 Hz snaps to 15 and doubles to 30 (%g)", r);
+    CHECK(fabs(r - 30.0) < 1e-3 && ceil(15.0 / 14.9999 * r - 1e-9) == 30.0,
+          "rate: 14.9999 Hz snaps to 15 and doubles to 30, 30 intervals with every key on a "
+          "sample (%.6f)",
+          r);
     r = rate_of(21, 20.0);
     CHECK(r == 40.0, "rate: 20 Hz keys (dwarf.x at 20 ticks/s) become 40 Hz (%g)", r);
     r = rate_of(25, 24.0);
@@ -215,6 +218,57 @@ static int cmp_gap(const void *a, const void *b)
 {
     const double x = *(const double *)a, y = *(const double *)b;
     return x < y ? -1 : x > y ? 1 : 0;
+}
+
+/* A 37.5 Hz glTF clip (BrainStem): 1309 keys at float32 times k / 37.5,
+ * whose median gap (0.02664 s) says 37.537 Hz, which would give 1310
+ * intervals over the 34.88 s and put samples up to half a frame off the
+ * keys. The rate that keeps every key on a sample is taken instead. */
+static void test_default_rate_grid(void)
+{
+    enum { KEYS = 1309 };
+    skc_anim a = {0};
+    skc_channel ch = {0};
+    ch.rotation = calloc(KEYS, sizeof(skc_key4));
+    ch.rotation_count = KEYS;
+    for (int k = 0; k < KEYS; ++k) {
+        ch.rotation[k].time = (double)(float)(k / 37.5);
+        ch.rotation[k].value[3] = 1.0f;
+    }
+    a.channels = &ch;
+    a.channel_count = 1;
+    a.duration = ch.rotation[KEYS - 1].time;
+    double r = skc_resample_default_rate(&a);
+    const double intervals = ceil(a.duration * r - 1e-9);
+    double worst = 0.0;
+    for (int k = 0; k < KEYS; ++k) {
+        const double at = ch.rotation[k].time * intervals / a.duration;
+        worst = fmax(worst, fabs(at - nearbyint(at)));
+    }
+    CHECK(intervals == KEYS - 1 && worst < 0.01,
+          "rate: float32 37.5 Hz keys get %.0f intervals at %.6f Hz (want %d), keys within %.4f "
+          "samples of one",
+          intervals, r, KEYS - 1, worst);
+    /* Irregular keys (each up to a quarter frame off the grid) are on no
+     * grid: the median gap's rate stays. */
+    uint32_t seed = 99u;
+    for (int k = 0; k < KEYS; ++k) {
+        seed = seed * 1664525u + 1013904223u;
+        const double jitter = ((double)(seed >> 8) / 16777216.0 - 0.5) * 0.5;
+        ch.rotation[k].time = k == 0 ? 0.0 : (k + jitter) / 37.5;
+    }
+    a.duration = ch.rotation[KEYS - 1].time;
+    double *gaps = malloc((KEYS - 1) * sizeof(double));
+    for (int k = 1; k < KEYS; ++k) {
+        gaps[k - 1] = ch.rotation[k].time - ch.rotation[k - 1].time;
+    }
+    qsort(gaps, KEYS - 1, sizeof(double), cmp_gap);
+    const double median_rate = 1.0 / gaps[(KEYS - 2) / 2];
+    free(gaps);
+    r = skc_resample_default_rate(&a);
+    CHECK(fabs(r - median_rate) < 1e-9 * median_rate,
+          "rate: keys on no grid keep the median gap's rate (%.6f, want %.6f)", r, median_rate);
+    free(ch.rotation);
 }
 
 /* The median gap is selected, not sorted for: shuffled gaps of a few sizes
@@ -459,6 +513,7 @@ int main(void)
     test_sample_key4();
     test_default_rate();
     test_default_rate_median();
+    test_default_rate_grid();
     test_resample_clip();
     test_root_choice();
     test_duplicate_channel();

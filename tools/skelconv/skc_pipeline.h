@@ -63,7 +63,10 @@ int skc_resample(skc_model *model, const skc_resample_desc *desc, const char *fi
  * 20 -> 40, 24 -> 48) and any other becomes SKC_MIN_DEFAULT_RATE; above
  * SKC_MAX_DEFAULT_RATE it is clamped; with no two keys anywhere it is
  * SKC_MIN_DEFAULT_RATE. The gaps of all channels and kinds are pooled into
- * one median. */
+ * one median. Last, when the keys do not sit on the samples that rate puts
+ * over anim->duration, the rate whose interval count (within 0.5 %) puts
+ * every key within 0.01 samples of one is taken (float32 key times of a
+ * long clip shift the median gap), if there is one within the bounds. */
 double skc_resample_default_rate(const skc_anim *anim);
 
 /* The value of a channel at time t (seconds): the key pair with

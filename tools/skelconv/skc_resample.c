@@ -94,6 +94,12 @@ void skc_sample_key4(const skc_key4 *keys, size_t count, double t, float out[4])
     skr_quat_slerp(out, a->value, b->value, (float)((t - a->time) / span));
 }
 
+/* A key within SKC_GRID_FIT samples of a sample is on it (float32 key
+ * times of a long clip are off by 1e-3 samples); the search for a better
+ * grid gives up on a candidate past SKC_GRID_FIT_MAX. */
+#define SKC_GRID_FIT 0.01
+#define SKC_GRID_FIT_MAX 0.5
+
 /* ---- default rate -------------------------------------------------------- */
 
 /* The k-th smallest of v[0..n) (Hoare's selection, O(n) on average; the
@@ -155,6 +161,65 @@ static size_t add_gaps(const void *keys, size_t count, size_t stride, double *ga
 static const double skc_common_rates[] = {10, 12, 15, 20,  24,  25,  30,  48,  50, 60,
                                           72, 90, 96, 100, 120, 144, 180, 200, 240};
 
+/* The largest distance, in samples, of a key time of keys (stride bytes
+ * apart, each starting with its double time) from the nearest of the
+ * samples at duration x i / intervals; stops early past worst. */
+static double keys_misfit(const void *keys, size_t count, size_t stride, double per_second,
+                          double worst)
+{
+    for (size_t i = 0; i < count && worst <= SKC_GRID_FIT_MAX; ++i) {
+        const double at = *(const double *)((const char *)keys + i * stride) * per_second;
+        worst = fmax(worst, fabs(at - nearbyint(at)));
+    }
+    return worst;
+}
+
+static double anim_misfit(const skc_anim *anim, double intervals)
+{
+    const double per_second = intervals / anim->duration;
+    double worst = 0.0;
+    for (size_t c = 0; c < anim->channel_count && worst <= SKC_GRID_FIT_MAX; ++c) {
+        const skc_channel *ch = &anim->channels[c];
+        worst = keys_misfit(ch->translation, ch->translation_count, sizeof(skc_key3), per_second,
+                            worst);
+        worst = keys_misfit(ch->rotation, ch->rotation_count, sizeof(skc_key4), per_second, worst);
+        worst = keys_misfit(ch->scale, ch->scale_count, sizeof(skc_key3), per_second, worst);
+    }
+    return worst;
+}
+
+/* Keys on a uniform grid that the median gap only approximates: a 37.5 Hz
+ * glTF whose float32 key times make the median gap 0.02664 s gives 37.537
+ * Hz, 1310 intervals over 34.88 s where the keys have 1308, so samples
+ * drift up to half a frame from the keys and sharp motion loses its peaks
+ * (the BrainStem sample, 9 degrees at its keys). When the clip's keys do
+ * not already sit on the samples, the interval count within 0.5 % of the
+ * rate's that puts every key within SKC_GRID_FIT of a sample is taken
+ * instead (the one whose keys fit best); keys on no such grid keep the
+ * rate. */
+static double grid_rate(const skc_anim *anim, double rate)
+{
+    const double duration = anim->duration;
+    if (!(duration > 0.0) || !isfinite(duration)) {
+        return rate;
+    }
+    const double base = ceil(duration * rate - 1e-9);
+    if (base < 1.0 || base > (double)SKP_MAX_FRAMES || anim_misfit(anim, base) <= SKC_GRID_FIT) {
+        return rate;
+    }
+    const double spread = fmax(2.0, ceil(base * 0.005));
+    double best = 0.0, best_fit = SKC_GRID_FIT;
+    for (double n = fmax(1.0, base - spread); n <= base + spread; n += 1.0) {
+        const double fit = anim_misfit(anim, n);
+        const double r = n / duration;
+        if (fit < best_fit && r >= SKC_MIN_DEFAULT_RATE * 0.995 && r <= SKC_MAX_DEFAULT_RATE) {
+            best = n;
+            best_fit = fit;
+        }
+    }
+    return best > 0.0 ? best / duration : rate;
+}
+
 double skc_resample_default_rate(const skc_anim *anim)
 {
     /* The median over every channel and kind together, not per channel:
@@ -200,7 +265,7 @@ double skc_resample_default_rate(const skc_anim *anim)
          * of it; irregular sparse keys are not on any grid worth keeping. */
         rate = common ? rate * ceil(SKC_MIN_DEFAULT_RATE / rate - 1e-9) : SKC_MIN_DEFAULT_RATE;
     }
-    return rate;
+    return grid_rate(anim, rate);
 }
 
 /* ---- clips ------------------------------------------------------------------- */
