@@ -69,6 +69,7 @@ if(SKELCONV_BUILD_CONVERTER)
     tools/skelconv/skc_resample.c
     tools/skelconv/skc_buf.c
     tools/skelconv/skc_file.c
+    tools/skelconv/skc_texture_file.c
     tools/skelconv/skc_validate.c
     tools/skelconv/skc_anim_error.c
     tools/skelconv/skc_anim_encode.c
@@ -96,7 +97,16 @@ if(SKELCONV_BUILD_CONVERTER)
     Threads::Threads)
   skelconv_warnings(skc_core)
 
-  add_library(skc_import STATIC tools/skelconv/skc_import.c tools/skelconv/skc_verify.c
+  # The importer (the only files that see assimp) and --verify, which reads
+  # the source through assimp too.
+  add_library(skc_import STATIC
+    tools/skelconv/skc_import.c
+    tools/skelconv/skc_import_nodes.c
+    tools/skelconv/skc_import_mesh.c
+    tools/skelconv/skc_import_material.c
+    tools/skelconv/skc_import_anim.c
+    tools/skelconv/skc_source.c
+    tools/skelconv/skc_verify.c
     tools/skelconv/skc_verify_mesh.c)
   target_link_libraries(skc_import PUBLIC skc_core PRIVATE PkgConfig::ASSIMP)
   skelconv_warnings(skc_import)

@@ -7,9 +7,10 @@
  * Two parts:
  *
  *   skc_source_*   an independent evaluator of the source file's
- *                  animations (implemented in skc_import.c, the only file
- *                  that sees assimp). It reads the aiNodeAnim keys itself,
- *                  not the importer's skc_anim keys, so a mistake in the
+ *                  animations (skc_source.c, one of the importer's
+ *                  files, the only ones that see assimp). It reads the
+ *                  aiNodeAnim keys itself, not the importer's skc_anim
+ *                  keys, so a mistake in the
  *                  import or resampling path shows up as an error here.
  *   skc_verify     loads the pack, evaluates both sides at every original
  *                  key time and at the midpoints between consecutive key
@@ -35,7 +36,7 @@
 extern "C" {
 #endif
 
-/* ---- the source, evaluated through assimp (skc_import.c) ----------------
+/* ---- the source, evaluated through assimp (skc_source.c) ----------------
  * Nodes are the file's whole node tree in pre-order, named as the importer
  * names them (a repeated name becomes "name.1", ...; an unnamed node
  * "node<N>"), so a pack joint is the node of the same name. Channels bind
