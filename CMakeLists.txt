@@ -65,6 +65,7 @@ if(SKELCONV_BUILD_CONVERTER)
   add_library(skc_core STATIC
     tools/skelconv/skc_model.c
     tools/skelconv/skc_log.c
+    tools/skelconv/skc_utf8.c
     tools/skelconv/skc_process.c
     tools/skelconv/skc_resample.c
     tools/skelconv/skc_buf.c
@@ -101,6 +102,9 @@ if(SKELCONV_BUILD_CONVERTER)
   # the source through assimp too.
   add_library(skc_import STATIC
     tools/skelconv/skc_import.c
+    tools/skelconv/skc_import_survey.c
+    tools/skelconv/skc_import_oom.c
+    tools/skelconv/skc_import_guard.c
     tools/skelconv/skc_import_nodes.c
     tools/skelconv/skc_import_mesh.c
     tools/skelconv/skc_import_material.c

@@ -62,9 +62,14 @@ if(SKELCONV_BUILD_CONVERTER)
   target_link_libraries(test_resample PRIVATE skc_core)
   skelconv_test(test_mesh_encode)
   target_link_libraries(test_mesh_encode PRIVATE skc_core)
+  skelconv_test(test_utf8)
+  target_link_libraries(test_utf8 PRIVATE skc_core)
   # test_import also reads $SKELCONV_SEED_DIR and assets/sample when present.
   skelconv_test(test_import)
   target_link_libraries(test_import PRIVATE skc_import skc_core)
+  # test_import_robust: files it makes (scaled, renamed, skeleton-only, ...).
+  skelconv_test(test_import_robust)
+  target_link_libraries(test_import_robust PRIVATE skc_import skc_core)
   # END converter tests
 
   # BEGIN retarget tests

@@ -30,11 +30,8 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "skc_utf8.h"
 #include "skelpack.h"
-
-/* The name assimp's SkeletonMeshBuilder gives the material of the stick
- * figure it invents for files that have a skeleton but no geometry (BVH). */
-#define SKC_SKELETON_MATERIAL "SkeletonMaterial"
 
 /* ---- small helpers ------------------------------------------------------ */
 
@@ -81,6 +78,22 @@ char *skc_imp_printf(const char *fmt, const char *a, unsigned n)
         snprintf(s, (size_t)len + 1, fmt, a, n);
     }
     return s;
+}
+
+char *skc_imp_name(skc_imp_ctx *c, const char *raw, const char *what)
+{
+    skc_name_fix how = SKC_NAME_UTF8;
+    char *name = skc_name_utf8(raw, &how);
+    if (name && how != SKC_NAME_UTF8) {
+        char escaped[300];
+        skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_NAME_NOT_UTF8, c->path,
+                "%s '%s' is not UTF-8; %s: '%s'", what,
+                skc_name_escaped(raw, escaped, sizeof(escaped)),
+                how == SKC_NAME_CP1252 ? "read as Latin-1 (Windows-1252)"
+                                       : "its bytes that are not UTF-8 become U+FFFD",
+                name);
+    }
+    return name;
 }
 
 char *skc_imp_unique_name(const char *orig, const char *empty_prefix, unsigned index,
@@ -143,45 +156,6 @@ double skc_imp_anim_duration(double duration_ticks, double last_key_seconds, dou
     return duration > 0.0 ? duration : 0.0;
 }
 
-/* ---- which meshes --------------------------------------------------------- */
-
-/* assimp's SkeletonMeshBuilder adds a stick figure to scenes with a node
- * tree but no geometry (BVH, and some others). It is the scene's only mesh,
- * unnamed, hung on the root node, uses a material named "SkeletonMaterial",
- * has no texture coordinates or colours, and binds every vertex to exactly
- * one bone with weight 1. All of that together identifies it. (The
- * importer option AI_CONFIG_IMPORT_NO_SKELETON_MESHES would avoid it, but
- * then assimp's own validation rejects BVH files, which have no mesh.) */
-static int is_skeleton_mesh(const struct aiScene *s, unsigned index)
-{
-    const struct aiMesh *m = s->mMeshes[index];
-    if (s->mNumMeshes != 1 || m->mName.length != 0 || m->mTextureCoords[0] || m->mColors[0] ||
-        m->mMaterialIndex >= s->mNumMaterials) {
-        return 0;
-    }
-    const struct aiNode *root = s->mRootNode;
-    if (root->mNumMeshes != 1 || root->mMeshes[0] != index) {
-        return 0;
-    }
-    struct aiString name;
-    if (aiGetMaterialString(s->mMaterials[m->mMaterialIndex], AI_MATKEY_NAME, &name) !=
-            aiReturn_SUCCESS ||
-        strcmp(name.data, SKC_SKELETON_MATERIAL) != 0) {
-        return 0;
-    }
-    unsigned weights = 0;
-    for (unsigned b = 0; b < m->mNumBones; ++b) {
-        const struct aiBone *bone = m->mBones[b];
-        for (unsigned w = 0; w < bone->mNumWeights; ++w) {
-            if (bone->mWeights[w].mWeight != 1.0f) {
-                return 0;
-            }
-        }
-        weights += bone->mNumWeights;
-    }
-    return weights == m->mNumVertices;
-}
-
 /* ---- entry point ------------------------------------------------------------------ */
 
 static void ctx_free(skc_imp_ctx *c)
@@ -226,7 +200,7 @@ int skc_imp_check_path(const char *path, skc_logger *log)
     return 0;
 }
 
-static int import_scene(skc_imp_ctx *c)
+static int import_scene(skc_imp_ctx *c, const skc_imp_survey_result *survey)
 {
     const struct aiScene *s = c->scene;
     if (skc_imp_nodes_add(c, s->mRootNode, -1) != 0 || skc_imp_nodes_name(c) != 0) {
@@ -238,18 +212,13 @@ static int import_scene(skc_imp_ctx *c)
         skc_imp_oom(c);
         return -1;
     }
+    /* The survey reported the stand-in and the meshes without triangles
+     * (SortByPType splits a mesh's points and lines off into meshes of
+     * their own). The stand-in is the scene's only mesh, made of triangles,
+     * so post-processing leaves it mesh 0. */
     for (unsigned i = 0; i < s->mNumMeshes; ++i) {
-        const struct aiMesh *m = s->mMeshes[i];
-        if (is_skeleton_mesh(s, i)) {
-            c->skip_mesh[i] = 1;
-            skc_log(c->log, SKC_LEVEL_INFO, SKC_MSG_SKELETON_MESH_DROPPED, c->path,
-                    "the file has a skeleton but no mesh; assimp's stand-in stick figure "
-                    "is left out");
-        } else if (skc_imp_mesh_triangle_count(m) == 0) {
-            c->skip_mesh[i] = 1;
-            skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_MESH_EMPTY, c->path,
-                    "mesh '%s' has no triangles; dropped", m->mName.data);
-        }
+        c->skip_mesh[i] = (survey->stand_in && s->mNumMeshes == 1) ||
+                          skc_imp_mesh_triangle_count(s->mMeshes[i]) == 0;
     }
     if (skc_imp_skeleton_build(c) != 0) {
         return -1;
@@ -308,6 +277,123 @@ static int import_scene(skc_imp_ctx *c)
     return 0;
 }
 
+/* ---- the import --------------------------------------------------------------- */
+
+/* assimp reports why an import or a post-processing step failed through its
+ * logger (aiGetErrorString covers the import only). Its lines look like
+ * "Error, T0: No meshes remaining\n"; the last error is kept. */
+typedef struct assimp_messages {
+    char last_error[512];
+} assimp_messages;
+
+static void assimp_log_cb(const char *message, char *user)
+{
+    assimp_messages *m = (assimp_messages *)(void *)user;
+    if (strncmp(message, "Error,", 6) != 0) {
+        return;
+    }
+    const char *text = strstr(message, ": ");
+    text = text ? text + 2 : message + 6;
+    snprintf(m->last_error, sizeof(m->last_error), "%s", text);
+    size_t n = strlen(m->last_error);
+    while (n > 0 && (m->last_error[n - 1] == '\n' || m->last_error[n - 1] == '\r')) {
+        m->last_error[--n] = '\0';
+    }
+}
+
+static void report_failure(skc_imp_ctx *c, const char *reason)
+{
+    if (!reason || !reason[0]) {
+        reason = "assimp gave no reason";
+    }
+    if (strstr(reason, "bad_alloc")) {
+        skc_imp_report_out_of_memory(c);
+        return;
+    }
+    skc_log(c->log, SKC_LEVEL_ERROR, SKC_MSG_FILE_UNSUPPORTED, c->path, "cannot import: %s",
+            reason);
+}
+
+/* Post-processing: triangles (points and lines are split off by
+ * SortByPType, and left out), shared vertices joined, normals generated only
+ * where the file has none, UVs flipped to a top-left origin, the result
+ * validated. Bone weights are deliberately left alone (no
+ * LimitBoneWeights): skc_process picks 4 per vertex deterministically. FBX
+ * pivots are folded into their nodes so node names stay those the
+ * animations and bones use. No FindDegenerates: its area check is an
+ * absolute threshold (1e-6) that removes every triangle of a small model;
+ * skc_import_mesh.c leaves out only triangles that are degenerate at the
+ * mesh's own size. */
+static const unsigned import_flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                     aiProcess_GenSmoothNormals | aiProcess_SortByPType |
+                                     aiProcess_FlipUVs | aiProcess_ValidateDataStructure;
+
+/* Read c->path into c->scene (reporting why not). assimp's messages go to
+ * a log stream meanwhile, so a failure's reason is known (aiGetErrorString
+ * may be stale). */
+static int read_scene(skc_imp_ctx *c)
+{
+    if (skc_imp_guard(c) != 0) {
+        return -1;
+    }
+    struct aiPropertyStore *props = aiCreatePropertyStore();
+    if (!props) {
+        skc_imp_oom(c);
+        return -1;
+    }
+    aiSetImportPropertyInteger(props, AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, 0);
+    assimp_messages messages;
+    memset(&messages, 0, sizeof(messages));
+    struct aiLogStream stream;
+    stream.callback = assimp_log_cb;
+    stream.user = (char *)(void *)&messages;
+    aiAttachLogStream(&stream);
+    int rc = -1;
+    const struct aiScene *s = aiImportFileExWithProperties(c->path, import_flags, NULL, props);
+    if (!s) {
+        const char *reason = messages.last_error[0] ? messages.last_error : aiGetErrorString();
+        if (!(strstr(reason, "Validation failed") && skc_imp_survey_refused(c, props))) {
+            report_failure(c, reason);
+        }
+    } else if (!s->mRootNode) {
+        skc_log(c->log, SKC_LEVEL_ERROR, SKC_MSG_FILE_EMPTY, c->path,
+                "nothing to convert: the file has no node tree");
+        aiReleaseImport(s);
+        s = NULL;
+    }
+    /* JoinIdenticalVertices joins positions within a fixed 1e-5 of each
+     * other, whatever the model's size, so the corners of a small model's
+     * triangles can become one. When the joined scene has degenerate
+     * triangles, the file is read again without joining, and that scene is
+     * kept when it has fewer. */
+    const size_t degenerate = s ? skc_imp_scene_degenerate(s) : 0;
+    if (degenerate > 0) {
+        const struct aiScene *apart = aiImportFileExWithProperties(
+            c->path, import_flags & ~(unsigned)aiProcess_JoinIdenticalVertices, NULL, props);
+        const size_t still = apart ? skc_imp_scene_degenerate(apart) : degenerate;
+        if (apart && still < degenerate) {
+            skc_log(c->log, SKC_LEVEL_INFO, SKC_MSG_VERTICES_NOT_JOINED, c->path,
+                    "%zu triangle%s would lose a corner to assimp's JoinIdenticalVertices, "
+                    "which joins vertices within 1e-05 of each other; the file's vertices are "
+                    "kept as they are, not joined",
+                    degenerate - still, degenerate - still == 1 ? "" : "s");
+            aiReleaseImport(s);
+            s = apart;
+        } else if (apart) {
+            aiReleaseImport(apart);
+        }
+    }
+    aiReleasePropertyStore(props);
+    if (s && skc_imp_survey(c, s, &c->survey) == 0) {
+        c->scene = s;
+        rc = 0;
+    } else if (s) {
+        aiReleaseImport(s);
+    }
+    aiDetachLogStream(&stream);
+    return rc;
+}
+
 int skc_import_file(const char *path, const skc_import_desc *desc, skc_model *out, skc_logger *log)
 {
     skc_import_desc d = {0};
@@ -334,6 +420,7 @@ int skc_import_file(const char *path, const skc_import_desc *desc, skc_model *ou
     c.log = log;
     c.model = &model;
     c.ticks_per_second = d.ticks_per_second;
+    c.max_memory = d.max_memory;
     /* Textures are looked for relative to the model's directory. */
     const char *slash = strrchr(path, '/');
     if (!slash) {
@@ -352,42 +439,11 @@ int skc_import_file(const char *path, const skc_import_desc *desc, skc_model *ou
         return -1;
     }
 
-    /* Post-processing: triangles only (points and lines dropped), shared
-     * vertices joined, normals generated only where the file has none, UVs
-     * flipped to a top-left origin, the result validated. Bone weights are
-     * deliberately left alone (no LimitBoneWeights): skc_process picks 4 per
-     * vertex deterministically. FBX pivots are folded into their nodes so
-     * node names stay those the animations and bones use. */
-    struct aiPropertyStore *props = aiCreatePropertyStore();
-    if (!props) {
-        skc_imp_oom(&c);
+    if (read_scene(&c) != 0) {
         ctx_free(&c);
         return -1;
     }
-    aiSetImportPropertyInteger(props, AI_CONFIG_PP_SBP_REMOVE,
-                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-    aiSetImportPropertyInteger(props, AI_CONFIG_PP_FD_REMOVE, 1);
-    aiSetImportPropertyInteger(props, AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, 0);
-    const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                           aiProcess_GenSmoothNormals | aiProcess_SortByPType |
-                           aiProcess_FindDegenerates | aiProcess_FlipUVs |
-                           aiProcess_ValidateDataStructure;
-    c.scene = aiImportFileExWithProperties(path, flags, NULL, props);
-    aiReleasePropertyStore(props);
-    if (!c.scene) {
-        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_FILE_UNSUPPORTED, path, "cannot import: %s",
-                aiGetErrorString());
-        ctx_free(&c);
-        return -1;
-    }
-    if (!c.scene->mRootNode) {
-        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_FILE_EMPTY, path,
-                "nothing to convert: the file has no node tree");
-        ctx_free(&c);
-        return -1;
-    }
-
-    int rc = import_scene(&c);
+    int rc = import_scene(&c, &c.survey);
     ctx_free(&c);
     if (rc != 0) {
         skc_model_free(&model);

@@ -182,10 +182,12 @@ int skc_imp_anim_convert(skc_imp_ctx *c, unsigned index)
 
     /* Unique names: an empty one becomes "anim<index>", a repeated one
      * "name.N" with the smallest free N. */
-    const char *orig = aa->mName.data;
+    char *orig = skc_imp_name(c, aa->mName.data, "animation");
     int renamed = 0;
-    char *name = skc_imp_unique_name(orig, "anim", index, anim_name_taken, model, &renamed);
+    char *name =
+        orig ? skc_imp_unique_name(orig, "anim", index, anim_name_taken, model, &renamed) : NULL;
     if (!name) {
+        free(orig);
         skc_imp_oom(c);
         return -1;
     }
@@ -193,6 +195,7 @@ int skc_imp_anim_convert(skc_imp_ctx *c, unsigned index)
         skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_DUPLICATE_CLIP, c->path,
                 "animation %u is named '%s' like an earlier one; renamed '%s'", index, orig, name);
     }
+    free(orig);
     a->name = name;
     model->anim_count++;
 

@@ -6,13 +6,17 @@
  *
  *   skc_import.c           entry point: path checks, the import and its
  *                          post-processing, assimp's messages, the scene walk
+ *   skc_import_survey.c    what the file holds beyond triangle meshes
+ *   skc_import_oom.c       explaining an import that ran out of memory
+ *   skc_import_guard.c     files that crash assimp 5.2, refused first
  *   skc_import_nodes.c     node table, unique names, which nodes are joints
  *   skc_import_mesh.c      meshes into model space, raw influences
  *   skc_import_material.c  materials and their textures
  *   skc_import_anim.c      animations, key times in seconds
  *   skc_source.c           the independent source evaluator of --verify
  *
- * and uses the assimp-free skc_texture_file.h (finding texture files).
+ * and uses the assimp-free skc_utf8.h (UTF-8 names) and
+ * skc_texture_file.h (finding texture files).
  * Nothing outside these files includes this header.
  */
 #ifndef SKC_IMPORT_INTERNAL_H
@@ -21,6 +25,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include <assimp/cimport.h>
 #include <assimp/scene.h>
 
 #include "skc_pipeline.h"
@@ -31,7 +36,8 @@ typedef struct skc_imp_node {
     char *name;       /* unique UTF-8: later duplicates get ".1", ".2", ... */
     float global[16]; /* bind pose, model space */
     int keep;
-    int32_t joint; /* index into model->joints, or -1 */
+    int name_fixed; /* the file's name was not UTF-8 and was converted */
+    int32_t joint;  /* index into model->joints, or -1 */
 } skc_imp_node;
 
 typedef struct skc_imp_tex_key {
@@ -39,12 +45,20 @@ typedef struct skc_imp_tex_key {
     int embedded;    /* index into scene->mTextures, or -1 */
 } skc_imp_tex_key;
 
+/* What skc_imp_survey found. */
+typedef struct skc_imp_survey_result {
+    int stand_in;             /* scene mesh 0 is assimp's stick figure (reported) */
+    size_t polygon_meshes;    /* meshes with triangles */
+    size_t without_triangles; /* meshes of points and lines (reported) */
+} skc_imp_survey_result;
+
 typedef struct skc_imp_ctx {
     const char *path;
     char *dir; /* the model's directory, no trailing slash */
     skc_logger *log;
     const struct aiScene *scene;
     double ticks_per_second; /* from the desc, 0 if not given */
+    uint64_t max_memory;     /* from the desc: the ceiling in force, 0 if none */
     skc_imp_node *nodes;
     size_t node_count;
     size_t node_cap;
@@ -52,6 +66,7 @@ typedef struct skc_imp_ctx {
     uint32_t *material_map;    /* scene material -> model material, or SKP_NONE */
     skc_imp_tex_key *tex_keys; /* parallel to model->textures */
     skc_model *model;
+    skc_imp_survey_result survey; /* skc_imp_survey: the raw scene */
 } skc_imp_ctx;
 
 /* ---- small helpers (skc_import.c) ---------------------------------------- */
@@ -62,6 +77,11 @@ void skc_imp_mat_from_ai(float m[16], const struct aiMatrix4x4 *a);
 int skc_imp_mat_finite(const float m[16]);
 /* fmt with one string and one unsigned ("%s.%u"), in a new string. */
 char *skc_imp_printf(const char *fmt, const char *a, unsigned n);
+
+/* raw (a name from the file) as valid UTF-8 (skc_utf8.h), with a warning
+ * naming what it is ("node", "material", ...) when it had to be converted.
+ * NULL when out of memory. */
+char *skc_imp_name(skc_imp_ctx *c, const char *raw, const char *what);
 
 /* Is name already used by an earlier item? */
 typedef int (*skc_imp_taken_fn)(const void *user, const char *name);
@@ -98,6 +118,8 @@ int skc_imp_skeleton_build(skc_imp_ctx *c);
 /* ---- meshes (skc_import_mesh.c) ---------------------------------------------- */
 
 int skc_imp_mesh_triangle_count(const struct aiMesh *m);
+/* The triangles of s that skc_imp_mesh_convert leaves out as degenerate. */
+size_t skc_imp_scene_degenerate(const struct aiScene *s);
 /* Convert scene mesh index hung on node; a mesh without triangles is
  * dropped with a warning. */
 int skc_imp_mesh_convert(skc_imp_ctx *c, const skc_imp_node *node, unsigned index);
@@ -112,6 +134,29 @@ void skc_imp_tex_keys_free(skc_imp_ctx *c);
 
 /* Append scene animation index to model->anims (room for it allocated). */
 int skc_imp_anim_convert(skc_imp_ctx *c, unsigned index);
+
+/* ---- beyond triangle meshes (skc_import_survey.c) ------------------------------ */
+
+/* Look at the imported scene: find assimp's stand-in mesh, report the
+ * meshes of points and lines that will be left out, and fail (after an
+ * error) when the file holds nothing else. */
+int skc_imp_survey(skc_imp_ctx *c, const struct aiScene *s, skc_imp_survey_result *out);
+
+/* assimp's validation refused c->path: read it again without validation
+ * and, when a mesh explains why, report that (1); 0 when it does not. */
+int skc_imp_survey_refused(skc_imp_ctx *c, struct aiPropertyStore *props);
+
+/* ---- known assimp crashes (skc_import_guard.c) ------------------------------- */
+
+/* Refuse (after an error) a file known to crash assimp 5.2's reader for its
+ * format; 0 for any other. */
+int skc_imp_guard(skc_imp_ctx *c);
+
+/* ---- out of memory (skc_import_oom.c) ------------------------------------------ */
+
+/* Report that assimp ran out of memory reading c->path: the ceiling, the
+ * file's size, and what an OFF or PLY header claims. */
+void skc_imp_report_out_of_memory(skc_imp_ctx *c);
 
 /* ---- the source file (skc_import.c) -------------------------------------------------- */
 

@@ -165,7 +165,30 @@ static int embedded_bytes(skc_imp_ctx *c, const struct aiTexture *t, uint8_t **o
 
 /* The texture index for a material's diffuse path, adding the texture when
  * it is new; SKP_NONE (after a warning) when it cannot be used. */
-static int resolve_texture(skc_imp_ctx *c, const char *written, const char *mat_name, uint32_t *out)
+static int resolve_texture(skc_imp_ctx *c, const char *written, const char *shown,
+                           const char *mat_name, uint32_t *out);
+
+/* The texture index for a material's diffuse path as the file writes it
+ * (bytes, as file names on disk are), adding the texture when it is new;
+ * SKP_NONE (after a warning) when it cannot be used. Its name in the pack
+ * and in messages is that path as UTF-8. */
+static int material_texture(skc_imp_ctx *c, const char *written, const char *mat_name,
+                            uint32_t *out)
+{
+    char what[300];
+    snprintf(what, sizeof(what), "material '%s': texture path", mat_name);
+    char *shown = skc_imp_name(c, written, what);
+    if (!shown) {
+        skc_imp_oom(c);
+        return -1;
+    }
+    const int rc = resolve_texture(c, written, shown, mat_name, out);
+    free(shown);
+    return rc;
+}
+
+static int resolve_texture(skc_imp_ctx *c, const char *written, const char *shown,
+                           const char *mat_name, uint32_t *out)
 {
     skc_model *model = c->model;
     *out = SKP_NONE;
@@ -183,12 +206,12 @@ static int resolve_texture(skc_imp_ctx *c, const char *written, const char *mat_
             skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_TEXTURE_MISSING, c->path,
                     "material '%s': texture '%s' not found (a Windows path; looked for '%s' "
                     "in '%s', ignoring case); the material keeps its colour",
-                    mat_name, written, skc_texture_base_name(norm), c->dir);
+                    mat_name, shown, skc_texture_base_name(norm), c->dir);
         } else if (!search.found) {
             skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_TEXTURE_MISSING, c->path,
                     "material '%s': texture '%s' not found (looked for '%s' relative to "
                     "'%s' and for '%s' in '%s', ignoring case); the material keeps its colour",
-                    mat_name, written, norm, c->dir, skc_texture_base_name(norm), c->dir);
+                    mat_name, shown, norm, c->dir, skc_texture_base_name(norm), c->dir);
         }
         found = search.found;
         search.found = NULL;
@@ -215,7 +238,7 @@ static int resolve_texture(skc_imp_ctx *c, const char *written, const char *mat_
     if (model->texture_count >= SKP_MAX_TEXTURES) {
         skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_TEXTURE_TOO_LARGE, c->path,
                 "material '%s': texture '%s' skipped: a pack holds at most %u textures", mat_name,
-                written, SKP_MAX_TEXTURES);
+                shown, SKP_MAX_TEXTURES);
         free(found);
         free(real);
         return 0;
@@ -223,7 +246,7 @@ static int resolve_texture(skc_imp_ctx *c, const char *written, const char *mat_
 
     skc_texture t = {0};
     int too_large = 0;
-    t.name = skc_strdup(written);
+    t.name = skc_strdup(shown);
     if (!t.name) {
         free(found);
         free(real);
@@ -239,12 +262,12 @@ static int resolve_texture(skc_imp_ctx *c, const char *written, const char *mat_
         found = NULL;
         if (got != 0 && too_large) {
             skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_TEXTURE_TOO_LARGE, c->path,
-                    "material '%s': texture '%s' (%s) is larger than %u bytes", mat_name, written,
+                    "material '%s': texture '%s' (%s) is larger than %u bytes", mat_name, shown,
                     t.resolved_path, SKP_MAX_TEXTURE_BYTES);
         } else if (got != 0) {
             skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_TEXTURE_MISSING, c->path,
                     "material '%s': texture '%s' found at '%s' but cannot be read: %s", mat_name,
-                    written, t.resolved_path, strerror(errno));
+                    shown, t.resolved_path, strerror(errno));
         }
     }
     if (got == 0 && emb >= 0 && !t.data) {
@@ -252,7 +275,7 @@ static int resolve_texture(skc_imp_ctx *c, const char *written, const char *mat_
     }
     if (got != 0 && emb >= 0) {
         skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_TEXTURE_UNDECODABLE, c->path,
-                "material '%s': embedded texture '%s' cannot be used", mat_name, written);
+                "material '%s': embedded texture '%s' cannot be used", mat_name, shown);
     }
     if (got != 0 || texture_validate(c, &t, mat_name) != 0) {
         free(t.name);
@@ -307,7 +330,7 @@ int skc_imp_material_convert(skc_imp_ctx *c, unsigned index)
 
     struct aiString name;
     if (aiGetMaterialString(am, AI_MATKEY_NAME, &name) == aiReturn_SUCCESS && name.length) {
-        mat->name = skc_strdup(name.data);
+        mat->name = skc_imp_name(c, name.data, "material");
     } else {
         mat->name = skc_imp_printf("%s%u", "material", index);
     }
@@ -347,7 +370,7 @@ int skc_imp_material_convert(skc_imp_ctx *c, unsigned index)
         aiGetMaterialTexture(am, type, 0, &tex, NULL, NULL, NULL, NULL, NULL, NULL) ==
             aiReturn_SUCCESS &&
         tex.length > 0) {
-        if (resolve_texture(c, tex.data, mat->name, &mat->texture) != 0) {
+        if (material_texture(c, tex.data, mat->name, &mat->texture) != 0) {
             return -1;
         }
     }

@@ -6,10 +6,12 @@
  */
 #include "skc_import_internal.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "skc_utf8.h"
 #include "skelpack.h"
 #include "skr_math.h"
 
@@ -18,6 +20,102 @@ int skc_imp_mesh_triangle_count(const struct aiMesh *m)
     int n = 0;
     for (unsigned f = 0; f < m->mNumFaces; ++f) {
         n += m->mFaces[f].mNumIndices == 3;
+    }
+    return n;
+}
+
+/* A triangle that is truly degenerate: two equal indices, or a height (twice
+ * its area over its longest edge) no larger than resolution, the float
+ * resolution at the mesh's own size. An absolute area threshold (assimp's
+ * FindDegenerates with its area check) removes every triangle of a model
+ * that is merely small: an OBJ scaled by 0.01 lost 95% of them. */
+static int triangle_degenerate(const struct aiVector3D *v, const unsigned idx[3], double resolution)
+{
+    if (idx[0] == idx[1] || idx[1] == idx[2] || idx[0] == idx[2]) {
+        return 1;
+    }
+    const struct aiVector3D *a = &v[idx[0]], *b = &v[idx[1]], *c = &v[idx[2]];
+    const double e1[3] = {(double)b->x - a->x, (double)b->y - a->y, (double)b->z - a->z};
+    const double e2[3] = {(double)c->x - a->x, (double)c->y - a->y, (double)c->z - a->z};
+    const double e3[3] = {(double)c->x - b->x, (double)c->y - b->y, (double)c->z - b->z};
+    const double cross[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                             e1[0] * e2[1] - e1[1] * e2[0]};
+    const double twice_area = sqrt(cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2]);
+    double longest = 0.0;
+    const double *edges[3] = {e1, e2, e3};
+    for (int i = 0; i < 3; ++i) {
+        const double *e = edges[i];
+        longest = fmax(longest, sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]));
+    }
+    return longest == 0.0 || twice_area / longest <= resolution;
+}
+
+/* The float resolution at the mesh's size: 4 units in the last place of its
+ * largest coordinate; below that a height is rounding noise, not geometry. */
+static double mesh_resolution(const struct aiMesh *am)
+{
+    double largest = 0.0;
+    for (unsigned v = 0; v < am->mNumVertices; ++v) {
+        const struct aiVector3D *p = &am->mVertices[v];
+        largest = fmax(largest, fmax(fabs(p->x), fmax(fabs(p->y), fabs(p->z))));
+    }
+    return 4.0 * FLT_EPSILON * largest;
+}
+
+/* Check every triangle's indices (an error names the first bad one) and
+ * mark in keep the triangles that are not degenerate. Returns the number
+ * kept, or -1 after an error. Faces that are not triangles are not kept
+ * (Triangulate leaves only points and lines). */
+static long mesh_keep_triangles(skc_imp_ctx *c, const struct aiMesh *am, const char *mesh_name,
+                                unsigned char *keep, size_t *degenerate)
+{
+    for (unsigned v = 0; v < am->mNumVertices; ++v) {
+        const struct aiVector3D *p = &am->mVertices[v];
+        if (!isfinite(p->x) || !isfinite(p->y) || !isfinite(p->z)) {
+            skc_log(c->log, SKC_LEVEL_ERROR, SKC_MSG_BAD_NUMBER, c->path,
+                    "mesh '%s': vertex %u position is NaN or infinite", mesh_name, v);
+            return -1;
+        }
+    }
+    const double resolution = mesh_resolution(am);
+    long kept = 0;
+    *degenerate = 0;
+    for (unsigned f = 0; f < am->mNumFaces; ++f) {
+        const struct aiFace *face = &am->mFaces[f];
+        keep[f] = 0;
+        if (face->mNumIndices != 3) {
+            continue;
+        }
+        for (int i = 0; i < 3; ++i) {
+            if (face->mIndices[i] >= am->mNumVertices) {
+                skc_log(c->log, SKC_LEVEL_ERROR, SKC_MSG_BAD_NUMBER, c->path,
+                        "mesh '%s': face %u index %u out of range", mesh_name, f,
+                        face->mIndices[i]);
+                return -1;
+            }
+        }
+        if (triangle_degenerate(am->mVertices, face->mIndices, resolution)) {
+            ++*degenerate;
+            continue;
+        }
+        keep[f] = 1;
+        ++kept;
+    }
+    return kept;
+}
+
+size_t skc_imp_scene_degenerate(const struct aiScene *s)
+{
+    size_t n = 0;
+    for (unsigned i = 0; i < s->mNumMeshes; ++i) {
+        const struct aiMesh *m = s->mMeshes[i];
+        const double resolution = mesh_resolution(m);
+        for (unsigned f = 0; f < m->mNumFaces; ++f) {
+            const struct aiFace *face = &m->mFaces[f];
+            n += face->mNumIndices == 3 && face->mIndices[0] < m->mNumVertices &&
+                 face->mIndices[1] < m->mNumVertices && face->mIndices[2] < m->mNumVertices &&
+                 triangle_degenerate(m->mVertices, face->mIndices, resolution);
+        }
     }
     return n;
 }
@@ -101,32 +199,12 @@ static void mesh_to_model(skc_imp_ctx *c, const struct aiMesh *am, const skc_imp
             node->name);
 }
 
-int skc_imp_mesh_convert(skc_imp_ctx *c, const skc_imp_node *node, unsigned index)
+/* Append the mesh: keep marks its tris triangles (mesh_keep_triangles). */
+static int mesh_fill(skc_imp_ctx *c, const skc_imp_node *node, const struct aiMesh *am,
+                     const char *mesh_name, const unsigned char *keep, long tris)
 {
-    const struct aiMesh *am = c->scene->mMeshes[index];
     skc_model *model = c->model;
     const unsigned nv = am->mNumVertices;
-    const int tris = skc_imp_mesh_triangle_count(am);
-    const char *mesh_name = am->mName.length ? am->mName.data : node->name;
-
-    if (nv > SKP_MAX_VERTICES) {
-        skc_log(c->log, SKC_LEVEL_ERROR, SKC_MSG_TOO_MANY_VERTICES, c->path,
-                "mesh '%s': %u vertices; a pack mesh holds at most %u", mesh_name, nv,
-                SKP_MAX_VERTICES);
-        return -1;
-    }
-    if ((size_t)tris * 3 > SKP_MAX_INDICES) {
-        skc_log(c->log, SKC_LEVEL_ERROR, SKC_MSG_TOO_MANY_VERTICES, c->path,
-                "mesh '%s': %d triangles; a pack mesh holds at most %u indices", mesh_name, tris,
-                SKP_MAX_INDICES);
-        return -1;
-    }
-    if (tris == 0 || nv == 0) {
-        skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_MESH_EMPTY, c->path,
-                "mesh '%s' (on node '%s') has no triangles; dropped", mesh_name, node->name);
-        return 0;
-    }
-
     skc_mesh *grown = realloc(model->meshes, (model->mesh_count + 1) * sizeof(*grown));
     if (!grown) {
         skc_imp_oom(c);
@@ -207,16 +285,8 @@ int skc_imp_mesh_convert(skc_imp_ctx *c, const skc_imp_node *node, unsigned inde
     uint32_t k = 0;
     for (unsigned f = 0; f < am->mNumFaces; ++f) {
         const struct aiFace *face = &am->mFaces[f];
-        if (face->mNumIndices != 3) {
+        if (!keep[f]) {
             continue;
-        }
-        for (int i = 0; i < 3; ++i) {
-            if (face->mIndices[i] >= nv) {
-                skc_log(c->log, SKC_LEVEL_ERROR, SKC_MSG_BAD_NUMBER, c->path,
-                        "mesh '%s': face %u index %u out of range", mesh_name, f,
-                        face->mIndices[i]);
-                return -1;
-            }
         }
         m->indices[k + 0] = face->mIndices[0];
         m->indices[k + 1] = det < 0.0f ? face->mIndices[2] : face->mIndices[1];
@@ -285,5 +355,75 @@ int skc_imp_mesh_convert(skc_imp_ctx *c, const skc_imp_node *node, unsigned inde
             inf->weight = vw->mWeight;
         }
     }
+    return 0;
+}
+
+static int mesh_convert(skc_imp_ctx *c, const skc_imp_node *node, const struct aiMesh *am,
+                        const char *mesh_name);
+
+int skc_imp_mesh_convert(skc_imp_ctx *c, const skc_imp_node *node, unsigned index)
+{
+    const struct aiMesh *am = c->scene->mMeshes[index];
+    /* A mesh without a name of its own takes its node's; .x meshes are
+     * named after their frame, whose name was checked as the node's. */
+    char *own = NULL;
+    if (am->mName.length) {
+        own = strcmp(am->mName.data, node->ai->mName.data) == 0
+                  ? skc_name_utf8(am->mName.data, NULL)
+                  : skc_imp_name(c, am->mName.data, "mesh");
+        if (!own) {
+            skc_imp_oom(c);
+            return -1;
+        }
+    }
+    const int rc = mesh_convert(c, node, am, own ? own : node->name);
+    free(own);
+    return rc;
+}
+
+static int mesh_convert(skc_imp_ctx *c, const skc_imp_node *node, const struct aiMesh *am,
+                        const char *mesh_name)
+{
+    const unsigned nv = am->mNumVertices;
+
+    if (nv > SKP_MAX_VERTICES) {
+        skc_log(c->log, SKC_LEVEL_ERROR, SKC_MSG_TOO_MANY_VERTICES, c->path,
+                "mesh '%s': %u vertices; a pack mesh holds at most %u", mesh_name, nv,
+                SKP_MAX_VERTICES);
+        return -1;
+    }
+    unsigned char *keep = malloc(am->mNumFaces ? am->mNumFaces : 1);
+    if (!keep) {
+        skc_imp_oom(c);
+        return -1;
+    }
+    size_t degenerate = 0;
+    const long tris = mesh_keep_triangles(c, am, mesh_name, keep, &degenerate);
+    if (tris < 0) {
+        free(keep);
+        return -1;
+    }
+    if (degenerate) {
+        skc_log(c->log, SKC_LEVEL_INFO, SKC_MSG_TRIANGLES_DEGENERATE, c->path,
+                "mesh '%s': %zu degenerate triangle%s (two corners the same, or no area at "
+                "the mesh's size) left out, %ld kept",
+                mesh_name, degenerate, degenerate == 1 ? "" : "s", tris);
+    }
+    if ((size_t)tris * 3 > SKP_MAX_INDICES) {
+        skc_log(c->log, SKC_LEVEL_ERROR, SKC_MSG_TOO_MANY_VERTICES, c->path,
+                "mesh '%s': %ld triangles; a pack mesh holds at most %u indices", mesh_name, tris,
+                SKP_MAX_INDICES);
+        free(keep);
+        return -1;
+    }
+    if (tris > 0 && nv > 0) {
+        const int rc = mesh_fill(c, node, am, mesh_name, keep, tris);
+        free(keep);
+        return rc;
+    }
+    skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_MESH_EMPTY, c->path,
+            "mesh '%s' (on node '%s') has no triangles%s; dropped", mesh_name, node->name,
+            degenerate ? " that are not degenerate" : "");
+    free(keep);
     return 0;
 }

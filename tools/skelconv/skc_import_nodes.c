@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "skc_utf8.h"
 #include "skelpack.h"
 #include "skr_math.h"
 
@@ -76,11 +77,18 @@ static int node_name_taken(const void *user, const char *name)
 int skc_imp_nodes_name(skc_imp_ctx *c)
 {
     for (size_t i = 0; i < c->node_count; ++i) {
-        const char *orig = c->nodes[i].ai->mName.data;
+        /* Converted silently here; skc_imp_skeleton_build warns for the
+         * nodes that become joints. */
+        skc_name_fix how = SKC_NAME_UTF8;
+        char *orig = skc_name_utf8(c->nodes[i].ai->mName.data, &how);
+        c->nodes[i].name_fixed = how != SKC_NAME_UTF8;
         const node_names nn = {c, i};
         int renamed = 0;
-        char *name = skc_imp_unique_name(orig, "node", (unsigned)i, node_name_taken, &nn, &renamed);
+        char *name =
+            orig ? skc_imp_unique_name(orig, "node", (unsigned)i, node_name_taken, &nn, &renamed)
+                 : NULL;
         if (!name) {
+            free(orig);
             skc_imp_oom(c);
             return -1;
         }
@@ -90,6 +98,7 @@ int skc_imp_nodes_name(skc_imp_ctx *c)
                     "(bones and channels naming '%s' bind to the first one)",
                     orig, name, orig);
         }
+        free(orig);
         c->nodes[i].name = name;
     }
     return 0;
@@ -176,6 +185,10 @@ int skc_imp_skeleton_build(skc_imp_ctx *c)
         skc_imp_node *n = &c->nodes[i];
         if (!n->keep) {
             continue;
+        }
+        if (n->name_fixed) {
+            char *again = skc_imp_name(c, n->ai->mName.data, "node");
+            free(again);
         }
         n->joint = (int32_t)model->joint_count;
         skc_joint *j = &model->joints[model->joint_count++];

@@ -32,6 +32,7 @@ typedef enum skc_msg {
     SKC_MSG_FILE_UNSUPPORTED = 102, /* assimp could not import it */
     SKC_MSG_FILE_EMPTY = 103,       /* nothing to convert: no mesh, no motion */
     SKC_MSG_IS_DIRECTORY = 104,
+    SKC_MSG_NAME_NOT_UTF8 = 105, /* warning: a name that is not UTF-8, converted */
     /* 200: skeleton */
     SKC_MSG_BONE_WITHOUT_NODE = 200, /* an aiBone names a node that is missing */
     SKC_MSG_DUPLICATE_NODE = 201,    /* two nodes share a name; one was renamed */
@@ -49,6 +50,9 @@ typedef enum skc_msg {
     SKC_MSG_MESH_PLACED_BY_BONES = 307,  /* note: bones' offsets, not the mesh node, place a mesh */
     SKC_MSG_SKELETON_MESH_DROPPED = 308, /* note: assimp's stand-in stick figure left out */
     SKC_MSG_MESH_ENCODED = 309,          /* note: a mesh's 2.0 streams, sizes and errors */
+    SKC_MSG_TRIANGLES_DEGENERATE = 310,  /* note: degenerate triangles of a mesh left out */
+    SKC_MSG_POINTS_LINES_DROPPED = 311,  /* note: points and lines of a mesh left out */
+    SKC_MSG_VERTICES_NOT_JOINED = 312,   /* note: corners too close for assimp's joining */
     /* 400: materials and textures */
     SKC_MSG_TEXTURE_MISSING = 400,
     SKC_MSG_TEXTURE_UNDECODABLE = 401,

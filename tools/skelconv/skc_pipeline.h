@@ -32,6 +32,10 @@ extern "C" {
 
 typedef struct skc_import_desc {
     double ticks_per_second; /* 0: the file's, or SKC_DEFAULT_TICKS_PER_SECOND if it has none */
+    /* The memory ceiling the caller set for the process (skc_memory.h), so
+     * that an allocation failure inside assimp can be explained in those
+     * terms; 0: none set. The importer sets no limit itself. */
+    uint64_t max_memory;
 } skc_import_desc;
 
 int skc_import_file(const char *path, const skc_import_desc *desc, skc_model *out, skc_logger *log);

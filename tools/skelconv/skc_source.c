@@ -145,15 +145,17 @@ static int src_anim_name_taken(const void *user, const char *name)
     return 0;
 }
 
-static int src_read_anim(skc_source *src, const struct aiScene *s, unsigned index,
-                         const skc_imp_ctx *c, double tps_override)
+static int src_read_anim(skc_source *src, const struct aiScene *s, unsigned index, skc_imp_ctx *c,
+                         double tps_override)
 {
     const struct aiAnimation *aa = s->mAnimations[index];
     src_anim *an = &src->anims[index];
     const src_names sn = {src, index};
     int renamed = 0;
+    char *orig = skc_imp_name(c, aa->mName.data, "animation");
     an->name =
-        skc_imp_unique_name(aa->mName.data, "anim", index, src_anim_name_taken, &sn, &renamed);
+        orig ? skc_imp_unique_name(orig, "anim", index, src_anim_name_taken, &sn, &renamed) : NULL;
+    free(orig);
     an->channel_of_node = malloc((src->node_count ? src->node_count : 1) * sizeof(int32_t));
     an->channels = calloc(aa->mNumChannels ? aa->mNumChannels : 1, sizeof(*an->channels));
     if (!an->name || !an->channel_of_node || !an->channels) {

@@ -18,6 +18,7 @@
 
 #include <stb/stb_image.h>
 
+#include "skc_utf8.h"
 #include "skelpack.h"
 
 /* Tolerances of formats/pack.md, the same the reader applies. */
@@ -101,49 +102,10 @@ static int is_unit_quat(const float q[4])
 }
 
 /* Strings must be UTF-8 (the spec says so; JSON dumps and viewers rely on
- * it). Returns 1 when s is well-formed. */
-static int is_utf8(const char *s)
-{
-    const uint8_t *p = (const uint8_t *)s;
-    while (*p) {
-        uint32_t c = *p;
-        size_t extra;
-        uint32_t min;
-        if (c < 0x80) {
-            ++p;
-            continue;
-        } else if ((c & 0xE0) == 0xC0) {
-            extra = 1;
-            min = 0x80;
-            c &= 0x1F;
-        } else if ((c & 0xF0) == 0xE0) {
-            extra = 2;
-            min = 0x800;
-            c &= 0x0F;
-        } else if ((c & 0xF8) == 0xF0) {
-            extra = 3;
-            min = 0x10000;
-            c &= 0x07;
-        } else {
-            return 0;
-        }
-        ++p;
-        for (size_t i = 0; i < extra; ++i, ++p) {
-            if ((*p & 0xC0) != 0x80) {
-                return 0;
-            }
-            c = (c << 6) | (*p & 0x3F);
-        }
-        if (c < min || c > 0x10FFFF || (c >= 0xD800 && c <= 0xDFFF)) {
-            return 0;
-        }
-    }
-    return 1;
-}
-
+ * it). */
 static void check_string(skc_check *c, const char *what, const char *s)
 {
-    if (s && !is_utf8(s)) {
+    if (s && !skc_utf8_valid(s)) {
         refuse(c, "%s is not valid UTF-8", what);
     }
 }

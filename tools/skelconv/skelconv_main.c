@@ -23,6 +23,7 @@
 #include "skc_dump.h"
 #include "skc_file.h"
 #include "skc_map.h"
+#include "skc_utf8.h"
 #include "skc_pipeline.h"
 #include "skc_retarget.h"
 #include "skc_verify.h"
@@ -693,11 +694,37 @@ done:
     return rc;
 }
 
-static int add_text_option_meta(skc_model *model, const char *name, const char *value)
+/* META strings are UTF-8; a file name on disk need not be. The base name
+ * of path, made UTF-8 (skc_utf8.h) with a warning when it had to be. NULL
+ * when out of memory. */
+static char *meta_file_name(const char *path, skc_logger *log)
 {
-    char text[512];
-    snprintf(text, sizeof(text), "%s=%s", name, value);
-    return skc_model_add_meta(model, "option", text);
+    skc_name_fix how = SKC_NAME_UTF8;
+    char *name = skc_name_utf8(base_name(path), &how);
+    if (name && how != SKC_NAME_UTF8) {
+        skc_log(log, SKC_LEVEL_WARNING, SKC_MSG_NAME_NOT_UTF8, path,
+                "the file's name is not UTF-8; META records it as '%s'", name);
+    }
+    return name;
+}
+
+/* META key = the base name of path (option = "map=NAME" for a map). */
+static int add_file_meta(skc_model *model, const char *key, const char *path, skc_logger *log)
+{
+    char *name = meta_file_name(path, log);
+    if (!name) {
+        return -1;
+    }
+    int rc;
+    if (strcmp(key, "map") == 0) {
+        char text[512];
+        snprintf(text, sizeof(text), "map=%s", name);
+        rc = skc_model_add_meta(model, "option", text);
+    } else {
+        rc = skc_model_add_meta(model, key, name);
+    }
+    free(name);
+    return rc;
 }
 
 /* Writing the pack over its own source would destroy the input. */
@@ -786,12 +813,12 @@ static int bake(const skc_cli *cli, skc_logger *log)
 
     /* Only options that change the output are recorded (formats/pack.md). */
     int meta_rc = skc_model_add_meta(&model, "converter", "skelconv " SKC_VERSION);
-    meta_rc |= skc_model_add_meta(&model, "source", base_name(in));
+    meta_rc |= add_file_meta(&model, "source", in, log);
     if (cli->rate_text) {
         meta_rc |= add_option_meta(&model, "rate", cli->rate);
     }
     for (size_t i = 0; i < cli->anim_count; ++i) {
-        meta_rc |= skc_model_add_meta(&model, "anim", base_name(cli->anims[i].path));
+        meta_rc |= add_file_meta(&model, "anim", cli->anims[i].path, log);
     }
     if (cli->ticks_text) {
         meta_rc |= add_option_meta(&model, "ticks-per-second", cli->ticks_per_second);
@@ -813,11 +840,11 @@ static int bake(const skc_cli *cli, skc_logger *log)
     }
     /* Maps in command-line order: the model's own first, then each --anim's. */
     if (cli->own_map) {
-        meta_rc |= add_text_option_meta(&model, "map", base_name(cli->own_map));
+        meta_rc |= add_file_meta(&model, "map", cli->own_map, log);
     }
     for (size_t i = 0; i < cli->anim_count; ++i) {
         if (cli->anims[i].map) {
-            meta_rc |= add_text_option_meta(&model, "map", base_name(cli->anims[i].map));
+            meta_rc |= add_file_meta(&model, "map", cli->anims[i].map, log);
         }
     }
     if (meta_rc != 0) {

@@ -1,0 +1,133 @@
+/*
+ * skc_import_guard.c - files that crash assimp 5.2, refused before assimp
+ * reads them.
+ *
+ * assimp 5.2's CSM (Character Studio motion) reader sizes each marker's key
+ * array from $FirstFrame and $LastFrame (one and a quarter times their
+ * difference, or 100 frames when $LastFrame is missing) and, when a
+ * marker's keys fill it, grows it in a way that writes past the new array:
+ * a file whose $Points section holds more frames than that corrupts the
+ * heap (a 10-line file with $LastFrame one frame short aborts the process).
+ * The check counts the frame lines as that reader does and refuses such a
+ * file with an error that says how to fix it.
+ */
+#include "skc_import_internal.h"
+
+#include <ctype.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+/* The whole file, NUL-terminated (malloc), or NULL. */
+static char *slurp(const char *path, size_t *size)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        return NULL;
+    }
+    size_t cap = 65536, n = 0;
+    char *buf = malloc(cap + 1);
+    while (buf) {
+        n += fread(buf + n, 1, cap - n, f);
+        if (n < cap) {
+            break;
+        }
+        cap *= 2;
+        char *grown = realloc(buf, cap + 1);
+        if (!grown) {
+            free(buf);
+        }
+        buf = grown;
+    }
+    fclose(f);
+    if (buf) {
+        buf[n] = '\0';
+        *size = n;
+    }
+    return buf;
+}
+
+static int ends_with_ci(const char *s, const char *suffix)
+{
+    const size_t a = strlen(s), b = strlen(suffix);
+    return a >= b && strcasecmp(s + a - b, suffix) == 0;
+}
+
+/* Is the token at p (after '$') name, ignoring case? */
+static int section_is(const char *p, const char *name)
+{
+    const size_t n = strlen(name);
+    return strncasecmp(p, name, n) == 0 && !isalnum((unsigned char)p[n]);
+}
+
+static int check_csm(skc_imp_ctx *c, const char *text)
+{
+    long first = 0, last = 0x00ffffff;
+    unsigned long frames = 0;
+    int in_points = 0;
+    for (const char *p = text; *p;) {
+        const char *eol = strchr(p, '\n');
+        const char *next = eol ? eol + 1 : p + strlen(p);
+        while (p < next && (*p == ' ' || *p == '\t' || *p == '\r')) {
+            ++p;
+        }
+        if (*p == '$') {
+            in_points = section_is(p + 1, "points");
+            if (section_is(p + 1, "firstframe")) {
+                first = strtol(p + 11, NULL, 10);
+            } else if (section_is(p + 1, "lastframe")) {
+                last = strtol(p + 10, NULL, 10);
+            }
+        } else if (in_points && isdigit((unsigned char)*p)) {
+            ++frames;
+        }
+        p = next;
+    }
+    unsigned long room = 100;
+    if (last != 0x00ffffff) {
+        room = (unsigned long)(unsigned)(last - first);
+        room += room >> 2;
+    }
+    if (frames > room) {
+        /* The smallest $LastFrame that would leave room for every frame. */
+        unsigned long d = frames;
+        while (d > 0 && (d - 1) + ((d - 1) >> 2) >= frames) {
+            --d;
+        }
+        const long base = last == 0x00ffffff ? 0 : first;
+        skc_log(c->log, SKC_LEVEL_ERROR, SKC_MSG_FILE_UNSUPPORTED, c->path,
+                "its $Points section holds %lu frames, more than assimp 5.2's CSM reader makes "
+                "room for (%lu, from %s), and that reader then writes past its buffers; the "
+                "file is not read (with $FirstFrame %ld and $LastFrame %ld or more it would be)",
+                frames, room,
+                last == 0x00ffffff ? "no $LastFrame" : "$LastFrame minus $FirstFrame, plus 25%",
+                base, base + (long)d);
+        return -1;
+    }
+    return 0;
+}
+
+int skc_imp_guard(skc_imp_ctx *c)
+{
+    size_t size = 0;
+    /* assimp picks its CSM reader by the extension, or by a "$Filename"
+     * token near the start of a file no other reader claims. */
+    FILE *f = fopen(c->path, "rb");
+    char head[256] = "";
+    if (f) {
+        head[fread(head, 1, sizeof(head) - 1, f)] = '\0';
+        fclose(f);
+    }
+    if (!ends_with_ci(c->path, ".csm") && !strstr(head, "$Filename") &&
+        !strstr(head, "$filename")) {
+        return 0;
+    }
+    char *text = slurp(c->path, &size);
+    if (!text) {
+        return 0; /* assimp will say why it cannot read it */
+    }
+    const int rc = check_csm(c, text);
+    free(text);
+    return rc;
+}
