@@ -171,6 +171,15 @@ static void test_usage(void)
     expect_error("bad --ticks-per-second", &r, 2, NULL, "--ticks-per-second");
     spawn_result_free(&r);
     check_nothing_left("bad --ticks-per-second");
+    static const char *const bad_sizes[] = {"abc", "0", "1", "15M", "4X", "-1G", "", "4 G"};
+    for (size_t i = 0; i < sizeof(bad_sizes) / sizeof(bad_sizes[0]); ++i) {
+        char what[64];
+        snprintf(what, sizeof(what), "--max-memory '%s'", bad_sizes[i]);
+        r = run(in, "-o", out, "--max-memory", bad_sizes[i], NULL);
+        expect_error(what, &r, 2, NULL, "--max-memory");
+        spawn_result_free(&r);
+        check_nothing_left(what);
+    }
     r = run(in, "-o", out, "--strict=yes", NULL);
     expect_error("--strict=yes", &r, 2, NULL, "takes no argument");
     spawn_result_free(&r);
@@ -189,10 +198,11 @@ static void test_help_version(void)
 {
     spawn_result r = run("--help", NULL);
     CHECK(r.status == 0, "--help exit %d", r.status);
-    static const char *const flags[] = {"-o, --output", "--rate",    "--ticks-per-second",
-                                        "--strict",     "--quiet",   "--verbose",
-                                        "--dump",       "--json",    "--pose",
-                                        "--help",       "--version", "usage: skelconv"};
+    static const char *const flags[] = {"-o, --output",     "--rate",    "--ticks-per-second",
+                                        "--strict",         "--quiet",   "--verbose",
+                                        "--dump",           "--json",    "--pose",
+                                        "--help",           "--version", "usage: skelconv",
+                                        "--max-memory SIZE"};
     for (size_t i = 0; i < sizeof(flags) / sizeof(flags[0]); ++i) {
         CHECK(strstr(r.out, flags[i]) != NULL, "--help mentions %s", flags[i]);
     }
@@ -620,8 +630,20 @@ static void test_bake(const char *what, const char *input)
     char *second = spawn_slurp(out, &size2);
     CHECK(first && second && size1 == size2 && memcmp(first, second, size1) == 0,
           "%s: baking twice gives identical packs", what);
-    free(first);
     free(second);
+    /* The memory ceiling changes what may be read, never the pack. */
+    static const char *const good_sizes[] = {"4G", "512MiB", "100000000", "1.5g", "none"};
+    for (size_t i = 0; i < sizeof(good_sizes) / sizeof(good_sizes[0]); ++i) {
+        r = run(input, "-o", out, "-q", "--max-memory", good_sizes[i], NULL);
+        second = spawn_slurp(out, &size2);
+        CHECK(r.status == 0 && r.err[0] == '\0' && second && size1 == size2 &&
+                  memcmp(first, second, size1) == 0,
+              "%s: --max-memory %s bakes the same pack (exit %d): %s", what, good_sizes[i],
+              r.status, r.err);
+        free(second);
+        spawn_result_free(&r);
+    }
+    free(first);
 
     check_dumps(what, out);
 

@@ -8,9 +8,12 @@
  * Inputs: the hand-written files in tests/malformed/ (see its README.md),
  * and, generated into a temporary directory at run time, an empty file, a
  * directory, random bytes under each extension, assets/sample/sample.x and
- * sample_walk.bvh cut at many lengths, and a .bvh with more joints than a
- * pack may hold. FBX truncation uses a hand-written ASCII FBX: the project
- * has no binary FBX of its own to cut.
+ * sample_walk.bvh cut at many lengths, a .bvh with more joints than a
+ * pack may hold, and tiny OFF and PLY files whose headers claim hundreds of
+ * billions of vertices (refused within the memory ceiling, in well under a
+ * second). FBX truncation uses a hand-written ASCII FBX: the project has no
+ * binary FBX of its own to cut. Every line skelconv prints on stderr starts
+ * with "skelconv: " and, for a bake's messages, names the file.
  *
  * Usage: test_malformed SKELCONV   (SKELCONV_SOURCE_DIR names the tree) */
 #define _POSIX_C_SOURCE 200809L
@@ -58,6 +61,30 @@ static const char *base_name(const char *path)
     return slash ? slash + 1 : path;
 }
 
+/* Every line of text starts with "skelconv: "; with level_file set, every
+ * "skelconv: LEVEL: " line goes on to name a file: "FILE: " (the paths here
+ * have no spaces, messages' first words do). */
+static void check_lines(const char *what, const char *text, const char *level_file)
+{
+    for (const char *p = text; *p;) {
+        const char *eol = strchr(p, '\n');
+        const size_t len = eol ? (size_t)(eol - p) : strlen(p);
+        char line[400];
+        snprintf(line, sizeof line, "%.*s", (int)(len < sizeof line ? len : sizeof line - 1), p);
+        CHECK(strncmp(line, "skelconv: ", 10) == 0, "%s: a line without the prefix: %s", what,
+              line);
+        if (level_file && (strncmp(line, "skelconv: error: ", 17) == 0 ||
+                           strncmp(line, "skelconv: warning: ", 19) == 0)) {
+            const char *rest = strchr(line + 10, ':') + 2;
+            const char *colon = strstr(rest, ": ");
+            const char *space = strchr(rest, ' ');
+            CHECK(colon && colon > rest && (!space || space > colon),
+                  "%s: a message that names no file: %s", what, line);
+        }
+        p += len + (eol != NULL);
+    }
+}
+
 /* Runs skelconv with argv (NULL-ended, skelconv itself not included) and
  * checks everything this test promises. blame is the file an error must
  * name; must_say, when set, is text the error must contain. */
@@ -82,6 +109,8 @@ static void run_case(const char *what, enum expect expect, const char *blame, co
     r = spawn_run_timeout(argv, TIMEOUT_S);
     printf("  %-44s -> %s: %s\n", what, spawn_describe(&r, how, sizeof how),
            spawn_first_line(r.status == 0 ? r.out : r.err, line, sizeof line));
+    check_lines(what, r.out, bakes ? NULL : "");
+    check_lines(what, r.err, bakes ? "" : NULL);
     CHECK(!r.timed_out && r.signal == 0, "%s", how);
     CHECK(r.status == 0 || r.status == 1, "exit %d (1 is a failed bake, 2 bad usage)", r.status);
     if (expect == MUST_FAIL)
@@ -162,6 +191,49 @@ static void test_nothing_to_read(void)
     bake("a directory named .x", MUST_FAIL, path, "directory");
     work_path(path, sizeof path, "no_such_file.x");
     bake("a file that does not exist", MUST_FAIL, path, NULL);
+}
+
+/* Files whose headers claim far more than they hold: assimp would allocate
+ * for the claim (16 GB and 53 s for the first one); skelconv's memory
+ * ceiling makes that fail at once, and the error names the file, the
+ * ceiling and the claim. AddressSanitizer cannot turn a failed allocation
+ * into std::bad_alloc (it reports and stops), so a sanitized build does not
+ * run these. */
+static void test_claims(void)
+{
+#if defined(__SANITIZE_ADDRESS__)
+    printf("SKIP: files claiming impossible counts: AddressSanitizer stops at a failed "
+           "allocation instead of throwing std::bad_alloc\n");
+#else
+    char path[1024];
+    char off[309];
+    printf("files that claim impossible counts\n");
+    /* 309 bytes: the header's claim, three vertices, one face, a comment. */
+    memset(off, ' ', sizeof off);
+    const char head[] = "OFF\n353535235358 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n#";
+    memcpy(off, head, sizeof head - 1);
+    off[sizeof off - 1] = '\n';
+    work_path(path, sizeof path, "claims.off");
+    write_bytes(path, off, sizeof off);
+    double start = spawn_now();
+    bake("a 309-byte OFF claiming 353535235358 vertices", MUST_FAIL, path,
+         "its header claims 353,535,235,358 vertices");
+    CHECK(spawn_now() - start < 5.0, "refused in %.2f s, not after allocating for the claim",
+          spawn_now() - start);
+    const char ply[] = "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\n"
+                       "property float x\nproperty float y\nproperty float z\n"
+                       "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    work_path(path, sizeof path, "claims.ply");
+    write_bytes(path, ply, sizeof ply - 1);
+    bake("a PLY claiming 4000000000 vertices", MUST_FAIL, path, "(--max-memory)");
+    /* The ceiling is the one given: 64M refuses even a modest claim. */
+    const char modest[] = "OFF\n20000000 1 0\n0 0 0\n";
+    work_path(path, sizeof path, "modest.off");
+    write_bytes(path, modest, sizeof modest - 1);
+    const char *args[] = {"--max-memory", "64M", path, NULL};
+    run_case("--max-memory 64M, an OFF claiming 20000000 vertices", MUST_FAIL, path,
+             "more than the 64 MiB", 1, args);
+#endif
 }
 
 /* The file at src cut at many lengths; each prefix written to dst. */
@@ -461,6 +533,7 @@ int main(int argc, char **argv)
         test_truncated(fbx, "fbx");
     }
     test_too_many_joints();
+    test_claims();
     test_corpus(malformed, sample_x);
     test_suggest_map(malformed, sample_x, sample_bvh);
     test_dump(baked);

@@ -128,9 +128,9 @@ void skc_imp_report_out_of_memory(skc_imp_ctx *c)
                 "cannot import: out of memory reading this %s-byte file%s", bytes, claims);
         return;
     }
-    const double gib = (double)c->max_memory / (1024.0 * 1024.0 * 1024.0);
+    const double mib = (double)c->max_memory / (1024.0 * 1024.0);
     skc_log(c->log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, c->path,
-            "cannot import: reading it needs more than the %.3g GiB skelconv allows itself "
+            "cannot import: reading it needs more than the %.3g %s skelconv allows itself "
             "(--max-memory), yet the file is only %s bytes%s",
-            gib, bytes, claims);
+            mib >= 1024.0 ? mib / 1024.0 : mib, mib >= 1024.0 ? "GiB" : "MiB", bytes, claims);
 }

@@ -24,6 +24,7 @@
 #include "skc_file.h"
 #include "skc_map.h"
 #include "skc_utf8.h"
+#include "skc_memory.h"
 #include "skc_pipeline.h"
 #include "skc_retarget.h"
 #include "skc_verify.h"
@@ -82,6 +83,8 @@ typedef struct skc_cli {
     const char *max_error_text;
     int lossless;
     int suggest; /* --suggest-map MODEL MOTION: input and second_input */
+    uint64_t max_memory; /* --max-memory; 0 with max_memory_given: no ceiling */
+    int max_memory_given;
 } skc_cli;
 
 /* ---- messages ------------------------------------------------------------ */
@@ -131,7 +134,7 @@ usage_error(const char *fmt, ...)
     vsnprintf(message, sizeof(message), fmt, args);
     va_end(args);
     print_message("error", NULL, message);
-    fprintf(stderr, "Try 'skelconv --help' for more information.\n");
+    fprintf(stderr, "skelconv: try 'skelconv --help' for more information\n");
     return EXIT_USAGE;
 }
 
@@ -172,6 +175,11 @@ static void print_usage(FILE *out)
             "                             at virtual vertices height / 60 from each\n"
             "                             joint; tools/skelconv/README.md)\n"
             "      --lossless             keep every clip's float samples\n"
+            "      --max-memory SIZE      the most memory reading the files may take, as\n"
+            "                             bytes or with K, M, G (powers of 1024), or\n"
+            "                             'none' (default: 4G or half the machine's\n"
+            "                             memory, whichever is smaller); a file whose\n"
+            "                             header claims more than that is refused\n"
             "      --strict               treat warnings as errors\n"
             "  -q, --quiet                print errors only, no summary\n"
             "  -v, --verbose              also print notes, and message ids\n"
@@ -411,6 +419,17 @@ static int opt_suggest(skc_cli *cli, const char *flag, const char *value)
     return EXIT_OK;
 }
 
+static int opt_max_memory(skc_cli *cli, const char *flag, const char *value)
+{
+    if (skc_memory_parse(value, &cli->max_memory) != 0) {
+        return usage_error("%s: '%s' is not a size of at least 16M (a number with K, M or G, "
+                           "or 'none')",
+                           flag, value);
+    }
+    cli->max_memory_given = 1;
+    return EXIT_OK;
+}
+
 static int opt_help(skc_cli *cli, const char *flag, const char *value)
 {
     (void)flag;
@@ -447,6 +466,7 @@ static const cli_option cli_options[] = {
     {"--max-error", NULL, 1, opt_max_error},
     {"--lossless", NULL, 0, opt_lossless},
     {"--suggest-map", NULL, 0, opt_suggest},
+    {"--max-memory", NULL, 1, opt_max_memory},
     {"--help", "-h", 0, opt_help},
     {"--version", NULL, 0, opt_version},
 };
@@ -634,7 +654,7 @@ static int count_matches(const skc_model *model, const skc_model *source, size_t
 /* Import one --anim file and add its clips to model, through its map or by
  * joint name. result collects the clip settings skc_retarget_apply needs
  * after resampling. Returns 0, or -1 after reporting. */
-static int add_motion(skc_model *model, const skc_cli_anim *anim, int quiet,
+static int add_motion(skc_model *model, const skc_cli_anim *anim, int quiet, uint64_t max_memory,
                       skc_retarget_result *result, skc_logger *log)
 {
     const int errors_before = log->error_count;
@@ -648,6 +668,7 @@ static int add_motion(skc_model *model, const skc_cli_anim *anim, int quiet,
     }
     skc_import_desc import_desc;
     memset(&import_desc, 0, sizeof(import_desc));
+    import_desc.max_memory = max_memory;
     if (skc_import_file(anim->path, &import_desc, &source, log) != 0 ||
         log->error_count != errors_before) {
         goto done;
@@ -735,6 +756,12 @@ static int same_file(const char *a, const char *b)
            sa.st_ino == sb.st_ino;
 }
 
+/* The memory ceiling in force for imports (skc_memory.h), 0 for none. */
+static uint64_t memory_ceiling(const skc_cli *cli)
+{
+    return cli->max_memory_given ? cli->max_memory : skc_memory_default_ceiling();
+}
+
 static int bake(const skc_cli *cli, skc_logger *log)
 {
     assert(cli->input && cli->output); /* parse_args guarantees both */
@@ -771,6 +798,7 @@ static int bake(const skc_cli *cli, skc_logger *log)
     skc_import_desc import_desc;
     memset(&import_desc, 0, sizeof(import_desc));
     import_desc.ticks_per_second = cli->ticks_per_second;
+    import_desc.max_memory = memory_ceiling(cli);
     if (skc_import_file(in, &import_desc, &model, log) != 0 || log->error_count) {
         goto done;
     }
@@ -783,7 +811,8 @@ static int bake(const skc_cli *cli, skc_logger *log)
         }
     }
     for (size_t i = 0; i < cli->anim_count; ++i) {
-        if (add_motion(&model, &cli->anims[i], cli->quiet, &retarget, log) != 0) {
+        if (add_motion(&model, &cli->anims[i], cli->quiet, import_desc.max_memory, &retarget,
+                       log) != 0) {
             goto done;
         }
     }
@@ -1039,6 +1068,14 @@ int main(int argc, char **argv)
     log.fn = cli_log_fn;
     log.user = &log_cfg;
     log.strict = cli.strict;
+
+    /* Before any file is read: a file whose header claims more than it
+     * holds must not take the machine (skc_memory.h). */
+    char ceiling_error[256];
+    if (skc_memory_set_ceiling(memory_ceiling(&cli), ceiling_error, sizeof(ceiling_error)) != 0) {
+        skc_log(&log, SKC_LEVEL_WARNING, SKC_MSG_USAGE, NULL, "--max-memory: %s; going on without",
+                ceiling_error);
+    }
 
     if (cli.mode == SKC_MODE_VERIFY) {
         rc = verify(&cli, cli.input, cli.second_input, &log);
