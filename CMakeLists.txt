@@ -67,6 +67,7 @@ if(SKELCONV_BUILD_CONVERTER)
     tools/skelconv/skc_log.c
     tools/skelconv/skc_utf8.c
     tools/skelconv/skc_memory.c
+    tools/skelconv/skc_outfile.c
     tools/skelconv/skc_process.c
     tools/skelconv/skc_resample.c
     tools/skelconv/skc_buf.c

@@ -268,10 +268,11 @@ static void test_bad_inputs(void)
     free(text);
     CHECK(spawn_count_entries(dir, ".tmp-") == 0, "no temporary file after failed bake");
 
-    /* Output into a directory that does not exist names the output path. */
+    /* Output into a directory that does not exist names the output path and
+     * the directory. */
     const char *nodir = path_in("missing-dir/out.pack");
     r = run(path_in("tiny.bvh"), "-o", nodir, NULL);
-    expect_error("output directory missing", &r, 1, nodir, "No such file");
+    expect_error("output directory missing", &r, 1, nodir, "does not exist");
     spawn_result_free(&r);
     CHECK(!spawn_exists(path_in("missing-dir")), "output directory not created");
 

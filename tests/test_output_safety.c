@@ -107,7 +107,11 @@ static void test_unwritable(const char *input, const snapshot *good)
     snprintf(out, sizeof out, "%s/no/such/dir/out.pack", g_work);
     {
         const char *args[] = {input, "-o", out, NULL};
-        expect_refusal("-o in a directory that does not exist", out, NULL, args);
+        expect_refusal("-o in a directory that does not exist", out, "the directory '", args);
+        char missing[1024];
+        snprintf(missing, sizeof missing, "the directory '%s/no/such/dir' does not exist", g_work);
+        const char *named[] = {input, "-o", out, NULL};
+        expect_refusal("... names the directory that is missing", out, missing, named);
     }
     snprintf(dir, sizeof dir, "%s/no", g_work);
     CHECK(!spawn_exists(dir), "skelconv created %s", dir);
@@ -117,7 +121,7 @@ static void test_unwritable(const char *input, const snapshot *good)
     snprintf(out, sizeof out, "%s/out.pack", file);
     {
         const char *args[] = {input, "-o", out, NULL};
-        expect_refusal("-o under a regular file (ENOTDIR)", out, NULL, args);
+        expect_refusal("-o under a regular file (ENOTDIR)", out, "is not a directory", args);
     }
     CHECK(same(good, file), "the regular file was changed");
 
@@ -125,7 +129,32 @@ static void test_unwritable(const char *input, const snapshot *good)
     mkdir(dir, 0755);
     {
         const char *args[] = {input, "-o", dir, NULL};
-        expect_refusal("-o an existing directory", dir, NULL, args);
+        expect_refusal("-o an existing directory", dir, "is a directory; -o wants the name", args);
+    }
+    {
+        char with_slash[600];
+        snprintf(with_slash, sizeof with_slash, "%s/", dir);
+        const char *args[] = {input, "-o", with_slash, NULL};
+        expect_refusal("-o an existing directory, written DIR/", with_slash,
+                       "names a directory (it ends in '/')", args);
+        snprintf(with_slash, sizeof with_slash, "%s/not_there/", g_work);
+        const char *args2[] = {input, "-o", with_slash, NULL};
+        expect_refusal("-o a missing directory, written DIR/", with_slash,
+                       "names a directory (it ends in '/')", args2);
+        CHECK(!spawn_exists(with_slash), "skelconv created %s", with_slash);
+    }
+    {
+        /* The output is checked before anything is read: a missing input
+         * is not even looked at. */
+        char missing_input[600];
+        snprintf(missing_input, sizeof missing_input, "%s/no_such_model.x", g_work);
+        const char *args[] = {missing_input, "-o", dir, NULL};
+        expect_refusal("-o a directory, before the input is read", dir, "is a directory", args);
+    }
+    {
+        const char *args[] = {input, "-o", "/dev/null", NULL};
+        expect_refusal("-o /dev/null (not a regular file)", "/dev/null", "is not a regular file",
+                       args);
     }
     CHECK(stat(dir, &st) == 0 && S_ISDIR(st.st_mode), "the directory is gone");
     CHECK(spawn_count_entries(dir, "") == 0, "something was left in %s", dir);

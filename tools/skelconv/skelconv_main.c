@@ -25,6 +25,7 @@
 #include "skc_map.h"
 #include "skc_utf8.h"
 #include "skc_memory.h"
+#include "skc_outfile.h"
 #include "skc_pipeline.h"
 #include "skc_retarget.h"
 #include "skc_verify.h"
@@ -766,6 +767,10 @@ static int bake(const skc_cli *cli, skc_logger *log)
 {
     assert(cli->input && cli->output); /* parse_args guarantees both */
     const char *in = cli->input;
+    /* Before anything is read: a wrong -o must not wait for the bake. */
+    if (skc_outfile_check(cli->output, "-o", log) != 0) {
+        return EXIT_FAIL;
+    }
     if (same_file(in, cli->output)) {
         skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_USAGE, cli->output,
                 "is the input file; refusing to overwrite it");
