@@ -68,6 +68,7 @@ if(SKELCONV_BUILD_CONVERTER)
     tools/skelconv/skc_utf8.c
     tools/skelconv/skc_memory.c
     tools/skelconv/skc_outfile.c
+    tools/skelconv/skc_up.c
     tools/skelconv/skc_process.c
     tools/skelconv/skc_resample.c
     tools/skelconv/skc_buf.c
@@ -107,6 +108,7 @@ if(SKELCONV_BUILD_CONVERTER)
     tools/skelconv/skc_import_survey.c
     tools/skelconv/skc_import_oom.c
     tools/skelconv/skc_import_guard.c
+    tools/skelconv/skc_import_up.c
     tools/skelconv/skc_import_nodes.c
     tools/skelconv/skc_import_mesh.c
     tools/skelconv/skc_import_material.c

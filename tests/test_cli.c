@@ -198,11 +198,20 @@ static void test_help_version(void)
 {
     spawn_result r = run("--help", NULL);
     CHECK(r.status == 0, "--help exit %d", r.status);
-    static const char *const flags[] = {"-o, --output",     "--rate",    "--ticks-per-second",
-                                        "--strict",         "--quiet",   "--verbose",
-                                        "--dump",           "--json",    "--pose",
-                                        "--help",           "--version", "usage: skelconv",
-                                        "--max-memory SIZE"};
+    static const char *const flags[] = {"-o, --output",
+                                        "--rate",
+                                        "--ticks-per-second",
+                                        "--strict",
+                                        "--quiet",
+                                        "--verbose",
+                                        "--dump",
+                                        "--json",
+                                        "--pose",
+                                        "--help",
+                                        "--version",
+                                        "usage: skelconv",
+                                        "--max-memory SIZE",
+                                        "--up AXIS"};
     for (size_t i = 0; i < sizeof(flags) / sizeof(flags[0]); ++i) {
         CHECK(strstr(r.out, flags[i]) != NULL, "--help mentions %s", flags[i]);
     }
@@ -805,6 +814,124 @@ static const char *find_sample(char *buf, size_t size)
     return found;
 }
 
+/* ---- the up axis in META ------------------------------------------------------ */
+
+/* META value of key in the pack at path, copied into out ("" if absent). */
+static const char *meta_of(const char *path, const char *key, char *out, size_t size)
+{
+    out[0] = '\0';
+    skr_pack *p = NULL;
+    if (skr_pack_load_file(path, NULL, &p) != SKR_OK) {
+        return out;
+    }
+    for (uint32_t i = 0; i < p->meta_count; ++i) {
+        if (strcmp(p->meta[i].key, key) == 0) {
+            snprintf(out, size, "%s", p->meta[i].value);
+        }
+    }
+    skr_pack_free(p);
+    return out;
+}
+
+static void expect_up(const char *what, const char *pack, const char *up, const char *source)
+{
+    char got_up[16], got_source[16];
+    meta_of(pack, "up", got_up, sizeof(got_up));
+    meta_of(pack, "up.source", got_source, sizeof(got_source));
+    CHECK(strcmp(got_up, up) == 0 && strcmp(got_source, source) == 0,
+          "%s: META up '%s' from '%s' (want '%s' from '%s')", what, got_up, got_source, up, source);
+}
+
+/* A .x character lying along +z: its feet at z = 0, its head at z = 1.7.
+ * .x is Y up by convention, so the file "says" +y. */
+static const char lying_x[] =
+    "xof 0303txt 0032\n"
+    "Frame hips {\n"
+    "  FrameTransformMatrix { 1.0,0.0,0.0,0.0, 0.0,1.0,0.0,0.0, "
+    "0.0,0.0,1.0,0.0, 0.0,0.0,1.0,1.0;; }\n"
+    "  Frame head { FrameTransformMatrix { 1.0,0.0,0.0,0.0, "
+    "0.0,1.0,0.0,0.0, 0.0,0.0,1.0,0.0, 0.0,0.0,0.7,1.0;; } }\n"
+    "  Frame foot_l { FrameTransformMatrix { 1.0,0.0,0.0,0.0, "
+    "0.0,1.0,0.0,0.0, 0.0,0.0,1.0,0.0, 0.1,0.0,-1.0,1.0;; } }\n"
+    "  Frame foot_r { FrameTransformMatrix { 1.0,0.0,0.0,0.0, "
+    "0.0,1.0,0.0,0.0, 0.0,0.0,1.0,0.0, -0.1,0.0,-1.0,1.0;; } }\n"
+    "  Mesh { 3; 0.0;0.0;0.0;, 0.2;0.0;0.0;, 0.0;0.0;0.7;;\n"
+    "    1; 3;0,1,2;; }\n"
+    "}\n"
+    "AnimationSet lie {\n"
+    "  Animation { { head }\n"
+    "    AnimationKey { 2; 2; 0;3;0.0,0.0,0.7;;, 10;3;0.0,0.1,0.7;;; }\n"
+    "  }\n"
+    "  Animation { { foot_l }\n"
+    "    AnimationKey { 2; 2; 0;3;0.1,0.0,-1.0;;, 10;3;0.1,0.0,-1.0;;; }\n"
+    "  }\n"
+    "  Animation { { foot_r }\n"
+    "    AnimationKey { 2; 2; 0;3;-0.1,0.0,-1.0;;, 10;3;-0.1,0.0,-1.0;;; }\n"
+    "  }\n"
+    "}\n";
+
+static void test_up_meta(void)
+{
+    const char *in = path_in("tiny.bvh");
+    const char *out = path_in("up.pack");
+    spawn_result r;
+    static const char *const bad[] = {"up", "w", "+", "yy", "", "+-z"};
+    for (size_t i = 0; i < sizeof(bad) / sizeof(bad[0]); ++i) {
+        char what[64];
+        snprintf(what, sizeof(what), "--up '%s'", bad[i]);
+        r = run(in, "-o", out, "--up", bad[i], NULL);
+        expect_error(what, &r, 2, NULL, "--up");
+        spawn_result_free(&r);
+    }
+    r = run(in, "-o", out, "--up", "+z", "--up", "-z", NULL);
+    expect_error("--up twice", &r, 2, NULL, "given twice");
+    spawn_result_free(&r);
+    r = run("--dump", path_in("baked.pack"), "--up", "+z", NULL);
+    expect_error("--dump with --up", &r, 2, NULL, "--dump");
+    spawn_result_free(&r);
+
+    r = run(in, "-o", out, "-q", NULL);
+    CHECK(r.status == 0, "tiny.bvh bakes");
+    spawn_result_free(&r);
+    expect_up("tiny.bvh", out, "+y", "format");
+    r = run(in, "-o", out, "-q", "--up", "-z", NULL);
+    CHECK(r.status == 0, "tiny.bvh --up -z bakes");
+    spawn_result_free(&r);
+    expect_up("tiny.bvh --up -z", out, "-z", "option");
+
+    /* An OBJ says nothing: a box 2 tall along z, standing on the origin. */
+    const char *obj = path_in("z-box.obj");
+    static const char box[] = "v -0.5 -0.5 0\nv 0.5 -0.5 0\nv 0.5 0.5 0\nv -0.5 0.5 0\n"
+                              "v -0.5 -0.5 2\nv 0.5 -0.5 2\nv 0.5 0.5 2\nv -0.5 0.5 2\n"
+                              "f 1 2 3 4\nf 5 8 7 6\nf 1 5 6 2\nf 2 6 7 3\nf 3 7 8 4\nf 4 8 5 1\n";
+    spawn_write_file(obj, box, strlen(box));
+    r = run(obj, "-o", out, "-v", NULL);
+    CHECK(r.status == 0 && strstr(r.err, "is guessed") && strstr(r.err, "[205]"),
+          "z-box.obj: a note says +z is guessed: %s", r.err);
+    spawn_result_free(&r);
+    expect_up("z-box.obj", out, "+z", "guess");
+
+    /* The format's convention is recorded, with a warning when the
+     * skeleton's names say otherwise. */
+    const char *lying = path_in("lying.x");
+    spawn_write_file(lying, lying_x, strlen(lying_x));
+    r = run(lying, "-o", out, "--ticks-per-second", "20", NULL);
+    CHECK(r.status == 0 && strstr(r.err, "warning") && strstr(r.err, "stands along -z"),
+          "lying.x: a warning that its skeleton stands along -z: %s", r.err);
+    spawn_result_free(&r);
+    expect_up("lying.x", out, "+y", "format");
+    r = run(lying, "-o", out, "--up", "-z", "--ticks-per-second", "20", NULL);
+    CHECK(r.status == 0 && !strstr(r.err, "warning"), "lying.x --up -z: no warning: %s", r.err);
+    spawn_result_free(&r);
+    expect_up("lying.x --up -z", out, "-z", "option");
+    r = run(lying, "-o", out, "--strict", "--ticks-per-second", "20", NULL);
+    CHECK(r.status == 1 && strstr(r.err, "error") && strstr(r.err, "stands along -z"),
+          "lying.x --strict: the disagreement is an error: %s", r.err);
+    spawn_result_free(&r);
+    unlink(out);
+    printf("--up: recorded with up.source; OBJ guessed; .x lying down warned\n");
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 2) {
@@ -823,6 +950,7 @@ int main(int argc, char **argv)
     test_bad_inputs();
     test_bake("tiny.bvh", path_in("tiny.bvh"));
     test_singular();
+    test_up_meta();
     check_damaged(path_in("baked.pack"));
     check_unknown_section(path_in("baked.pack"));
 

@@ -12,7 +12,9 @@
  *     left out the same way for both; a CSM file that would make assimp 5.2
  *     write past its buffers is refused;
  *   - files of points and lines only are refused saying so; points and
- *     lines beside triangles are left out with a note.
+ *     lines beside triangles are left out with a note;
+ *   - the up axis an FBX file states (UpAxis, UpAxisSign), the Y up of .x,
+ *     BVH and Collada (which assimp turns Y up), nothing for an OBJ.
  * Usage: test_import_robust   (SKELCONV_SOURCE_DIR names the tree)
  */
 #define _XOPEN_SOURCE 700
@@ -517,6 +519,108 @@ static void test_points_and_lines(void)
     }
 }
 
+/* ---- the up axis the file or its format states ------------------------------------ */
+
+static const char fbx_head[] = "; FBX 7.4.0 project file\n"
+                               "FBXHeaderExtension:  {\n"
+                               "\tFBXHeaderVersion: 1003\n"
+                               "\tFBXVersion: 7400\n"
+                               "}\n"
+                               "GlobalSettings:  {\n"
+                               "\tVersion: 1000\n"
+                               "\tProperties70:  {\n";
+static const char fbx_tail[] = "\t}\n"
+                               "}\n"
+                               "Objects:  {\n"
+                               "\tGeometry: 2000, \"Geometry::tri\", \"Mesh\" {\n"
+                               "\t\tVertices: *9 {\n"
+                               "\t\t\ta: 0,0,0,1,0,0,0,0,2\n"
+                               "\t\t}\n"
+                               "\t\tPolygonVertexIndex: *3 {\n"
+                               "\t\t\ta: 0,1,-3\n"
+                               "\t\t}\n"
+                               "\t\tGeometryVersion: 124\n"
+                               "\t}\n"
+                               "\tModel: 1000, \"Model::tri\", \"Mesh\" {\n"
+                               "\t\tVersion: 232\n"
+                               "\t}\n"
+                               "}\n"
+                               "Connections:  {\n"
+                               "\tC: \"OO\",1000,0\n"
+                               "\tC: \"OO\",2000,1000\n"
+                               "}\n";
+
+static void expect_up(const char *name, skc_axis up, skc_up_source source)
+{
+    capture cap = {{0}};
+    cap.quiet = 1;
+    skc_model m;
+    const int rc = import(work(name), &m, &cap, 0);
+    CHECK(rc == 0 && m.up == up && m.up_source == source, "%s: up %d from %d (want %d from %d)",
+          name, rc == 0 ? (int)m.up : -1, rc == 0 ? (int)m.up_source : -1, (int)up, (int)source);
+    if (rc == 0) {
+        skc_model_free(&m);
+    }
+}
+
+static void test_up_axis(void)
+{
+    char text[4096];
+    /* FBX: GlobalSettings' UpAxis (2: z) and UpAxisSign, as assimp reports them. */
+    snprintf(text, sizeof(text), "%s%s%s", fbx_head,
+             "\t\tP: \"UpAxis\", \"int\", \"Integer\", \"\",2\n"
+             "\t\tP: \"UpAxisSign\", \"int\", \"Integer\", \"\",1\n",
+             fbx_tail);
+    write_text(work("z-up.fbx"), text);
+    expect_up("z-up.fbx", SKC_AXIS_POS_Z, SKC_UP_SOURCE_FILE);
+    snprintf(text, sizeof(text), "%s%s%s", fbx_head,
+             "\t\tP: \"UpAxis\", \"int\", \"Integer\", \"\",1\n"
+             "\t\tP: \"UpAxisSign\", \"int\", \"Integer\", \"\",-1\n",
+             fbx_tail);
+    write_text(work("y-down.fbx"), text);
+    expect_up("y-down.fbx", SKC_AXIS_NEG_Y, SKC_UP_SOURCE_FILE);
+
+    /* Formats that are Y up: .x, BVH (files made above), and Collada, which
+     * assimp turns Y up whatever its up_axis says. */
+    expect_up("latin1.x", SKC_AXIS_POS_Y, SKC_UP_SOURCE_FORMAT);
+    expect_up("stick.bvh", SKC_AXIS_POS_Y, SKC_UP_SOURCE_FORMAT);
+    write_text(work("z-up.dae"),
+               "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
+               "<COLLADA xmlns=\"http://www.collada.org/2005/11/COLLADASchema\" "
+               "version=\"1.4.1\">\n"
+               "  <asset><unit name=\"meter\" meter=\"1\"/><up_axis>Z_UP</up_axis></asset>\n"
+               "  <library_geometries><geometry id=\"tri\" name=\"tri\"><mesh>\n"
+               "    <source id=\"pos\"><float_array id=\"pa\" count=\"9\">0 0 0 1 0 0 0 0 2"
+               "</float_array>\n"
+               "      <technique_common><accessor source=\"#pa\" count=\"3\" stride=\"3\">"
+               "<param name=\"X\" type=\"float\"/><param name=\"Y\" type=\"float\"/>"
+               "<param name=\"Z\" type=\"float\"/></accessor></technique_common></source>\n"
+               "    <vertices id=\"v\"><input semantic=\"POSITION\" source=\"#pos\"/></vertices>\n"
+               "    <triangles count=\"1\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/>"
+               "<p>0 1 2</p></triangles>\n"
+               "  </mesh></geometry></library_geometries>\n"
+               "  <library_visual_scenes><visual_scene id=\"s\"><node id=\"n\" name=\"n\">"
+               "<instance_geometry url=\"#tri\"/></node></visual_scene></library_visual_scenes>\n"
+               "  <scene><instance_visual_scene url=\"#s\"/></scene>\n"
+               "</COLLADA>\n");
+    expect_up("z-up.dae", SKC_AXIS_POS_Y, SKC_UP_SOURCE_FORMAT);
+    capture cap = {{0}};
+    cap.quiet = 1;
+    skc_model m;
+    if (import(work("z-up.dae"), &m, &cap, 0) == 0) {
+        /* The triangle's corner at z = 2 in the file is at y = 2 in model space. */
+        float top = 0.0f;
+        for (uint32_t v = 0; m.mesh_count && v < m.meshes[0].vertex_count; ++v) {
+            top = fmaxf(top, m.meshes[0].positions[v * 3 + 1]);
+        }
+        CHECK(fabsf(top - 2.0f) < 1e-5f, "z-up.dae: assimp made its z up model space's y (%g)",
+              (double)top);
+        skc_model_free(&m);
+    }
+    /* OBJ says nothing: left to the bake's guess. */
+    expect_up("mixed.obj", SKC_AXIS_NONE, SKC_UP_SOURCE_NONE);
+}
+
 int main(void)
 {
     setvbuf(stdout, NULL, _IONBF, 0);
@@ -530,6 +634,7 @@ int main(void)
     test_latin1_bvh_and_x();
     test_skeleton_only();
     test_points_and_lines();
+    test_up_axis();
     spawn_remove_tree(g_dir);
     return tc_summary("test_import_robust");
 }

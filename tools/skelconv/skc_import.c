@@ -269,6 +269,7 @@ static int import_scene(skc_imp_ctx *c, const skc_imp_survey_result *survey)
         }
     }
 
+    skc_imp_up(c);
     if (c->model->mesh_count == 0 && c->model->anim_count == 0) {
         skc_log(c->log, SKC_LEVEL_ERROR, SKC_MSG_FILE_EMPTY, c->path,
                 "nothing to convert: no mesh with triangles and no animation");

@@ -9,6 +9,7 @@
  *   skc_import_survey.c    what the file holds beyond triangle meshes
  *   skc_import_oom.c       explaining an import that ran out of memory
  *   skc_import_guard.c     files that crash assimp 5.2, refused first
+ *   skc_import_up.c        the up axis the file or its format states
  *   skc_import_nodes.c     node table, unique names, which nodes are joints
  *   skc_import_mesh.c      meshes into model space, raw influences
  *   skc_import_material.c  materials and their textures
@@ -151,6 +152,12 @@ int skc_imp_survey_refused(skc_imp_ctx *c, struct aiPropertyStore *props);
 /* Refuse (after an error) a file known to crash assimp 5.2's reader for its
  * format; 0 for any other. */
 int skc_imp_guard(skc_imp_ctx *c);
+
+/* ---- up axis (skc_import_up.c) ------------------------------------------------- */
+
+/* Set c->model->up and up_source from the scene's metadata or the format's
+ * convention; leave them NONE when neither says. */
+void skc_imp_up(skc_imp_ctx *c);
 
 /* ---- out of memory (skc_import_oom.c) ------------------------------------------ */
 

@@ -39,6 +39,8 @@ typedef enum skc_msg {
     SKC_MSG_TOO_MANY_JOINTS = 202,
     SKC_MSG_CHANNEL_WITHOUT_NODE = 203,
     SKC_MSG_DUPLICATE_CHANNEL = 204, /* two channels of one anim on one node; first used */
+    SKC_MSG_UP_GUESSED = 205,        /* note: the file says nothing of up; guessed */
+    SKC_MSG_UP_DISAGREES = 206,      /* warning: the skeleton stands along another axis */
     /* 300: meshes */
     SKC_MSG_WEIGHTS_DROPPED = 300, /* a vertex had more than 4 influences */
     SKC_MSG_WEIGHTS_ZERO = 301,    /* a vertex had no usable weight; bound to its node */

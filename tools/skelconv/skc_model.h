@@ -146,6 +146,26 @@ typedef struct skc_meta {
     char *value;
 } skc_meta;
 
+/* A signed axis of model space (META "up": "+x" ... "-z"). */
+typedef enum skc_axis {
+    SKC_AXIS_NONE = 0,
+    SKC_AXIS_POS_X = 1,
+    SKC_AXIS_NEG_X = 2,
+    SKC_AXIS_POS_Y = 3,
+    SKC_AXIS_NEG_Y = 4,
+    SKC_AXIS_POS_Z = 5,
+    SKC_AXIS_NEG_Z = 6
+} skc_axis;
+
+/* Where a model's up axis came from (META "up.source"). */
+typedef enum skc_up_source {
+    SKC_UP_SOURCE_NONE = 0,
+    SKC_UP_SOURCE_FILE = 1,   /* the file's own metadata (FBX UpAxis, ...) */
+    SKC_UP_SOURCE_FORMAT = 2, /* the format's convention (.x, .bvh, glTF, ...) */
+    SKC_UP_SOURCE_GUESS = 3,  /* skc_up_guess, from the skeleton and meshes */
+    SKC_UP_SOURCE_OPTION = 4  /* skelconv --up */
+} skc_up_source;
+
 typedef struct skc_model {
     skc_joint *joints;
     size_t joint_count;
@@ -161,6 +181,10 @@ typedef struct skc_model {
     size_t clip_count;
     skc_meta *meta;
     size_t meta_count;
+    /* The source's up axis in model space and what said so, as the importer
+     * found it (NONE when the file and its format say nothing). */
+    skc_axis up;
+    skc_up_source up_source;
 } skc_model;
 
 void skc_model_free(skc_model *model);

@@ -28,6 +28,7 @@
 #include "skc_outfile.h"
 #include "skc_pipeline.h"
 #include "skc_retarget.h"
+#include "skc_up.h"
 #include "skc_verify.h"
 #include "skelpack.h"
 
@@ -84,6 +85,7 @@ typedef struct skc_cli {
     const char *max_error_text;
     int lossless;
     int suggest; /* --suggest-map MODEL MOTION: input and second_input */
+    skc_axis up;         /* --up; SKC_AXIS_NONE: as the file says, else guessed */
     uint64_t max_memory; /* --max-memory; 0 with max_memory_given: no ceiling */
     int max_memory_given;
 } skc_cli;
@@ -176,6 +178,10 @@ static void print_usage(FILE *out)
             "                             at virtual vertices height / 60 from each\n"
             "                             joint; tools/skelconv/README.md)\n"
             "      --lossless             keep every clip's float samples\n"
+            "      --up AXIS              the model's up axis, one of +y -y +z -z +x -x,\n"
+            "                             recorded in the pack's META (default: what\n"
+            "                             the file or its format says, else guessed\n"
+            "                             from the skeleton and the shape)\n"
             "      --max-memory SIZE      the most memory reading the files may take, as\n"
             "                             bytes or with K, M, G (powers of 1024), or\n"
             "                             'none' (default: 4G or half the machine's\n"
@@ -420,6 +426,17 @@ static int opt_suggest(skc_cli *cli, const char *flag, const char *value)
     return EXIT_OK;
 }
 
+static int opt_up(skc_cli *cli, const char *flag, const char *value)
+{
+    if (cli->up != SKC_AXIS_NONE) {
+        return usage_error("%s given twice", flag);
+    }
+    if (skc_axis_parse(value, &cli->up) != 0) {
+        return usage_error("%s: '%s' is not an axis; use one of +y -y +z -z +x -x", flag, value);
+    }
+    return EXIT_OK;
+}
+
 static int opt_max_memory(skc_cli *cli, const char *flag, const char *value)
 {
     if (skc_memory_parse(value, &cli->max_memory) != 0) {
@@ -467,6 +484,7 @@ static const cli_option cli_options[] = {
     {"--max-error", NULL, 1, opt_max_error},
     {"--lossless", NULL, 0, opt_lossless},
     {"--suggest-map", NULL, 0, opt_suggest},
+    {"--up", NULL, 1, opt_up},
     {"--max-memory", NULL, 1, opt_max_memory},
     {"--help", "-h", 0, opt_help},
     {"--version", NULL, 0, opt_version},
@@ -536,9 +554,9 @@ static int parse_args(int argc, char **argv, skc_cli *cli)
             return usage_error("--dump and --verify cannot be combined");
         }
         if (cli->output || cli->rate_text || cli->ticks_text || cli->strict || cli->anim_count ||
-            cli->own_map) {
+            cli->own_map || cli->up) {
             return usage_error("--dump cannot be combined with bake options "
-                               "(-o, --anim, --map, --rate, --ticks-per-second, --strict)");
+                               "(-o, --anim, --map, --rate, --ticks-per-second, --up, --strict)");
         }
         return EXIT_OK;
     }
@@ -757,6 +775,38 @@ static int same_file(const char *a, const char *b)
            sa.st_ino == sb.st_ino;
 }
 
+/* The model's up axis for META: --up when given, else what the file or its
+ * format says (the importer's), else the guess; a file whose skeleton
+ * plainly stands along another axis than the one it states gets a
+ * warning. */
+static void resolve_up(skc_model *model, skc_axis option, const char *in, skc_logger *log)
+{
+    if (option != SKC_AXIS_NONE) {
+        model->up = option;
+        model->up_source = SKC_UP_SOURCE_OPTION;
+        return;
+    }
+    skc_up_basis basis = SKC_UP_BASIS_NONE;
+    const skc_axis guess = skc_up_guess(model, &basis);
+    static const char *const why[] = {"", "the joints named as feet are below the rest of it",
+                                      "its meshes stand on the origin",
+                                      "from its longest side, as nothing better tells"};
+    if (model->up == SKC_AXIS_NONE && guess != SKC_AXIS_NONE) {
+        model->up = guess;
+        model->up_source = SKC_UP_SOURCE_GUESS;
+        skc_log(log, SKC_LEVEL_INFO, SKC_MSG_UP_GUESSED, in,
+                "the file does not say which way is up; %s is guessed (%s); --up overrides it",
+                skc_axis_name(guess), why[basis]);
+    } else if (model->up != SKC_AXIS_NONE && basis == SKC_UP_BASIS_NAMES && guess != model->up) {
+        skc_log(log, SKC_LEVEL_WARNING, SKC_MSG_UP_DISAGREES, in,
+                "the %s says %s is up, but its skeleton stands along %s (%s); %s is recorded, "
+                "--up %s would record the other",
+                model->up_source == SKC_UP_SOURCE_FILE ? "file" : "format's convention",
+                skc_axis_name(model->up), skc_axis_name(guess), why[basis],
+                skc_axis_name(model->up), skc_axis_name(guess));
+    }
+}
+
 /* The memory ceiling in force for imports (skc_memory.h), 0 for none. */
 static uint64_t memory_ceiling(const skc_cli *cli)
 {
@@ -807,6 +857,8 @@ static int bake(const skc_cli *cli, skc_logger *log)
     if (skc_import_file(in, &import_desc, &model, log) != 0 || log->error_count) {
         goto done;
     }
+
+    resolve_up(&model, cli->up, in, log);
 
     if (cli->own_map) {
         own_map = skc_map_load(cli->own_map, log);
@@ -880,6 +932,10 @@ static int bake(const skc_cli *cli, skc_logger *log)
         if (cli->anims[i].map) {
             meta_rc |= add_file_meta(&model, "map", cli->anims[i].map, log);
         }
+    }
+    if (model.up != SKC_AXIS_NONE) {
+        meta_rc |= skc_model_add_meta(&model, "up", skc_axis_name(model.up));
+        meta_rc |= skc_model_add_meta(&model, "up.source", skc_up_source_name(model.up_source));
     }
     if (meta_rc != 0) {
         skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, in, "out of memory");
