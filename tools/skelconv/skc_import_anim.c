@@ -11,76 +11,46 @@
 
 #include "skr_math.h"
 
-static int key_cmp3(const void *a, const void *b)
+/* skc_key3 and skc_key4 both start with the double time. */
+static double key_time(const unsigned char *key)
 {
-    const skc_key3 *x = a, *y = b;
-    return x->time < y->time ? -1 : x->time > y->time ? 1 : 0;
-}
-
-static int key_cmp4(const void *a, const void *b)
-{
-    const skc_key4 *x = a, *y = b;
-    return x->time < y->time ? -1 : x->time > y->time ? 1 : 0;
+    double t;
+    memcpy(&t, key, sizeof(t));
+    return t;
 }
 
 /* Keys whose times are not ascending are sorted stably (an insertion sort,
  * since qsort is not stable and files are nearly sorted); keys at an equal
- * time keep the first. Returns the new count. */
-static size_t keys_fix3(skc_imp_ctx *c, skc_key3 *k, size_t n, const char *anim, const char *node,
-                        const char *kind)
+ * time keep the first. keys holds n keys of key_size bytes (skc_key3 or
+ * skc_key4). Returns the new count. */
+static size_t keys_fix(skc_imp_ctx *c, void *keys, size_t n, size_t key_size, const char *anim,
+                       const char *node, const char *kind)
 {
+    unsigned char *k = keys;
+    unsigned char held[sizeof(skc_key4) > sizeof(skc_key3) ? sizeof(skc_key4) : sizeof(skc_key3)];
     int unsorted = 0;
     for (size_t i = 1; i < n; ++i) {
-        if (k[i].time < k[i - 1].time) {
+        if (key_time(k + i * key_size) < key_time(k + (i - 1) * key_size)) {
             unsorted = 1;
-            skc_key3 t = k[i];
+            memcpy(held, k + i * key_size, key_size);
             size_t j = i;
-            while (j > 0 && key_cmp3(&k[j - 1], &t) > 0) {
-                k[j] = k[j - 1];
+            while (j > 0 && key_time(k + (j - 1) * key_size) > key_time(held)) {
+                memcpy(k + j * key_size, k + (j - 1) * key_size, key_size);
                 --j;
             }
-            k[j] = t;
+            memcpy(k + j * key_size, held, key_size);
         }
     }
     size_t out = n ? 1 : 0;
     for (size_t i = 1; i < n; ++i) {
-        if (k[i].time > k[out - 1].time) {
-            k[out++] = k[i];
+        if (key_time(k + i * key_size) > key_time(k + (out - 1) * key_size)) {
+            memmove(k + out++ * key_size, k + i * key_size, key_size);
         }
     }
     if (unsorted || out != n) {
         skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_KEYS_UNSORTED, c->path,
                 "animation '%s', node '%s': %s keys %s%zu duplicate times dropped", anim, node,
                 kind, unsorted ? "were out of order (sorted); " : "", n - out);
-    }
-    return out;
-}
-
-static size_t keys_fix4(skc_imp_ctx *c, skc_key4 *k, size_t n, const char *anim, const char *node)
-{
-    int unsorted = 0;
-    for (size_t i = 1; i < n; ++i) {
-        if (k[i].time < k[i - 1].time) {
-            unsorted = 1;
-            skc_key4 t = k[i];
-            size_t j = i;
-            while (j > 0 && key_cmp4(&k[j - 1], &t) > 0) {
-                k[j] = k[j - 1];
-                --j;
-            }
-            k[j] = t;
-        }
-    }
-    size_t out = n ? 1 : 0;
-    for (size_t i = 1; i < n; ++i) {
-        if (k[i].time > k[out - 1].time) {
-            k[out++] = k[i];
-        }
-    }
-    if (unsorted || out != n) {
-        skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_KEYS_UNSORTED, c->path,
-                "animation '%s', node '%s': rotation keys %s%zu duplicate times dropped", anim,
-                node, unsorted ? "were out of order (sorted); " : "", n - out);
     }
     return out;
 }
@@ -113,7 +83,7 @@ static int vec_keys(skc_imp_ctx *c, const struct aiVectorKey *src, unsigned n, d
             return -1;
         }
     }
-    *count = keys_fix3(c, k, n, anim, node, kind);
+    *count = keys_fix(c, k, n, sizeof(*k), anim, node, kind);
     *out = k;
     return 0;
 }
@@ -157,7 +127,7 @@ static int quat_keys(skc_imp_ctx *c, const struct aiQuatKey *src, unsigned n, do
                 "no rotation",
                 anim, node, degenerate, degenerate == 1 ? " is" : "s are");
     }
-    *count = keys_fix4(c, k, n, anim, node);
+    *count = keys_fix(c, k, n, sizeof(*k), anim, node, "rotation");
     *out = k;
     return 0;
 }
