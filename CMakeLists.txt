@@ -74,6 +74,7 @@ if(SKELCONV_BUILD_CONVERTER)
     tools/skelconv/skc_buf.c
     tools/skelconv/skc_file.c
     tools/skelconv/skc_texture_file.c
+    tools/skelconv/skc_files.c
     tools/skelconv/skc_validate.c
     tools/skelconv/skc_anim_error.c
     tools/skelconv/skc_anim_encode.c
@@ -109,6 +110,7 @@ if(SKELCONV_BUILD_CONVERTER)
     tools/skelconv/skc_import_oom.c
     tools/skelconv/skc_import_guard.c
     tools/skelconv/skc_import_up.c
+    tools/skelconv/skc_import_io.c
     tools/skelconv/skc_import_nodes.c
     tools/skelconv/skc_import_mesh.c
     tools/skelconv/skc_import_material.c

@@ -350,7 +350,7 @@ static int read_scene(skc_imp_ctx *c)
     stream.user = (char *)(void *)&messages;
     aiAttachLogStream(&stream);
     int rc = -1;
-    const struct aiScene *s = aiImportFileExWithProperties(c->path, import_flags, NULL, props);
+    const struct aiScene *s = aiImportFileExWithProperties(c->path, import_flags, &c->io, props);
     if (!s) {
         const char *reason = messages.last_error[0] ? messages.last_error : aiGetErrorString();
         if (!(strstr(reason, "Validation failed") && skc_imp_survey_refused(c, props))) {
@@ -370,7 +370,7 @@ static int read_scene(skc_imp_ctx *c)
     const size_t degenerate = s ? skc_imp_scene_degenerate(s) : 0;
     if (degenerate > 0) {
         const struct aiScene *apart = aiImportFileExWithProperties(
-            c->path, import_flags & ~(unsigned)aiProcess_JoinIdenticalVertices, NULL, props);
+            c->path, import_flags & ~(unsigned)aiProcess_JoinIdenticalVertices, &c->io, props);
         const size_t still = apart ? skc_imp_scene_degenerate(apart) : degenerate;
         if (apart && still < degenerate) {
             skc_log(c->log, SKC_LEVEL_INFO, SKC_MSG_VERTICES_NOT_JOINED, c->path,
@@ -422,6 +422,8 @@ int skc_import_file(const char *path, const skc_import_desc *desc, skc_model *ou
     c.model = &model;
     c.ticks_per_second = d.ticks_per_second;
     c.max_memory = d.max_memory;
+    c.files = d.files;
+    skc_imp_io_init(&c.io, d.files);
     /* Textures are looked for relative to the model's directory. */
     const char *slash = strrchr(path, '/');
     if (!slash) {

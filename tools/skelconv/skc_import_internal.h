@@ -10,6 +10,7 @@
  *   skc_import_oom.c       explaining an import that ran out of memory
  *   skc_import_guard.c     files that crash assimp 5.2, refused first
  *   skc_import_up.c        the up axis the file or its format states
+ *   skc_import_io.c        assimp's file access, recording what it reads
  *   skc_import_nodes.c     node table, unique names, which nodes are joints
  *   skc_import_mesh.c      meshes into model space, raw influences
  *   skc_import_material.c  materials and their textures
@@ -26,9 +27,11 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include <assimp/cfileio.h>
 #include <assimp/cimport.h>
 #include <assimp/scene.h>
 
+#include "skc_files.h"
 #include "skc_pipeline.h"
 
 typedef struct skc_imp_node {
@@ -60,6 +63,8 @@ typedef struct skc_imp_ctx {
     const struct aiScene *scene;
     double ticks_per_second; /* from the desc, 0 if not given */
     uint64_t max_memory;     /* from the desc: the ceiling in force, 0 if none */
+    skc_file_list *files;    /* from the desc: where reads are recorded, or NULL */
+    struct aiFileIO io;      /* skc_imp_io_init: what assimp reads through */
     skc_imp_node *nodes;
     size_t node_count;
     size_t node_cap;
@@ -158,6 +163,12 @@ int skc_imp_guard(skc_imp_ctx *c);
 /* Set c->model->up and up_source from the scene's metadata or the format's
  * convention; leave them NONE when neither says. */
 void skc_imp_up(skc_imp_ctx *c);
+
+/* ---- file access (skc_import_io.c) ---------------------------------------------- */
+
+/* An aiFileIO over stdio that records each file assimp opens, or looks for
+ * and does not find, in files (which may be NULL). */
+void skc_imp_io_init(struct aiFileIO *io, skc_file_list *files);
 
 /* ---- out of memory (skc_import_oom.c) ------------------------------------------ */
 

@@ -213,6 +213,16 @@ static int resolve_texture(skc_imp_ctx *c, const char *written, const char *show
                     "'%s' and for '%s' in '%s', ignoring case); the material keeps its colour",
                     mat_name, shown, norm, c->dir, skc_texture_base_name(norm), c->dir);
         }
+        /* For a depfile: the paths tried before the one found, which would
+         * win if they appeared, and the one found. */
+        for (size_t i = 0; i < search.tried_count; ++i) {
+            const int is_found = search.found && strcmp(search.tried[i], search.found) == 0;
+            if (is_found) {
+                break;
+            }
+            skc_file_list_add(c->files, search.tried[i], 0);
+        }
+        skc_file_list_add(c->files, search.found, 1);
         found = search.found;
         search.found = NULL;
         skc_texture_search_free(&search);

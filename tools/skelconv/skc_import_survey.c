@@ -218,7 +218,7 @@ int skc_imp_survey_refused(skc_imp_ctx *c, struct aiPropertyStore *props)
 {
     /* The same importer, without post-processing or validation: every count
      * and pointer is checked before use. */
-    const struct aiScene *s = aiImportFileExWithProperties(c->path, 0, NULL, props);
+    const struct aiScene *s = aiImportFileExWithProperties(c->path, 0, &c->io, props);
     if (!s) {
         return 0;
     }

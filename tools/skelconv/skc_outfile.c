@@ -6,9 +6,12 @@
 #include "skc_outfile.h"
 
 #include <errno.h>
+#include <fcntl.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <stdio.h>
 #include <unistd.h>
 
 #include "skc_model.h"
@@ -66,4 +69,102 @@ int skc_outfile_check(const char *path, const char *what, skc_logger *log)
     }
     free(dir);
     return rc;
+}
+
+static int write_all(int fd, const uint8_t *data, size_t size)
+{
+    while (size) {
+        ssize_t n = write(fd, data, size);
+        if (n < 0) {
+            if (errno == EINTR) {
+                continue;
+            }
+            return -1;
+        }
+        data += n;
+        size -= (size_t)n;
+    }
+    return 0;
+}
+
+/* mkstemp creates 0600; an output is an ordinary file, so honour the umask
+ * as fopen would. The converter is single-threaded, so the umask round trip
+ * is safe. */
+static mode_t file_mode(void)
+{
+    mode_t mask = umask(022);
+    umask(mask);
+    return (mode_t)(0666 & ~mask);
+}
+
+int skc_outfile_write(const char *path, const void *data, size_t size, skc_logger *log)
+{
+    if (!path || !*path) {
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_WRITE_FAILED, path, "no output path given");
+        return -1;
+    }
+    size_t tmp_len = strlen(path) + sizeof(".tmp-XXXXXX");
+    char *tmp = malloc(tmp_len);
+    if (!tmp) {
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, path, "out of memory");
+        return -1;
+    }
+    snprintf(tmp, tmp_len, "%s.tmp-XXXXXX", path);
+
+    int fd = mkstemp(tmp);
+    if (fd < 0) {
+        int err = errno;
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_WRITE_FAILED, path,
+                "cannot create a temporary file next to it: %s", strerror(err));
+        free(tmp);
+        return -1;
+    }
+
+    const char *step = NULL;
+    int err = 0;
+    if (fchmod(fd, file_mode()) != 0) {
+        step = "cannot set the permissions of";
+    } else if (write_all(fd, data, size) != 0) {
+        step = "cannot write";
+    } else if (fsync(fd) != 0) {
+        step = "cannot flush";
+    }
+    if (step) {
+        err = errno;
+    }
+    if (close(fd) != 0 && !step) {
+        step = "cannot close";
+        err = errno;
+    }
+    if (!step && rename(tmp, path) != 0) {
+        step = "cannot rename into place";
+        err = errno;
+    }
+    if (step) {
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_WRITE_FAILED, path, "%s its temporary file '%s': %s",
+                step, tmp, strerror(err));
+        unlink(tmp);
+        free(tmp);
+        return -1;
+    }
+
+    /* Make the rename itself durable; not every file system allows fsync on
+     * a directory, so failure here is not an error. */
+    char *dir = skc_strdup(path);
+    if (dir) {
+        char *slash = strrchr(dir, '/');
+        const char *dir_path = ".";
+        if (slash) {
+            slash[slash == dir ? 1 : 0] = '\0';
+            dir_path = dir;
+        }
+        int dfd = open(dir_path, O_RDONLY);
+        if (dfd >= 0) {
+            (void)fsync(dfd);
+            close(dfd);
+        }
+        free(dir);
+    }
+    free(tmp);
+    return 0;
 }

@@ -16,6 +16,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "skc_files.h"
 #include "skc_log.h"
 #include "skc_model.h"
 
@@ -36,6 +37,11 @@ typedef struct skc_import_desc {
      * that an allocation failure inside assimp can be explained in those
      * terms; 0: none set. The importer sets no limit itself. */
     uint64_t max_memory;
+    /* Where to record every file the import reads (the model, files it
+     * refers to such as an OBJ's .mtl, each texture as resolved) and every
+     * file it looked for and did not find (a texture's other candidate
+     * paths); NULL: not recorded. */
+    skc_file_list *files;
 } skc_import_desc;
 
 int skc_import_file(const char *path, const skc_import_desc *desc, skc_model *out, skc_logger *log);

@@ -185,6 +185,13 @@ int skc_texture_find(const char *model_dir, const char *written, skc_texture_sea
     out->windows_path =
         (isalpha((unsigned char)norm[0]) && norm[1] == ':') || (norm[0] == '/' && norm[1] == '/');
     if (!out->windows_path) {
+        out->tried[out->tried_count] =
+            norm[0] == '/' ? skc_strdup(norm) : path_join(model_dir, norm);
+        if (!out->tried[out->tried_count]) {
+            skc_texture_search_free(out);
+            return -1;
+        }
+        out->tried_count++;
         if (norm[0] == '/') {
             if (is_regular_file(norm)) {
                 out->found = skc_strdup(norm);
@@ -192,6 +199,16 @@ int skc_texture_find(const char *model_dir, const char *written, skc_texture_sea
         } else {
             out->found = resolve_relative_ci(model_dir, norm);
         }
+    }
+    char *by_name = path_join(model_dir, skc_texture_base_name(norm));
+    if (!by_name) {
+        skc_texture_search_free(out);
+        return -1;
+    }
+    if (out->tried_count && strcmp(out->tried[0], by_name) == 0) {
+        free(by_name);
+    } else {
+        out->tried[out->tried_count++] = by_name;
     }
     if (!out->found) {
         out->found = find_entry_ci(model_dir, skc_texture_base_name(norm), 0);
@@ -203,5 +220,8 @@ void skc_texture_search_free(skc_texture_search *s)
 {
     free(s->found);
     free(s->normalized);
+    for (size_t i = 0; i < s->tried_count; ++i) {
+        free(s->tried[i]);
+    }
     memset(s, 0, sizeof(*s));
 }

@@ -18,6 +18,12 @@ typedef struct skc_texture_search {
     char *found;      /* the file found, or NULL */
     char *normalized; /* the path as written, with '/' for '\\' */
     int windows_path; /* a Windows absolute or UNC path: only its base name was tried */
+    /* The paths looked for, spelled as written, in the order tried (the
+     * path itself, then its base name next to the model): a file created
+     * at one of them before found would be found instead, so a build
+     * system re-bakes when one appears. */
+    char *tried[2];
+    size_t tried_count;
 } skc_texture_search;
 
 /* Look for written (a texture path from a model file) as the README says:
