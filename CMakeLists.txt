@@ -75,6 +75,7 @@ if(SKELCONV_BUILD_CONVERTER)
     tools/skelconv/skc_file.c
     tools/skelconv/skc_texture_file.c
     tools/skelconv/skc_files.c
+    tools/skelconv/skc_depfile.c
     tools/skelconv/skc_validate.c
     tools/skelconv/skc_anim_error.c
     tools/skelconv/skc_anim_encode.c
@@ -117,7 +118,8 @@ if(SKELCONV_BUILD_CONVERTER)
     tools/skelconv/skc_import_anim.c
     tools/skelconv/skc_source.c
     tools/skelconv/skc_verify.c
-    tools/skelconv/skc_verify_mesh.c)
+    tools/skelconv/skc_verify_mesh.c
+    tools/skelconv/skc_bake.c)
   target_link_libraries(skc_import PUBLIC skc_core PRIVATE PkgConfig::ASSIMP)
   skelconv_warnings(skc_import)
 

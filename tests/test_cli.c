@@ -187,7 +187,16 @@ static void test_usage(void)
     expect_error("--json without --dump", &r, 2, NULL, "--dump");
     spawn_result_free(&r);
     r = run("--dump", NULL);
-    expect_error("--dump without a pack", &r, 2, NULL, "needs an argument");
+    expect_error("--dump without a pack", &r, 2, NULL, "needs a pack");
+    spawn_result_free(&r);
+    r = run("--dump", "--json", NULL);
+    expect_error("--dump --json without a pack", &r, 2, NULL, "needs a pack");
+    spawn_result_free(&r);
+    r = run("--dump", out, out, NULL);
+    expect_error("--dump of two packs", &r, 2, NULL, "takes one pack");
+    spawn_result_free(&r);
+    r = run("--dump", out, "--depfile", out, NULL);
+    expect_error("--dump with --depfile", &r, 2, NULL, "--dump");
     spawn_result_free(&r);
     r = run("--dump", out, "-o", out, NULL);
     expect_error("--dump with -o", &r, 2, NULL, "--dump");
@@ -354,6 +363,20 @@ static void check_dumps(const char *what, const char *pack_path)
 
     r = run("--dump", pack_path, "--json", NULL);
     CHECK(r.status == 0, "%s: --json exit %d", what, r.status);
+    /* Options in any order, as compilers take them: the same document. */
+    char eq[600];
+    snprintf(eq, sizeof(eq), "--dump=%s", pack_path);
+    const char *const orders[][4] = {{"--dump", "--json", pack_path, NULL},
+                                     {"--json", "--dump", pack_path, NULL},
+                                     {"--json", pack_path, "--dump", NULL},
+                                     {eq, "--json", NULL, NULL}};
+    for (size_t i = 0; i < sizeof(orders) / sizeof(orders[0]); ++i) {
+        spawn_result o = run(orders[i][0], orders[i][1], orders[i][2], orders[i][3], NULL);
+        CHECK(o.status == 0 && strcmp(o.out, r.out) == 0,
+              "%s: skelconv %s %s %s gives the same JSON (exit %d): %s", what, orders[i][0],
+              orders[i][1], orders[i][2] ? orders[i][2] : "", o.status, o.err);
+        spawn_result_free(&o);
+    }
     cJSON *doc = parse_json(what, r.out);
     if (doc) {
         cJSON *joints = cJSON_GetObjectItemCaseSensitive(doc, "joints");

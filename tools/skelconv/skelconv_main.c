@@ -1,16 +1,19 @@
 /*
- * skelconv_main.c - the command line: bake a character into a pack, dump a
- * pack, verify one, or suggest a retarget map.
+ * skelconv_main.c - the command line: it parses the arguments and hands
+ * them to the library (skc_bake, skc_dump_*, skc_verify); nothing here
+ * knows how a bake is done.
  *
  * Messages follow compilers: "skelconv: error: FILE: what is wrong" on
  * stderr. Exit status 0 is success, 1 a failed bake or dump, 2 bad usage.
  *
  * Options are described by one table (cli_options[]) and parsed into one
  * struct (skc_cli); a new option is one table row, one field and one use.
+ * A mode (bake, dump, verify, ...) is one skc_mode, one check of the
+ * options it takes (check_args) and one row of modes[] with its run
+ * function.
  */
 #define _POSIX_C_SOURCE 200809L
 
-#include <assert.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -18,16 +21,12 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "skc_anim_error.h"
 #include "skc_automap.h"
+#include "skc_bake.h"
 #include "skc_dump.h"
 #include "skc_file.h"
-#include "skc_map.h"
-#include "skc_utf8.h"
 #include "skc_memory.h"
-#include "skc_outfile.h"
 #include "skc_pipeline.h"
-#include "skc_retarget.h"
 #include "skc_up.h"
 #include "skc_verify.h"
 #include "skelpack.h"
@@ -59,14 +58,15 @@ typedef struct skc_cli {
     skc_mode mode;
     const char *input;
     const char *output;
-    double rate; /* 0: not given */
+    const char *depfile; /* --depfile: NULL when not given */
+    double rate;         /* 0: not given */
     const char *rate_text;
     double ticks_per_second; /* 0: not given */
     const char *ticks_text;
     int strict;
     int quiet;
     int verbose;
-    const char *dump; /* pack to dump */
+    int dump; /* --dump: input is the pack to describe */
     int json;
     const char *pose; /* CLIP@SECONDS as given */
     /* --anim FILE, in order, each with the --map that follows it (before
@@ -148,7 +148,7 @@ static void print_usage(FILE *out)
             "                -o OUTPUT.pack [options]\n"
             "       skelconv --verify PACK INPUT [--map MAP.json]\n"
             "                [--anim FILE [--map MAP.json]]... [verify options]\n"
-            "       skelconv --dump PACK [--json] [--pose CLIP@SECONDS]\n"
+            "       skelconv --dump [--json] [--pose CLIP@SECONDS] PACK\n"
             "       skelconv --suggest-map MODEL MOTION [-o MAP.json] [-v]\n"
             "       skelconv --help | --version\n"
             "\n"
@@ -187,12 +187,17 @@ static void print_usage(FILE *out)
             "                             'none' (default: 4G or half the machine's\n"
             "                             memory, whichever is smaller); a file whose\n"
             "                             header claims more than that is refused\n"
+            "      --depfile FILE         also write FILE, a Make-syntax depfile naming\n"
+            "                             every file the bake read (and the textures it\n"
+            "                             looked for and did not find), for Make, Ninja\n"
+            "                             and CMake's add_custom_command(DEPFILE)\n"
             "      --strict               treat warnings as errors\n"
             "  -q, --quiet                print errors only, no summary\n"
             "  -v, --verbose              also print notes, and message ids\n"
             "\n"
             "Dump options:\n"
-            "      --dump PACK            describe PACK: format version, sections,\n"
+            "      --dump PACK            describe PACK (the options below go before or\n"
+            "                             after it): format version, sections,\n"
             "                             skeleton tree, meshes, materials, textures,\n"
             "                             clips and meta\n"
             "      --json                 print the description as one JSON document\n"
@@ -253,7 +258,7 @@ typedef int (*cli_handler)(skc_cli *cli, const char *flag, const char *value);
 typedef struct cli_option {
     const char *long_name;
     const char *short_name; /* NULL if none */
-    int takes_value;
+    int takes_value;        /* 0 no, 1 yes, 2 only as --name=value */
     cli_handler handler;
 } cli_option;
 
@@ -317,7 +322,27 @@ static int opt_dump(skc_cli *cli, const char *flag, const char *value)
     if (cli->dump) {
         return usage_error("%s given twice", flag);
     }
-    cli->dump = value;
+    cli->dump = 1;
+    /* --dump=PACK names the pack; --dump PACK and --dump --json PACK take
+     * it as the input (any order, as compilers take their options). */
+    if (value) {
+        if (cli->input) {
+            return usage_error("--dump takes one pack; '%s' is extra", value);
+        }
+        cli->input = value;
+    }
+    return EXIT_OK;
+}
+
+static int opt_depfile(skc_cli *cli, const char *flag, const char *value)
+{
+    if (cli->depfile) {
+        return usage_error("%s given twice", flag);
+    }
+    if (!*value) {
+        return usage_error("%s: the depfile path is empty", flag);
+    }
+    cli->depfile = value;
     return EXIT_OK;
 }
 
@@ -475,7 +500,8 @@ static const cli_option cli_options[] = {
     {"--strict", NULL, 0, opt_strict},
     {"--quiet", "-q", 0, opt_quiet},
     {"--verbose", "-v", 0, opt_verbose},
-    {"--dump", NULL, 1, opt_dump},
+    {"--dump", NULL, 2, opt_dump},
+    {"--depfile", NULL, 1, opt_depfile},
     {"--json", NULL, 0, opt_json},
     {"--pose", NULL, 1, opt_pose},
     {"--verify", NULL, 0, opt_verify},
@@ -489,6 +515,8 @@ static const cli_option cli_options[] = {
     {"--help", "-h", 0, opt_help},
     {"--version", NULL, 0, opt_version},
 };
+
+static int check_args(skc_cli *cli);
 
 /* Fill cli from argv; returns EXIT_OK or EXIT_USAGE (already reported). */
 static int parse_args(int argc, char **argv, skc_cli *cli)
@@ -525,7 +553,9 @@ static int parse_args(int argc, char **argv, skc_cli *cli)
             return usage_error("unknown option '%.*s'", (int)name_len, arg);
         }
         const char *value = NULL;
-        if (opt->takes_value) {
+        if (opt->takes_value == 2) {
+            value = eq ? eq + 1 : NULL;
+        } else if (opt->takes_value) {
             if (eq) {
                 value = eq + 1;
             } else if (i + 1 < argc) {
@@ -545,18 +575,28 @@ static int parse_args(int argc, char **argv, skc_cli *cli)
     if (cli->mode == SKC_MODE_HELP || cli->mode == SKC_MODE_VERSION) {
         return EXIT_OK;
     }
+    return check_args(cli);
+}
+
+/* Which mode the options ask for, and whether they belong to it. */
+static int check_args(skc_cli *cli)
+{
     if (cli->dump) {
         cli->mode = SKC_MODE_DUMP;
-        if (cli->input) {
-            return usage_error("--dump takes one pack; '%s' is extra", cli->input);
+        if (!cli->input) {
+            return usage_error("--dump needs a pack: skelconv --dump PACK [--json] "
+                               "[--pose CLIP@SECONDS]");
+        }
+        if (cli->second_input) {
+            return usage_error("--dump takes one pack; '%s' is extra", cli->second_input);
         }
         if (cli->verify) {
             return usage_error("--dump and --verify cannot be combined");
         }
         if (cli->output || cli->rate_text || cli->ticks_text || cli->strict || cli->anim_count ||
-            cli->own_map || cli->up) {
-            return usage_error("--dump cannot be combined with bake options "
-                               "(-o, --anim, --map, --rate, --ticks-per-second, --up, --strict)");
+            cli->own_map || cli->up || cli->depfile) {
+            return usage_error("--dump cannot be combined with bake options (-o, --anim, --map, "
+                               "--rate, --ticks-per-second, --up, --depfile, --strict)");
         }
         return EXIT_OK;
     }
@@ -568,9 +608,9 @@ static int parse_args(int argc, char **argv, skc_cli *cli)
         }
         if (cli->verify || cli->json || cli->pose || cli->rate_text || cli->anim_count ||
             cli->own_map || cli->tolerance_given || cli->units_per_metre > 0.0 ||
-            cli->max_error_text || cli->lossless) {
-            return usage_error("--suggest-map takes only -o, --ticks-per-second, --strict, "
-                               "--quiet and --verbose");
+            cli->max_error_text || cli->lossless || cli->up || cli->depfile) {
+            return usage_error("--suggest-map takes only -o, --ticks-per-second, --max-memory, "
+                               "--strict, --quiet and --verbose");
         }
         if (cli->output && !*cli->output) {
             return usage_error("-o: the output path is empty");
@@ -594,9 +634,12 @@ static int parse_args(int argc, char **argv, skc_cli *cli)
             return usage_error("--verify without -o checks an existing pack: skelconv --verify "
                                "PACK INPUT [--map MAP.json] [--anim FILE [--map MAP.json]]...");
         }
-        if (cli->rate_text) {
-            return usage_error("--rate is a bake option; --verify PACK INPUT reads the pack's "
-                               "own rate");
+        if (cli->rate_text || cli->depfile || cli->up) {
+            return usage_error("%s is a bake option; --verify PACK INPUT checks a pack baked "
+                               "before",
+                               cli->rate_text ? "--rate"
+                               : cli->depfile ? "--depfile"
+                                              : "--up");
         }
         cli->mode = SKC_MODE_VERIFY;
         return EXIT_OK;
@@ -615,159 +658,71 @@ static int parse_args(int argc, char **argv, skc_cli *cli)
 
 /* ---- bake ------------------------------------------------------------------- */
 
-static const char *base_name(const char *path)
+/* The memory ceiling in force for imports (skc_memory.h), 0 for none. */
+static uint64_t memory_ceiling(const skc_cli *cli)
 {
-    const char *slash = strrchr(path, '/');
-    return slash ? slash + 1 : path;
+    return cli->max_memory_given ? cli->max_memory : skc_memory_default_ceiling();
 }
 
-/* The shortest text that reads back as v, for meta options ("rate=30"). */
-static void format_number(char *out, size_t size, double v)
+static int run_verify(const skc_cli *cli, skc_logger *log);
+
+/* skc_bake with the command line's settings; then the summary, and --verify. */
+static int run_bake(const skc_cli *cli, skc_logger *log)
 {
-    for (int digits = 1; digits <= 17; ++digits) {
-        snprintf(out, size, "%.*g", digits, v);
-        if (strtod(out, NULL) == v) {
-            return;
+    skc_bake_anim anims[MAX_ANIM_FILES];
+    for (size_t i = 0; i < cli->anim_count; ++i) {
+        anims[i].path = cli->anims[i].path;
+        anims[i].map = cli->anims[i].map;
+    }
+    skc_bake_result result;
+    memset(&result, 0, sizeof(result));
+    skc_bake_desc desc;
+    memset(&desc, 0, sizeof(desc));
+    desc.input = cli->input;
+    desc.output = cli->output;
+    desc.own_map = cli->own_map;
+    desc.anims = anims;
+    desc.anim_count = cli->anim_count;
+    desc.rate = cli->rate;
+    desc.ticks_per_second = cli->ticks_per_second;
+    desc.up = cli->up;
+    desc.max_memory = memory_ceiling(cli);
+    desc.depfile = cli->depfile;
+    desc.max_error = cli->max_error;
+    desc.lossless = cli->lossless;
+    desc.result = &result;
+    const int baked = skc_bake(&desc, log);
+    for (size_t m = 0; !cli->quiet && m < result.motion_count; ++m) {
+        const skc_bake_motion *mo = &result.motions[m];
+        if (!mo->map) {
+            printf("skelconv: %s: %zu of %zu animated joints match the model by name\n", mo->path,
+                   mo->matched, mo->total);
+        }
+        for (size_t c = 0; c < mo->clip_count; ++c) {
+            printf("skelconv: %s: clip \"%s\"%s%s\n", mo->path,
+                   result.clip_names[mo->first_clip + c], mo->map ? " through " : "",
+                   mo->map ? mo->map : "");
         }
     }
+    if (baked == 0 && !cli->quiet) {
+        printf("skelconv: wrote %s: %zu joint%s, %zu mesh%s, %zu texture%s, %zu clip%s, "
+               "%llu byte%s\n",
+               cli->output, result.joint_count, result.joint_count == 1 ? "" : "s",
+               result.mesh_count, result.mesh_count == 1 ? "" : "es", result.texture_count,
+               result.texture_count == 1 ? "" : "s", result.clip_count,
+               result.clip_count == 1 ? "" : "s", (unsigned long long)result.bytes,
+               result.bytes == 1 ? "" : "s");
+    }
+    skc_bake_result_free(&result);
+    if (baked != 0) {
+        return EXIT_FAIL;
+    }
+    return cli->verify ? run_verify(cli, log) : EXIT_OK;
 }
 
-static int add_option_meta(skc_model *model, const char *name, double v)
-{
-    char number[40];
-    char text[80];
-    format_number(number, sizeof(number), v);
-    snprintf(text, sizeof(text), "%s=%s", name, number);
-    return skc_model_add_meta(model, "option", text);
-}
+/* ---- suggest a map ------------------------------------------------------------ */
 
-/* How many of source's animated joints (in any of its anims) have a joint
- * of the same name in model, out of how many: the summary line of a
- * by-name --anim (the warnings list the misses). */
-static int count_matches(const skc_model *model, const skc_model *source, size_t *matched,
-                         size_t *total)
-{
-    *matched = 0;
-    *total = 0;
-    unsigned char *seen = calloc(source->joint_count ? source->joint_count : 1, 1);
-    if (!seen) {
-        return -1;
-    }
-    for (size_t a = 0; a < source->anim_count; ++a) {
-        const skc_anim *anim = &source->anims[a];
-        for (size_t c = 0; c < anim->channel_count; ++c) {
-            uint32_t j = anim->channels[c].joint;
-            if (j >= source->joint_count || seen[j]) {
-                continue;
-            }
-            seen[j] = 1;
-            *total += 1;
-            *matched +=
-                source->joints[j].name && skc_model_find_joint(model, source->joints[j].name) >= 0;
-        }
-    }
-    free(seen);
-    return 0;
-}
-
-/* Import one --anim file and add its clips to model, through its map or by
- * joint name. result collects the clip settings skc_retarget_apply needs
- * after resampling. Returns 0, or -1 after reporting. */
-static int add_motion(skc_model *model, const skc_cli_anim *anim, int quiet, uint64_t max_memory,
-                      skc_retarget_result *result, skc_logger *log)
-{
-    const int errors_before = log->error_count;
-    skc_map *map = NULL;
-    skc_model source;
-    memset(&source, 0, sizeof(source));
-    int rc = -1;
-    /* The map first: a typo in it is reported before a long import. */
-    if (anim->map && !(map = skc_map_load(anim->map, log))) {
-        goto done;
-    }
-    skc_import_desc import_desc;
-    memset(&import_desc, 0, sizeof(import_desc));
-    import_desc.max_memory = max_memory;
-    if (skc_import_file(anim->path, &import_desc, &source, log) != 0 ||
-        log->error_count != errors_before) {
-        goto done;
-    }
-    if (source.anim_count == 0) {
-        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_FILE_EMPTY, anim->path,
-                "has no animation; --anim wants a file with motion in it");
-        goto done;
-    }
-    const size_t anims_before = model->anim_count;
-    if (map) {
-        if (skc_map_validate(map, model, &source, log) != 0 || log->error_count != errors_before ||
-            skc_retarget(model, &source, map, anim->path, result, log) != 0) {
-            goto done;
-        }
-    } else {
-        size_t matched = 0, total = 0;
-        if (count_matches(model, &source, &matched, &total) != 0) {
-            skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, anim->path, "out of memory");
-            goto done;
-        }
-        if (skc_retarget_by_name(model, &source, anim->path, result, log) != 0) {
-            goto done;
-        }
-        if (!quiet) {
-            printf("skelconv: %s: %zu of %zu animated joints match the model by name\n", anim->path,
-                   matched, total);
-        }
-    }
-    if (log->error_count != errors_before) {
-        goto done;
-    }
-    if (!quiet) {
-        for (size_t a = anims_before; a < model->anim_count; ++a) {
-            printf("skelconv: %s: clip \"%s\"%s%s\n", anim->path, model->anims[a].name,
-                   map ? " through " : "", map ? anim->map : "");
-        }
-    }
-    rc = 0;
-
-done:
-    skc_map_free(map);
-    skc_model_free(&source);
-    return rc;
-}
-
-/* META strings are UTF-8; a file name on disk need not be. The base name
- * of path, made UTF-8 (skc_utf8.h) with a warning when it had to be. NULL
- * when out of memory. */
-static char *meta_file_name(const char *path, skc_logger *log)
-{
-    skc_name_fix how = SKC_NAME_UTF8;
-    char *name = skc_name_utf8(base_name(path), &how);
-    if (name && how != SKC_NAME_UTF8) {
-        skc_log(log, SKC_LEVEL_WARNING, SKC_MSG_NAME_NOT_UTF8, path,
-                "the file's name is not UTF-8; META records it as '%s'", name);
-    }
-    return name;
-}
-
-/* META key = the base name of path (option = "map=NAME" for a map). */
-static int add_file_meta(skc_model *model, const char *key, const char *path, skc_logger *log)
-{
-    char *name = meta_file_name(path, log);
-    if (!name) {
-        return -1;
-    }
-    int rc;
-    if (strcmp(key, "map") == 0) {
-        char text[512];
-        snprintf(text, sizeof(text), "map=%s", name);
-        rc = skc_model_add_meta(model, "option", text);
-    } else {
-        rc = skc_model_add_meta(model, key, name);
-    }
-    free(name);
-    return rc;
-}
-
-/* Writing the pack over its own source would destroy the input. */
+/* Writing the map over an input would destroy it. */
 static int same_file(const char *a, const char *b)
 {
     struct stat sa, sb;
@@ -775,201 +730,9 @@ static int same_file(const char *a, const char *b)
            sa.st_ino == sb.st_ino;
 }
 
-/* The model's up axis for META: --up when given, else what the file or its
- * format says (the importer's), else the guess; a file whose skeleton
- * plainly stands along another axis than the one it states gets a
- * warning. */
-static void resolve_up(skc_model *model, skc_axis option, const char *in, skc_logger *log)
-{
-    if (option != SKC_AXIS_NONE) {
-        model->up = option;
-        model->up_source = SKC_UP_SOURCE_OPTION;
-        return;
-    }
-    skc_up_basis basis = SKC_UP_BASIS_NONE;
-    const skc_axis guess = skc_up_guess(model, &basis);
-    static const char *const why[] = {"", "the joints named as feet are below the rest of it",
-                                      "its meshes stand on the origin",
-                                      "from its longest side, as nothing better tells"};
-    if (model->up == SKC_AXIS_NONE && guess != SKC_AXIS_NONE) {
-        model->up = guess;
-        model->up_source = SKC_UP_SOURCE_GUESS;
-        skc_log(log, SKC_LEVEL_INFO, SKC_MSG_UP_GUESSED, in,
-                "the file does not say which way is up; %s is guessed (%s); --up overrides it",
-                skc_axis_name(guess), why[basis]);
-    } else if (model->up != SKC_AXIS_NONE && basis == SKC_UP_BASIS_NAMES && guess != model->up) {
-        skc_log(log, SKC_LEVEL_WARNING, SKC_MSG_UP_DISAGREES, in,
-                "the %s says %s is up, but its skeleton stands along %s (%s); %s is recorded, "
-                "--up %s would record the other",
-                model->up_source == SKC_UP_SOURCE_FILE ? "file" : "format's convention",
-                skc_axis_name(model->up), skc_axis_name(guess), why[basis],
-                skc_axis_name(model->up), skc_axis_name(guess));
-    }
-}
-
-/* The memory ceiling in force for imports (skc_memory.h), 0 for none. */
-static uint64_t memory_ceiling(const skc_cli *cli)
-{
-    return cli->max_memory_given ? cli->max_memory : skc_memory_default_ceiling();
-}
-
-static int bake(const skc_cli *cli, skc_logger *log)
-{
-    assert(cli->input && cli->output); /* parse_args guarantees both */
-    const char *in = cli->input;
-    /* Before anything is read: a wrong -o must not wait for the bake. */
-    if (skc_outfile_check(cli->output, "-o", log) != 0) {
-        return EXIT_FAIL;
-    }
-    if (same_file(in, cli->output)) {
-        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_USAGE, cli->output,
-                "is the input file; refusing to overwrite it");
-        return EXIT_FAIL;
-    }
-    if (cli->own_map && same_file(cli->own_map, cli->output)) {
-        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_USAGE, cli->output,
-                "is the --map file; refusing to overwrite it");
-        return EXIT_FAIL;
-    }
-    for (size_t i = 0; i < cli->anim_count; ++i) {
-        assert(cli->anims[i].path); /* opt_anim stores its argument */
-        const char *other[2] = {cli->anims[i].path, cli->anims[i].map};
-        for (int k = 0; k < 2; ++k) {
-            if (other[k] && same_file(other[k], cli->output)) {
-                skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_USAGE, cli->output,
-                        "is the %s file; refusing to overwrite it", k == 0 ? "--anim" : "--map");
-                return EXIT_FAIL;
-            }
-        }
-    }
-
-    skc_model model;
-    memset(&model, 0, sizeof(model));
-    skc_retarget_result retarget;
-    memset(&retarget, 0, sizeof(retarget));
-    skc_map *own_map = NULL;
-    int rc = EXIT_FAIL;
-
-    skc_import_desc import_desc;
-    memset(&import_desc, 0, sizeof(import_desc));
-    import_desc.ticks_per_second = cli->ticks_per_second;
-    import_desc.max_memory = memory_ceiling(cli);
-    if (skc_import_file(in, &import_desc, &model, log) != 0 || log->error_count) {
-        goto done;
-    }
-
-    resolve_up(&model, cli->up, in, log);
-
-    if (cli->own_map) {
-        own_map = skc_map_load(cli->own_map, log);
-        if (!own_map || skc_map_validate_own(own_map, &model, log) != 0 ||
-            skc_retarget_own(&model, own_map, in, &retarget, log) != 0 || log->error_count) {
-            goto done;
-        }
-    }
-    for (size_t i = 0; i < cli->anim_count; ++i) {
-        if (add_motion(&model, &cli->anims[i], cli->quiet, import_desc.max_memory, &retarget,
-                       log) != 0) {
-            goto done;
-        }
-    }
-
-    skc_process_desc process_desc;
-    memset(&process_desc, 0, sizeof(process_desc));
-    if (skc_process(&model, &process_desc, in, log) != 0 || log->error_count) {
-        goto done;
-    }
-
-    skc_resample_desc resample_desc;
-    memset(&resample_desc, 0, sizeof(resample_desc));
-    resample_desc.rate = cli->rate;
-    if (skc_resample(&model, &resample_desc, in, log) != 0 || log->error_count) {
-        goto done;
-    }
-    if (skc_retarget_apply(&model, &retarget, in, log) != 0 || log->error_count) {
-        goto done;
-    }
-    skc_compress_desc compress_desc;
-    memset(&compress_desc, 0, sizeof(compress_desc));
-    compress_desc.max_error = cli->max_error;
-    compress_desc.lossless = cli->lossless;
-    if (skc_compress(&model, &compress_desc, in, log) != 0 || log->error_count) {
-        goto done;
-    }
-
-    /* Only options that change the output are recorded (formats/pack.md). */
-    int meta_rc = skc_model_add_meta(&model, "converter", "skelconv " SKC_VERSION);
-    meta_rc |= add_file_meta(&model, "source", in, log);
-    if (cli->rate_text) {
-        meta_rc |= add_option_meta(&model, "rate", cli->rate);
-    }
-    for (size_t i = 0; i < cli->anim_count; ++i) {
-        meta_rc |= add_file_meta(&model, "anim", cli->anims[i].path, log);
-    }
-    if (cli->ticks_text) {
-        meta_rc |= add_option_meta(&model, "ticks-per-second", cli->ticks_per_second);
-    }
-    if (cli->max_error_text) {
-        meta_rc |= add_option_meta(&model, "max-error", cli->max_error);
-    }
-    if (cli->lossless) {
-        meta_rc |= skc_model_add_meta(&model, "option", "lossless");
-    } else if (model.clip_count) {
-        /* What the compressor was held to, in model units. */
-        const double height = skc_model_height(&model);
-        char number[40];
-        format_number(number, sizeof(number),
-                      (cli->max_error > 0.0 ? cli->max_error : SKC_DEFAULT_MAX_ERROR) * height);
-        meta_rc |= skc_model_add_meta(&model, "compression.max_error", number);
-        format_number(number, sizeof(number), SKC_DEFAULT_SHELL * height);
-        meta_rc |= skc_model_add_meta(&model, "compression.shell", number);
-    }
-    /* Maps in command-line order: the model's own first, then each --anim's. */
-    if (cli->own_map) {
-        meta_rc |= add_file_meta(&model, "map", cli->own_map, log);
-    }
-    for (size_t i = 0; i < cli->anim_count; ++i) {
-        if (cli->anims[i].map) {
-            meta_rc |= add_file_meta(&model, "map", cli->anims[i].map, log);
-        }
-    }
-    if (model.up != SKC_AXIS_NONE) {
-        meta_rc |= skc_model_add_meta(&model, "up", skc_axis_name(model.up));
-        meta_rc |= skc_model_add_meta(&model, "up.source", skc_up_source_name(model.up_source));
-    }
-    if (meta_rc != 0) {
-        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, in, "out of memory");
-        goto done;
-    }
-
-    if (skc_write_pack(&model, cli->output, log) != 0 || log->error_count) {
-        goto done;
-    }
-
-    if (!cli->quiet) {
-        struct stat st;
-        long long bytes = stat(cli->output, &st) == 0 ? (long long)st.st_size : -1;
-        printf("skelconv: wrote %s: %zu joint%s, %zu mesh%s, %zu texture%s, %zu clip%s, "
-               "%lld byte%s\n",
-               cli->output, model.joint_count, model.joint_count == 1 ? "" : "s", model.mesh_count,
-               model.mesh_count == 1 ? "" : "es", model.texture_count,
-               model.texture_count == 1 ? "" : "s", model.clip_count,
-               model.clip_count == 1 ? "" : "s", bytes, bytes == 1 ? "" : "s");
-    }
-    rc = EXIT_OK;
-
-done:
-    skc_retarget_result_free(&retarget);
-    skc_map_free(own_map);
-    skc_model_free(&model);
-    return rc;
-}
-
-/* ---- suggest a map ------------------------------------------------------------ */
-
 /* Import MODEL and MOTION, suggest a map (skc_automap.h), check that it
  * reads back, and write it to -o or standard output. */
-static int suggest_map(const skc_cli *cli, skc_logger *log)
+static int run_suggest(const skc_cli *cli, skc_logger *log)
 {
     const char *files[2] = {cli->input, cli->second_input};
     for (int k = 0; cli->output && k < 2; ++k) {
@@ -990,6 +753,7 @@ static int suggest_map(const skc_cli *cli, skc_logger *log)
         skc_import_desc desc;
         memset(&desc, 0, sizeof(desc));
         desc.ticks_per_second = k == 0 ? cli->ticks_per_second : 0.0;
+        desc.max_memory = memory_ceiling(cli);
         if (skc_import_file(files[k], &desc, &models[k], log) != 0 || log->error_count) {
             goto done;
         }
@@ -1032,10 +796,10 @@ done:
 
 /* ---- dump ------------------------------------------------------------------- */
 
-static int dump(const skc_cli *cli, skc_logger *log)
+static int run_dump(const skc_cli *cli, skc_logger *log)
 {
     if (!cli->pose) {
-        return skc_dump_pack(cli->dump, stdout, cli->json, log) == 0 ? EXIT_OK : EXIT_FAIL;
+        return skc_dump_pack(cli->input, stdout, cli->json, log) == 0 ? EXIT_OK : EXIT_FAIL;
     }
     /* The last '@' splits, so clip names may contain '@'. */
     const char *at = strrchr(cli->pose, '@');
@@ -1049,12 +813,12 @@ static int dump(const skc_cli *cli, skc_logger *log)
     size_t name_len = (size_t)(at - cli->pose);
     char *clip = malloc(name_len + 1);
     if (!clip) {
-        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, cli->dump, "out of memory");
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, cli->input, "out of memory");
         return EXIT_FAIL;
     }
     memcpy(clip, cli->pose, name_len);
     clip[name_len] = '\0';
-    int rc = skc_dump_pose(cli->dump, clip, seconds, stdout, log);
+    int rc = skc_dump_pose(cli->input, clip, seconds, stdout, log);
     free(clip);
     return rc == 0 ? EXIT_OK : EXIT_FAIL;
 }
@@ -1065,6 +829,7 @@ static int dump(const skc_cli *cli, skc_logger *log)
  * tolerance exceeded is exit status 1. */
 static int verify(const skc_cli *cli, const char *pack, const char *model, skc_logger *log)
 {
+    /* (skelconv --verify PACK INPUT, or after a bake: OUTPUT INPUT) */
     skc_verify_anim anims[MAX_ANIM_FILES];
     for (size_t i = 0; i < cli->anim_count; ++i) {
         anims[i].path = cli->anims[i].path;
@@ -1106,6 +871,25 @@ static int verify(const skc_cli *cli, const char *pack, const char *model, skc_l
     return pass ? EXIT_OK : EXIT_FAIL;
 }
 
+/* skelconv --verify PACK INPUT [--map ...] [--anim ...]. */
+static int run_verify(const skc_cli *cli, skc_logger *log)
+{
+    return cli->mode == SKC_MODE_VERIFY ? verify(cli, cli->input, cli->second_input, log)
+                                        : verify(cli, cli->output, cli->input, log);
+}
+
+/* What each mode runs; help and version need no logger and run first. */
+typedef int (*mode_fn)(const skc_cli *cli, skc_logger *log);
+static const struct {
+    skc_mode mode;
+    mode_fn run;
+} modes[] = {
+    {SKC_MODE_BAKE, run_bake},
+    {SKC_MODE_DUMP, run_dump},
+    {SKC_MODE_VERIFY, run_verify},
+    {SKC_MODE_SUGGEST, run_suggest},
+};
+
 int main(int argc, char **argv)
 {
     skc_cli cli;
@@ -1138,14 +922,10 @@ int main(int argc, char **argv)
                 ceiling_error);
     }
 
-    if (cli.mode == SKC_MODE_VERIFY) {
-        rc = verify(&cli, cli.input, cli.second_input, &log);
-    } else if (cli.mode == SKC_MODE_SUGGEST) {
-        rc = suggest_map(&cli, &log);
-    } else {
-        rc = cli.mode == SKC_MODE_DUMP ? dump(&cli, &log) : bake(&cli, &log);
-        if (rc == EXIT_OK && cli.mode == SKC_MODE_BAKE && cli.verify) {
-            rc = verify(&cli, cli.output, cli.input, &log);
+    rc = EXIT_USAGE;
+    for (size_t i = 0; i < sizeof(modes) / sizeof(modes[0]); ++i) {
+        if (modes[i].mode == cli.mode) {
+            rc = modes[i].run(&cli, &log);
         }
     }
     if (fflush(stdout) != 0 && rc == EXIT_OK) {
