@@ -124,6 +124,15 @@ if(SKELCONV_BUILD_CONVERTER)
   set_tests_properties(test_verify PROPERTIES
     ENVIRONMENT "SKELCONV_SOURCE_DIR=${CMAKE_SOURCE_DIR};SKELCONV_SEED_DIR=${SKELCONV_SEED_DIR}"
     SKIP_RETURN_CODE 77)
+  # test_bake: skc_bake in this process and through the binary (its
+  # argument): the files read, the depfile, the same bytes every way.
+  add_executable(test_bake test_bake.c)
+  target_link_libraries(test_bake PRIVATE skc_import skc_core skr)
+  skelconv_warnings(test_bake)
+  add_dependencies(test_bake skelconv)
+  add_test(NAME test_bake COMMAND test_bake $<TARGET_FILE:skelconv>)
+  set_tests_properties(test_bake PROPERTIES
+    ENVIRONMENT "SKELCONV_SOURCE_DIR=${CMAKE_SOURCE_DIR}" SKIP_RETURN_CODE 77)
   # END verify tests
 endif()
 

@@ -376,10 +376,10 @@ static int run(bake_ctx *b)
     const skc_bake_desc *d = b->desc;
     skc_logger *log = b->log;
     skc_bake_result *r = b->result;
-    const char *in = d->input;
     if (check_desc(d, log) != 0) {
         return -1;
     }
+    const char *in = d->input;
 
     skc_import_desc import_desc;
     memset(&import_desc, 0, sizeof(import_desc));

@@ -27,9 +27,9 @@ int skc_outfile_check(const char *path, const char *what, skc_logger *log)
     const int slash_at_end = path[len - 1] == '/';
     if (slash_at_end || (stat(path, &st) == 0 && S_ISDIR(st.st_mode))) {
         skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_IS_DIRECTORY, path,
-                "%s; %s wants the name of the file to write, such as '%s%sNAME.pack'",
+                "%s; %s wants the name of the file to write, such as '%s%s%s'",
                 slash_at_end ? "names a directory (it ends in '/')" : "is a directory", what, path,
-                slash_at_end ? "" : "/");
+                slash_at_end ? "" : "/", strcmp(what, "--depfile") == 0 ? "NAME.d" : "NAME.pack");
         return -1;
     }
     if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
