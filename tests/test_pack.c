@@ -8,6 +8,7 @@
 #include <time.h>
 
 #include "skr.h"
+#include "test_alloc.h"
 #include "test_check.h"
 #include "test_pack_builder.h"
 
@@ -25,32 +26,6 @@
 static const char *enc_name(uint32_t enc)
 {
     return enc == SKP_ENCODING_ZSTD ? "zstd" : "raw";
-}
-
-/* ---- counting allocator ------------------------------------------------- */
-
-typedef struct counter {
-    int allocs, frees, live;
-    size_t bytes;
-} counter;
-
-static void *count_alloc(size_t size, void *user)
-{
-    counter *c = (counter *)user;
-    ++c->allocs;
-    ++c->live;
-    c->bytes += size;
-    return malloc(size);
-}
-
-static void count_free(void *ptr, void *user)
-{
-    counter *c = (counter *)user;
-    if (ptr) {
-        ++c->frees;
-        --c->live;
-    }
-    free(ptr);
 }
 
 /* ---- helpers ------------------------------------------------------------ */
@@ -257,7 +232,7 @@ static void test_valid(uint32_t enc, uint32_t extra)
     skr_pack *pack = NULL;
     skr_load_desc desc = {0};
     skr_allocator a;
-    counter c = {0};
+    test_alloc_counter c = {0};
     void *buffer;
 
     printf("valid pack, %s sections, %u extra bytes per record: loads, fields match\n",
@@ -267,8 +242,8 @@ static void test_valid(uint32_t enc, uint32_t extra)
     tpb_make_sample(&p, &opt);
     file = tpb_assemble(&p, &size);
 
-    a.alloc = count_alloc;
-    a.free = count_free;
+    a.alloc = test_alloc_count;
+    a.free = test_alloc_free;
     a.user = &c;
     desc.allocator = &a;
     CHECK_CODE(skr_pack_load_memory(file, size, &desc, &pack), SKR_OK);
@@ -357,7 +332,7 @@ static void test_file(void)
     skr_pack *pack = NULL;
     skr_load_desc desc = {0};
     skr_allocator a;
-    counter c = {0};
+    test_alloc_counter c = {0};
     skr_load_report rep;
     const char *path = "test_pack_tmp.pack";
     FILE *f;
@@ -371,8 +346,8 @@ static void test_file(void)
         return;
     CHECK(fwrite(file, 1, size, f) == size);
     fclose(f);
-    a.alloc = count_alloc;
-    a.free = count_free;
+    a.alloc = test_alloc_count;
+    a.free = test_alloc_free;
     a.user = &c;
     desc.allocator = &a;
     CHECK_CODE(skr_pack_load_file(path, &desc, &pack), SKR_OK);
@@ -756,15 +731,15 @@ static void test_layout(uint32_t enc)
     tpb_pack_copy(&q, &p);
     tpb_find(&q, SKP_TAG_SKELETON)->item_count = SKP_MAX_JOINTS + 1;
     {
-        counter c = {0};
+        test_alloc_counter c = {0};
         skr_allocator a;
         skr_load_desc desc = {0};
         skr_load_report rep;
         skr_pack *pack = NULL;
         uint8_t *f2 = tpb_assemble(&q, &size);
 
-        a.alloc = count_alloc;
-        a.free = count_free;
+        a.alloc = test_alloc_count;
+        a.free = test_alloc_free;
         a.user = &c;
         desc.allocator = &a;
         desc.report = &rep;

@@ -19,7 +19,8 @@ function(skelconv_fuzz_link target entry)
   else()
     target_link_libraries(${target} PRIVATE skr)
   endif()
-  target_include_directories(${target} PRIVATE ${fuzz_dir})
+  # tests/ for the helpers the tests share (test_alloc.h).
+  target_include_directories(${target} PRIVATE ${fuzz_dir} ${CMAKE_SOURCE_DIR}/tests)
   skelconv_warnings(${target})
 endfunction()
 

@@ -25,39 +25,13 @@
 #include "fuzz_check.h"
 #include "skr.h"
 #include "skr_pose.h"
+#include "test_alloc.h"
 
 const char *const fuzz_target_name = "fuzz_pack_load";
 
 /* Bigger packs are still loaded and checked, just not skinned. */
 #define FUZZ_MAX_SKIN_VERTICES (1u << 18)
 #define FUZZ_MAX_LOAD_INTO_BYTES ((size_t)64 << 20)
-
-/* ---- counting allocator ------------------------------------------------- */
-
-typedef struct fuzz_counter {
-    int allocs, frees, live;
-} fuzz_counter;
-
-static void *fuzz_alloc(size_t size, void *user)
-{
-    fuzz_counter *c = (fuzz_counter *)user;
-    void *p = malloc(size);
-    if (p) {
-        ++c->allocs;
-        ++c->live;
-    }
-    return p;
-}
-
-static void fuzz_free(void *ptr, void *user)
-{
-    fuzz_counter *c = (fuzz_counter *)user;
-    if (ptr) {
-        ++c->frees;
-        --c->live;
-    }
-    free(ptr);
-}
 
 /* ---- checksum fix-up ---------------------------------------------------- */
 
@@ -556,7 +530,7 @@ static void fuzz_use(const skr_pack *pack)
  * the result of skr_pack_load_memory and, on success, uses the pack. */
 static skr_result fuzz_load(const uint8_t *data, size_t size)
 {
-    fuzz_counter counter = {0, 0, 0};
+    test_alloc_counter counter = {0, 0, 0, 0};
     skr_allocator allocator;
     skr_load_desc desc;
     skr_load_report report;
@@ -565,8 +539,8 @@ static skr_result fuzz_load(const uint8_t *data, size_t size)
     skr_result r, rs;
     size_t need = 0;
 
-    allocator.alloc = fuzz_alloc;
-    allocator.free = fuzz_free;
+    allocator.alloc = test_alloc_count;
+    allocator.free = test_alloc_free;
     allocator.user = &counter;
     memset(&desc, 0, sizeof desc);
     desc.allocator = &allocator;
