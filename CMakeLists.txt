@@ -6,6 +6,7 @@ option(SKELCONV_BUILD_PLAYER "Build the player (needs GLFW, OpenGL, stb)" ON)
 option(SKELCONV_BUILD_TESTS "Build the tests" ON)
 option(SKELCONV_WERROR "Treat warnings as errors" OFF)
 option(SKELCONV_BUILD_FUZZ "Build the libFuzzer targets (clang; see docs/fuzzing.md)" OFF)
+option(SKELCONV_BUILD_BENCH "Build the runtime benchmark (the bench target)" ON)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -14,12 +15,23 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 
+include(GNUInstallDirs)
+include(CheckLibraryExists)
+
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 # The runtime decodes 2.0 mesh streams with meshoptimizer's decoders and the
 # converter encodes them with it (Debian's libmeshoptimizer-dev ships a CMake
 # package, no pkg-config file).
 find_package(meshoptimizer REQUIRED CONFIG)
+
+# libm where the C library keeps its maths apart (not on macOS or MSVC).
+check_library_exists(m cos "" SKELCONV_HAVE_LIBM)
+if(SKELCONV_HAVE_LIBM)
+  set(SKELCONV_LIBM m)
+else()
+  set(SKELCONV_LIBM "")
+endif()
 
 # Warnings are per target, never global.
 function(skelconv_warnings target)
@@ -51,8 +63,14 @@ add_library(skr STATIC
   runtime/src/skr_skin.c
   runtime/src/skr_skin_dq.c
   runtime/src/skr_root_motion.c)
-target_include_directories(skr PUBLIC runtime/include formats)
-target_link_libraries(skr PUBLIC PkgConfig::ZSTD meshoptimizer::meshoptimizer m)
+target_include_directories(skr PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/runtime/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/formats>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/skelconv>)
+target_link_libraries(skr PUBLIC PkgConfig::ZSTD meshoptimizer::meshoptimizer ${SKELCONV_LIBM})
+# Installed as libskelconv-runtime.a, exported as skelconv::runtime.
+set_target_properties(skr PROPERTIES OUTPUT_NAME skelconv-runtime EXPORT_NAME runtime)
+add_library(skelconv::runtime ALIAS skr)
 skelconv_warnings(skr)
 
 # ---- converter -------------------------------------------------------------
@@ -99,8 +117,8 @@ if(SKELCONV_BUILD_CONVERTER)
     tools/skelconv/skc_automap_write.c)
   target_include_directories(skc_core PUBLIC tools/skelconv)
   find_package(Threads REQUIRED)
-  target_link_libraries(skc_core PUBLIC skr PkgConfig::ZSTD PkgConfig::CJSON PkgConfig::STB m
-    Threads::Threads)
+  target_link_libraries(skc_core PUBLIC skr PkgConfig::ZSTD PkgConfig::CJSON PkgConfig::STB
+                        ${SKELCONV_LIBM} Threads::Threads)
   skelconv_warnings(skc_core)
 
   # The importer (the only files that see assimp) and --verify, which reads
@@ -126,9 +144,10 @@ if(SKELCONV_BUILD_CONVERTER)
   add_executable(skelconv tools/skelconv/skelconv_main.c)
   target_link_libraries(skelconv PRIVATE skc_import skc_core)
   skelconv_warnings(skelconv)
+  add_executable(skelconv::skelconv ALIAS skelconv)
 
   add_executable(mksample tools/mksample/mksample.c tools/mksample/mksample_mocap.c)
-  target_link_libraries(mksample PRIVATE skr PkgConfig::STB m)
+  target_link_libraries(mksample PRIVATE skr PkgConfig::STB ${SKELCONV_LIBM})
   skelconv_warnings(mksample)
 
   # Mean grey-level difference of two pictures (tools/shotdiff/shotdiff.c).
@@ -151,7 +170,8 @@ file(GLOB_RECURSE SKELCONV_FORMAT_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/runtime/*.c ${CMAKE_CURRENT_SOURCE_DIR}/runtime/*.h
   ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.c ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.h
   ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.c ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.h
-  ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.c)
+  ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/examples/*.c)
 if(SKELCONV_CLANG_FORMAT)
   add_custom_target(format
     COMMAND ${SKELCONV_CLANG_FORMAT} -i ${SKELCONV_FORMAT_SOURCES}
@@ -168,4 +188,49 @@ if(SKELCONV_BUILD_TESTS OR SKELCONV_BUILD_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 
-add_subdirectory(bench)
+if(SKELCONV_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+# ---- packs as build targets, from this tree too --------------------------------
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/skelconv_add_pack.cmake)
+
+# ---- install: the programs, the runtime, its headers, CMake and pkg-config ----
+# `cmake --install BUILD --prefix P` gives P/bin/skelconv, P/bin/player,
+# P/lib/libskelconv-runtime.a, P/include/skelconv/*.h,
+# P/lib/cmake/skelconv/ (find_package(skelconv CONFIG): skelconv::runtime,
+# skelconv::skelconv, skelconv_add_pack) and P/lib/pkgconfig/skelconv-runtime.pc.
+include(CMakePackageConfigHelpers)
+set(SKELCONV_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/skelconv)
+install(TARGETS skr EXPORT skelconvTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+if(TARGET skelconv)
+  install(TARGETS skelconv EXPORT skelconvTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+if(TARGET player)
+  install(TARGETS player RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+install(FILES runtime/include/skr.h runtime/include/skr_math.h runtime/include/skr_pose.h
+              formats/skelpack.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/skelconv)
+install(EXPORT skelconvTargets NAMESPACE skelconv:: DESTINATION ${SKELCONV_CMAKE_DIR})
+configure_package_config_file(cmake/skelconvConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/skelconvConfig.cmake INSTALL_DESTINATION ${SKELCONV_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/skelconvConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/skelconvConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/skelconvConfigVersion.cmake
+              cmake/skelconv_add_pack.cmake
+        DESTINATION ${SKELCONV_CMAKE_DIR})
+# The .pc finds its prefix from where it lies, so the install is relocatable.
+file(RELATIVE_PATH SKELCONV_PC_UP /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
+string(REGEX REPLACE "/$" "" SKELCONV_PC_UP "${SKELCONV_PC_UP}")
+set(SKELCONV_PC_LIBM "")
+if(SKELCONV_HAVE_LIBM)
+  set(SKELCONV_PC_LIBM -lm)
+endif()
+# meshoptimizer has no .pc file (Debian ships its CMake package): it is
+# linked by name, from the system's library path.
+set(SKELCONV_PC_MESHOPT -lmeshoptimizer)
+configure_file(cmake/skelconv-runtime.pc.in ${CMAKE_CURRENT_BINARY_DIR}/skelconv-runtime.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/skelconv-runtime.pc
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -5,6 +5,7 @@ set -euo pipefail
 
 skelconv_packages=(
     build-essential cmake pkg-config
+    ninja-build              # tests/test_install.sh builds examples/embed with Ninja
     libzstd-dev              # runtime and converter
     libmeshoptimizer-dev     # runtime (2.0 mesh decoders) and converter (mesh encoder)
     libassimp-dev libcjson-dev libstb-dev   # converter; the player's images and HUD font

@@ -133,6 +133,13 @@ if(SKELCONV_BUILD_CONVERTER)
   add_test(NAME test_bake COMMAND test_bake $<TARGET_FILE:skelconv>)
   set_tests_properties(test_bake PROPERTIES
     ENVIRONMENT "SKELCONV_SOURCE_DIR=${CMAKE_SOURCE_DIR}" SKIP_RETURN_CODE 77)
+  # test_install: `cmake --install` to a temporary prefix, a program built
+  # with pkg-config, and examples/embed built with Ninja against the
+  # package (re-baked when its map is touched, a no-op second build).
+  add_test(NAME test_install
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${CMAKE_BINARY_DIR}
+                   ${CMAKE_SOURCE_DIR} "${CMAKE_C_FLAGS}" "${CMAKE_EXE_LINKER_FLAGS}")
+  set_tests_properties(test_install PROPERTIES SKIP_RETURN_CODE 77 LABELS "install")
   # END verify tests
 endif()
 
