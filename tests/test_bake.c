@@ -298,6 +298,13 @@ static void test_refusals(void)
     memset(&desc, 0, sizeof(desc));
     CHECK(skc_bake(&desc, &log) != 0 && cap.count[SKC_MSG_USAGE] == 1, "no input: USAGE");
     CHECK(skc_bake(NULL, &log) != 0, "no desc: refused");
+    CHECK(skc_bake(NULL, NULL) != 0, "no desc and no logger: refused, no crash");
+    /* A logger that has seen errors before does not fail the next bake. */
+    desc.input = at(g_dir, "sample.x");
+    desc.output = at(g_root, "after-errors.pack");
+    CHECK(log.error_count > 0 && skc_bake(&desc, &log) == 0 && spawn_exists(desc.output),
+          "a bake after earlier errors on the same logger succeeds");
+    memset(&desc, 0, sizeof(desc));
 
     const char *dep = at(g_root, "keep.d");
     spawn_write_file(dep, "old\n", 4);

@@ -144,7 +144,7 @@ static void test_scaled_sample(void)
         char name[64];
         snprintf(name, sizeof(name), "sample-x%g.x", scales[i]);
         char *scaled = scale_x(text, scales[i]);
-        CHECK(scaled != NULL && strcmp(scaled, text) != (scales[i] != 1.0 ? 0 : 1),
+        CHECK(scaled != NULL && (scales[i] == 1.0 || strcmp(scaled, text) != 0),
               "%s: vertices scaled by %g", name, scales[i]);
         if (!scaled || write_text(work(name), scaled) != 0) {
             free(scaled);

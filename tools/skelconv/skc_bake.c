@@ -24,10 +24,18 @@
 typedef struct bake_ctx {
     const skc_bake_desc *desc;
     skc_logger *log;
+    int errors_before;       /* log->error_count when the bake began */
     skc_bake_result *result; /* desc->result, or a private one */
     skc_model model;
     skc_retarget_result retarget;
 } bake_ctx;
+
+/* Whether an error was reported since the bake began (a warning counts
+ * with log->strict). */
+static int failed(const bake_ctx *b)
+{
+    return b->log->error_count != b->errors_before;
+}
 
 static void oom(bake_ctx *b, const char *file)
 {
@@ -386,7 +394,7 @@ static int run(bake_ctx *b)
     import_desc.ticks_per_second = d->ticks_per_second;
     import_desc.max_memory = d->max_memory;
     import_desc.files = &r->files;
-    if (skc_import_file(in, &import_desc, &b->model, log) != 0 || log->error_count) {
+    if (skc_import_file(in, &import_desc, &b->model, log) != 0 || failed(b)) {
         return -1;
     }
     resolve_up(b);
@@ -399,8 +407,7 @@ static int run(bake_ctx *b)
         skc_file_list_add(&r->files, d->own_map, 1);
         skc_map *own = skc_map_load(d->own_map, log);
         const int ok = own && skc_map_validate_own(own, &b->model, log) == 0 &&
-                       skc_retarget_own(&b->model, own, in, &b->retarget, log) == 0 &&
-                       !log->error_count;
+                       skc_retarget_own(&b->model, own, in, &b->retarget, log) == 0 && !failed(b);
         skc_map_free(own);
         if (!ok) {
             return -1;
@@ -414,23 +421,23 @@ static int run(bake_ctx *b)
 
     skc_process_desc process_desc;
     memset(&process_desc, 0, sizeof(process_desc));
-    if (skc_process(&b->model, &process_desc, in, log) != 0 || log->error_count) {
+    if (skc_process(&b->model, &process_desc, in, log) != 0 || failed(b)) {
         return -1;
     }
     skc_resample_desc resample_desc;
     memset(&resample_desc, 0, sizeof(resample_desc));
     resample_desc.rate = d->rate;
-    if (skc_resample(&b->model, &resample_desc, in, log) != 0 || log->error_count) {
+    if (skc_resample(&b->model, &resample_desc, in, log) != 0 || failed(b)) {
         return -1;
     }
-    if (skc_retarget_apply(&b->model, &b->retarget, in, log) != 0 || log->error_count) {
+    if (skc_retarget_apply(&b->model, &b->retarget, in, log) != 0 || failed(b)) {
         return -1;
     }
     skc_compress_desc compress_desc;
     memset(&compress_desc, 0, sizeof(compress_desc));
     compress_desc.max_error = d->max_error;
     compress_desc.lossless = d->lossless;
-    if (skc_compress(&b->model, &compress_desc, in, log) != 0 || log->error_count) {
+    if (skc_compress(&b->model, &compress_desc, in, log) != 0 || failed(b)) {
         return -1;
     }
     if (fill_meta(b) != 0) {
@@ -440,7 +447,7 @@ static int run(bake_ctx *b)
      * to date to a build system that does not know what it depends on. */
     uint8_t *bytes = NULL;
     size_t size = 0;
-    if (skc_write_pack_memory(&b->model, &bytes, &size, log) != 0 || log->error_count) {
+    if (skc_write_pack_memory(&b->model, &bytes, &size, log) != 0 || failed(b)) {
         free(bytes);
         return -1;
     }
@@ -463,8 +470,12 @@ static int run(bake_ctx *b)
 
 int skc_bake(const skc_bake_desc *desc, skc_logger *log)
 {
+    skc_logger silent;
+    memset(&silent, 0, sizeof(silent));
     bake_ctx b;
     memset(&b, 0, sizeof(b));
+    log = log ? log : &silent;
+    b.errors_before = log->error_count;
     skc_bake_result own;
     memset(&own, 0, sizeof(own));
     b.desc = desc;

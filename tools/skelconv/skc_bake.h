@@ -112,10 +112,10 @@ typedef struct skc_bake_desc {
 } skc_bake_desc;
 
 /* Bake desc->input and its motion files into desc->output. Returns 0 when
- * the pack (and the depfile) is written and no error was logged; -1 after
- * an error was reported through log (log->strict turns warnings into
- * errors). On failure nothing is left behind and existing outputs are
- * untouched. */
+ * the pack (and the depfile) is written and no error was logged during the
+ * call; -1 after an error was reported through log (log->strict turns
+ * warnings into errors; log may be NULL). On failure nothing is left
+ * behind and existing outputs are untouched. */
 int skc_bake(const skc_bake_desc *desc, skc_logger *log);
 
 void skc_bake_result_free(skc_bake_result *result);

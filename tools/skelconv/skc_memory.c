@@ -97,8 +97,25 @@ static uint64_t address_space_now(void)
     return got == 1 && page > 0 ? (uint64_t)pages * (uint64_t)page : 0;
 }
 
+/* AddressSanitizer's operator new reports a failed allocation and stops the
+ * process instead of throwing std::bad_alloc, so under it a ceiling would
+ * turn a file's impossible claim into an abort: a sanitized build runs
+ * without one (as it did before there was a ceiling). */
+#if defined(__SANITIZE_ADDRESS__)
+#define SKC_MEMORY_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SKC_MEMORY_SANITIZED 1
+#endif
+#endif
+
 int skc_memory_set_ceiling(uint64_t bytes, char *error, size_t error_size)
 {
+#ifdef SKC_MEMORY_SANITIZED
+    (void)error;
+    (void)error_size;
+    bytes = 0;
+#endif
     if (bytes == 0) {
         return 0;
     }

@@ -38,7 +38,8 @@ int skc_memory_parse(const char *text, uint64_t *out);
 
 /* Let the process map at most bytes more than it has now (0: no ceiling,
  * nothing changes). Returns 0, or -1 when the system refuses; error then
- * says why. */
+ * says why. A build with AddressSanitizer sets none: its operator new stops
+ * the process on a failed allocation instead of throwing std::bad_alloc. */
 int skc_memory_set_ceiling(uint64_t bytes, char *error, size_t error_size);
 
 #ifdef __cplusplus
