@@ -331,7 +331,7 @@ static void test_corpus(const char *dir, const char *sample_x)
         {"bad_channel_count.bvh", MUST_FAIL, NULL},
         {"nan_motion.bvh", MUST_FAIL, NULL},
         {"inf_motion.bvh", MUST_FAIL, NULL},
-        {"huge_frame_count.bvh", MUST_FAIL, NULL},
+        {"huge_frame_count.bvh", MUST_FAIL, "'Frames: 300000000' but holds 3 frames"},
         {"truncated_ascii.fbx", MUST_FAIL, NULL},
     };
     size_t i;

@@ -1,6 +1,6 @@
 /*
- * skc_import_guard.c - files that crash assimp 5.2, refused before assimp
- * reads them.
+ * skc_import_guard.c - files that crash assimp 5.2, or make it allocate for
+ * what they do not hold, refused before assimp reads them.
  *
  * assimp 5.2's CSM (Character Studio motion) reader sizes each marker's key
  * array from $FirstFrame and $LastFrame (one and a quarter times their
@@ -10,6 +10,13 @@
  * heap (a 10-line file with $LastFrame one frame short aborts the process).
  * The check counts the frame lines as that reader does and refuses such a
  * file with an error that says how to fix it.
+ *
+ * assimp's BVH reader allocates every channel's keys for the frame count
+ * its "Frames:" line claims before it reads the first frame: 300,000,000
+ * frames of a two-joint skeleton ask for 7 GB, and the reader only then
+ * finds the file ends after three. A file that holds fewer frame lines than
+ * it claims is refused first (assimp would refuse it too, at the end of the
+ * file), so no allocation is made for frames that are not there.
  */
 #include "skc_import_internal.h"
 
@@ -108,6 +115,51 @@ static int check_csm(skc_imp_ctx *c, const char *text)
     return 0;
 }
 
+/* "Frames: N" against the values after "Frame Time:": N frames of C
+ * channels (the CHANNELS counts of the hierarchy) need N x C of them, as
+ * assimp reads them, token by token. */
+static int check_bvh(skc_imp_ctx *c, const char *text)
+{
+    const char *motion = strstr(text, "\nMOTION");
+    const char *frames = motion ? strstr(motion, "Frames:") : NULL;
+    const char *time = frames ? strstr(frames, "Frame Time:") : NULL;
+    if (!frames || !time) {
+        return 0; /* assimp says what is wrong */
+    }
+    unsigned long long channels = 0;
+    for (const char *p = strstr(text, "CHANNELS"); p && p < motion; p = strstr(p + 8, "CHANNELS")) {
+        channels += strtoull(p + 8, NULL, 10);
+    }
+    const unsigned long long claimed = strtoull(frames + 7, NULL, 10);
+    if (channels == 0) {
+        return 0;
+    }
+    /* The values present, counted up to what the claim needs. */
+    const unsigned long long need = claimed > ~0ull / channels ? ~0ull : claimed * channels;
+    unsigned long long values = 0;
+    const char *p = strchr(time, '\n');
+    while (p && *p && values < need) {
+        while (*p && isspace((unsigned char)*p)) {
+            ++p;
+        }
+        if (!*p) {
+            break;
+        }
+        ++values;
+        while (*p && !isspace((unsigned char)*p)) {
+            ++p;
+        }
+    }
+    if (values < need) {
+        skc_log(c->log, SKC_LEVEL_ERROR, SKC_MSG_FILE_UNSUPPORTED, c->path,
+                "its MOTION section says 'Frames: %llu' but holds %llu frame%s (%llu values; "
+                "%llu channels a frame); the file ends too soon",
+                claimed, values / channels, values / channels == 1 ? "" : "s", values, channels);
+        return -1;
+    }
+    return 0;
+}
+
 int skc_imp_guard(skc_imp_ctx *c)
 {
     size_t size = 0;
@@ -119,15 +171,17 @@ int skc_imp_guard(skc_imp_ctx *c)
         head[fread(head, 1, sizeof(head) - 1, f)] = '\0';
         fclose(f);
     }
-    if (!ends_with_ci(c->path, ".csm") && !strstr(head, "$Filename") &&
-        !strstr(head, "$filename")) {
+    const int csm =
+        ends_with_ci(c->path, ".csm") || strstr(head, "$Filename") || strstr(head, "$filename");
+    const int bvh = ends_with_ci(c->path, ".bvh") || strncmp(head, "HIERARCHY", 9) == 0;
+    if (!csm && !bvh) {
         return 0;
     }
     char *text = slurp(c->path, &size);
     if (!text) {
         return 0; /* assimp will say why it cannot read it */
     }
-    const int rc = check_csm(c, text);
+    const int rc = csm ? check_csm(c, text) : check_bvh(c, text);
     free(text);
     return rc;
 }

@@ -8,7 +8,8 @@
  *                          post-processing, assimp's messages, the scene walk
  *   skc_import_survey.c    what the file holds beyond triangle meshes
  *   skc_import_oom.c       explaining an import that ran out of memory
- *   skc_import_guard.c     files that crash assimp 5.2, refused first
+ *   skc_import_guard.c     files that crash assimp 5.2 or claim what they do
+ *                          not hold, refused first
  *   skc_import_up.c        the up axis the file or its format states
  *   skc_import_io.c        assimp's file access, recording what it reads
  *   skc_import_nodes.c     node table, unique names, which nodes are joints
@@ -155,7 +156,8 @@ int skc_imp_survey_refused(skc_imp_ctx *c, struct aiPropertyStore *props);
 /* ---- known assimp crashes (skc_import_guard.c) ------------------------------- */
 
 /* Refuse (after an error) a file known to crash assimp 5.2's reader for its
- * format; 0 for any other. */
+ * format (CSM), or one that claims frames it does not hold (BVH); 0 for any
+ * other. */
 int skc_imp_guard(skc_imp_ctx *c);
 
 /* ---- up axis (skc_import_up.c) ------------------------------------------------- */
