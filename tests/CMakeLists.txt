@@ -201,7 +201,7 @@ if(SKELCONV_BUILD_PLAYER AND TARGET player)
   # baked/sample.pack and on packs the tests build (test_pack_builder).
   foreach(player_test test_player_dq test_player_hud test_player_up test_player_gif)
     add_executable(${player_test} ${player_test}.c test_pack_builder.c)
-    target_link_libraries(${player_test} PRIVATE skr PkgConfig::STB PkgConfig::ZSTD m)
+    target_link_libraries(${player_test} PRIVATE skr PkgConfig::STB PkgConfig::ZSTD ${SKELCONV_LIBM})
     target_compile_definitions(${player_test} PRIVATE _POSIX_C_SOURCE=200809L)
     skelconv_warnings(${player_test})
     add_dependencies(${player_test} player)
