@@ -84,7 +84,7 @@ static int check_not_input(const skc_bake_desc *d, const char *out, skc_logger *
 
 static int check_desc(const skc_bake_desc *d, skc_logger *log)
 {
-    if (!d || !d->input || !d->output) {
+    if (!d->input || !d->output) {
         skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_USAGE, NULL,
                 "skc_bake: input and output are required");
         return -1;
@@ -475,12 +475,16 @@ int skc_bake(const skc_bake_desc *desc, skc_logger *log)
     bake_ctx b;
     memset(&b, 0, sizeof(b));
     log = log ? log : &silent;
+    if (!desc) {
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_USAGE, NULL, "skc_bake: no desc");
+        return -1;
+    }
     b.errors_before = log->error_count;
     skc_bake_result own;
     memset(&own, 0, sizeof(own));
     b.desc = desc;
     b.log = log;
-    b.result = desc && desc->result ? desc->result : &own;
+    b.result = desc->result ? desc->result : &own;
     const int rc = run(&b);
     skc_retarget_result_free(&b.retarget);
     skc_model_free(&b.model);
