@@ -85,14 +85,13 @@ if(SKELCONV_BUILD_CONVERTER)
     tools/skelconv/skc_log.c
     tools/skelconv/skc_utf8.c
     tools/skelconv/skc_memory.c
-    tools/skelconv/skc_outfile.c
     tools/skelconv/skc_up.c
     tools/skelconv/skc_process.c
     tools/skelconv/skc_resample.c
     tools/skelconv/skc_buf.c
     tools/skelconv/skc_file.c
     tools/skelconv/skc_texture_file.c
-    tools/skelconv/skc_files.c
+    tools/skelconv/skc_file_list.c
     tools/skelconv/skc_depfile.c
     tools/skelconv/skc_validate.c
     tools/skelconv/skc_anim_error.c

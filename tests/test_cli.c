@@ -749,7 +749,12 @@ static void test_suggest_map(const char *sample)
     spawn_result_free(&r);
     r = run("--suggest-map", sample, motion, "-o", "/nonexistent-dir/map.json", NULL);
     expect_error("--suggest-map -o in a missing folder", &r, 1, "/nonexistent-dir/map.json",
-                 "cannot create a temporary file");
+                 "the directory '/nonexistent-dir' does not exist");
+    spawn_result_free(&r);
+    /* -o DIR is refused before the imports, naming DIR and a file in it. */
+    r = run("--suggest-map", sample, motion, "-o", dir, NULL);
+    expect_error("--suggest-map -o DIR", &r, 1, dir, "is a directory");
+    CHECK(r.err && strstr(r.err, "MAP.json"), "--suggest-map -o DIR suggests DIR/MAP.json");
     spawn_result_free(&r);
 
     /* To standard output: the map and nothing else. */

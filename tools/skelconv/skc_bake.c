@@ -9,13 +9,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "skc_anim_error.h"
 #include "skc_depfile.h"
 #include "skc_map.h"
 #include "skc_utf8.h"
-#include "skc_outfile.h"
+#include "skc_file.h"
 #include "skc_pipeline.h"
 #include "skc_retarget.h"
 #include "skc_up.h"
@@ -48,23 +47,15 @@ static const char *base_name(const char *path)
     return slash ? slash + 1 : path;
 }
 
-/* Writing the pack over one of its sources would destroy it. */
-static int same_file(const char *a, const char *b)
-{
-    struct stat sa, sb;
-    return stat(a, &sa) == 0 && stat(b, &sb) == 0 && sa.st_dev == sb.st_dev &&
-           sa.st_ino == sb.st_ino;
-}
-
 /* An output (pack or depfile) must not be an input of the bake. */
 static int check_not_input(const skc_bake_desc *d, const char *out, skc_logger *log)
 {
-    if (same_file(d->input, out)) {
+    if (skc_file_same(d->input, out)) {
         skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_USAGE, out,
                 "is the input file; refusing to overwrite it");
         return -1;
     }
-    if (d->own_map && same_file(d->own_map, out)) {
+    if (d->own_map && skc_file_same(d->own_map, out)) {
         skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_USAGE, out,
                 "is the --map file; refusing to overwrite it");
         return -1;
@@ -72,7 +63,7 @@ static int check_not_input(const skc_bake_desc *d, const char *out, skc_logger *
     for (size_t i = 0; i < d->anim_count; ++i) {
         const char *other[2] = {d->anims[i].path, d->anims[i].map};
         for (int k = 0; k < 2; ++k) {
-            if (other[k] && same_file(other[k], out)) {
+            if (other[k] && skc_file_same(other[k], out)) {
                 skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_USAGE, out,
                         "is the %s file; refusing to overwrite it", k == 0 ? "--anim" : "--map");
                 return -1;
@@ -101,13 +92,14 @@ static int check_desc(const skc_bake_desc *d, skc_logger *log)
             return -1;
         }
     }
-    if (skc_outfile_check(d->output, "-o", log) != 0 ||
-        (d->depfile && skc_outfile_check(d->depfile, "--depfile", log) != 0) ||
+    if (skc_file_check(d->output, "-o", "NAME.pack", log) != 0 ||
+        (d->depfile && skc_file_check(d->depfile, "--depfile", "NAME.d", log) != 0) ||
         check_not_input(d, d->output, log) != 0 ||
         (d->depfile && check_not_input(d, d->depfile, log) != 0)) {
         return -1;
     }
-    if (d->depfile && (same_file(d->depfile, d->output) || strcmp(d->depfile, d->output) == 0)) {
+    if (d->depfile &&
+        (skc_file_same(d->depfile, d->output) || strcmp(d->depfile, d->output) == 0)) {
         skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_USAGE, d->depfile,
                 "is the pack itself; the depfile needs a file of its own");
         return -1;
@@ -455,7 +447,7 @@ static int run(bake_ctx *b)
         free(bytes);
         return -1;
     }
-    const int written = skc_outfile_write(d->output, bytes, size, log);
+    const int written = skc_file_write_atomic(d->output, bytes, size, log);
     free(bytes);
     if (written != 0) {
         return -1;

@@ -4,7 +4,7 @@
  * [--map MAP]]... -o PACK` does (tools/skelconv/README.md).
  *
  * In order:
- *   1. the outputs are checked (skc_outfile_check) and may be none of the
+ *   1. the outputs are checked (skc_file_check) and may be none of the
  *      inputs;
  *   2. MODEL is imported and its up axis settled (desc->up, else what the
  *      file or its format says, else skc_up_guess);
@@ -33,7 +33,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "skc_files.h"
+#include "skc_file_list.h"
 #include "skc_log.h"
 #include "skc_model.h"
 

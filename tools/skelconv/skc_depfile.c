@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "skc_outfile.h"
+#include "skc_file.h"
 
 char *skc_depfile_escape(const char *path, int *unwritable)
 {
@@ -131,7 +131,7 @@ int skc_depfile_write(const char *path, const char *target, const skc_file_list 
     if (!body) {
         return -1;
     }
-    const int rc = skc_outfile_write(path, body, strlen(body), log);
+    const int rc = skc_file_write_atomic(path, body, strlen(body), log);
     free(body);
     return rc;
 }

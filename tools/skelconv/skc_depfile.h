@@ -21,7 +21,7 @@
 
 #include <stddef.h>
 
-#include "skc_files.h"
+#include "skc_file_list.h"
 #include "skc_log.h"
 
 #ifdef __cplusplus
@@ -36,7 +36,7 @@ char *skc_depfile_escape(const char *path, int *unwritable);
  * when out of memory. */
 char *skc_depfile_text(const char *target, const skc_file_list *files, skc_logger *log);
 
-/* Write that text to path atomically (skc_outfile_write). Returns 0 or -1
+/* Write that text to path atomically (skc_file_write_atomic). Returns 0 or -1
  * after an error. */
 int skc_depfile_write(const char *path, const char *target, const skc_file_list *files,
                       skc_logger *log);

@@ -32,7 +32,7 @@
 #include <assimp/cimport.h>
 #include <assimp/scene.h>
 
-#include "skc_files.h"
+#include "skc_file_list.h"
 #include "skc_pipeline.h"
 
 typedef struct skc_imp_node {

@@ -2,7 +2,7 @@
  * skc_import_io.c - the files assimp reads, through an aiFileIO of our own:
  * plain stdio, with every file assimp opens (the model, an OBJ's .mtl, a
  * glTF's .bin, ...) or looks for and does not find recorded in the
- * import's file list (skc_files.h), so a build system knows what a pack
+ * import's file list (skc_file_list.h), so a build system knows what a pack
  * depends on.
  */
 /* fileno: POSIX. */

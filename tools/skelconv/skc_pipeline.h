@@ -16,7 +16,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "skc_files.h"
+#include "skc_file_list.h"
 #include "skc_log.h"
 #include "skc_model.h"
 

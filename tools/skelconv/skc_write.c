@@ -12,7 +12,7 @@
  *   4. lay out header, table and sections, fill in checksums;
  *   5. load the result with the runtime as a self-check, and measure each
  *      mesh it decoded against the model (a note under --verbose);
- *   6. write it atomically (skc_outfile.c).
+ *   6. write it atomically (skc_file.c).
  *
  * The output depends only on the model: no clocks, no pointers, every pad
  * and reserved byte zero, the same zstd levels whatever the threads.

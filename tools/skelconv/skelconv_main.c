@@ -19,7 +19,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "skc_automap.h"
 #include "skc_bake.h"
@@ -84,7 +83,7 @@ typedef struct skc_cli {
     double max_error;       /* --max-error: fraction of the height; 0: the default */
     const char *max_error_text;
     int lossless;
-    int suggest; /* --suggest-map MODEL MOTION: input and second_input */
+    int suggest;         /* --suggest-map MODEL MOTION: input and second_input */
     skc_axis up;         /* --up; SKC_AXIS_NONE: as the file says, else guessed */
     uint64_t max_memory; /* --max-memory; 0 with max_memory_given: no ceiling */
     int max_memory_given;
@@ -722,21 +721,17 @@ static int run_bake(const skc_cli *cli, skc_logger *log)
 
 /* ---- suggest a map ------------------------------------------------------------ */
 
-/* Writing the map over an input would destroy it. */
-static int same_file(const char *a, const char *b)
-{
-    struct stat sa, sb;
-    return stat(a, &sa) == 0 && stat(b, &sb) == 0 && sa.st_dev == sb.st_dev &&
-           sa.st_ino == sb.st_ino;
-}
-
 /* Import MODEL and MOTION, suggest a map (skc_automap.h), check that it
  * reads back, and write it to -o or standard output. */
 static int run_suggest(const skc_cli *cli, skc_logger *log)
 {
     const char *files[2] = {cli->input, cli->second_input};
+    /* Before anything is read: a wrong -o must not wait for the imports. */
+    if (cli->output && skc_file_check(cli->output, "-o", "MAP.json", log) != 0) {
+        return EXIT_FAIL;
+    }
     for (int k = 0; cli->output && k < 2; ++k) {
-        if (same_file(files[k], cli->output)) {
+        if (skc_file_same(files[k], cli->output)) {
             skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_USAGE, cli->output,
                     "is an input file; refusing to overwrite it");
             return EXIT_FAIL;

@@ -1,13 +1,13 @@
 /*
- * skc_files.h - the files a bake reads, and those it looked for and did not
+ * skc_file_list.h - the files a bake reads, and those it looked for and did not
  * find, for build systems (skelconv --depfile, skc_bake_result).
  *
  * Paths are kept absolute (an existing file's real path; a missing one
  * joined to the working directory, or its existing directory's real path),
  * each once, in the order first seen.
  */
-#ifndef SKC_FILES_H
-#define SKC_FILES_H
+#ifndef SKC_FILE_LIST_H
+#define SKC_FILE_LIST_H
 
 #include <stddef.h>
 
@@ -38,4 +38,4 @@ char *skc_file_absolute(const char *path);
 }
 #endif
 
-#endif /* SKC_FILES_H */
+#endif /* SKC_FILE_LIST_H */

@@ -1,10 +1,10 @@
 /*
- * skc_files.c - the files a bake reads (skc_files.h).
+ * skc_file_list.c - the files a bake reads (skc_file_list.h).
  */
 /* realpath (XSI), getcwd: POSIX.1-2008 with the X/Open extensions. */
 #define _XOPEN_SOURCE 700
 
-#include "skc_files.h"
+#include "skc_file_list.h"
 
 #include <limits.h>
 #include <stdlib.h>
