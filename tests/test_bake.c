@@ -72,8 +72,9 @@ static int same_bytes(const char *a, const char *b)
 }
 
 /* The sample, its walk through its map, into out; depfile may be NULL. */
-static int bake_sample(const char *model, const char *walk, const char *map, const char *out,
-                       const char *depfile, skc_bake_result *result, capture *cap)
+static int bake_sample_threads(const char *model, const char *walk, const char *map,
+                               const char *out, const char *depfile, int threads,
+                               skc_bake_result *result, capture *cap)
 {
     skc_logger log = {capture_fn, cap};
     const skc_bake_anim anims[1] = {{walk, map}};
@@ -84,8 +85,15 @@ static int bake_sample(const char *model, const char *walk, const char *map, con
     desc.anims = anims;
     desc.anim_count = 1;
     desc.depfile = depfile;
+    desc.threads = threads;
     desc.result = result;
     return skc_bake(&desc, &log);
+}
+
+static int bake_sample(const char *model, const char *walk, const char *map, const char *out,
+                       const char *depfile, skc_bake_result *result, capture *cap)
+{
+    return bake_sample_threads(model, walk, map, out, depfile, 0, result, cap);
 }
 
 /* ---- the depfile's own rules -------------------------------------------------- */
@@ -256,6 +264,17 @@ static void test_deterministic(void)
     CHECK(rc == 0 && same_bytes("../elsewhere.pack", reference),
           "relative paths from another directory: the same bytes");
     CHECK(chdir(cwd) == 0, "cd back");
+    /* The clip codec on one thread and on four (the sample has two clips,
+     * the own and the retargeted walk). */
+    for (int threads = 1; threads <= 4; threads += 3) {
+        char name[64];
+        snprintf(name, sizeof(name), "threads-%d.pack", threads);
+        const char *path = at(g_root, name);
+        rc = bake_sample_threads(at(g_dir, "sample.x"), at(g_dir, "sample_walk.bvh"),
+                                 at(g_dir, "sample.json"), path, NULL, threads, NULL, &cap);
+        CHECK(rc == 0 && same_bytes(path, reference), "%d thread%s: the same bytes", threads,
+              threads == 1 ? "" : "s");
+    }
     /* Absolute paths (the reference was baked with them). The binary, with
      * glibc told the CPU has no AVX, AVX2, AVX-512 or FMA: libm's functions
      * then run their SSE2 versions. */

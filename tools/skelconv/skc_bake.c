@@ -429,6 +429,7 @@ static int run(bake_ctx *b)
     memset(&compress_desc, 0, sizeof(compress_desc));
     compress_desc.max_error = d->max_error;
     compress_desc.lossless = d->lossless;
+    compress_desc.threads = d->threads;
     if (skc_compress(&b->model, &compress_desc, in, log) != 0 || failed(b)) {
         return -1;
     }

@@ -23,7 +23,7 @@
  *
  * The pack depends only on the inputs' contents and desc: not on the
  * working directory, on whether paths are relative or absolute, on the
- * machine's SIMD features or on the depfile.
+ * machine's SIMD features, on the number of threads or on the depfile.
  *
  * Not thread-safe: assimp's logger and its last error are process-wide.
  */
@@ -83,6 +83,7 @@ typedef struct skc_bake_result {
  *   depfile              none
  *   max_error            SKC_DEFAULT_MAX_ERROR of the height
  *   lossless             compressed clips
+ *   threads              one per core, at most 8
  *   result               not wanted */
 typedef struct skc_bake_desc {
     const char *input;  /* the model file (required) */
@@ -104,9 +105,11 @@ typedef struct skc_bake_desc {
     /* ---- clip compression settings (the animation codec, skc_compress) ----
      * max_error: the largest error a compressed clip may have, as a fraction
      * of the skeleton's height (0: SKC_DEFAULT_MAX_ERROR); lossless: 1
-     * keeps every clip's float samples. */
+     * keeps every clip's float samples; threads: clips compressed at once
+     * (the output is the same for any number). */
     double max_error;
     int lossless;
+    int threads;
 
     skc_bake_result *result; /* filled when not NULL (zero it first) */
 } skc_bake_desc;
