@@ -182,7 +182,7 @@ static void print_usage(FILE *out)
             "                             the file or its format says, else guessed\n"
             "                             from the skeleton and the shape)\n"
             "      --max-memory SIZE      the most memory reading the files may take, as\n"
-            "                             bytes or with K, M, G (powers of 1024), or\n"
+            "                             bytes or with K, M, G, T (powers of 1024), or\n"
             "                             'none' (default: 4G or half the machine's\n"
             "                             memory, whichever is smaller); a file whose\n"
             "                             header claims more than that is refused\n"
@@ -464,7 +464,7 @@ static int opt_up(skc_cli *cli, const char *flag, const char *value)
 static int opt_max_memory(skc_cli *cli, const char *flag, const char *value)
 {
     if (skc_memory_parse(value, &cli->max_memory) != 0) {
-        return usage_error("%s: '%s' is not a size of at least 16M (a number with K, M or G, "
+        return usage_error("%s: '%s' is not a size of at least 16M (a number with K, M, G or T, "
                            "or 'none')",
                            flag, value);
     }
