@@ -64,6 +64,8 @@ if(SKELCONV_BUILD_CONVERTER)
   target_link_libraries(test_mesh_encode PRIVATE skc_core)
   skelconv_test(test_utf8)
   target_link_libraries(test_utf8 PRIVATE skc_core)
+  skelconv_test(test_file)
+  target_link_libraries(test_file PRIVATE skc_core)
   # test_up also imports assets/sample and the seed characters when present.
   skelconv_test(test_up)
   target_link_libraries(test_up PRIVATE skc_import skc_core)

@@ -9,6 +9,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -77,6 +78,73 @@ int skc_file_same(const char *a, const char *b)
     struct stat sa, sb;
     return stat(a, &sa) == 0 && stat(b, &sb) == 0 && sa.st_dev == sb.st_dev &&
            sa.st_ino == sb.st_ino;
+}
+
+skc_read_status skc_file_read(const char *path, size_t limit, char **data, size_t *size)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        return SKC_READ_CANNOT_OPEN;
+    }
+    /* A regular file says its size: refuse a large one unread, and read
+     * the rest in one go (one byte more, to see the end). */
+    size_t cap = 4096;
+    struct stat st;
+    if (fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode) && st.st_size >= 0) {
+        if ((uintmax_t)st.st_size > limit) {
+            fclose(f);
+            errno = EFBIG;
+            return SKC_READ_TOO_LARGE;
+        }
+        cap = (size_t)st.st_size + 1;
+    }
+    char *buf = NULL;
+    size_t n = 0;
+    skc_read_status status = SKC_READ_OK;
+    int err = 0;
+    for (size_t have = 0;;) {
+        if (n > limit) {
+            status = SKC_READ_TOO_LARGE;
+            err = EFBIG;
+            break;
+        }
+        if (n == have) {
+            size_t grow = have ? have * 2 : cap;
+            if (grow < have || grow == SIZE_MAX) {
+                grow = SIZE_MAX - 1;
+            }
+            if (limit < SIZE_MAX - 1 && grow > limit + 1) {
+                grow = limit + 1; /* enough to see that there is more */
+            }
+            char *bigger = grow > have ? realloc(buf, grow + 1) : NULL;
+            if (!bigger) {
+                status = SKC_READ_NO_MEMORY;
+                err = ENOMEM;
+                break;
+            }
+            buf = bigger;
+            have = grow;
+        }
+        const size_t got = fread(buf + n, 1, have - n, f);
+        n += got;
+        if (got == 0) {
+            if (ferror(f)) {
+                status = SKC_READ_ERROR;
+                err = errno;
+            }
+            break;
+        }
+    }
+    fclose(f);
+    if (status != SKC_READ_OK) {
+        free(buf);
+        errno = err;
+        return status;
+    }
+    buf[n] = '\0';
+    *data = buf;
+    *size = n;
+    return SKC_READ_OK;
 }
 
 static int write_all(int fd, const uint8_t *data, size_t size)

@@ -21,39 +21,13 @@
 #include "skc_import_internal.h"
 
 #include <ctype.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
 
-/* The whole file, NUL-terminated (malloc), or NULL. */
-static char *slurp(const char *path, size_t *size)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        return NULL;
-    }
-    size_t cap = 65536, n = 0;
-    char *buf = malloc(cap + 1);
-    while (buf) {
-        n += fread(buf + n, 1, cap - n, f);
-        if (n < cap) {
-            break;
-        }
-        cap *= 2;
-        char *grown = realloc(buf, cap + 1);
-        if (!grown) {
-            free(buf);
-        }
-        buf = grown;
-    }
-    fclose(f);
-    if (buf) {
-        buf[n] = '\0';
-        *size = n;
-    }
-    return buf;
-}
+#include "skc_file.h"
 
 static int ends_with_ci(const char *s, const char *suffix)
 {
@@ -177,8 +151,8 @@ int skc_imp_guard(skc_imp_ctx *c)
     if (!csm && !bvh) {
         return 0;
     }
-    char *text = slurp(c->path, &size);
-    if (!text) {
+    char *text = NULL;
+    if (skc_file_read(c->path, SIZE_MAX, &text, &size) != SKC_READ_OK) {
         return 0; /* assimp will say why it cannot read it */
     }
     const int rc = csm ? check_csm(c, text) : check_bvh(c, text);

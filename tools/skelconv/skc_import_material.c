@@ -19,6 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "skc_file.h"
 #include "skc_texture_file.h"
 #include "skelpack.h"
 
@@ -255,7 +256,6 @@ static int resolve_texture(skc_imp_ctx *c, const char *written, const char *show
     }
 
     skc_texture t = {0};
-    int too_large = 0;
     t.name = skc_strdup(shown);
     if (!t.name) {
         free(found);
@@ -267,10 +267,13 @@ static int resolve_texture(skc_imp_ctx *c, const char *written, const char *show
     if (emb >= 0) {
         got = embedded_bytes(c, c->scene->mTextures[emb], &t.data, &t.size);
     } else {
-        got = skc_texture_read(found, SKP_MAX_TEXTURE_BYTES, &t.data, &t.size, &too_large);
+        char *bytes = NULL;
+        const skc_read_status read = skc_file_read(found, SKP_MAX_TEXTURE_BYTES, &bytes, &t.size);
+        t.data = (uint8_t *)bytes;
+        got = read == SKC_READ_OK ? 0 : -1;
         t.resolved_path = found;
         found = NULL;
-        if (got != 0 && too_large) {
+        if (read == SKC_READ_TOO_LARGE) {
             skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_TEXTURE_TOO_LARGE, c->path,
                     "material '%s': texture '%s' (%s) is larger than %u bytes", mat_name, shown,
                     t.resolved_path, SKP_MAX_TEXTURE_BYTES);

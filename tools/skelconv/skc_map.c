@@ -16,6 +16,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "skc_file.h"
 #include "skc_json_scan.h"
 #include "skelpack.h"
 #include "skr_math.h"
@@ -707,55 +708,31 @@ skc_map *skc_map_parse(const char *text, size_t size, const char *name, skc_logg
 
 skc_map *skc_map_load(const char *path, skc_logger *log)
 {
-    FILE *f = path ? fopen(path, "rb") : NULL;
-    if (!f) {
+    char *text = NULL;
+    size_t size = 0;
+    switch (path ? skc_file_read(path, SKC_MAP_MAX_FILE_BYTES, &text, &size)
+                 : SKC_READ_CANNOT_OPEN) {
+    case SKC_READ_OK:
+        break;
+    case SKC_READ_CANNOT_OPEN:
         skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_FILE_NOT_FOUND, path ? path : "",
                 "cannot open the retarget map");
         return NULL;
-    }
-    char *text = NULL;
-    size_t size = 0, cap = 0;
-    for (;;) {
-        if (size == cap) {
-            size_t grow = cap ? cap * 2 : 4096;
-            if (grow > SKC_MAP_MAX_FILE_BYTES + 1) {
-                grow = SKC_MAP_MAX_FILE_BYTES + 1;
-            }
-            if (grow <= cap) {
-                break;
-            }
-            char *bigger = realloc(text, grow);
-            if (!bigger) {
-                free(text);
-                fclose(f);
-                skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, path,
-                        "out of memory reading the retarget map");
-                return NULL;
-            }
-            text = bigger;
-            cap = grow;
-        }
-        size_t n = fread(text + size, 1, cap - size, f);
-        size += n;
-        if (n == 0) {
-            break;
-        }
-    }
-    int failed = ferror(f);
-    fclose(f);
-    if (failed) {
-        free(text);
+    case SKC_READ_NO_MEMORY:
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, path,
+                "out of memory reading the retarget map");
+        return NULL;
+    case SKC_READ_TOO_LARGE:
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_LIMIT_EXCEEDED, path,
+                "retarget map larger than %u bytes", SKC_MAP_MAX_FILE_BYTES);
+        return NULL;
+    case SKC_READ_ERROR:
+    default:
         skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_FILE_UNREADABLE, path,
                 "cannot read the retarget map");
         return NULL;
     }
-    if (size > SKC_MAP_MAX_FILE_BYTES) {
-        free(text);
-        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_LIMIT_EXCEEDED, path,
-                "retarget map larger than %u bytes", SKC_MAP_MAX_FILE_BYTES);
-        return NULL;
-    }
-    skc_map *map = skc_map_parse(text ? text : "", size, path, log);
+    skc_map *map = skc_map_parse(text, size, path, log);
     free(text);
     return map;
 }

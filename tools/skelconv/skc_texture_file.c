@@ -130,43 +130,6 @@ const char *skc_texture_base_name(const char *p)
     return slash ? slash + 1 : p;
 }
 
-int skc_texture_read(const char *path, size_t limit, uint8_t **out, size_t *size, int *too_large)
-{
-    *too_large = 0;
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        return -1;
-    }
-    if (fseek(f, 0, SEEK_END) != 0) {
-        fclose(f);
-        return -1;
-    }
-    long len = ftell(f);
-    if (len < 0 || fseek(f, 0, SEEK_SET) != 0) {
-        fclose(f);
-        return -1;
-    }
-    if ((unsigned long)len > limit) {
-        fclose(f);
-        *too_large = 1;
-        return -1;
-    }
-    uint8_t *data = malloc(len > 0 ? (size_t)len : 1);
-    if (!data) {
-        fclose(f);
-        return -1;
-    }
-    if (len > 0 && fread(data, 1, (size_t)len, f) != (size_t)len) {
-        free(data);
-        fclose(f);
-        return -1;
-    }
-    fclose(f);
-    *out = data;
-    *size = (size_t)len;
-    return 0;
-}
-
 int skc_texture_find(const char *model_dir, const char *written, skc_texture_search *out)
 {
     memset(out, 0, sizeof(*out));

@@ -35,11 +35,6 @@ typedef struct skc_texture_search {
 int skc_texture_find(const char *model_dir, const char *written, skc_texture_search *out);
 void skc_texture_search_free(skc_texture_search *s);
 
-/* Read a whole file of at most limit bytes into *out (malloc). Returns 0;
- * -1 with errno set when it cannot be read, or with *too_large set when it
- * is larger than limit. */
-int skc_texture_read(const char *path, size_t limit, uint8_t **out, size_t *size, int *too_large);
-
 /* The part of p after its last '/'. */
 const char *skc_texture_base_name(const char *p);
 /* a equals b ignoring ASCII case. */
