@@ -325,7 +325,7 @@ static void test_corpus(const char *dir, const char *sample_x)
         {"nan_position.x", MUST_FAIL, "NaN"},
         {"zero_quat.x", MAY_SUCCEED, NULL},
         {"zero_weights.x", MAY_SUCCEED, NULL},
-        {"no_faces.x", MAY_SUCCEED, NULL},
+        {"no_faces.x", MUST_FAIL, "no mesh of the file has faces"},
         {"valid_tiny.bvh", MAY_SUCCEED, NULL},
         {"short_frame.bvh", MUST_FAIL, NULL},
         {"bad_channel_count.bvh", MUST_FAIL, NULL},

@@ -311,6 +311,14 @@ static void report_failure(skc_imp_ctx *c, const char *reason)
         skc_imp_report_out_of_memory(c);
         return;
     }
+    /* assimp's validation, after a reader dropped every mesh it found
+     * unusable (an .x mesh without faces): say what that means. */
+    if (strstr(reason, "mNumMeshes is 0")) {
+        skc_log(c->log, SKC_LEVEL_ERROR, SKC_MSG_FILE_EMPTY, c->path,
+                "cannot import: no mesh of the file has faces (assimp leaves such a mesh out, "
+                "then refuses a file with no mesh left); skelconv bakes triangle meshes");
+        return;
+    }
     skc_log(c->log, SKC_LEVEL_ERROR, SKC_MSG_FILE_UNSUPPORTED, c->path, "cannot import: %s",
             reason);
 }
