@@ -16,11 +16,11 @@
 #include <stdio.h>
 #include <string.h>
 
-/* The steps tools/skelconv/skc_import.c requests for a model. */
+/* The steps tools/skelconv/skc_import.c requests for a model (it finds
+ * degenerate triangles itself, relative to each mesh's size). */
 static const unsigned skelconv_post = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                                       aiProcess_GenSmoothNormals | aiProcess_SortByPType |
-                                      aiProcess_FindDegenerates | aiProcess_FlipUVs |
-                                      aiProcess_ValidateDataStructure;
+                                      aiProcess_FlipUVs | aiProcess_ValidateDataStructure;
 
 int main(int argc, char **argv)
 {
