@@ -136,6 +136,7 @@ if(SKELCONV_BUILD_CONVERTER)
     tools/skelconv/skc_source.c
     tools/skelconv/skc_verify.c
     tools/skelconv/skc_verify_mesh.c
+    tools/skelconv/skc_verify_codec.c
     tools/skelconv/skc_bake.c)
   target_link_libraries(skc_import PUBLIC skc_core PRIVATE PkgConfig::ASSIMP)
   skelconv_warnings(skc_import)

@@ -89,6 +89,43 @@ static int json_true(const cJSON *obj, const char *key)
 
 static const char *const metrics[] = {"position", "rotation", "vertex", "skin"};
 
+/* The codec part of doc: measured (or, for a lossless pack, not), every
+ * compressed clip within the tolerance META records and close to what the
+ * writer measured. */
+static void check_codec(const char *what, const cJSON *doc, int measured)
+{
+    const cJSON *codec = cJSON_GetObjectItemCaseSensitive(doc, "codec");
+    CHECK(codec != NULL, "%s: no codec part in the report", what);
+    if (!codec) {
+        return;
+    }
+    CHECK(json_true(codec, "measured") == measured, "%s: codec measured %d, expected %d", what,
+          json_true(codec, "measured"), measured);
+    CHECK(json_true(codec, "pass"), "%s: the codec part does not pass", what);
+    if (!measured) {
+        return;
+    }
+    const double tol = cJSON_GetObjectItemCaseSensitive(codec, "tolerance")->valuedouble;
+    const cJSON *clip;
+    int n = 0;
+    cJSON_ArrayForEach(clip, cJSON_GetObjectItemCaseSensitive(codec, "clips"))
+    {
+        const char *name = cJSON_GetObjectItemCaseSensitive(clip, "name")->valuestring;
+        const double e = cJSON_GetObjectItemCaseSensitive(clip, "error")->valuedouble;
+        const double stored = cJSON_GetObjectItemCaseSensitive(clip, "stored_error")->valuedouble;
+        if (e < 0.0 && clip_named(doc, name) == NULL) {
+            continue; /* not verified: no source given for it */
+        }
+        CHECK(json_true(clip, "pass") && e >= 0.0 && e <= tol * 1.0001,
+              "%s: clip %s: codec error %g over the tolerance %g", what, name, e, tol);
+        CHECK(fabs(e - stored) <= 0.05 * tol, "%s: clip %s: codec error %g, the writer measured %g",
+              what, name, e, stored);
+        ++n;
+    }
+    CHECK(n > 0, "%s: no clip in the codec part", what);
+    printf("  %s: codec error within %.4g for %d clip%s\n", what, tol, n, n == 1 ? "" : "s");
+}
+
 /* Every clip of doc: measured at keys and between them, every metric within
  * its limit; full (own, by-name) clips have every metric, skin only with
  * meshes. Prints the maxima so the log shows what was measured. */
@@ -133,6 +170,7 @@ static void check_all_within(const char *what, const cJSON *doc, int with_skin)
         printf("\n");
     }
     CHECK(n > 0, "%s: no clip verified", what);
+    check_codec(what, doc, 1);
 }
 
 /* Run a verify that must pass; returns its parsed --json report or NULL. */
@@ -335,6 +373,9 @@ static void test_sample(const char *src_dir)
         printf("  sample at 5 Hz: rotation max %.3g deg (limit %g), position max %.3g%%\n", rot,
                lim, pos);
         CHECK(rot > lim && pos > 0.25, "5 Hz errors too small: %g deg, %g%%", rot, pos);
+        /* The codec is measured against a 5 Hz lossless bake (META's rate)
+         * and is within its tolerance: the failure is the rate's. */
+        check_codec("sample at 5 Hz", doc, 1);
         cJSON_Delete(doc);
     }
     r = RUN("--verify", slow, sample);
@@ -344,6 +385,22 @@ static void test_sample(const char *src_dir)
     /* Loose enough tolerances let it pass: the failure was the tolerance. */
     r = RUN("--verify", slow, sample, "--tolerance", "position=20,vertex=20,skin=40,rotation=90");
     CHECK(r.status == 0, "5 Hz with loose tolerances: status %d: %s", r.status, r.err);
+    spawn_result_free(&r);
+
+    /* Lossless: no codec error to measure. */
+    const char *exact = path_in("sample-lossless.pack");
+    doc = verify_json(
+        "sample --lossless",
+        (const char *const[]){sample, "-o", exact, "--lossless", "--verify", "--json", "-q", NULL},
+        0);
+    if (doc) {
+        check_codec("sample --lossless", doc, 0);
+        cJSON_Delete(doc);
+    }
+    r = RUN("--verify", pack, sample);
+    CHECK(r.status == 0 && strstr(r.out, "codec: each clip against its lossless bake") &&
+              strstr(r.out, "clip 'wave': error "),
+          "sample text report has no codec part: %s", r.out);
     spawn_result_free(&r);
 
     /* Wrong source: the sample's pack against the walk. */

@@ -98,11 +98,13 @@ typedef enum skc_msg {
     /* 1000: verification (skc_verify.c, skelconv --verify) */
     SKC_MSG_VERIFY_FAILED = 1000,    /* an error exceeds its tolerance, or clips are unverified */
     SKC_MSG_VERIFY_NO_SOURCE = 1001, /* warning: a pack clip none of the sources explains */
-    SKC_MSG_VERIFY_CLIP_MISSING = 1002,   /* a source animation (or map clip) the pack lacks */
-    SKC_MSG_VERIFY_JOINT_MISSING = 1003,  /* warning: a pack joint that is not a source node */
-    SKC_MSG_VERIFY_OTHER_SOURCE = 1004,   /* warning: META source names another file */
-    SKC_MSG_VERIFY_TRAVEL_MISMATCH = 1005 /* warning: META clip.NAME.speed / direction
+    SKC_MSG_VERIFY_CLIP_MISSING = 1002,    /* a source animation (or map clip) the pack lacks */
+    SKC_MSG_VERIFY_JOINT_MISSING = 1003,   /* warning: a pack joint that is not a source node */
+    SKC_MSG_VERIFY_OTHER_SOURCE = 1004,    /* warning: META source names another file */
+    SKC_MSG_VERIFY_TRAVEL_MISMATCH = 1005, /* warning: META clip.NAME.speed / direction
                                              disagree with the --map's travel */
+    SKC_MSG_VERIFY_NO_REFERENCE = 1006     /* the lossless reference bake for the codec's
+                                              error failed, or its clips are not the pack's */
 } skc_msg;
 
 typedef void (*skc_log_fn)(void *user, skc_level level, skc_msg id, const char *file,

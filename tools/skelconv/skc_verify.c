@@ -1071,6 +1071,33 @@ done:
     return rc;
 }
 
+/* The codec's error per clip (skc_verify_codec.h), against a lossless bake
+ * of the same sources with the settings the pack records. */
+static int verify_codec(vctx *v, const skc_import_desc *id, double rate)
+{
+    const skc_verify_desc *desc = v->desc;
+    skc_bake_anim *anims = desc->anim_count ? calloc(desc->anim_count, sizeof(*anims)) : NULL;
+    if (desc->anim_count && !anims) {
+        vctx_oom(v, desc->pack);
+        return -1;
+    }
+    for (size_t i = 0; i < desc->anim_count; ++i) {
+        anims[i].path = desc->anims[i].path;
+        anims[i].map = desc->anims[i].map;
+    }
+    skc_verify_codec_desc cd;
+    memset(&cd, 0, sizeof(cd));
+    cd.model = desc->model;
+    cd.own_map = desc->own_map;
+    cd.anims = anims;
+    cd.anim_count = desc->anim_count;
+    cd.ticks_per_second = id->ticks_per_second;
+    cd.rate = rate;
+    const int rc = skc_verify_codec_run(v->pack, desc->pack, &cd, &v->rep->codec, v->log);
+    free(anims);
+    return rc;
+}
+
 int skc_verify(const skc_verify_desc *desc, skc_verify_report *report, skc_logger *log)
 {
     if (!report) {
@@ -1144,6 +1171,7 @@ int skc_verify(const skc_verify_desc *desc, skc_verify_report *report, skc_logge
     /* The bake records the options that change the output in META; a
      * --ticks-per-second it used applies here too unless one is given. */
     skc_import_desc id = {desc->ticks_per_second};
+    double rate = 0.0; /* the bake's --rate, for the codec's reference bake */
     for (uint32_t i = 0; i < v.pack->meta_count; ++i) {
         const skr_meta *m = &v.pack->meta[i];
         const char *model_base = strrchr(desc->model, '/');
@@ -1154,6 +1182,12 @@ int skc_verify(const skc_verify_desc *desc, skc_verify_report *report, skc_logge
             double tps = strtod(m->value + 17, &end);
             if (end && *end == '\0' && isfinite(tps) && tps > 0.0) {
                 id.ticks_per_second = tps;
+            }
+        } else if (strcmp(m->key, "option") == 0 && strncmp(m->value, "rate=", 5) == 0) {
+            char *end = NULL;
+            double hz = strtod(m->value + 5, &end);
+            if (end && *end == '\0' && isfinite(hz) && hz > 0.0) {
+                rate = hz;
             }
         } else if (strcmp(m->key, "source") == 0 && strcmp(m->value, model_base) != 0) {
             skc_log(log, SKC_LEVEL_WARNING, SKC_MSG_VERIFY_OTHER_SOURCE, desc->pack,
@@ -1242,6 +1276,10 @@ int skc_verify(const skc_verify_desc *desc, skc_verify_report *report, skc_logge
         goto done;
     }
     report->pass &= report->meshes.pass;
+    if (verify_codec(&v, &id, rate) != 0) {
+        goto done;
+    }
+    report->pass &= report->codec.pass;
     rc = 0;
 
 done:
@@ -1282,6 +1320,7 @@ void skc_verify_report_free(skc_verify_report *report)
         free(report->clips[i].travel_joint);
     }
     skc_verify_meshes_free(&report->meshes);
+    skc_verify_codec_free(&report->codec);
     for (size_t i = 0; i < report->unverified_count; ++i) {
         free(report->unverified[i]);
     }
@@ -1343,6 +1382,7 @@ static void print_json(const skc_verify_report *r, FILE *out)
             r->units_guessed ? "true" : "false", r->vertex_distance, r->ticks_per_second,
             r->pass ? "true" : "false");
     skc_verify_meshes_print(&r->meshes, out, 1);
+    skc_verify_codec_print(&r->codec, out, 1);
     fprintf(out, "  \"tolerances\": {");
     for (int b = 0; b < 2; ++b) {
         const skc_verify_limits *l = b ? &r->between : &r->keys;
@@ -1487,6 +1527,7 @@ void skc_verify_print(const skc_verify_report *r, FILE *out, int json)
         fprintf(out, "\nclip '%s': not verified (no source given for it)\n", r->unverified[i]);
     }
     skc_verify_meshes_print(&r->meshes, out, 0);
+    skc_verify_codec_print(&r->codec, out, 0);
     fprintf(out, "\nverify: %s (%zu clip%s checked, %zu not verified)\n", r->pass ? "PASS" : "FAIL",
             r->clip_count, r->clip_count == 1 ? "" : "s", r->unverified_count);
 }

@@ -29,6 +29,7 @@
 
 #include "skc_log.h"
 #include "skc_pipeline.h"
+#include "skc_verify_codec.h"
 #include "skc_verify_mesh.h"
 #include "skr.h"
 
@@ -215,8 +216,10 @@ typedef struct skc_verify_report {
     size_t clip_count;
     char **unverified; /* pack clips no source explains */
     size_t unverified_count;
-    int pass; /* every clip verified and within tolerance (1 for no clips), and meshes.pass */
+    int pass; /* every clip verified and within tolerance (1 for no clips), meshes.pass and
+                 codec.pass */
     skc_verify_meshes meshes; /* the meshes against the source (skc_verify_mesh.h) */
+    skc_verify_codec codec;   /* compressed clips against a lossless bake (skc_verify_codec.h) */
 } skc_verify_report;
 
 /* Check desc->pack against its sources. Returns 0 when the check ran (then

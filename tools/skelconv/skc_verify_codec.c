@@ -1,0 +1,218 @@
+/*
+ * skc_verify_codec.c - --verify's codec part (skc_verify_codec.h): the
+ * compressed clips of a pack against a lossless bake of their sources.
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include "skc_verify_codec.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "skc_anim_error.h"
+#include "skc_model.h"
+
+/* The tolerance is printed with 17 digits in META and the encoder measured
+ * in double; the runtime samples in float, so a clip the encoder placed at
+ * the tolerance can come out a few float roundings above it. */
+#define SKC_CODEC_SLACK 1e-4
+
+static double meta_number(const skr_pack *pack, const char *key)
+{
+    for (uint32_t i = 0; i < pack->meta_count; ++i) {
+        if (strcmp(pack->meta[i].key, key) == 0) {
+            char *end = NULL;
+            const double v = strtod(pack->meta[i].value, &end);
+            return end && *end == '\0' && isfinite(v) && v > 0.0 ? v : 0.0;
+        }
+    }
+    return 0.0;
+}
+
+static int pack_lossless(const skr_pack *pack)
+{
+    for (uint32_t c = 0; c < pack->clip_count; ++c) {
+        for (uint32_t t = 0; t < pack->clips[c].track_count; ++t) {
+            if (pack->clips[c].tracks[t].encoding == SKP_TRACK_QUANTIZED) {
+                return 0;
+            }
+        }
+    }
+    return 1;
+}
+
+/* Forwards errors only: the reference bake's notes and warnings were the
+ * bake's own already. */
+static void errors_only(void *user, skc_level level, skc_msg id, const char *file,
+                        const char *message)
+{
+    skc_logger *log = user;
+    if (level == SKC_LEVEL_ERROR && log && log->fn) {
+        log->fn(log->user, level, id, file, message);
+    }
+}
+
+/* Bakes desc's sources --lossless into dir/reference.pack and loads it. */
+static int bake_reference(const skc_verify_codec_desc *desc, const char *pack_path, char dir[4096],
+                          skr_pack **ref, skc_logger *log)
+{
+    char path[4200];
+    if (!mkdtemp(dir)) {
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_WRITE_FAILED, dir,
+                "cannot make a temporary directory for the lossless reference bake");
+        return -1;
+    }
+    snprintf(path, sizeof(path), "%s/reference.pack", dir);
+    skc_bake_desc bd;
+    memset(&bd, 0, sizeof(bd));
+    bd.input = desc->model;
+    bd.output = path;
+    bd.own_map = desc->own_map;
+    bd.anims = desc->anims;
+    bd.anim_count = desc->anim_count;
+    bd.rate = desc->rate;
+    bd.ticks_per_second = desc->ticks_per_second;
+    bd.lossless = 1;
+    skc_logger quiet = {errors_only, log, 0, 0, 0};
+    int rc = skc_bake(&bd, &quiet);
+    if (rc == 0) {
+        skr_result r = skr_pack_load_file(path, NULL, ref);
+        if (r != SKR_OK) {
+            skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_PACK_INVALID, path,
+                    "the lossless reference bake does not load: %s", skr_result_str(r));
+            rc = -1;
+        }
+    } else {
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_VERIFY_NO_REFERENCE, pack_path,
+                "the lossless reference bake of '%s' failed; the codec's error is not measured",
+                desc->model);
+    }
+    unlink(path);
+    rmdir(dir);
+    return rc;
+}
+
+int skc_verify_codec_run(const skr_pack *pack, const char *pack_path,
+                         const skc_verify_codec_desc *desc, skc_verify_codec *out, skc_logger *log)
+{
+    memset(out, 0, sizeof(*out));
+    out->pass = 1;
+    if (!pack->clip_count || pack_lossless(pack)) {
+        return 0;
+    }
+    out->tolerance = meta_number(pack, "compression.max_error");
+    out->shell = meta_number(pack, "compression.shell");
+    if (!(out->tolerance > 0.0) || !(out->shell > 0.0)) {
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_PACK_INVALID, pack_path,
+                "has compressed clips but no META compression.max_error and compression.shell; "
+                "the codec's error cannot be judged");
+        return -1;
+    }
+    const char *tmp = getenv("TMPDIR");
+    char dir[4096];
+    snprintf(dir, sizeof(dir), "%s/skelconv-verify-XXXXXX", tmp && *tmp ? tmp : "/tmp");
+    skr_pack *ref = NULL;
+    if (bake_reference(desc, pack_path, dir, &ref, log) != 0) {
+        return -1;
+    }
+    int rc = -1;
+    out->clips = calloc(pack->clip_count, sizeof(*out->clips));
+    if (!out->clips) {
+        skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, pack_path, "out of memory");
+        goto done;
+    }
+    out->clip_count = pack->clip_count;
+    out->measured = 1;
+    for (uint32_t c = 0; c < pack->clip_count; ++c) {
+        const skr_clip *clip = &pack->clips[c];
+        skc_verify_codec_clip *vc = &out->clips[c];
+        vc->name = skc_strdup(clip->name);
+        vc->stored_error = clip->max_error;
+        const int32_t rc_index = skr_pack_find_clip(ref, clip->name);
+        if (!vc->name) {
+            skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, pack_path, "out of memory");
+            goto done;
+        }
+        if (rc_index < 0) {
+            /* A clip none of the sources given explains: not verified, and
+             * the report says so already. */
+            vc->error = -1.0;
+            vc->pass = 1;
+            continue;
+        }
+        const double e = skc_clip_error(pack, clip, ref, &ref->clips[rc_index], out->shell, 1);
+        if (e < 0.0) {
+            skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_VERIFY_NO_REFERENCE, pack_path,
+                    "clip '%s' does not have the samples of its lossless reference bake (were "
+                    "the same --anim, --map and --rate given?)",
+                    clip->name);
+            goto done;
+        }
+        vc->error = e;
+        vc->pass = e <= out->tolerance * (1.0 + SKC_CODEC_SLACK);
+        out->pass &= vc->pass;
+    }
+    rc = 0;
+done:
+    skr_pack_free(ref);
+    if (rc != 0) {
+        skc_verify_codec_free(out);
+    }
+    return rc;
+}
+
+void skc_verify_codec_print(const skc_verify_codec *c, FILE *out, int json)
+{
+    if (json) {
+        fprintf(out, "  \"codec\": {\"measured\": %s, \"tolerance\": %.9g, \"shell\": %.9g, ",
+                c->measured ? "true" : "false", c->tolerance, c->shell);
+        fprintf(out, "\"pass\": %s, \"clips\": [", c->pass ? "true" : "false");
+        for (size_t i = 0; i < c->clip_count; ++i) {
+            const skc_verify_codec_clip *v = &c->clips[i];
+            fprintf(out, "%s\n    {\"name\": \"", i ? "," : "");
+            for (const char *p = v->name; *p; ++p) {
+                if (*p == '"' || *p == '\\') {
+                    fprintf(out, "\\%c", *p);
+                } else if ((unsigned char)*p < 0x20) {
+                    fprintf(out, "\\u%04x", (unsigned)(unsigned char)*p);
+                } else {
+                    fputc(*p, out);
+                }
+            }
+            fprintf(out,
+                    "\", \"error\": %.9g, \"of_tolerance\": %.6g, \"stored_error\": %.9g, "
+                    "\"pass\": %s}",
+                    v->error, v->error / c->tolerance, v->stored_error, v->pass ? "true" : "false");
+        }
+        fprintf(out, "]},\n");
+        return;
+    }
+    if (!c->measured) {
+        return;
+    }
+    fprintf(out,
+            "\ncodec: each clip against its lossless bake, at every sample and midpoint "
+            "(tolerance %.4g units, virtual vertices %.4g units from each joint)\n",
+            c->tolerance, c->shell);
+    for (size_t i = 0; i < c->clip_count; ++i) {
+        const skc_verify_codec_clip *v = &c->clips[i];
+        if (v->error < 0.0) {
+            fprintf(out, "  clip '%s': not measured (no source given for it)\n", v->name);
+            continue;
+        }
+        fprintf(
+            out, "  clip '%s': error %.4g (%.3f of the tolerance; the writer measured %.4g): %s\n",
+            v->name, v->error, v->error / c->tolerance, v->stored_error, v->pass ? "PASS" : "FAIL");
+    }
+}
+
+void skc_verify_codec_free(skc_verify_codec *c)
+{
+    for (size_t i = 0; i < c->clip_count; ++i) {
+        free(c->clips[i].name);
+    }
+    free(c->clips);
+    memset(c, 0, sizeof(*c));
+}

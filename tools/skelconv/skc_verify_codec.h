@@ -1,0 +1,72 @@
+/*
+ * skc_verify_codec.h - --verify's codec part: each compressed clip of a pack
+ * against the same clip of a lossless bake of the same sources, in the
+ * codec's own metric (skc_anim_error.h), so the report shows what the
+ * encoder promised: an error within compression.max_error, measured at
+ * virtual vertices compression.shell from every joint through the
+ * hierarchy, the maximum over every sample and the midpoint between each
+ * two (docs/compression.md, docs/verify.md).
+ *
+ * The reference is baked by skc_bake with the settings the pack's META
+ * records (rate, ticks per second) and the sources and maps --verify was
+ * given, with --lossless, into a temporary directory that is removed
+ * again; both packs are sampled through the runtime (skc_clip_error).
+ */
+#ifndef SKC_VERIFY_CODEC_H
+#define SKC_VERIFY_CODEC_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "skc_bake.h"
+#include "skc_log.h"
+#include "skr.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct skc_verify_codec_clip {
+    char *name;
+    double error;        /* model units, at samples and midpoints; -1: not measured (no
+                            source given explains the clip) */
+    double stored_error; /* what the writer recorded (skr_clip.max_error) */
+    int pass;            /* error within the tolerance */
+} skc_verify_codec_clip;
+
+typedef struct skc_verify_codec {
+    int measured;                 /* 0: the pack keeps float samples (--lossless) or has no clips */
+    double tolerance;             /* model units: META compression.max_error */
+    double shell;                 /* model units: META compression.shell */
+    skc_verify_codec_clip *clips; /* the pack's clips, in its order */
+    size_t clip_count;
+    int pass; /* every clip within the tolerance (1 when not measured) */
+} skc_verify_codec;
+
+/* The sources of the bake, as skc_verify_desc has them, and the settings
+ * the pack's META records. */
+typedef struct skc_verify_codec_desc {
+    const char *model;
+    const char *own_map;
+    const skc_bake_anim *anims; /* anim_count motion files and their maps, in order */
+    size_t anim_count;
+    double ticks_per_second; /* what the bake used (0: the file's) */
+    double rate;             /* the bake's --rate (0: each source's own) */
+} skc_verify_codec_desc;
+
+/* Measure pack (loaded from pack_path, which names it in messages) against
+ * a lossless bake of desc's sources. Returns 0 when the comparison ran or
+ * was not needed (see out->measured, out->pass), -1 after an error was
+ * reported (the reference does not bake, its clips do not line up with the
+ * pack's, or memory ran out). */
+int skc_verify_codec_run(const skr_pack *pack, const char *pack_path,
+                         const skc_verify_codec_desc *desc, skc_verify_codec *out, skc_logger *log);
+/* The report's codec lines (json: one "codec" member and a comma). */
+void skc_verify_codec_print(const skc_verify_codec *c, FILE *out, int json);
+void skc_verify_codec_free(skc_verify_codec *c);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SKC_VERIFY_CODEC_H */
