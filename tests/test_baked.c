@@ -21,10 +21,12 @@ typedef struct expected_pack {
     const char *root_joint;
     expected_clip clips[4];
     uint32_t clip_count;
+    uint32_t quantized_clips; /* clips with quantized tracks (format 2.0's codec) */
 } expected_pack;
 
 static const expected_pack k_packs[] = {
-    {"sample.pack", 1, 0, 21, 1, 1, "sample_root", {{"wave", 2.0f}, {"walk", 2.2f}}, 2},
+    {"sample.pack", 1, 0, 21, 1, 1, "sample_root", {{"wave", 2.0f}, {"walk", 2.2f}}, 2, 0},
+    {"sample-2.0.pack", 2, 0, 21, 1, 1, "sample_root", {{"wave", 2.0f}, {"walk", 2.2f}}, 2, 2},
 };
 
 static void check_pack(const char *dir, const expected_pack *e)
@@ -69,6 +71,13 @@ static void check_pack(const char *dir, const expected_pack *e)
               c->name, c->duration, e->clips[i].duration);
         CHECK(skr_pack_find_clip(pack, e->clips[i].name) == (int32_t)i, "find_clip('%s')",
               e->clips[i].name);
+    }
+    {
+        uint32_t quantized = 0;
+        for (i = 0; i < pack->clip_count; ++i)
+            quantized += pack->clips[i].stream_size > 0;
+        CHECK(quantized == e->quantized_clips, "%u clips with quantized tracks, expected %u",
+              quantized, e->quantized_clips);
     }
     for (i = 0; i < pack->meta_count; ++i)
         if (strcmp(pack->meta[i].key, "converter") == 0)

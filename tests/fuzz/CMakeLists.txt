@@ -43,10 +43,10 @@ if(SKELCONV_BUILD_TESTS)
   skelconv_warnings(test_pack_every_byte)
   add_test(NAME test_pack_every_byte COMMAND test_pack_every_byte
            ${CMAKE_SOURCE_DIR}/baked/sample.pack)
-  # The same over a 2.0 pack with quantised, meshopt-coded meshes, baked
-  # by skelconv from assets/sample/sample.x (corpus/pack_load).
+  # The same over baked/sample-2.0.pack: quantised, meshopt-coded meshes
+  # and compressed clips, the sample's wave and its retargeted walk.
   add_test(NAME test_pack_every_byte_2_0 COMMAND test_pack_every_byte
-           ${fuzz_dir}/corpus/pack_load/skelconv_sample_2_0.pack)
+           ${CMAKE_SOURCE_DIR}/baked/sample-2.0.pack)
   set_tests_properties(test_pack_every_byte test_pack_every_byte_2_0 PROPERTIES
                        SKIP_RETURN_CODE 77)
 
