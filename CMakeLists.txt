@@ -132,6 +132,7 @@ if(SKELCONV_BUILD_CONVERTER)
     tools/skelconv/skc_import_nodes.c
     tools/skelconv/skc_import_mesh.c
     tools/skelconv/skc_import_material.c
+    tools/skelconv/skc_texture_decode.c
     tools/skelconv/skc_import_anim.c
     tools/skelconv/skc_source.c
     tools/skelconv/skc_verify.c

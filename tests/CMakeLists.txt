@@ -72,6 +72,8 @@ if(SKELCONV_BUILD_CONVERTER)
   # test_import also reads $SKELCONV_SEED_DIR and assets/sample when present.
   skelconv_test(test_import)
   target_link_libraries(test_import PRIVATE skc_import skc_core)
+  skelconv_test(test_texture_decode)
+  target_link_libraries(test_texture_decode PRIVATE skc_import skc_core)
   # test_import_robust: files it makes (scaled, renamed, skeleton-only, ...).
   skelconv_test(test_import_robust)
   target_link_libraries(test_import_robust PRIVATE skc_import skc_core)

@@ -17,6 +17,7 @@
 #include "skc_file.h"
 #include "skc_pipeline.h"
 #include "skc_retarget.h"
+#include "skc_texture_decode.h"
 #include "skc_up.h"
 
 /* What one bake is working on. */
@@ -27,6 +28,7 @@ typedef struct bake_ctx {
     skc_bake_result *result; /* desc->result, or a private one */
     skc_model model;
     skc_retarget_result retarget;
+    skc_texture_check textures; /* the model's textures, decoding meanwhile */
 } bake_ctx;
 
 /* Whether an error was reported since the bake began (a warning counts
@@ -386,7 +388,14 @@ static int run(bake_ctx *b)
     import_desc.ticks_per_second = d->ticks_per_second;
     import_desc.max_memory = d->max_memory;
     import_desc.files = &r->files;
+    import_desc.defer_texture_check = 1;
     if (skc_import_file(in, &import_desc, &b->model, log) != 0 || failed(b)) {
+        return -1;
+    }
+    /* The textures decode on other threads while the motion files are read
+     * and the clips resampled; nothing below touches their bytes. */
+    if (skc_texture_check_start(&b->textures, &b->model) != 0) {
+        oom(b, in);
         return -1;
     }
     resolve_up(b);
@@ -423,6 +432,10 @@ static int run(bake_ctx *b)
         return -1;
     }
     if (skc_retarget_apply(&b->model, &b->retarget, in, log) != 0 || failed(b)) {
+        return -1;
+    }
+    skc_texture_check_finish(&b->textures, &b->model, in, log);
+    if (failed(b)) {
         return -1;
     }
     skc_compress_desc compress_desc;
@@ -479,6 +492,7 @@ int skc_bake(const skc_bake_desc *desc, skc_logger *log)
     b.log = log;
     b.result = desc->result ? desc->result : &own;
     const int rc = run(&b);
+    skc_texture_check_abandon(&b.textures);
     skc_retarget_result_free(&b.retarget);
     skc_model_free(&b.model);
     skc_bake_result_free(&own);

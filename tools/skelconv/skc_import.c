@@ -17,6 +17,7 @@
  *   5. animations with key times in seconds.
  */
 #include "skc_import_internal.h"
+#include "skc_texture_decode.h"
 
 #include <assimp/cimport.h>
 #include <assimp/config.h>
@@ -456,6 +457,15 @@ int skc_import_file(const char *path, const skc_import_desc *desc, skc_model *ou
     }
     int rc = import_scene(&c, &c.survey);
     ctx_free(&c);
+    if (rc == 0 && !d.defer_texture_check) {
+        skc_texture_check check;
+        rc = skc_texture_check_start(&check, &model);
+        if (rc == 0) {
+            skc_texture_check_finish(&check, &model, path, log);
+        } else {
+            skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, path, "out of memory");
+        }
+    }
     if (rc != 0) {
         skc_model_free(&model);
         return -1;

@@ -1,8 +1,9 @@
 /*
  * skc_import_material.c - the importer's materials: name, diffuse colour
  * and the first diffuse (else base colour) texture, embedded or found on
- * disk, checked by decoding it (tools/skelconv/README.md, "Materials and
- * textures").
+ * disk, checked by its header as it is read (the full decode of every
+ * texture comes after, in skc_texture_decode.c; tools/skelconv/README.md,
+ * "Materials and textures").
  */
 /* realpath (XSI): POSIX.1-2008 with the X/Open extensions. */
 #define _XOPEN_SOURCE 700
@@ -57,8 +58,10 @@ static void png_write_cb(void *user, void *data, int size)
     b->size += (size_t)size;
 }
 
-/* Check that bytes decode (header and a full decode) and fill the texture.
- * Returns 0 when usable; otherwise logs a warning and returns -1. */
+/* Check the image's size and header and fill the texture's format and
+ * dimensions. Returns 0 when it may be usable (skc_texture_check decodes it
+ * in full once every material is read); otherwise logs a warning and
+ * returns -1. */
 static int texture_validate(skc_imp_ctx *c, skc_texture *t, const char *mat_name)
 {
     if (t->size == 0 || t->size > SKP_MAX_TEXTURE_BYTES || t->size > (size_t)INT32_MAX) {
@@ -75,25 +78,17 @@ static int texture_validate(skc_imp_ctx *c, skc_texture *t, const char *mat_name
                 stbi_failure_reason() ? stbi_failure_reason() : "unknown format");
         return -1;
     }
-    if (w < 1 || h < 1 || w > (int)SKP_MAX_TEXTURE_SIZE || h > (int)SKP_MAX_TEXTURE_SIZE) {
+    if (w < 1 || h < 1 || w > (int)SKP_MAX_TEXTURE_SIZE || h > (int)SKP_MAX_TEXTURE_SIZE ||
+        comp < 1 || comp > 4) {
         skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_TEXTURE_TOO_LARGE, c->path,
-                "material '%s': texture '%s' is %dx%d pixels; a pack holds at most %u", mat_name,
-                t->name, w, h, SKP_MAX_TEXTURE_SIZE);
+                "material '%s': texture '%s' is %dx%d pixels of %d channels; a pack holds at most "
+                "%u pixels a side and 1 to 4 channels",
+                mat_name, t->name, w, h, comp, SKP_MAX_TEXTURE_SIZE);
         return -1;
     }
-    int dw = 0, dh = 0, dc = 0;
-    unsigned char *pixels = stbi_load_from_memory(t->data, (int)t->size, &dw, &dh, &dc, 0);
-    if (!pixels) {
-        skc_log(c->log, SKC_LEVEL_WARNING, SKC_MSG_TEXTURE_UNDECODABLE, c->path,
-                "material '%s': texture '%s' (%s) cannot be decoded: %s", mat_name, t->name,
-                t->resolved_path ? t->resolved_path : "embedded",
-                stbi_failure_reason() ? stbi_failure_reason() : "corrupt data");
-        return -1;
-    }
-    stbi_image_free(pixels);
-    t->width = (uint32_t)dw;
-    t->height = (uint32_t)dh;
-    t->channels = (uint32_t)(comp >= 1 && comp <= 4 ? comp : dc);
+    t->width = (uint32_t)w;
+    t->height = (uint32_t)h;
+    t->channels = (uint32_t)comp;
     t->format = image_format(t->data, t->size);
     return 0;
 }

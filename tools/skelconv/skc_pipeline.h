@@ -42,6 +42,11 @@ typedef struct skc_import_desc {
      * file it looked for and did not find (a texture's other candidate
      * paths); NULL: not recorded. */
     skc_file_list *files;
+    /* 1: leave the full decode of the textures to the caller
+     * (skc_texture_check_start/_finish, skc_texture_decode.h), which can run
+     * it while other work goes on; 0: done before skc_import_file returns,
+     * undecodable textures dropped with a warning. */
+    int defer_texture_check;
 } skc_import_desc;
 
 int skc_import_file(const char *path, const skc_import_desc *desc, skc_model *out, skc_logger *log);
