@@ -192,7 +192,9 @@ double skc_clip_error(const skr_pack *pack, const skr_clip *clip, const skr_pack
             return -1.0;
         }
     }
-    const size_t n = pack->joint_count ? pack->joint_count : 1;
+    /* Once, so that nothing below depends on reading it again. */
+    const uint32_t nj = pack->joint_count;
+    const size_t n = nj ? nj : 1;
     skr_transform *a = malloc(n * sizeof(*a));
     skr_transform *b = malloc(n * sizeof(*b));
     skc_xform *x = malloc(4 * n * sizeof(*x));
@@ -201,7 +203,7 @@ double skc_clip_error(const skr_pack *pack, const skr_clip *clip, const skr_pack
     if (!a || !b || !x || !parents) {
         goto done;
     }
-    for (uint32_t j = 0; j < pack->joint_count; ++j) {
+    for (uint32_t j = 0; j < nj; ++j) {
         parents[j] = pack->joints[j].parent;
     }
     worst = 0.0;
@@ -210,20 +212,20 @@ double skc_clip_error(const skr_pack *pack, const skr_clip *clip, const skr_pack
         clip->frame_count > 1 ? (clip->frame_count - 1) * (uint32_t)(between + 1) : 0;
     for (uint32_t i = 0; i <= steps; ++i) {
         const float t = steps ? (float)((double)clip->duration * i / steps) : 0.0f;
-        skr_sample_job ja = {pack, clip, t, SKR_WRAP_CLAMP, a, pack->joint_count};
-        skr_sample_job jb = {ref, ref_clip, t, SKR_WRAP_CLAMP, b, ref->joint_count};
+        skr_sample_job ja = {pack, clip, t, SKR_WRAP_CLAMP, a, nj};
+        skr_sample_job jb = {ref, ref_clip, t, SKR_WRAP_CLAMP, b, nj};
         if (skr_sample_job_run(&ja) != SKR_OK || skr_sample_job_run(&jb) != SKR_OK) {
             worst = -1.0;
             goto done;
         }
         skc_xform *la = x, *lb = x + n, *ma = x + 2 * n, *mb = x + 3 * n;
-        for (uint32_t j = 0; j < pack->joint_count; ++j) {
+        for (uint32_t j = 0; j < nj; ++j) {
             skc_xform_from_trs(&la[j], a[j].translation, a[j].rotation, a[j].scale);
             skc_xform_from_trs(&lb[j], b[j].translation, b[j].rotation, b[j].scale);
         }
-        skc_model_space(parents, pack->joint_count, la, ma);
-        skc_model_space(parents, pack->joint_count, lb, mb);
-        for (uint32_t j = 0; j < pack->joint_count; ++j) {
+        skc_model_space(parents, nj, la, ma);
+        skc_model_space(parents, nj, lb, mb);
+        for (uint32_t j = 0; j < nj; ++j) {
             worst = fmax(worst, skc_vertex_error(&mb[j], &ma[j], shell));
         }
     }

@@ -210,7 +210,7 @@ void skc_verify_codec_print(const skc_verify_codec *c, FILE *out, int json)
 
 void skc_verify_codec_free(skc_verify_codec *c)
 {
-    for (size_t i = 0; i < c->clip_count; ++i) {
+    for (size_t i = 0; c->clips && i < c->clip_count; ++i) {
         free(c->clips[i].name);
     }
     free(c->clips);
