@@ -99,6 +99,7 @@ if(SKELCONV_BUILD_CONVERTER)
     tools/skelconv/skc_mesh_quant.c
     tools/skelconv/skc_mesh_error.c
     tools/skelconv/skc_mesh_encode.c
+    tools/skelconv/skc_parallel.c
     tools/skelconv/skc_sections.c
     tools/skelconv/skc_write.c
     tools/skelconv/skc_dump.c

@@ -95,6 +95,8 @@ if(SKELCONV_BUILD_CONVERTER)
   # BEGIN cli tests
   skelconv_test(test_write)
   target_link_libraries(test_write PRIVATE skc_core)
+  skelconv_test(test_parallel)
+  target_link_libraries(test_parallel PRIVATE skc_core)
   skelconv_test(test_anim_encode)
   target_link_libraries(test_anim_encode PRIVATE skc_core)
 

@@ -36,12 +36,11 @@
 #include "skc_pipeline.h"
 
 #include <math.h>
-#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "skc_anim_error.h"
+#include "skc_parallel.h"
 #include "skelpack.h"
 #include "skr_math.h"
 
@@ -1091,27 +1090,13 @@ done:
 typedef struct enc_job {
     skc_model *model;
     double eps, shell;
-    size_t next; /* next clip to take */
-    int failed;
-    pthread_mutex_t lock;
 } enc_job;
 
-static void *enc_worker(void *arg)
+static int enc_run(void *ctx, void *state, size_t i)
 {
-    enc_job *job = arg;
-    for (;;) {
-        pthread_mutex_lock(&job->lock);
-        const size_t i = job->next++;
-        pthread_mutex_unlock(&job->lock);
-        if (i >= job->model->clip_count)
-            break;
-        if (compress_clip(job->model, &job->model->clips[i], job->eps, job->shell) != 0) {
-            pthread_mutex_lock(&job->lock);
-            job->failed = 1;
-            pthread_mutex_unlock(&job->lock);
-        }
-    }
-    return NULL;
+    enc_job *job = ctx;
+    (void)state;
+    return compress_clip(job->model, &job->model->clips[i], job->eps, job->shell);
 }
 
 int skc_compress(skc_model *model, const skc_compress_desc *desc, const char *file, skc_logger *log)
@@ -1130,24 +1115,13 @@ int skc_compress(skc_model *model, const skc_compress_desc *desc, const char *fi
     job.model = model;
     job.eps = rel_err * height;
     job.shell = rel_shell * height;
-    pthread_mutex_init(&job.lock, NULL);
-    long cores = sysconf(_SC_NPROCESSORS_ONLN);
-    size_t threads = d.threads > 0 ? (size_t)d.threads : (cores > 0 ? (size_t)cores : 1);
-    if (threads > 8)
-        threads = 8;
-    if (threads > model->clip_count)
-        threads = model->clip_count;
-    pthread_t tid[8];
-    size_t started = 0;
-    for (size_t i = 1; i < threads; ++i) {
-        if (pthread_create(&tid[started], NULL, enc_worker, &job) == 0)
-            ++started;
-    }
-    enc_worker(&job);
-    for (size_t i = 0; i < started; ++i)
-        pthread_join(tid[i], NULL);
-    pthread_mutex_destroy(&job.lock);
-    if (job.failed) {
+    skc_parallel_desc pd;
+    memset(&pd, 0, sizeof(pd));
+    pd.count = model->clip_count;
+    pd.threads = d.threads;
+    pd.ctx = &job;
+    pd.run = enc_run;
+    if (skc_parallel_run(&pd) != 0) {
         skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_OUT_OF_MEMORY, file,
                 "out of memory compressing clips");
         return -1;

@@ -2,7 +2,7 @@
  * skc_sections.c - compresses a pack's sections, each on its own, on
  * several threads (skc_sections.h).
  *
- * The threads take sections largest first from one counter; each keeps one
+ * The threads (skc_parallel.c) take sections largest first; each keeps one
  * zstd context for every section it compresses, so the slow level's tables
  * are allocated once per thread rather than once per section. A section's
  * bytes depend only on its payload and the two levels, never on which
@@ -12,21 +12,17 @@
 
 #include "skc_sections.h"
 
-#include <pthread.h>
 #include <stdlib.h>
-#include <unistd.h>
+#include <string.h>
 
 #include <zstd.h>
 
+#include "skc_parallel.h"
 #include "skelpack.h"
 
 typedef struct sections_job {
     skc_section *sec;
     size_t order[SKP_MAX_SECTIONS]; /* indices, largest payload first */
-    size_t count;
-    size_t next;
-    int failed;
-    pthread_mutex_t lock;
 } sections_job;
 
 /* Compresses one section with cctx; returns -1 only when memory ran out. */
@@ -62,28 +58,22 @@ static int section_compress(ZSTD_CCtx *cctx, skc_section *s)
     return 0;
 }
 
-static void *sections_worker(void *arg)
+static void *sections_begin(void *ctx)
 {
-    sections_job *job = arg;
-    ZSTD_CCtx *cctx = ZSTD_createCCtx();
-    for (;;) {
-        pthread_mutex_lock(&job->lock);
-        size_t at = job->next < job->count && !job->failed ? job->next++ : job->count;
-        if (!cctx) {
-            job->failed = 1;
-        }
-        pthread_mutex_unlock(&job->lock);
-        if (at >= job->count || !cctx) {
-            break;
-        }
-        if (section_compress(cctx, &job->sec[job->order[at]]) != 0) {
-            pthread_mutex_lock(&job->lock);
-            job->failed = 1;
-            pthread_mutex_unlock(&job->lock);
-        }
-    }
+    (void)ctx;
+    return ZSTD_createCCtx();
+}
+
+static void sections_end(void *ctx, void *cctx)
+{
+    (void)ctx;
     ZSTD_freeCCtx(cctx);
-    return NULL;
+}
+
+static int sections_run(void *ctx, void *cctx, size_t i)
+{
+    sections_job *job = ctx;
+    return section_compress(cctx, &job->sec[job->order[i]]);
 }
 
 int skc_sections_compress(skc_section *sec, size_t count, int threads)
@@ -93,9 +83,6 @@ int skc_sections_compress(skc_section *sec, size_t count, int threads)
     }
     sections_job job;
     job.sec = sec;
-    job.count = count;
-    job.next = 0;
-    job.failed = 0;
     /* Largest first (ties by index), so the longest section starts at once
      * and the small ones fill in around it. */
     for (size_t i = 0; i < count; ++i) {
@@ -106,27 +93,14 @@ int skc_sections_compress(skc_section *sec, size_t count, int threads)
         }
         job.order[j] = i;
     }
-
-    long cores = sysconf(_SC_NPROCESSORS_ONLN);
-    size_t want = threads > 0 ? (size_t)threads : (cores > 0 ? (size_t)cores : 1);
-    if (want > SKC_SECTIONS_MAX_THREADS) {
-        want = SKC_SECTIONS_MAX_THREADS;
-    }
-    if (want > count) {
-        want = count;
-    }
-    pthread_mutex_init(&job.lock, NULL);
-    pthread_t tid[SKC_SECTIONS_MAX_THREADS];
-    size_t started = 0;
-    for (size_t i = 1; i < want; ++i) {
-        if (pthread_create(&tid[started], NULL, sections_worker, &job) == 0) {
-            ++started;
-        }
-    }
-    sections_worker(&job);
-    for (size_t i = 0; i < started; ++i) {
-        pthread_join(tid[i], NULL);
-    }
-    pthread_mutex_destroy(&job.lock);
-    return job.failed ? -1 : 0;
+    skc_parallel_desc d;
+    memset(&d, 0, sizeof(d));
+    d.count = count;
+    d.threads = threads;
+    d.max_threads = SKC_SECTIONS_MAX_THREADS;
+    d.ctx = &job;
+    d.begin = sections_begin;
+    d.end = sections_end;
+    d.run = sections_run;
+    return skc_parallel_run(&d);
 }

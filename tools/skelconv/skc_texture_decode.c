@@ -1,7 +1,7 @@
 /*
  * skc_texture_decode.c - full decodes of a model's textures on several
- * threads, in the background (skc_texture_decode.h). Each thread takes the
- * next texture from one counter; a result goes to the texture's own slot.
+ * threads (skc_parallel.c), in the background (skc_texture_decode.h); a
+ * result goes to the texture's own slot.
  */
 #define _POSIX_C_SOURCE 200809L
 
@@ -11,19 +11,16 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include <stb/stb_image.h>
 
+#include "skc_parallel.h"
 #include "skelpack.h"
 
 typedef struct decode_job {
     const skc_texture *textures;
-    size_t count;
-    size_t next;
     int *ok;
     const char **reason;
-    pthread_mutex_t lock;
 } decode_job;
 
 static void decode_one(const skc_texture *t, int *ok, const char **reason)
@@ -38,53 +35,26 @@ static void decode_one(const skc_texture *t, int *ok, const char **reason)
     stbi_image_free(pixels);
 }
 
-static void *decode_worker(void *arg)
+static int decode_run(void *ctx, void *state, size_t i)
 {
-    decode_job *job = arg;
-    for (;;) {
-        pthread_mutex_lock(&job->lock);
-        const size_t at = job->next < job->count ? job->next++ : job->count;
-        pthread_mutex_unlock(&job->lock);
-        if (at >= job->count) {
-            return NULL;
-        }
-        decode_one(&job->textures[at], &job->ok[at], &job->reason[at]);
-    }
+    decode_job *job = ctx;
+    (void)state;
+    decode_one(&job->textures[i], &job->ok[i], &job->reason[i]);
+    return 0;
 }
 
 void skc_texture_decode_check(const skc_texture *textures, size_t count, int threads, int *ok,
                               const char **reason)
 {
-    if (count == 0) {
-        return;
-    }
-    decode_job job;
-    job.textures = textures;
-    job.count = count;
-    job.next = 0;
-    job.ok = ok;
-    job.reason = reason;
-    long cores = sysconf(_SC_NPROCESSORS_ONLN);
-    size_t want = threads > 0 ? (size_t)threads : (cores > 0 ? (size_t)cores : 1);
-    if (want > SKC_TEXTURE_DECODE_MAX_THREADS) {
-        want = SKC_TEXTURE_DECODE_MAX_THREADS;
-    }
-    if (want > count) {
-        want = count;
-    }
-    pthread_mutex_init(&job.lock, NULL);
-    pthread_t tid[SKC_TEXTURE_DECODE_MAX_THREADS];
-    size_t started = 0;
-    for (size_t i = 1; i < want; ++i) {
-        if (pthread_create(&tid[started], NULL, decode_worker, &job) == 0) {
-            ++started;
-        }
-    }
-    decode_worker(&job);
-    for (size_t i = 0; i < started; ++i) {
-        pthread_join(tid[i], NULL);
-    }
-    pthread_mutex_destroy(&job.lock);
+    decode_job job = {textures, ok, reason};
+    skc_parallel_desc d;
+    memset(&d, 0, sizeof(d));
+    d.count = count;
+    d.threads = threads;
+    d.max_threads = SKC_TEXTURE_DECODE_MAX_THREADS;
+    d.ctx = &job;
+    d.run = decode_run;
+    skc_parallel_run(&d);
 }
 
 static void *check_thread(void *arg)
