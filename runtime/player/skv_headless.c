@@ -385,6 +385,13 @@ int skv_run_headless(skv_app *app, skv_renderer *r, skv_text *text, const skv_gl
     if (!rgba || !rgb) {
         fprintf(stderr, "player: error: out of memory for a %dx%d image\n", out_w, out_h);
         status = 1;
+    } else if (cells < cols * rows) {
+        /* Cells past the last frame show the sky, not black. */
+        const unsigned char sky[3] = {(unsigned char)(SKV_SKY_R * 255.0f + 0.5f),
+                                      (unsigned char)(SKV_SKY_G * 255.0f + 0.5f),
+                                      (unsigned char)(SKV_SKY_B * 255.0f + 0.5f)};
+        for (size_t i = 0; i < (size_t)out_w * out_h; ++i)
+            memcpy(rgb + 3 * i, sky, 3);
     }
     if (!status) {
         const skr_pack *pack = scene->pack;

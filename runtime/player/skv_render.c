@@ -474,7 +474,7 @@ skr_result skv_renderer_draw(skv_renderer *r, const skv_scene *scene, const skv_
     skv_camera_view_projection(camera, height > 0 ? (float)width / (float)height : 1.0f, view_proj);
 
     gl->Viewport(0, 0, width, height);
-    gl->ClearColor(0.62f, 0.70f, 0.80f, 1.0f);
+    gl->ClearColor(SKV_SKY_R, SKV_SKY_G, SKV_SKY_B, 1.0f);
     gl->ClearStencil(0);
     gl->StencilMask(0xFF);
     gl->DepthMask(GL_TRUE);

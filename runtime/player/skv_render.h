@@ -17,6 +17,12 @@
 #include "skv_gl.h"
 #include "skv_scene.h"
 
+/* The sky: what the renderer clears to, and what a contact sheet's cells
+ * past the last frame are filled with. */
+#define SKV_SKY_R 0.62f
+#define SKV_SKY_G 0.70f
+#define SKV_SKY_B 0.80f
+
 typedef struct skv_draw_options {
     int cpu_skinning;      /* skin with skr_skin_job and upload, instead of in the shader */
     skr_skinning skinning; /* linear (0) or dual quaternion, on either side */
