@@ -11,6 +11,7 @@
  * index is clamped into its lattice: a hostile stream can only move values
  * inside the range its track record declares. */
 #include "skr_clip_internal.h"
+#include "skr_quat_inline.h"
 #include "skr_math.h"
 
 #include <math.h>
@@ -514,18 +515,18 @@ static void skr_quantized(const skr_pack *pack, const skr_track *track, skr_curs
         float b[4];
         skr_value(d, track->kind, n1, b);
         if (track->kind == SKP_TRACK_ROTATION && d->comps == 4) {
-            skr_quat_normalize_f(a, a);
-            skr_quat_normalize_f(b, b);
+            skr_quat_normalize_fi(a, a);
+            skr_quat_normalize_fi(b, b);
         }
         skr_mix(track->kind, a, b, frac, a);
     }
     if (track->kind == SKP_TRACK_ROTATION) {
         if (d->flags & SKP_TRACK_RELATIVE_TO_BIND) {
             float r[4];
-            skr_quat_mul(r, pack->joints[track->joint].rotation, a);
+            skr_quat_mul_i(r, pack->joints[track->joint].rotation, a);
             memcpy(a, r, sizeof r);
         }
-        skr_quat_normalize_f(a, a);
+        skr_quat_normalize_fi(a, a);
     }
     memcpy(out, a, sizeof a);
 }
