@@ -34,3 +34,11 @@ void skc_log(skc_logger *log, skc_level level, skc_msg id, const char *file, con
     }
     log->fn(log->user, level, id, file, message);
 }
+
+void skc_log_errors_only(void *user, skc_level level, skc_msg id, const char *file,
+                         const char *message)
+{
+    if (level == SKC_LEVEL_ERROR) {
+        skc_log(user, level, id, file, "%s", message);
+    }
+}

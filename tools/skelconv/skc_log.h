@@ -126,6 +126,12 @@ __attribute__((format(printf, 5, 6)))
 void skc_log(skc_logger *log, skc_level level, skc_msg id, const char *file,
              const char *fmt, ...);
 
+/* A skc_log_fn that passes only errors on, to the skc_logger user points
+ * to (through skc_log, so its counts go up): for a step whose notes and
+ * warnings were said already, such as a second import of the same file. */
+void skc_log_errors_only(void *user, skc_level level, skc_msg id, const char *file,
+                         const char *message);
+
 #ifdef __cplusplus
 }
 #endif

@@ -904,13 +904,6 @@ static int32_t by_name_clip(const vctx *v, const char *anim_name, const char *fi
 
 /* Forwards errors only: the bake has already shown the warnings of
  * importing these files again. */
-static void errors_only(void *user, skc_level level, skc_msg id, const char *file,
-                        const char *message)
-{
-    if (level == SKC_LEVEL_ERROR) {
-        skc_log(user, level, id, file, "%s", message);
-    }
-}
 
 static int verify_anim_file(vctx *v, const skc_verify_anim *va, const skc_model *target,
                             size_t index)
@@ -920,7 +913,7 @@ static int verify_anim_file(vctx *v, const skc_verify_anim *va, const skc_model 
     /* As the bake: --ticks-per-second is for the model, motion files use
      * their own. */
     skc_import_desc id = {0.0};
-    skc_logger quiet = {errors_only, v->log, 0, 0, 0};
+    skc_logger quiet = {skc_log_errors_only, v->log, 0, 0, 0};
     skc_source *src = skc_source_open(path, &id, v->log);
     if (!src) {
         return -1;
@@ -1128,7 +1121,7 @@ int skc_verify(const skc_verify_desc *desc, skc_verify_report *report, skc_logge
     skc_source *own = NULL;
     vown *owns = NULL;
     size_t own_count = 0;
-    skc_logger quiet = {errors_only, log, 0, 0, 0};
+    skc_logger quiet = {skc_log_errors_only, log, 0, 0, 0};
     int rc = -1;
 
     skr_result lr = skr_pack_load_file(desc->pack, NULL, &v.pack);

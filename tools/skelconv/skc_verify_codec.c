@@ -43,17 +43,6 @@ static int pack_lossless(const skr_pack *pack)
     return 1;
 }
 
-/* Forwards errors only: the reference bake's notes and warnings were the
- * bake's own already. */
-static void errors_only(void *user, skc_level level, skc_msg id, const char *file,
-                        const char *message)
-{
-    skc_logger *log = user;
-    if (level == SKC_LEVEL_ERROR && log && log->fn) {
-        log->fn(log->user, level, id, file, message);
-    }
-}
-
 /* Bakes desc's sources --lossless into dir/reference.pack and loads it. */
 static int bake_reference(const skc_verify_codec_desc *desc, const char *pack_path, char dir[4096],
                           skr_pack **ref, skc_logger *log)
@@ -75,7 +64,7 @@ static int bake_reference(const skc_verify_codec_desc *desc, const char *pack_pa
     bd.rate = desc->rate;
     bd.ticks_per_second = desc->ticks_per_second;
     bd.lossless = 1;
-    skc_logger quiet = {errors_only, log, 0, 0, 0};
+    skc_logger quiet = {skc_log_errors_only, log, 0, 0, 0};
     int rc = skc_bake(&bd, &quiet);
     if (rc == 0) {
         skr_result r = skr_pack_load_file(path, NULL, ref);
