@@ -329,10 +329,12 @@ SKR_INLINE uint32_t skr_lowest_bit(uint32_t v) /* v != 0 */
 }
 
 /* Lattice positions (real in keys mode) of frames u0 and u1 = u0 or
- * u0 + 1 (0 .. S) of a segment whose header is H and data starts at bit. */
-SKR_INLINE void skr_positions(const skr_cursor *cur, uint64_t H, uint64_t bit, const skr_i4 *K0,
-                              const skr_i4 *K1, int32_t top, uint32_t comps, uint32_t u0,
-                              uint32_t u1, float n0[4], float n1[4])
+ * u0 + 1 (0 .. S) of a segment whose header is H and data starts at bit.
+ * Returns the bits of the track's data in the segment (skr_data_bits), so
+ * that the walk down the levels is not made twice. */
+SKR_INLINE uint64_t skr_positions(const skr_cursor *cur, uint64_t H, uint64_t bit, const skr_i4 *K0,
+                                  const skr_i4 *K1, int32_t top, uint32_t comps, uint32_t u0,
+                                  uint32_t u1, float n0[4], float n1[4])
 {
     const uint8_t *p = cur->p;
     const uint32_t S = cur->S, g = cur->g;
@@ -375,11 +377,13 @@ SKR_INLINE void skr_positions(const skr_cursor *cur, uint64_t H, uint64_t bit, c
                 a = m;
             }
         }
+        for (; d <= g; ++d)
+            level += (uint64_t)cur->counts[d] * comps * ((uint32_t)(H >> (5u * d - 4u)) & 31u);
         for (c = 0; c < comps; ++c) {
             n0[c] = (float)a0.v[c];
             n1[c] = (float)a1.v[c];
         }
-        return;
+        return level - bit;
     }
     {
         /* Keys: the track's keys pk <= u0 < qk of the segment (u1 <= qk). */
@@ -417,6 +421,7 @@ SKR_INLINE void skr_positions(const skr_cursor *cur, uint64_t H, uint64_t bit, c
                 n1[c] = u1 == qk ? (float)nq.v[c] : (float)np.v[c] + dn * t1;
             }
         }
+        return (uint64_t)skr_popcount(mask) * comps * w;
     }
 }
 
@@ -485,8 +490,7 @@ SKR_INLINE void skr_track_positions(skr_cursor *cur, const skr_track_data *d, ui
         uint64_t raw, H;
         memcpy(&raw, cur->headers + (size_t)d->slot * cur->header_stride, sizeof raw);
         H = raw & cur->hb_mask;
-        skr_positions(cur, H, cur->data, &K0, &K1, top, comps, cur->u0, u1, n0, n1);
-        cur->data += skr_data_bits(cur, H, comps);
+        cur->data += skr_positions(cur, H, cur->data, &K0, &K1, top, comps, cur->u0, u1, n0, n1);
         return;
     }
     for (c = 0; c < comps; ++c)
