@@ -87,19 +87,23 @@ static double extent(const double *pts, size_t n)
 }
 
 /* Bind-pose joint extent of n joint records of stride bytes from first,
- * with translation, rotation and scale floats at the given offsets; 0 if
- * out of memory. */
-static double joint_extent(size_t n, const int32_t *parents, const void *first, size_t stride,
-                           size_t off_t, size_t off_r, size_t off_s)
+ * with the int32 parent and the translation, rotation and scale floats at
+ * the given offsets; 0 for no joints or out of memory. */
+static double joint_extent(size_t n, const void *first, size_t stride, size_t off_p, size_t off_t,
+                           size_t off_r, size_t off_s)
 {
-    skc_xform *local = calloc(n ? n : 1, sizeof(*local));
-    skc_xform *model = calloc(n ? n : 1, sizeof(*model));
-    double *pts = calloc(n ? n : 1, 3 * sizeof(double));
+    if (n == 0)
+        return 0.0;
+    int32_t *parents = calloc(n, sizeof(*parents));
+    skc_xform *local = calloc(n, sizeof(*local));
+    skc_xform *model = calloc(n, sizeof(*model));
+    double *pts = calloc(n, 3 * sizeof(double));
     double h = 0.0;
-    if (local && model && pts) {
+    if (parents && local && model && pts) {
         for (size_t j = 0; j < n; ++j) {
             const unsigned char *rec = (const unsigned char *)first + j * stride;
             float t[3], r[4], sc[3];
+            memcpy(&parents[j], rec + off_p, sizeof(parents[j]));
             memcpy(t, rec + off_t, sizeof(t));
             memcpy(r, rec + off_r, sizeof(r));
             memcpy(sc, rec + off_s, sizeof(sc));
@@ -110,6 +114,7 @@ static double joint_extent(size_t n, const int32_t *parents, const void *first, 
             memcpy(&pts[3 * j], model[j].p, sizeof(model[j].p));
         h = extent(pts, n);
     }
+    free(parents);
     free(local);
     free(model);
     free(pts);
@@ -124,18 +129,9 @@ static double bounds_extent(const float lo[3], const float hi[3])
 
 double skc_model_height(const skc_model *model)
 {
-    const size_t n = model->joint_count;
-    int32_t *parents = malloc((n ? n : 1) * sizeof(int32_t));
-    double h = 0.0;
-    if (parents) {
-        for (size_t j = 0; j < n; ++j)
-            parents[j] = model->joints[j].parent;
-        h = n ? joint_extent(n, parents, model->joints, sizeof(skc_joint),
-                             offsetof(skc_joint, translation), offsetof(skc_joint, rotation),
-                             offsetof(skc_joint, scale))
-              : 0.0;
-        free(parents);
-    }
+    double h = joint_extent(model->joint_count, model->joints, sizeof(skc_joint),
+                            offsetof(skc_joint, parent), offsetof(skc_joint, translation),
+                            offsetof(skc_joint, rotation), offsetof(skc_joint, scale));
     if (!(h > 0.0) && model->mesh_count) {
         float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
         for (size_t m = 0; m < model->mesh_count; ++m) {
@@ -154,18 +150,9 @@ double skc_model_height(const skc_model *model)
 
 double skc_pack_height(const skr_pack *pack)
 {
-    const size_t n = pack->joint_count;
-    int32_t *parents = malloc((n ? n : 1) * sizeof(int32_t));
-    double h = 0.0;
-    if (parents) {
-        for (size_t j = 0; j < n; ++j)
-            parents[j] = pack->joints[j].parent;
-        h = n ? joint_extent(n, parents, pack->joints, sizeof(skr_joint),
-                             offsetof(skr_joint, translation), offsetof(skr_joint, rotation),
-                             offsetof(skr_joint, scale))
-              : 0.0;
-        free(parents);
-    }
+    double h = joint_extent(pack->joint_count, pack->joints, sizeof(skr_joint),
+                            offsetof(skr_joint, parent), offsetof(skr_joint, translation),
+                            offsetof(skr_joint, rotation), offsetof(skr_joint, scale));
     if (!(h > 0.0) && pack->mesh_count) {
         float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
         for (uint32_t m = 0; m < pack->mesh_count; ++m) {
@@ -198,7 +185,7 @@ double skc_clip_error(const skr_pack *pack, const skr_clip *clip, const skr_pack
     skr_transform *a = malloc(n * sizeof(*a));
     skr_transform *b = malloc(n * sizeof(*b));
     skc_xform *x = malloc(4 * n * sizeof(*x));
-    int32_t *parents = malloc(n * sizeof(*parents));
+    int32_t *parents = calloc(n, sizeof(*parents));
     double worst = -1.0;
     if (!a || !b || !x || !parents) {
         goto done;
