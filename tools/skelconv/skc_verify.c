@@ -1340,7 +1340,7 @@ static const char *kind_name(skc_verify_kind kind)
     }
 }
 
-static void json_string(FILE *out, const char *s)
+void skc_verify_json_string(FILE *out, const char *s)
 {
     fputc('"', out);
     for (; s && *s; ++s) {
@@ -1364,9 +1364,9 @@ static double limit_units(const skc_verify_report *r, int m, const skc_verify_li
 static void print_json(const skc_verify_report *r, FILE *out)
 {
     fprintf(out, "{\n  \"pack\": ");
-    json_string(out, r->pack);
+    skc_verify_json_string(out, r->pack);
     fprintf(out, ",\n  \"model\": ");
-    json_string(out, r->model);
+    skc_verify_json_string(out, r->model);
     fprintf(out,
             ",\n  \"height\": %.9g,\n  \"height_from\": \"%s\",\n  \"units_per_metre\": %.9g,"
             "\n  \"units_guessed\": %s,\n  \"vertex_distance\": %.9g,\n"
@@ -1390,11 +1390,11 @@ static void print_json(const skc_verify_report *r, FILE *out)
     for (size_t i = 0; i < r->clip_count; ++i) {
         const skc_verify_clip *c = &r->clips[i];
         fprintf(out, "%s\n    {\"name\": ", i ? "," : "");
-        json_string(out, c->name);
+        skc_verify_json_string(out, c->name);
         fprintf(out, ", \"kind\": \"%s\", \"source\": ", kind_name(c->kind));
-        json_string(out, c->source);
+        skc_verify_json_string(out, c->source);
         fprintf(out, ", \"anim\": ");
-        json_string(out, c->anim);
+        skc_verify_json_string(out, c->anim);
         fprintf(out,
                 ", \"duration\": %.9g, \"sample_rate\": %.9g, \"key_times\": %zu, "
                 "\"between_times\": %zu, \"joints\": %zu, \"pass\": %s",
@@ -1406,7 +1406,7 @@ static void print_json(const skc_verify_report *r, FILE *out)
                     "\"joint\": ",
                     c->speed, (double)c->direction[0], (double)c->direction[1],
                     (double)c->direction[2]);
-            json_string(out, c->travel_joint);
+            skc_verify_json_string(out, c->travel_joint);
             fprintf(out, "}");
         } else {
             fprintf(out, ", \"travel\": null");
@@ -1438,7 +1438,7 @@ static void print_json(const skc_verify_report *r, FILE *out)
     fprintf(out, "%s],\n  \"unverified\": [", r->clip_count ? "\n  " : "");
     for (size_t i = 0; i < r->unverified_count; ++i) {
         fprintf(out, "%s", i ? ", " : "");
-        json_string(out, r->unverified[i]);
+        skc_verify_json_string(out, r->unverified[i]);
     }
     fprintf(out, "]\n}\n");
 }

@@ -160,18 +160,10 @@ void skc_verify_codec_print(const skc_verify_codec *c, FILE *out, int json)
         fprintf(out, "\"pass\": %s, \"clips\": [", c->pass ? "true" : "false");
         for (size_t i = 0; i < c->clip_count; ++i) {
             const skc_verify_codec_clip *v = &c->clips[i];
-            fprintf(out, "%s\n    {\"name\": \"", i ? "," : "");
-            for (const char *p = v->name; *p; ++p) {
-                if (*p == '"' || *p == '\\') {
-                    fprintf(out, "\\%c", *p);
-                } else if ((unsigned char)*p < 0x20) {
-                    fprintf(out, "\\u%04x", (unsigned)(unsigned char)*p);
-                } else {
-                    fputc(*p, out);
-                }
-            }
+            fprintf(out, "%s\n    {\"name\": ", i ? "," : "");
+            skc_verify_json_string(out, v->name);
             fprintf(out,
-                    "\", \"error\": %.9g, \"of_tolerance\": %.6g, \"stored_error\": %.9g, "
+                    ", \"error\": %.9g, \"of_tolerance\": %.6g, \"stored_error\": %.9g, "
                     "\"pass\": %s}",
                     v->error, v->error / c->tolerance, v->stored_error, v->pass ? "true" : "false");
         }

@@ -65,6 +65,10 @@ int skc_verify_codec_run(const skr_pack *pack, const char *pack_path,
 void skc_verify_codec_print(const skc_verify_codec *c, FILE *out, int json);
 void skc_verify_codec_free(skc_verify_codec *c);
 
+/* s as a JSON string (quoted, escaped) to out: the one writer every part
+ * of the --verify report uses (skc_verify.c). */
+void skc_verify_json_string(FILE *out, const char *s);
+
 #ifdef __cplusplus
 }
 #endif
