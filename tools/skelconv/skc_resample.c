@@ -95,10 +95,8 @@ void skc_sample_key4(const skc_key4 *keys, size_t count, double t, float out[4])
 }
 
 /* A key within SKC_GRID_FIT samples of a sample is on it (float32 key
- * times of a long clip are off by 1e-3 samples); the search for a better
- * grid gives up on a candidate past SKC_GRID_FIT_MAX. */
+ * times of a long clip are off by 1e-3 samples). */
 #define SKC_GRID_FIT 0.01
-#define SKC_GRID_FIT_MAX 0.5
 
 /* ---- default rate -------------------------------------------------------- */
 
@@ -162,28 +160,32 @@ static const double skc_common_rates[] = {10, 12, 15, 20,  24,  25,  30,  48,  5
                                           72, 90, 96, 100, 120, 144, 180, 200, 240};
 
 /* The largest distance, in samples, of a key time of keys (stride bytes
- * apart, each starting with its double time) from the nearest of the
- * samples at duration x i / intervals; stops early past worst. */
+ * apart, each starting with its double time) from the nearest sample
+ * (per_second samples a second), or worst if larger; stops once past
+ * limit, as the answer is then only "does not fit". */
 static double keys_misfit(const void *keys, size_t count, size_t stride, double per_second,
-                          double worst)
+                          double worst, double limit)
 {
-    for (size_t i = 0; i < count && worst <= SKC_GRID_FIT_MAX; ++i) {
+    for (size_t i = 0; i < count && worst <= limit; ++i) {
         const double at = *(const double *)((const char *)keys + i * stride) * per_second;
         worst = fmax(worst, fabs(at - nearbyint(at)));
     }
     return worst;
 }
 
-static double anim_misfit(const skc_anim *anim, double intervals)
+/* The same over every key of anim on intervals samples over its duration;
+ * anything above limit only means "above limit". */
+static double anim_misfit(const skc_anim *anim, double intervals, double limit)
 {
     const double per_second = intervals / anim->duration;
     double worst = 0.0;
-    for (size_t c = 0; c < anim->channel_count && worst <= SKC_GRID_FIT_MAX; ++c) {
+    for (size_t c = 0; c < anim->channel_count && worst <= limit; ++c) {
         const skc_channel *ch = &anim->channels[c];
         worst = keys_misfit(ch->translation, ch->translation_count, sizeof(skc_key3), per_second,
-                            worst);
-        worst = keys_misfit(ch->rotation, ch->rotation_count, sizeof(skc_key4), per_second, worst);
-        worst = keys_misfit(ch->scale, ch->scale_count, sizeof(skc_key3), per_second, worst);
+                            worst, limit);
+        worst = keys_misfit(ch->rotation, ch->rotation_count, sizeof(skc_key4), per_second, worst,
+                            limit);
+        worst = keys_misfit(ch->scale, ch->scale_count, sizeof(skc_key3), per_second, worst, limit);
     }
     return worst;
 }
@@ -204,13 +206,15 @@ static double grid_rate(const skc_anim *anim, double rate)
         return rate;
     }
     const double base = ceil(duration * rate - 1e-9);
-    if (base < 1.0 || base > (double)SKP_MAX_FRAMES || anim_misfit(anim, base) <= SKC_GRID_FIT) {
+    if (base < 1.0 || base > (double)SKP_MAX_FRAMES ||
+        anim_misfit(anim, base, SKC_GRID_FIT) <= SKC_GRID_FIT) {
         return rate;
     }
     const double spread = fmax(2.0, ceil(base * 0.005));
     double best = 0.0, best_fit = SKC_GRID_FIT;
     for (double n = fmax(1.0, base - spread); n <= base + spread; n += 1.0) {
-        const double fit = anim_misfit(anim, n);
+        /* Only a better fit than the best so far matters: stop past it. */
+        const double fit = anim_misfit(anim, n, best_fit);
         const double r = n / duration;
         if (fit < best_fit && r >= SKC_MIN_DEFAULT_RATE * 0.995 && r <= SKC_MAX_DEFAULT_RATE) {
             best = n;
