@@ -114,30 +114,10 @@ static inline int quat_same(const float a[4], const float b[4], float tol)
     return fabsf(fabsf(d) - 1.0f) <= tol;
 }
 
-/* The samples a loaded pack gives for clip->tracks[t] (skr_track_unpack)
- * are exactly values: count values of width floats, one repeated for every
- * frame when count is 1. Needs skr.h before this header. */
+/* tc_track_samples_are: the samples of a loaded pack's track are exactly
+ * the given floats (test_track_samples.h; needs skr.h before this header). */
 #ifdef SKR_H
-static inline int tc_track_samples_are(const skr_pack *pack, const skr_clip *clip, uint32_t t,
-                                       const float *values, size_t width, size_t count)
-{
-    size_t need = 0, f;
-    float *v;
-    int same = 1;
-
-    if (skr_track_unpack(pack, clip, t, NULL, 0, &need) != SKR_OK ||
-        need != width * clip->frame_count)
-        return 0;
-    v = (float *)malloc(need * sizeof(float));
-    if (!v || skr_track_unpack(pack, clip, t, v, need, NULL) != SKR_OK) {
-        free(v);
-        return 0;
-    }
-    for (f = 0; f < clip->frame_count && same; ++f)
-        same = memcmp(v + f * width, values + (count == 1 ? 0 : f * width), width * 4) == 0;
-    free(v);
-    return same;
-}
+#include "test_track_samples.h"
 #endif
 
 #endif /* TEST_CHECK_H */

@@ -20,6 +20,7 @@
 #include "skc_pipeline.h"
 #include "skr.h"
 #include "../test_mesh_match.h"
+#include "../test_track_samples.h"
 
 const char *const fuzz_target_name = "fuzz_roundtrip";
 
@@ -467,29 +468,6 @@ static void rt_log_fn(void *user, skc_level level, skc_msg id, const char *file,
     }
 }
 
-/* The pack's samples of clip->tracks[t] are the model's float values
- * (count of them: one repeated for a constant track), byte for byte. */
-static int fuzz_same_samples(const skr_pack *pack, const skr_clip *clip, uint32_t t,
-                             const float *values, size_t width, size_t count)
-{
-    size_t need = 0, f;
-    float *v;
-    int same = 1;
-
-    if (skr_track_unpack(pack, clip, t, NULL, 0, &need) != SKR_OK ||
-        need != width * clip->frame_count)
-        return 0;
-    v = (float *)malloc(need * sizeof(float));
-    if (!v || skr_track_unpack(pack, clip, t, v, need, NULL) != SKR_OK) {
-        free(v);
-        return 0;
-    }
-    for (f = 0; f < clip->frame_count && same; ++f)
-        same = memcmp(v + f * width, values + (count == 1 ? 0 : f * width), width * 4) == 0;
-    free(v);
-    return same;
-}
-
 static void rt_compare(const skc_model *m, const skr_pack *p)
 {
     size_t i, k;
@@ -561,7 +539,7 @@ static void rt_compare(const skc_model *m, const skr_pack *p)
             const size_t count = ta->encoding == SKP_TRACK_UNIFORM ? a->frame_count : 1;
             FUZZ_CHECK(ta->joint == tb->joint && ta->kind == tb->kind &&
                        ta->encoding == tb->encoding);
-            FUZZ_CHECK(fuzz_same_samples(p, b, (uint32_t)k, ta->values, width, count));
+            FUZZ_CHECK(tc_track_samples_are(p, b, (uint32_t)k, ta->values, width, count));
         }
     }
     FUZZ_CHECK(p->meta_count == m->meta_count + m->mesh_count); /* + mesh.N.source_cache */
