@@ -116,21 +116,10 @@ static void make_palette(float palette[16 * JOINTS])
         double angle = tsl_frand(-0.45f, 0.45f);
         double q[4] = {axis[0] / al * sin(angle), axis[1] / al * sin(angle),
                        axis[2] / al * sin(angle), cos(angle)};
-        double r[9];
-        tsl_quat_to_mat3(r, q);
         double s[3] = {tsl_frand(0.6f, 1.6f), tsl_frand(0.6f, 1.6f), tsl_frand(0.6f, 1.6f)};
         if (j >= MIRRORED_FIRST)
             s[0] = -s[0];
-        float *m = palette + 16 * j;
-        for (int c = 0; c < 3; ++c) {
-            for (int row = 0; row < 3; ++row)
-                m[c * 4 + row] = (float)(r[c * 3 + row] * s[c]);
-            m[c * 4 + 3] = 0.0f;
-        }
-        m[12] = tsl_frand(-2, 2);
-        m[13] = tsl_frand(-2, 2);
-        m[14] = tsl_frand(-2, 2);
-        m[15] = 1.0f;
+        tsl_palette_matrix(palette + 16 * j, q, s);
     }
 }
 

@@ -39,17 +39,7 @@ static void make_matrix(float m[16], double max_angle, const double s[3])
     const double half = 0.5 * tsl_frand(-1, 1) * max_angle;
     const double q[4] = {axis[0] / al * sin(half), axis[1] / al * sin(half),
                          axis[2] / al * sin(half), cos(half)};
-    double r[9];
-    tsl_quat_to_mat3(r, q);
-    for (int c = 0; c < 3; ++c) {
-        for (int row = 0; row < 3; ++row)
-            m[c * 4 + row] = (float)(r[c * 3 + row] * s[c]);
-        m[c * 4 + 3] = 0.0f;
-    }
-    m[12] = tsl_frand(-2, 2);
-    m[13] = tsl_frand(-2, 2);
-    m[14] = tsl_frand(-2, 2);
-    m[15] = 1.0f;
+    tsl_palette_matrix(m, q, s);
 }
 
 /* Rotations up to 120 degrees from the identity, so that two joints may lie

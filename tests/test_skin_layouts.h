@@ -48,6 +48,23 @@ static void tsl_quat_to_mat3(double m[9], const double q[4])
     m[8] = 1 - 2 * (x * x + y * y);
 }
 
+/* A palette matrix (column-major 4x4): the rotation of unit quaternion q,
+ * its columns scaled by s, and a random translation in [-2, 2]^3. */
+static void tsl_palette_matrix(float m[16], const double q[4], const double s[3])
+{
+    double r[9];
+    tsl_quat_to_mat3(r, q);
+    for (int c = 0; c < 3; ++c) {
+        for (int row = 0; row < 3; ++row)
+            m[c * 4 + row] = (float)(r[c * 3 + row] * s[c]);
+        m[c * 4 + 3] = 0.0f;
+    }
+    m[12] = tsl_frand(-2, 2);
+    m[13] = tsl_frand(-2, 2);
+    m[14] = tsl_frand(-2, 2);
+    m[15] = 1.0f;
+}
+
 /* A position in [-3, 3]^3 and a unit normal. */
 static void tsl_random_point_normal(float p[3], float n[3])
 {
