@@ -25,6 +25,20 @@ typedef struct sections_job {
     size_t order[SKP_MAX_SECTIONS]; /* indices, largest payload first */
 } sections_job;
 
+/* Whether section s is worth the slow level: a small one always; a large
+ * one when the fast probe (into dst, bound bytes) already takes
+ * 1/SKC_SECTIONS_MIN_GAIN off it. */
+static int worth_slow_level(ZSTD_CCtx *cctx, const skc_section *s, uint8_t *dst, size_t bound)
+{
+    if (s->raw.size < SKC_SECTIONS_PROBE_SIZE) {
+        return 1;
+    }
+    const size_t n =
+        ZSTD_compressCCtx(cctx, dst, bound, s->raw.data, s->raw.size, SKC_ZSTD_PROBE_LEVEL);
+    return !ZSTD_isError(n) && n < s->raw.size &&
+           s->raw.size - n >= s->raw.size / SKC_SECTIONS_MIN_GAIN;
+}
+
 /* Compresses one section with cctx; returns -1 only when memory ran out. */
 static int section_compress(ZSTD_CCtx *cctx, skc_section *s)
 {
@@ -33,18 +47,12 @@ static int section_compress(ZSTD_CCtx *cctx, skc_section *s)
     if (!dst) {
         return -1;
     }
-    size_t n = 0;
-    if (s->raw.size >= SKC_SECTIONS_PROBE_SIZE) {
-        n = ZSTD_compressCCtx(cctx, dst, bound, s->raw.data, s->raw.size, SKC_ZSTD_PROBE_LEVEL);
+    if (!worth_slow_level(cctx, s, dst, bound)) {
+        free(dst); /* stored raw */
+        return 0;
     }
-    if (s->raw.size < SKC_SECTIONS_PROBE_SIZE ||
-        (!ZSTD_isError(n) && n < s->raw.size &&
-         s->raw.size - n >= s->raw.size / SKC_SECTIONS_MIN_GAIN)) {
-        const int level = s->tag == SKP_TAG_CLIPS ? SKC_ZSTD_CLIP_LEVEL : SKC_ZSTD_LEVEL;
-        n = ZSTD_compressCCtx(cctx, dst, bound, s->raw.data, s->raw.size, level);
-    } else {
-        n = s->raw.size; /* not worth the slow level: stored raw */
-    }
+    const int level = s->tag == SKP_TAG_CLIPS ? SKC_ZSTD_CLIP_LEVEL : SKC_ZSTD_LEVEL;
+    const size_t n = ZSTD_compressCCtx(cctx, dst, bound, s->raw.data, s->raw.size, level);
     /* Store as is what zstd does not shrink, and a section whose decoded size
      * would exceed the ratio to its stored bytes that readers enforce
      * (formats/pack.md; only a degenerate mesh gets there). */
