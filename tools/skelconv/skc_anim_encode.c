@@ -23,8 +23,12 @@
  *      residual from the line between the segment's ends).
  *   4. The whole clip is measured with the metric at the true shell; if
  *      anything exceeds the tolerance, the clip is coded again with every
- *      share tightened, and as a last resort with float tracks.
- *   5. The stream is laid out as the format says.
+ *      share tightened by the overshoot (and a little more), and as a last
+ *      resort with float tracks.
+ *   5. Refinement: each quantized track is tried with a coarser lattice,
+ *      kept where the clip still meets the tolerance (the shares are a
+ *      model; the measured errors leave room).
+ *   6. The stream is laid out as the format says.
  *
  * Everything is computed the way the runtime decodes it (integer lattice
  * indices, the same float operations for values and quaternions), so the
@@ -67,6 +71,7 @@ typedef struct enc_seg {
 
 typedef struct enc_code {
     float step;
+    double delta; /* the tolerance per component it was coded with */
     int32_t base[4];
     uint8_t key_bits, flags;
     uint32_t comps; /* C: 3, or 4 for SKP_TRACK_FOUR_COMPONENTS */
@@ -107,7 +112,13 @@ typedef struct enc_clip {
     int64_t (*n)[4]; /* their lattice indices */
     int64_t (*rec)[4];
     float (*samples)[4]; /* decoded samples of real frames */
-    double err;          /* final metric */
+    /* Scratch for the refinement: a joint's subtree, the lossy model
+     * transforms and a track's locals as they were before a trial. */
+    uint32_t *sub;
+    uint8_t *in_sub;
+    skc_xform *saved;
+    float (*saved_local)[4];
+    double err; /* final metric */
 } enc_clip;
 
 static void code_free(enc_code *c, size_t N)
@@ -400,6 +411,7 @@ static int code_track(enc_clip *e, uint8_t kind, uint8_t flags, const float bind
         return -1;
     code_free(c, N);
     c->step = round_step(want);
+    c->delta = delta;
     if (!(c->step > 0.0f))
         return -1;
     c->flags = flags;
@@ -583,6 +595,23 @@ static double values_range(const enc_clip *e)
     return r;
 }
 
+/* e->x and e->C: the values track (j, kind) codes with these flags. */
+static void track_values(enc_clip *e, size_t j, uint8_t kind, uint8_t flags)
+{
+    if (kind == SKP_TRACK_ROTATION) {
+        const int four = (flags & SKP_TRACK_FOUR_COMPONENTS) != 0;
+        e->C = four ? 4 : 3;
+        rotation_values(e, j, (flags & SKP_TRACK_RELATIVE_TO_BIND) != 0, four);
+        return;
+    }
+    e->C = 3;
+    for (size_t f = 0; f < e->pad; ++f) {
+        const float *v = ref_slot(e, kind, f < e->F ? f : e->F - 1, j);
+        for (int k = 0; k < 3; ++k)
+            e->x[f][k] = v[k];
+    }
+}
+
 /* Quantize track (j, kind) as coarsely as keeps joint j within limit. */
 static void search_track(enc_clip *e, size_t j, uint8_t kind, double limit, enc_track *t)
 {
@@ -606,15 +635,8 @@ static void search_track(enc_clip *e, size_t j, uint8_t kind, double limit, enc_
         }
         flags = (uint8_t)((relative ? SKP_TRACK_RELATIVE_TO_BIND : 0) |
                           (four ? SKP_TRACK_FOUR_COMPONENTS : 0));
-        e->C = four ? 4 : 3;
-        rotation_values(e, j, relative, four);
-    } else {
-        for (size_t f = 0; f < e->pad; ++f) {
-            const float *v = ref_slot(e, kind, f < e->F ? f : e->F - 1, j);
-            for (int k = 0; k < 3; ++k)
-                e->x[f][k] = v[k];
-        }
     }
+    track_values(e, j, kind, flags);
     const double range = values_range(e);
     /* A first guess from the reach (rotations) or the limit itself, then a
      * bisection in octaves between a passing and a failing tolerance. */
@@ -660,8 +682,7 @@ static void search_track(enc_clip *e, size_t j, uint8_t kind, double limit, enc_
         /* The samples of the kept code. */
         t->status = ENC_QUANT;
         t->code = best;
-        if (kind == SKP_TRACK_ROTATION)
-            rotation_values(e, j, (flags & SKP_TRACK_RELATIVE_TO_BIND) != 0, four);
+        track_values(e, j, kind, flags);
         enc_code again;
         memset(&again, 0, sizeof(again));
         code_track(e, kind, best.flags, bind, pass, &again);
@@ -758,8 +779,13 @@ static int clip_alloc(enc_clip *e)
     e->n = malloc(e->pad * sizeof(*e->n));
     e->rec = malloc(e->pad * sizeof(*e->rec));
     e->samples = malloc(e->pad * sizeof(*e->samples));
+    e->sub = malloc(e->J * sizeof(*e->sub));
+    e->in_sub = malloc(e->J ? e->J : 1);
+    e->saved = malloc((FJ ? FJ : 1) * sizeof(*e->saved));
+    e->saved_local = malloc(e->pad * sizeof(*e->saved_local));
     return e->parents && e->rt && e->rr && e->rs && e->lt && e->lr && e->ls && e->ref && e->lossy &&
-                   e->reach && e->share && e->tracks && e->x && e->n && e->rec && e->samples
+                   e->reach && e->share && e->tracks && e->x && e->n && e->rec && e->samples &&
+                   e->sub && e->in_sub && e->saved && e->saved_local
                ? 0
                : -1;
 }
@@ -786,6 +812,10 @@ static void clip_release(enc_clip *e)
     free(e->n);
     free(e->rec);
     free(e->samples);
+    free(e->sub);
+    free(e->in_sub);
+    free(e->saved);
+    free(e->saved_local);
 }
 
 /* Reference locals, model transforms, reach and shares. */
@@ -883,6 +913,111 @@ static void clip_code(enc_clip *e)
     memcpy(e->ls, e->rs, e->F * e->J * sizeof(*e->ls));
     for (size_t j = 0; j < e->J; ++j)
         code_joint(e, j);
+    e->err = clip_metric(e);
+}
+
+/* ---- refinement -----------------------------------------------------------
+ * The shares of step 2 model how errors add up along a chain; what is
+ * measured afterwards mostly stays below that model. Each quantized track,
+ * in hierarchy order, is tried again with a coarser lattice and kept when it
+ * needs fewer bits and its joint and every joint below it (the only model
+ * transforms that change) still meet the tolerance at the true shell. */
+
+#define SKC_REFINE_PASSES 2
+static const double k_refine_factor = 1.5;
+
+/* Joint j and its descendants, in hierarchy order, into e->sub. */
+static size_t subtree(enc_clip *e, size_t j)
+{
+    size_t n = 0;
+    memset(e->in_sub, 0, e->J);
+    e->in_sub[j] = 1;
+    e->sub[n++] = (uint32_t)j;
+    for (size_t k = j + 1; k < e->J; ++k) {
+        if (e->parents[k] >= 0 && e->in_sub[e->parents[k]]) {
+            e->in_sub[k] = 1;
+            e->sub[n++] = (uint32_t)k;
+        }
+    }
+    return n;
+}
+
+static void subtree_keep(enc_clip *e, size_t n, int restore)
+{
+    for (size_t i = 0; i < n; ++i) {
+        for (size_t f = 0; f < e->F; ++f) {
+            const size_t x = f * e->J + e->sub[i];
+            if (restore)
+                e->lossy[x] = e->saved[x];
+            else
+                e->saved[x] = e->lossy[x];
+        }
+    }
+}
+
+/* The lossy model transforms of the n joints of e->sub from their locals;
+ * whether each stays within the tolerance at the shell (stops at the first
+ * that does not). */
+static int subtree_within(enc_clip *e, size_t n)
+{
+    for (size_t i = 0; i < n; ++i) {
+        const size_t j = e->sub[i];
+        const int32_t p = e->parents[j];
+        for (size_t f = 0; f < e->F; ++f) {
+            const size_t x = f * e->J + j;
+            skc_xform local;
+            skc_xform_from_trs(&local, e->lt[x], e->lr[x], e->ls[x]);
+            if (p < 0)
+                e->lossy[x] = local;
+            else
+                skc_xform_mul(&e->lossy[x], &e->lossy[f * e->J + (size_t)p], &local);
+            if (skc_vertex_error(&e->ref[x], &e->lossy[x], e->shell) > e->eps)
+                return 0;
+        }
+    }
+    return 1;
+}
+
+static void refine_track(enc_clip *e, size_t j, uint8_t kind)
+{
+    enc_track *t = &e->tracks[j * 3 + kind - 1];
+    const size_t comps = kind == SKP_TRACK_ROTATION ? 4 : 3;
+    enc_code c;
+    if (t->status != ENC_QUANT)
+        return;
+    memset(&c, 0, sizeof(c));
+    track_values(e, j, kind, t->code.flags);
+    if (code_track(e, kind, t->code.flags, e->model->joints[j].rotation,
+                   t->code.delta * k_refine_factor, &c) != 0 ||
+        c.bits >= t->code.bits) {
+        code_free(&c, e->N);
+        return;
+    }
+    const size_t n = subtree(e, j);
+    for (size_t f = 0; f < e->F; ++f)
+        memcpy(e->saved_local[f], local_slot(e, kind, f, j), comps * sizeof(float));
+    subtree_keep(e, n, 0);
+    set_samples(e, kind, j);
+    if (subtree_within(e, n)) {
+        code_free(&t->code, e->N);
+        t->code = c;
+        return;
+    }
+    code_free(&c, e->N);
+    for (size_t f = 0; f < e->F; ++f)
+        memcpy(local_slot(e, kind, f, j), e->saved_local[f], comps * sizeof(float));
+    subtree_keep(e, n, 1);
+}
+
+/* The clip meets the tolerance and e->lossy holds its model transforms. */
+static void clip_refine(enc_clip *e)
+{
+    for (int pass = 0; pass < SKC_REFINE_PASSES; ++pass) {
+        for (size_t j = 0; j < e->J; ++j) {
+            for (uint8_t kind = 1; kind <= 3; ++kind)
+                refine_track(e, j, kind);
+        }
+    }
     e->err = clip_metric(e);
 }
 
@@ -1069,8 +1204,10 @@ static int compress_clip(const skc_model *model, skc_clip *cl, double eps, doubl
             break;
         for (size_t i = 0; i < e.J * 3; ++i)
             code_free(&e.tracks[i].code, e.N);
-        e.tighten *= attempt < 2 ? 0.7 : 0.25;
+        e.tighten *= attempt < 2 ? fmin(0.97, 0.99 * eps / e.err) : 0.25;
     }
+    if (e.err <= eps)
+        clip_refine(&e);
     if (e.err > eps) {
         /* Every track as floats: the reference itself. */
         for (size_t i = 0; i < e.J * 3; ++i) {
