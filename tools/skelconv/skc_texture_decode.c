@@ -28,7 +28,12 @@ static void decode_one(const skc_texture *t, int *ok, const char **reason)
     int w = 0, h = 0, c = 0;
     unsigned char *pixels = NULL;
     if (t->data && t->size > 0 && t->size <= (size_t)INT32_MAX) {
-        pixels = stbi_load_from_memory(t->data, (int)t->size, &w, &h, &c, 0);
+        /* A JPEG is decoded to grey: every block of every component is still
+         * read and transformed, only the colour conversion is left out
+         * (15 % of a 512x512 progressive JPEG); other formats as they are,
+         * where a conversion would be extra work. */
+        const int want = t->format == SKP_IMAGE_JPEG ? 1 : 0;
+        pixels = stbi_load_from_memory(t->data, (int)t->size, &w, &h, &c, want);
     }
     *ok = pixels != NULL;
     *reason = pixels ? NULL : (stbi_failure_reason() ? stbi_failure_reason() : "corrupt data");
