@@ -952,11 +952,12 @@ static void sections_free(skc_section *s, size_t n)
 
 static void test_sections(void)
 {
-    enum { N = 6 };
+    enum { N = 7 };
     static const uint32_t tags[N] = {SKP_TAG_STRINGS,  SKP_TAG_META,     SKP_TAG_MESHES,
-                                     SKP_TAG_TEXTURES, SKP_TAG_TEXTURES, SKP_TAG_CLIPS};
-    static const size_t sizes[N] = {300, 40, 400000, 300000, 200000, 120000};
-    static const int kinds[N] = {0, 1, 0, 1, 2, 0};
+                                     SKP_TAG_TEXTURES, SKP_TAG_TEXTURES, SKP_TAG_CLIPS,
+                                     SKP_TAG_CLIPS};
+    static const size_t sizes[N] = {300, 40, 400000, 300000, 200000, 120000, 200000};
+    static const int kinds[N] = {0, 1, 0, 1, 2, 0, 2};
     skc_section one[N], many[N];
     for (size_t i = 0; i < N; ++i) {
         section_fill(&one[i], tags[i], sizes[i], kinds[i], 7u + (uint32_t)i);
@@ -978,6 +979,9 @@ static void test_sections(void)
     CHECK(!one[4].zstd && one[4].raw.size == 200000,
           "sections: one that would gain 1 %% (under the probe's 1/%d) is stored raw",
           SKC_SECTIONS_MIN_GAIN);
+    CHECK(one[6].zstd && one[6].zstd_size < one[6].raw.size,
+          "sections: the probe decides for textures alone: a clip section gaining 1 %% is "
+          "compressed");
     for (size_t i = 0; i < N; ++i) {
         if (one[i].zstd) {
             uint8_t *back = malloc(one[i].raw.size);

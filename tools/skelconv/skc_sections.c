@@ -25,12 +25,15 @@ typedef struct sections_job {
     size_t order[SKP_MAX_SECTIONS]; /* indices, largest payload first */
 } sections_job;
 
-/* Whether section s is worth the slow level: a small one always; a large
- * one when the fast probe (into dst, bound bytes) already takes
- * 1/SKC_SECTIONS_MIN_GAIN off it. */
+/* Whether section s is worth the slow level: every section but TEXS
+ * always; TEXS (image files, mostly compressed already) when it is small
+ * or the fast probe (into dst, bound bytes) already takes
+ * 1/SKC_SECTIONS_MIN_GAIN off it. The probe is for the images alone: on
+ * the bit-packed clip streams level 1 finds 1-2 % where level 19 finds
+ * 5-6 % (the capture clip), so it must not decide for them. */
 static int worth_slow_level(ZSTD_CCtx *cctx, const skc_section *s, uint8_t *dst, size_t bound)
 {
-    if (s->raw.size < SKC_SECTIONS_PROBE_SIZE) {
+    if (s->tag != SKP_TAG_TEXTURES || s->raw.size < SKC_SECTIONS_PROBE_SIZE) {
         return 1;
     }
     const size_t n =

@@ -4,10 +4,10 @@
  * cores (at most SKC_SECTIONS_MAX_THREADS), with the same bytes whatever the
  * number of threads.
  *
- * Each section of SKC_SECTIONS_PROBE_SIZE bytes or more is first tried at a
- * fast zstd level; one that shrinks by less than 1/SKC_SECTIONS_MIN_GAIN
- * there (images already compressed as PNG or JPEG) is stored raw without
- * spending a slow level on it. The others are compressed at
+ * A TEXS section (image files) of SKC_SECTIONS_PROBE_SIZE bytes or more is
+ * first tried at a fast zstd level; when it shrinks by less than
+ * 1/SKC_SECTIONS_MIN_GAIN there (images already compressed as PNG or JPEG)
+ * it is stored raw without spending a slow level on it. The others are compressed at
  * SKC_ZSTD_CLIP_LEVEL (CLIP) or SKC_ZSTD_LEVEL (the rest), and stored
  * compressed when that shrinks them and stays within the reader's decode
  * ratio (formats/pack.md).
