@@ -77,7 +77,12 @@ typedef struct enc_code {
     uint32_t comps; /* C: 3, or 4 for SKP_TRACK_FOUR_COMPONENTS */
     int64_t *keys;  /* (N + 1) * C */
     enc_seg *segs;  /* N */
-    uint64_t bits;  /* total, keys and headers included */
+    /* Every segment's residuals and widths (segs[s].res and .res_width
+     * point into these): N + 1 slots of 4 S, one spare for the mode not
+     * chosen. */
+    int32_t *res_pool;
+    uint8_t *width_pool;
+    uint64_t bits; /* total, keys and headers included */
 } enc_code;
 
 typedef enum enc_status { ENC_BIND, ENC_CONST, ENC_QUANT, ENC_FLOAT } enc_status;
@@ -121,14 +126,10 @@ typedef struct enc_clip {
     double err; /* final metric */
 } enc_clip;
 
-static void code_free(enc_code *c, size_t N)
+static void code_free(enc_code *c)
 {
-    if (c->segs) {
-        for (size_t s = 0; s < N; ++s) {
-            free(c->segs[s].res);
-            free(c->segs[s].res_width);
-        }
-    }
+    free(c->res_pool);
+    free(c->width_pool);
     free(c->segs);
     free(c->keys);
     memset(c, 0, sizeof(*c));
@@ -409,7 +410,7 @@ static int code_track(enc_clip *e, uint8_t kind, uint8_t flags, const float bind
     if (range / want > (double)((1u << SKP_MAX_KEY_BITS) - 2) ||
         mag / want > (double)(SKP_MAX_LATTICE_BASE - 2))
         return -1;
-    code_free(c, N);
+    code_free(c);
     c->step = round_step(want);
     c->delta = delta;
     if (!(c->step > 0.0f))
@@ -439,19 +440,19 @@ static int code_track(enc_clip *e, uint8_t kind, uint8_t flags, const float bind
         memcpy(e->rec[k * S], e->n[k * S], sizeof(e->n[0]));
     }
     c->bits = (uint64_t)(N + 1) * C * c->key_bits;
+    c->res_pool = malloc((N + 1) * 4 * S * sizeof(int32_t));
+    c->width_pool = malloc((N + 1) * 4 * S);
+    if (!c->res_pool || !c->width_pool)
+        return -1;
     enc_seg alt;
     memset(&alt, 0, sizeof(alt));
-    alt.res = malloc(4 * S * sizeof(int32_t));
-    alt.res_width = malloc(4 * S);
-    int rc = alt.res && alt.res_width ? 0 : -1;
+    alt.res = c->res_pool + N * 4 * S;
+    alt.res_width = c->width_pool + N * 4 * S;
+    int rc = 0;
     for (size_t s = 0; s < N && rc == 0; ++s) {
         enc_seg *sg = &c->segs[s];
-        sg->res = malloc(4 * S * sizeof(int32_t));
-        sg->res_width = malloc(4 * S);
-        if (!sg->res || !sg->res_width) {
-            rc = -1;
-            break;
-        }
+        sg->res = c->res_pool + s * 4 * S;
+        sg->res_width = c->width_pool + s * 4 * S;
         code_levels(e, c, (uint32_t)s, delta, sg, e->rec);
         code_keys(e, c, (uint32_t)s, delta, &alt);
         for (int d = 0; d < 6; ++d) {
@@ -471,8 +472,6 @@ static int code_track(enc_clip *e, uint8_t kind, uint8_t flags, const float bind
         c->bits += 8u * SKP_SEGMENT_HEADER_BYTES(e->g) + sg->bits;
         decode_segment(e, c, (uint32_t)s, sg, kind, bind, e->rec);
     }
-    free(alt.res);
-    free(alt.res_width);
     if (rc == 0 && N == 0)
         frame_sample(c, kind, bind, e->rec[0], e->rec[0], 0.0f, e->samples[0]);
     return rc;
@@ -498,6 +497,26 @@ static double joint_error(enc_clip *e, size_t j)
         worst = err > worst ? err : worst;
     }
     return worst;
+}
+
+/* Whether joint j stays within limit at its reach over every frame (the
+ * search's test: it stops at the first frame that does not, leaving
+ * lossy[.. j] partly filled; joint_error fills it again). */
+static int joint_within(enc_clip *e, size_t j, double limit)
+{
+    const int32_t p = e->parents[j];
+    for (size_t f = 0; f < e->F; ++f) {
+        const size_t i = f * e->J + j;
+        skc_xform local;
+        skc_xform_from_trs(&local, e->lt[i], e->lr[i], e->ls[i]);
+        if (p < 0)
+            e->lossy[i] = local;
+        else
+            skc_xform_mul(&e->lossy[i], &e->lossy[f * e->J + (size_t)p], &local);
+        if (skc_vertex_error(&e->ref[i], &e->lossy[i], e->reach[j]) > limit)
+            return 0;
+    }
+    return 1;
 }
 
 /* The local-array slot of (joint, kind) at frame f. */
@@ -654,15 +673,15 @@ static void search_track(enc_clip *e, size_t j, uint8_t kind, double limit, enc_
         int ok = code_track(e, kind, flags, bind, d, &c) == 0;
         if (ok) {
             set_samples(e, kind, j);
-            ok = joint_error(e, j) <= limit;
+            ok = joint_within(e, j, limit);
         }
         if (ok) {
             pass = d;
-            code_free(&best, e->N);
+            code_free(&best);
             best = c;
         } else {
             fail = d;
-            code_free(&c, e->N);
+            code_free(&c);
         }
         if (pass > 0.0 && fail > 0.0) {
             if (fail / pass < 1.09)
@@ -686,11 +705,11 @@ static void search_track(enc_clip *e, size_t j, uint8_t kind, double limit, enc_
         enc_code again;
         memset(&again, 0, sizeof(again));
         code_track(e, kind, best.flags, bind, pass, &again);
-        code_free(&again, e->N);
+        code_free(&again);
         set_samples(e, kind, j);
     } else {
         /* Beyond what 24-bit indices reach: keep the floats. */
-        code_free(&best, e->N);
+        code_free(&best);
         t->status = ENC_FLOAT;
         set_reference(e, kind, j);
     }
@@ -830,7 +849,7 @@ static void clip_release(enc_clip *e)
 {
     if (e->tracks) {
         for (size_t i = 0; i < e->J * 3; ++i)
-            code_free(&e->tracks[i].code, e->N);
+            code_free(&e->tracks[i].code);
     }
     free(e->parents);
     free(e->rt);
@@ -1026,7 +1045,7 @@ static void refine_track(enc_clip *e, size_t j, uint8_t kind)
     if (code_track(e, kind, t->code.flags, e->model->joints[j].rotation,
                    t->code.delta * k_refine_factor, &c) != 0 ||
         c.bits >= t->code.bits) {
-        code_free(&c, e->N);
+        code_free(&c);
         return;
     }
     const size_t n = subtree(e, j);
@@ -1035,11 +1054,11 @@ static void refine_track(enc_clip *e, size_t j, uint8_t kind)
     subtree_keep(e, n, 0);
     set_samples(e, kind, j);
     if (subtree_within(e, n)) {
-        code_free(&t->code, e->N);
+        code_free(&t->code);
         t->code = c;
         return;
     }
-    code_free(&c, e->N);
+    code_free(&c);
     for (size_t f = 0; f < e->F; ++f)
         memcpy(local_slot(e, kind, f, j), e->saved_local[f], comps * sizeof(float));
     subtree_keep(e, n, 1);
@@ -1239,7 +1258,7 @@ static int compress_clip(const skc_model *model, skc_clip *cl, double eps, doubl
         if (e.err <= eps)
             break;
         for (size_t i = 0; i < e.J * 3; ++i)
-            code_free(&e.tracks[i].code, e.N);
+            code_free(&e.tracks[i].code);
         e.tighten *= attempt < 2 ? fmin(0.97, 0.99 * eps / e.err) : 0.25;
     }
     if (e.err <= eps)
@@ -1247,7 +1266,7 @@ static int compress_clip(const skc_model *model, skc_clip *cl, double eps, doubl
     if (e.err > eps) {
         /* Every track as floats: the reference itself. */
         for (size_t i = 0; i < e.J * 3; ++i) {
-            code_free(&e.tracks[i].code, e.N);
+            code_free(&e.tracks[i].code);
             e.tracks[i].status = e.tracks[i].present ? ENC_FLOAT : ENC_BIND;
         }
         e.err = 0.0;
