@@ -1,0 +1,113 @@
+/*
+ * skc_anim_internal.h - what the clip codec's files share and nobody else
+ * needs: one clip's coding state (skc_anim_encode.c, which searches each
+ * track's lattice and the error budget), coding one track on its lattice
+ * (skc_anim_track.c) and laying out the clip's stream (skc_anim_stream.c).
+ */
+#ifndef SKC_ANIM_INTERNAL_H
+#define SKC_ANIM_INTERNAL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "skc_anim_error.h"
+#include "skc_model.h"
+#include "skelpack.h"
+
+typedef struct skc_enc_seg {
+    uint8_t keys;     /* mode */
+    uint8_t width[6]; /* levels: width[d]; keys: width[0] */
+    uint32_t mask;    /* keys: bit j - 1 for frame j */
+    size_t res_count; /* residuals, C per node or key, in data order */
+    int32_t *res;
+    uint8_t *res_width;
+    uint64_t bits; /* data bits */
+} skc_enc_seg;
+
+typedef struct skc_enc_code {
+    float step;
+    double delta; /* the tolerance per component it was coded with */
+    int32_t base[4];
+    uint8_t key_bits, flags;
+    uint32_t comps;    /* C: 3, or 4 for SKP_TRACK_FOUR_COMPONENTS */
+    int64_t *keys;     /* (N + 1) * C */
+    skc_enc_seg *segs; /* N */
+    /* Every segment's residuals and widths (segs[s].res and .res_width
+     * point into these): N + 1 slots of 4 S, one spare for the mode not
+     * chosen. */
+    int32_t *res_pool;
+    uint8_t *width_pool;
+    uint64_t bits; /* total, keys and headers included */
+} skc_enc_code;
+
+typedef enum skc_enc_status {
+    SKC_ENC_BIND,
+    SKC_ENC_CONST,
+    SKC_ENC_QUANT,
+    SKC_ENC_FLOAT
+} skc_enc_status;
+
+typedef struct skc_enc_track {
+    uint16_t joint;
+    uint8_t kind;
+    skc_enc_status status;
+    int present;       /* the clip has this track */
+    float value[4];    /* constant */
+    skc_enc_code code; /* quantized */
+} skc_enc_track;
+
+typedef struct skc_enc_clip {
+    const skc_model *model;
+    const skc_clip *clip;
+    size_t F, J, N;
+    uint32_t g, S;
+    double eps, shell, tighten;
+    int32_t *parents;
+    /* Local transforms [f * J + j]: reference and lossy. */
+    float (*rt)[3], (*rr)[4], (*rs)[3];
+    float (*lt)[3], (*lr)[4], (*ls)[3];
+    skc_xform *ref, *lossy; /* model transforms [f * J + j] */
+    double *reach, *share;
+    skc_enc_track *tracks; /* 3 per joint: [j * 3 + kind - 1] */
+    int failed;            /* out of memory */
+    /* Scratch for one track: F padded frames. */
+    size_t pad;
+    uint32_t C;      /* components of the track being coded */
+    double (*x)[4];  /* values to code, padded */
+    int64_t (*n)[4]; /* their lattice indices */
+    int64_t (*rec)[4];
+    float (*samples)[4]; /* decoded samples of real frames */
+    /* Scratch for the refinement: a joint's subtree, the lossy model
+     * transforms and a track's locals as they were before a trial. */
+    uint32_t *sub;
+    uint8_t *in_sub;
+    skc_xform *saved;
+    float (*saved_local)[4];
+    double err; /* final metric */
+} skc_enc_clip;
+
+/* The reference value of (joint j, kind) at frame f. */
+static inline const float *skc_enc_ref_slot(const skc_enc_clip *e, uint8_t kind, size_t f, size_t j)
+{
+    const size_t i = f * e->J + j;
+    return kind == SKP_TRACK_TRANSLATION ? e->rt[i]
+           : kind == SKP_TRACK_ROTATION  ? e->rr[i]
+                                         : e->rs[i];
+}
+
+/* Releases what c holds and zeroes it. */
+void skc_enc_code_free(skc_enc_code *c);
+
+/* Codes e->x (e->F frames, padded to e->pad with the last one; e->C
+ * components) on a lattice for tolerance delta per component: fills c and
+ * e->samples (the decoded sample of every real frame, as the runtime gives
+ * it). Returns 0, or -1 when the lattice cannot reach delta (more than 24
+ * bits) or memory ran out. */
+int skc_enc_code_track(skc_enc_clip *e, uint8_t kind, uint8_t flags, const float bind[4],
+                       double delta, skc_enc_code *c);
+
+/* Replaces cl's tracks with what e chose and lays out its stream; 0, or -1
+ * when memory ran out (cl unchanged). */
+int skc_enc_clip_store(const skc_enc_clip *e, skc_clip *cl);
+
+#endif /* SKC_ANIM_INTERNAL_H */
