@@ -393,7 +393,8 @@ static int run(bake_ctx *b)
         return -1;
     }
     /* The textures decode on other threads while the motion files are read
-     * and the clips resampled; nothing below touches their bytes. */
+     * and the clips resampled and compressed; nothing until the pack is
+     * written touches their bytes. */
     if (skc_texture_check_start(&b->textures, &b->model) != 0) {
         oom(b, in);
         return -1;
@@ -434,10 +435,6 @@ static int run(bake_ctx *b)
     if (skc_retarget_apply(&b->model, &b->retarget, in, log) != 0 || failed(b)) {
         return -1;
     }
-    skc_texture_check_finish(&b->textures, &b->model, in, log);
-    if (failed(b)) {
-        return -1;
-    }
     skc_compress_desc compress_desc;
     memset(&compress_desc, 0, sizeof(compress_desc));
     compress_desc.max_error = d->max_error;
@@ -447,6 +444,12 @@ static int run(bake_ctx *b)
         return -1;
     }
     if (fill_meta(b) != 0) {
+        return -1;
+    }
+    /* The clips are compressed while the textures decode: the model's
+     * textures are needed again only to write them. */
+    skc_texture_check_finish(&b->textures, &b->model, in, log);
+    if (failed(b)) {
         return -1;
     }
     /* The depfile goes first: a pack that is new without one would look up

@@ -7,8 +7,9 @@
  * The importer reads each texture's header as it finds it; the pixels are
  * decoded here: skc_import_file does it before it returns, unless its
  * desc->defer_texture_check hands the job to the caller (skc_bake starts
- * it after the model's import and finishes it before the clips are
- * compressed, so the decodes overlap the motion files' imports).
+ * it after the model's import and finishes it once the clips are
+ * compressed, so the decodes overlap the motion files' imports and the
+ * clip codec).
  */
 #ifndef SKC_TEXTURE_DECODE_H
 #define SKC_TEXTURE_DECODE_H
