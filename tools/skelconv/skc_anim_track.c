@@ -9,6 +9,7 @@
 
 #include "skc_anim_internal.h"
 
+#include <assert.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -125,6 +126,7 @@ static int seg_push(skc_enc_seg *sg, int32_t r, uint8_t w, size_t cap)
 static void code_levels(skc_enc_clip *e, const skc_enc_code *c, uint32_t s, double delta,
                         skc_enc_seg *sg, int64_t (*rec)[4])
 {
+    assert(e->C >= 3 && e->C <= 4);
     const uint32_t C = e->C;
     const uint32_t S = e->S, g = e->g, a0 = s * S;
     const uint32_t L = (uint32_t)((e->F - 1 - a0) < S ? (e->F - 1 - a0) : S);
@@ -165,6 +167,7 @@ static void code_levels(skc_enc_clip *e, const skc_enc_code *c, uint32_t s, doub
 static int keys_reach(const skc_enc_clip *e, const skc_enc_code *c, uint32_t a0, uint32_t L,
                       uint32_t p, uint32_t q, const int64_t *K1, double delta)
 {
+    assert(e->C >= 3 && e->C <= 4);
     const uint32_t C = e->C;
     double vp[4], vq[4];
     for (uint32_t k = 0; k < C; ++k) {
@@ -188,6 +191,7 @@ static int keys_reach(const skc_enc_clip *e, const skc_enc_code *c, uint32_t a0,
 static void code_keys(skc_enc_clip *e, const skc_enc_code *c, uint32_t s, double delta,
                       skc_enc_seg *sg)
 {
+    assert(e->C >= 3 && e->C <= 4);
     const uint32_t C = e->C;
     const uint32_t S = e->S, g = e->g, a0 = s * S;
     const uint32_t L = (uint32_t)((e->F - 1 - a0) < S ? (e->F - 1 - a0) : S);
@@ -238,6 +242,7 @@ static void decode_segment(skc_enc_clip *e, const skc_enc_code *c, uint32_t s,
                            const skc_enc_seg *sg, uint8_t kind, const float bind[4],
                            int64_t (*rec)[4])
 {
+    assert(e->C >= 3 && e->C <= 4);
     const uint32_t C = e->C;
     const uint32_t S = e->S, g = e->g, a0 = s * S;
     const uint32_t L = (uint32_t)((e->F - 1 - a0) < S ? (e->F - 1 - a0) : S);
@@ -281,6 +286,7 @@ static void decode_segment(skc_enc_clip *e, const skc_enc_code *c, uint32_t s,
 int skc_enc_code_track(skc_enc_clip *e, uint8_t kind, uint8_t flags, const float bind[4],
                        double delta, skc_enc_code *c)
 {
+    assert(e->C >= 3 && e->C <= 4);
     const uint32_t C = e->C;
     const size_t F = e->F, N = e->N, S = e->S;
     double lo[4] = {INFINITY, INFINITY, INFINITY, INFINITY},
