@@ -115,10 +115,7 @@ static skr_pack *synthetic_make(int quantized)
                                 1.0f / 16384.0f,
                                 3,
                                 0};
-    tpb_pack tp;
-    tpb_make_clips(&tp, joints, SYN_JOINTS, &clip, 1);
-    skr_pack *pack = tpb_load(&tp);
-    tpb_pack_free(&tp);
+    skr_pack *pack = tpb_load_clips(joints, SYN_JOINTS, &clip, 1);
     free(t);
     free(r);
     free(joints);

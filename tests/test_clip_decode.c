@@ -69,12 +69,7 @@ static skr_pack *build(uint32_t frames, uint32_t g, int keys_mode, int relative,
     const tpb_clip_desc clip = {
         "clip",   (float)(frames - 1) / 32.0f, 32.0f, frames, SKP_CLIP_LOOP, 0, tracks, 4, step, g,
         keys_mode};
-    tpb_pack p;
-    skr_pack *pack;
-    tpb_make_clips(&p, k_joints, JOINTS, &clip, 1);
-    pack = tpb_load(&p);
-    tpb_pack_free(&p);
-    return pack;
+    return tpb_load_clips(k_joints, JOINTS, &clip, 1);
 }
 
 static int same_floats(const float *a, const float *b, int n)

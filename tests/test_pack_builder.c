@@ -899,6 +899,18 @@ skr_pack *tpb_load(const tpb_pack *p)
     return pack;
 }
 
+skr_pack *tpb_load_clips(const tpb_joint_desc *joints, uint32_t joint_count,
+                         const tpb_clip_desc *clips, uint32_t clip_count)
+{
+    tpb_pack p;
+    skr_pack *pack;
+
+    tpb_make_clips(&p, joints, joint_count, clips, clip_count);
+    pack = tpb_load(&p);
+    tpb_pack_free(&p);
+    return pack;
+}
+
 /* ---- a skinned tube ------------------------------------------------------ */
 
 void tpb_make_tube(tpb_pack *p, const tpb_tube_options *opt)

@@ -174,6 +174,10 @@ void tpb_make_clips(tpb_pack *p, const tpb_joint_desc *joints, uint32_t joint_co
  * load. Free with skr_pack_free(). */
 skr_pack *tpb_load(const tpb_pack *p);
 
+/* tpb_make_clips() and tpb_load(): the loaded pack. */
+skr_pack *tpb_load_clips(const tpb_joint_desc *joints, uint32_t joint_count,
+                         const tpb_clip_desc *clips, uint32_t clip_count);
+
 /* The sample the reader gives at frame f of the quantized track td (of a
  * clip with this step, and bind rotation bind): its lattice point. */
 void tpb_lattice_value(const tpb_track_desc *td, uint32_t f, float step, const float bind[4],

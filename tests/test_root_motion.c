@@ -50,11 +50,8 @@ static void build_pack(int quantized)
         {"stand", 2.0f, 4.0f, 9, SKP_CLIP_LOOP, 0, &constant_track, 1, step, 0, 0},
         {"pose", 0.0f, 30.0f, 1, 0, 0, walk_tracks, 1, step, 0, 0},
     };
-    tpb_pack p;
-    tpb_make_clips(&p, joints, 2, cd, CLIP_COUNT);
     skr_pack_free(pack);
-    pack = tpb_load(&p);
-    tpb_pack_free(&p);
+    pack = tpb_load_clips(joints, 2, cd, CLIP_COUNT);
     clips = pack->clips;
     walk = &clips[CLIP_WALK];
 }

@@ -11,24 +11,14 @@
  * index is clamped into its lattice: a hostile stream can only move values
  * inside the range its track record declares. */
 #include "skr_clip_internal.h"
-#include "skr_quat_inline.h"
 #include "skr_math.h"
+#include "skr_v4.h"
 
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
 /* ---- bits --------------------------------------------------------------- */
-
-/* The w-bit field (w <= 32) at bit offset bit; the stream is
- * little-endian, least significant bit first. */
-static uint32_t skr_bits(const uint8_t *p, uint64_t bit, uint32_t w)
-{
-    uint64_t v;
-
-    memcpy(&v, p + (bit >> 3), sizeof v);
-    v >>= (bit & 7u);
-    return (uint32_t)(v & (((uint64_t)1 << w) - 1u));
-}
 
 static uint64_t skr_le(const uint8_t *p, uint32_t bytes)
 {
@@ -45,15 +35,14 @@ static uint32_t skr_u32(const uint8_t *p)
     return (uint32_t)skr_le(p, 4);
 }
 
+/* Bits set in v, without a library call (x86-64's baseline has no popcnt
+ * instruction, so __builtin_popcount would be one). */
 static uint32_t skr_popcount(uint32_t v)
 {
-    uint32_t n = 0;
-
-    while (v) {
-        v &= v - 1u;
-        ++n;
-    }
-    return n;
+    v = v - ((v >> 1) & 0x55555555u);
+    v = (v & 0x33333333u) + ((v >> 2) & 0x33333333u);
+    v = (v + (v >> 4)) & 0x0F0F0F0Fu;
+    return (v * 0x01010101u) >> 24;
 }
 
 /* ---- segment layout ------------------------------------------------------ */
@@ -73,8 +62,8 @@ static void skr_level_counts(uint32_t g, uint32_t L, uint32_t counts[SKP_MAX_SEG
     if (g > SKP_MAX_SEGMENT_LOG2) /* the loader refused it; a hand-made stream */
         return;
     for (d = 1; d <= g; ++d) {
-        const uint32_t span = 2u << (g - d); /* 2 h, h = S / 2^d */
-        counts[d] = (L + span - 1u) / span;
+        const uint32_t shift = g - d + 1u; /* 2 h = 2^shift, h = S / 2^d */
+        counts[d] = (L + (1u << shift) - 1u) >> shift;
     }
 }
 
@@ -193,10 +182,28 @@ uint64_t skr_clip_stream_check(const skr_clip_stream *st, uint32_t frame_count,
     return 0;
 }
 
-/* ---- sampling ------------------------------------------------------------ */
+/* ---- sampling ------------------------------------------------------------ *
+ * Two phases per call. The integer phase reads, track by track in stream
+ * order, each quantized track's keys and header and walks down its levels
+ * to the lattice positions of the two frames; a translation or scale is
+ * finished there (blended in lattice space, where no difference can
+ * overflow), a rotation is put in a batch. The float phase then runs the
+ * rotation steps (w rebuilt, nlerp, bind rotation, normalisation) over the
+ * batch, four tracks at a time (skr_v4.h: SSE2 where the compiler has it):
+ * the same IEEE operations in the same order as the scalar steps the
+ * encoder measures its error with (skr_quat_mul, skr_quat_normalize_f), so
+ * a whole sample is bit for bit what it measured. */
+
+#if defined(__GNUC__) || defined(__clang__)
+#define SKR_INLINE static inline __attribute__((always_inline))
+#else
+#define SKR_INLINE static inline
+#endif
 
 /* Where one sample time is in a clip's stream, for all its quantized
- * tracks: the segment, the two frames in it, and the running data offset. */
+ * tracks: the segment, the two frames in it, the running data offset, and
+ * the way down the levels to the frames, which depends only on the frames
+ * and so is found once per call. */
 typedef struct skr_cursor {
     const uint8_t *p;
     uint64_t row0, row1;    /* bit offsets of key rows s and s + 1 */
@@ -205,33 +212,40 @@ typedef struct skr_cursor {
     uint64_t data;          /* bit offset of the next quantized track's data */
     uint32_t g, S, hb;
     uint64_t hb_mask;
-    uint32_t u0, u1; /* frames of the two samples, 0 .. S */
+    uint32_t u0, u1; /* frames of the two samples, 0 .. S; u1 = u0 unless blending */
     int segments;    /* the clip has segments (more than one frame) */
     uint32_t counts[SKP_MAX_SEGMENT_LOG2 + 1];
+    /* Levels mode: down to level depth; at level d the node node[d] of the
+     * level, then right of it (lo = the node) when right[d], else left;
+     * frame u0 (u1) is the node of level found0 (found1), 0 for a key. */
+    uint32_t depth, found0, found1;
+    uint32_t node[SKP_MAX_SEGMENT_LOG2 + 1];
+    uint32_t right[SKP_MAX_SEGMENT_LOG2 + 1];
+    /* Keys mode: frames 1 .. S - 1 of a header's mask, and those of them
+     * at or before u0. */
+    uint32_t inner, upto;
 } skr_cursor;
 
-static void skr_cursor_open(const skr_clip *clip, uint32_t f, skr_cursor *cur)
+/* The cursor for sample f and, when blend, f + 1 (the last frame when f is
+ * the last). */
+static void skr_cursor_open(const skr_clip *clip, uint32_t f, int blend, skr_cursor *cur)
 {
     const skr_clip_stream *st = clip->stream;
     const uint32_t last = clip->frame_count - 1u;
-    const uint32_t f1 = f < last ? f + 1u : last;
-    uint32_t s = 0;
+    const uint32_t f1 = blend && f < last ? f + 1u : f;
+    uint32_t s, a, half, d;
+    int open0, open1;
 
+    memset(cur, 0, sizeof *cur);
     cur->p = st->bytes;
     cur->g = st->log2;
     cur->S = 1u << st->log2;
     cur->hb = st->header_bytes;
     cur->hb_mask = cur->hb >= 8 ? ~(uint64_t)0 : (((uint64_t)1 << (8u * cur->hb)) - 1u);
     cur->segments = st->segment_count > 0;
-    if (st->segment_count == 0) {
-        cur->u0 = cur->u1 = 0;
-        cur->row0 = cur->row1 = 0;
-        cur->headers = st->bytes;
-        cur->header_stride = 0;
-        cur->data = 0;
-        memset(cur->counts, 0, sizeof cur->counts);
+    cur->headers = st->bytes;
+    if (st->segment_count == 0)
         return;
-    }
     s = f >> st->log2;
     if (s >= st->segment_count)
         s = st->segment_count - 1u;
@@ -243,65 +257,34 @@ static void skr_cursor_open(const skr_clip *clip, uint32_t f, skr_cursor *cur)
     cur->header_stride = (uint64_t)st->segment_count * st->header_bytes;
     cur->data = 8u * (uint64_t)skr_u32(st->bytes + 4 * (size_t)s);
     skr_level_counts(st->log2, skr_segment_length(st, clip->frame_count, s), cur->counts);
-}
 
-#if defined(__GNUC__) || defined(__clang__)
-#define SKR_INLINE static inline __attribute__((always_inline))
-#else
-#define SKR_INLINE static inline
-#endif
-
-/* A lattice point: up to four indices. */
-typedef struct skr_i4 {
-    int32_t v[4];
-} skr_i4;
-
-/* comps fields of w bits (w <= 25) one after the other at bit offset bit. */
-SKR_INLINE skr_i4 skr_readn(const uint8_t *p, uint64_t bit, uint32_t w, uint32_t comps)
-{
-    const uint64_t m = ((uint64_t)1 << w) - 1u;
-    skr_i4 r = {{0, 0, 0, 0}};
-    uint64_t v;
-    uint32_t c;
-
-    memcpy(&v, p + (bit >> 3), sizeof v);
-    v >>= (bit & 7u);
-    if (w * comps <= 56u) {
-        for (c = 0; c < comps; ++c)
-            r.v[c] = (int32_t)((v >> (c * w)) & m);
-        return r;
+    /* The way down: the node m between a and a + 2 half at each level; both
+     * frames follow it until each is m (while both are open they are
+     * adjacent and neither is m, so they agree on the side). */
+    open0 = cur->u0 != 0 && cur->u0 != cur->S;
+    open1 = cur->u1 != 0 && cur->u1 != cur->S;
+    a = 0;
+    half = cur->S;
+    for (d = 1; d <= cur->g && (open0 | open1); ++d) {
+        uint32_t m;
+        half >>= 1;
+        m = a + half;
+        cur->node[d] = a >> (cur->g - d + 1u);
+        if (open0 && cur->u0 == m) {
+            cur->found0 = d;
+            open0 = 0;
+        }
+        if (open1 && cur->u1 == m) {
+            cur->found1 = d;
+            open1 = 0;
+        }
+        cur->right[d] = (open0 ? cur->u0 : cur->u1) >= m;
+        if (cur->right[d])
+            a = m;
     }
-    r.v[0] = (int32_t)(v & m);
-    for (c = 1; c < comps; ++c)
-        r.v[c] = (int32_t)skr_bits(p, bit + (uint64_t)c * w, w);
-    return r;
-}
-
-SKR_INLINE int32_t skr_clamp(int32_t n, int32_t top)
-{
-    return n < 0 ? 0 : (n > top ? top : n);
-}
-
-/* The residuals of w bits at bit (none for w = 0), less their offset. */
-SKR_INLINE skr_i4 skr_residuals(const uint8_t *p, uint64_t bit, uint32_t w, uint32_t comps)
-{
-    skr_i4 r = {{0, 0, 0, 0}};
-    uint32_t c;
-
-    if (w) {
-        const int32_t half = (int32_t)1 << (w - 1u);
-        r = skr_readn(p, bit, w, comps);
-        for (c = 0; c < comps; ++c)
-            r.v[c] -= half;
-    }
-    return r;
-}
-
-/* floor(a / 2^g) for any sign of a; |a| < 2^30. */
-SKR_INLINE int32_t skr_floor_shift32(int32_t a, uint32_t g)
-{
-    const int32_t d = (int32_t)1 << g;
-    return a >= 0 ? a >> g : -((-a + d - 1) >> g);
+    cur->depth = d - 1u;
+    cur->inner = skr_inner_mask(cur->S);
+    cur->upto = cur->u0 ? cur->inner & (((uint32_t)2u << (cur->u0 - 1u)) - 1u) : 0u;
 }
 
 SKR_INLINE uint32_t skr_highest_bit(uint32_t v) /* v != 0 */
@@ -328,124 +311,318 @@ SKR_INLINE uint32_t skr_lowest_bit(uint32_t v) /* v != 0 */
 #endif
 }
 
-/* Lattice positions (real in keys mode) of frames u0 and u1 = u0 or
- * u0 + 1 (0 .. S) of a segment whose header is H and data starts at bit.
- * Returns the bits of the track's data in the segment (skr_data_bits), so
- * that the walk down the levels is not made twice. */
-SKR_INLINE uint64_t skr_positions(const skr_cursor *cur, uint64_t H, uint64_t bit, const skr_i4 *K0,
-                                  const skr_i4 *K1, int32_t top, uint32_t comps, uint32_t u0,
-                                  uint32_t u1, float n0[4], float n1[4])
+/* Data bits of a track's segment, from its (checked) header. */
+SKR_INLINE uint64_t skr_data_bits(const skr_cursor *cur, uint64_t H, uint32_t comps)
 {
-    const uint8_t *p = cur->p;
-    const uint32_t S = cur->S, g = cur->g;
-    uint32_t c;
+    uint64_t bits = 0;
+    uint32_t d;
 
-    if (!(H & 1u)) {
-        /* Down the levels from the keys: the node m between a and a + 2 half
-         * at each level; both frames follow it until one is m. */
-        skr_i4 lo = *K0, hi = *K1, a0 = u0 ? *K1 : *K0, a1 = u1 ? *K1 : *K0;
-        int open0 = u0 != 0 && u0 != S, open1 = u1 != 0 && u1 != S;
-        uint32_t a = 0, half = S, d;
-        uint64_t level = bit;
+    if (H & 1u)
+        return (uint64_t)skr_popcount((uint32_t)(H >> 6) & cur->inner) * comps *
+               ((uint32_t)(H >> 1) & 31u);
+    for (d = 1; d <= cur->g; ++d)
+        bits += (uint64_t)cur->counts[d] * ((uint32_t)(H >> (5u * d - 4u)) & 31u);
+    return bits * comps;
+}
 
-        for (d = 1; d <= g && (open0 | open1); ++d) {
-            const uint32_t w = (uint32_t)(H >> (5u * d - 4u)) & 31u;
-            const skr_i4 r =
-                skr_residuals(p, level + (uint64_t)(a >> (g - d + 1u)) * comps * w, w, comps);
-            skr_i4 mid;
-            uint32_t m;
+/* A lattice point's indices are the lanes of a skr_v4i (lane 3 is junk for
+ * three components and never used). Every stream read below lies inside
+ * the stream: a field starts inside the data the loader checked, and the
+ * stream ends in SKP_STREAM_TAIL zero bytes. */
 
-            half >>= 1;
-            m = a + half;
-            for (c = 0; c < comps; ++c)
-                mid.v[c] = skr_clamp(((lo.v[c] + hi.v[c]) >> 1) + r.v[c], top);
-            level += (uint64_t)cur->counts[d] * comps * w;
-            if (open0 && u0 == m) {
-                a0 = mid;
-                open0 = 0;
-            }
-            if (open1 && u1 == m) {
-                a1 = mid;
-                open1 = 0;
-            }
-            /* The frame still open decides the side (both agree while both
-             * are open: they are adjacent and neither is m). */
-            if ((open0 ? u0 : u1) < m) {
-                hi = mid;
-            } else {
-                lo = mid;
-                a = m;
-            }
-        }
-        for (; d <= g; ++d)
-            level += (uint64_t)cur->counts[d] * comps * ((uint32_t)(H >> (5u * d - 4u)) & 31u);
-        for (c = 0; c < comps; ++c) {
-            n0[c] = (float)a0.v[c];
-            n1[c] = (float)a1.v[c];
-        }
-        return level - bit;
+/* The residuals of w bits at bit (w = 0: no bits, all 0), less their
+ * offset 2^(w - 1). */
+SKR_INLINE skr_v4i skr_residuals(const uint8_t *p, uint64_t bit, uint32_t w)
+{
+    return skr_v4i_sub(skr_v4i_fields(p, bit, w), skr_v4i_set1((int32_t)(((uint32_t)1 << w) >> 1)));
+}
+
+/* Lattice positions of frames u0 and u1 of a levels-mode segment whose
+ * data starts at bit: the way the cursor found, straight down. */
+SKR_INLINE void skr_levels(const skr_cursor *cur, uint64_t H, uint64_t bit, skr_v4i K0, skr_v4i K1,
+                           int32_t top, uint32_t comps, skr_v4f *n0, skr_v4f *n1)
+{
+    skr_v4i lo = K0, hi = K1, a0 = cur->u0 ? K1 : K0, a1 = cur->u1 ? K1 : K0;
+    uint64_t level = bit;
+    uint32_t d;
+
+    for (d = 1; d <= cur->depth; ++d) {
+        const uint32_t w = (uint32_t)(H >> (5u * d - 4u)) & 31u;
+        const skr_v4i r = skr_residuals(cur->p, level + (uint64_t)cur->node[d] * comps * w, w);
+        /* clamp(floor((lo + hi) / 2) + r): lo + hi >= 0. */
+        const skr_v4i mid =
+            skr_v4i_clamp(skr_v4i_add(skr_v4i_floor_shift(skr_v4i_add(lo, hi), 1), r), top);
+
+        level += (uint64_t)cur->counts[d] * comps * w;
+        if (d == cur->found0)
+            a0 = mid;
+        if (d == cur->found1)
+            a1 = mid;
+        if (cur->right[d])
+            lo = mid;
+        else
+            hi = mid;
+    }
+    *n0 = skr_v4i_to_f(a0);
+    *n1 = skr_v4i_to_f(a1);
+}
+
+/* clamp(n_0 + floor((n_S - n_0) k / S) + r): key k's indices. */
+SKR_INLINE skr_v4i skr_key(skr_v4i K0, skr_v4i K1, uint32_t k, uint32_t g, skr_v4i r, int32_t top)
+{
+    const skr_v4i pred = skr_v4i_floor_shift(skr_v4i_mul(skr_v4i_sub(K1, K0), k), g);
+    return skr_v4i_clamp(skr_v4i_add(skr_v4i_add(K0, pred), r), top);
+}
+
+/* The same for a keys-mode segment: the track's keys pk <= u0 < qk of the
+ * segment (u1 <= qk), and the frames between them on the line. */
+SKR_INLINE void skr_keys(const skr_cursor *cur, uint64_t H, uint64_t bit, skr_v4i K0, skr_v4i K1,
+                         int32_t top, uint32_t comps, skr_v4f *n0, skr_v4f *n1)
+{
+    const uint32_t S = cur->S, u0 = cur->u0, u1 = cur->u1;
+    const uint32_t w = (uint32_t)(H >> 1) & 31u;
+    const uint32_t mask = (uint32_t)(H >> 6) & cur->inner;
+    /* Bit j - 1 of mask is frame j: frames 1 .. u0 are at or before u0. */
+    const uint32_t upto = mask & cur->upto;
+    const uint32_t after = u0 < S - 1u ? mask >> u0 : 0u; /* bit 0: frame u0 + 1 */
+    const uint32_t nupto = skr_popcount(upto);
+    uint32_t pk = 0, qk = S;
+    skr_v4i np = K0, nq = K1;
+
+    if (upto) {
+        pk = skr_highest_bit(upto) + 1u;
+        np = skr_key(K0, K1, pk, cur->g,
+                     skr_residuals(cur->p, bit + (uint64_t)(nupto - 1u) * comps * w, w), top);
+    }
+    if (after) {
+        qk = u0 + 1u + skr_lowest_bit(after);
+        nq = skr_key(K0, K1, qk, cur->g,
+                     skr_residuals(cur->p, bit + (uint64_t)nupto * comps * w, w), top);
     }
     {
-        /* Keys: the track's keys pk <= u0 < qk of the segment (u1 <= qk). */
-        const uint32_t w = (uint32_t)(H >> 1) & 31u;
-        const uint32_t mask = (uint32_t)(H >> 6) & skr_inner_mask(S);
-        /* Bit j - 1 of mask is frame j: frames 1 .. u0 are at or before u0. */
-        const uint32_t upto = u0 ? mask & (((uint32_t)2u << (u0 - 1u)) - 1u) : 0u;
-        const uint32_t after = u0 < S - 1u ? mask >> u0 : 0u; /* bit 0: frame u0 + 1 */
-        const uint32_t nupto = skr_popcount(upto);
-        uint32_t pk = 0, qk = S;
-        skr_i4 np = *K0, nq = *K1;
-
-        if (upto) {
-            const skr_i4 r = skr_residuals(p, bit + (uint64_t)(nupto - 1u) * comps * w, w, comps);
-            pk = skr_highest_bit(upto) + 1u;
-            for (c = 0; c < comps; ++c)
-                np.v[c] = skr_clamp(
-                    K0->v[c] + skr_floor_shift32((K1->v[c] - K0->v[c]) * (int32_t)pk, g) + r.v[c],
-                    top);
-        }
-        if (after) {
-            const skr_i4 r = skr_residuals(p, bit + (uint64_t)nupto * comps * w, w, comps);
-            qk = u0 + 1u + skr_lowest_bit(after);
-            for (c = 0; c < comps; ++c)
-                nq.v[c] = skr_clamp(
-                    K0->v[c] + skr_floor_shift32((K1->v[c] - K0->v[c]) * (int32_t)qk, g) + r.v[c],
-                    top);
-        }
-        {
-            const float span = (float)(qk - pk);
-            const float t0 = (float)(u0 - pk) / span, t1 = (float)(u1 - pk) / span;
-            for (c = 0; c < comps; ++c) {
-                const float dn = (float)(nq.v[c] - np.v[c]);
-                n0[c] = (float)np.v[c] + dn * t0;
-                n1[c] = u1 == qk ? (float)nq.v[c] : (float)np.v[c] + dn * t1;
-            }
-        }
-        return (uint64_t)skr_popcount(mask) * comps * w;
+        const float span = (float)(qk - pk);
+        const float t0 = (float)(u0 - pk) / span, t1 = (float)(u1 - pk) / span;
+        const skr_v4f fp = skr_v4i_to_f(np), dn = skr_v4i_to_f(skr_v4i_sub(nq, np));
+        *n0 = skr_v4f_add(fp, skr_v4f_mul(dn, skr_v4f_set1(t0)));
+        *n1 = u1 == qk ? skr_v4i_to_f(nq) : skr_v4f_add(fp, skr_v4f_mul(dn, skr_v4f_set1(t1)));
     }
 }
 
-/* The value at lattice position n: 3 floats, or for a rotation (x, y, z, w)
- * with w rebuilt unless it is stored (in the track's own frame, not
- * normalised). */
-SKR_INLINE void skr_value(const skr_track_data *d, uint8_t kind, const float n[4], float out[4])
+/* The positions of frames u0, u1 of a quantized track; cur->data moves
+ * past its data. */
+SKR_INLINE void skr_track_positions(skr_cursor *cur, const skr_track_data *d, skr_v4f *n0,
+                                    skr_v4f *n1)
 {
-    out[0] = ((float)d->base[0] + n[0]) * d->step;
-    out[1] = ((float)d->base[1] + n[1]) * d->step;
-    out[2] = ((float)d->base[2] + n[2]) * d->step;
-    if (kind == SKP_TRACK_ROTATION) {
-        if (d->comps == 4) {
-            out[3] = ((float)d->base[3] + n[3]) * d->step;
-        } else {
-            const float len2 = out[0] * out[0] + out[1] * out[1] + out[2] * out[2];
-            out[3] = len2 < 1.0f ? sqrtf(1.0f - len2) : 0.0f;
-        }
+    const uint32_t kb = d->key_bits, comps = d->comps;
+    const int32_t top = (int32_t)(((uint32_t)1 << kb) - 1u);
+    const skr_v4i K0 = skr_v4i_fields(cur->p, cur->row0 + d->key_offset, kb);
+
+    if (cur->segments) {
+        const skr_v4i K1 = skr_v4i_fields(cur->p, cur->row1 + d->key_offset, kb);
+        uint64_t raw, H;
+        memcpy(&raw, cur->headers + (size_t)d->slot * cur->header_stride, sizeof raw);
+        H = raw & cur->hb_mask;
+        if (H & 1u)
+            skr_keys(cur, H, cur->data, K0, K1, top, comps, n0, n1);
+        else
+            skr_levels(cur, H, cur->data, K0, K1, top, comps, n0, n1);
+        cur->data += skr_data_bits(cur, H, comps);
+        return;
     }
+    *n0 = *n1 = skr_v4i_to_f(K0);
+}
+
+/* Moves cur->data past a quantized track's data. */
+static void skr_track_skip(skr_cursor *cur, const skr_track_data *d)
+{
+    uint64_t raw;
+
+    if (!cur->segments)
+        return;
+    memcpy(&raw, cur->headers + (size_t)d->slot * cur->header_stride, sizeof raw);
+    cur->data += skr_data_bits(cur, raw & cur->hb_mask, d->comps);
+}
+
+/* ---- the float phase: rotations in batches ------------------------------- */
+
+enum { SKR_ROT_BATCH = 64 }; /* a multiple of 4 */
+
+/* Rotation tracks waiting for their float steps: the two samples' values
+ * in the track's frame (x, y, z, and w when it is stored), the bind
+ * rotation, and where the result goes. */
+typedef struct skr_rot_batch {
+    skr_v4f a[SKR_ROT_BATCH], b[SKR_ROT_BATCH];
+    const float *bind[SKR_ROT_BATCH];
+    uint32_t four[SKR_ROT_BATCH]; /* w stored, else rebuilt */
+    uint32_t rel[SKR_ROT_BATCH];  /* relative to the bind rotation */
+    float *out[SKR_ROT_BATCH];
+    uint32_t count;
+    int blend;
+    float t;
+} skr_rot_batch;
+
+/* w = sqrt(1 - x² - y² - z²), 0 where that is not positive, on four
+ * tracks. */
+SKR_INLINE skr_v4f skr_rebuild_w(const skr_v4f q[4])
+{
+    const skr_v4f one = skr_v4f_set1(1.0f);
+    const skr_v4f len2 = skr_v4f_add(skr_v4f_add(skr_v4f_mul(q[0], q[0]), skr_v4f_mul(q[1], q[1])),
+                                     skr_v4f_mul(q[2], q[2]));
+    return skr_v4f_sel(skr_v4f_lt(len2, one), skr_v4f_sqrt(skr_v4f_sub(one, len2)),
+                       skr_v4f_set1(0.0f));
+}
+
+/* skr_quat_normalize_fi on four tracks, in place. */
+SKR_INLINE void skr_normalize4(skr_v4f q[4])
+{
+    const skr_v4f len2 =
+        skr_v4f_add(skr_v4f_add(skr_v4f_add(skr_v4f_mul(q[0], q[0]), skr_v4f_mul(q[1], q[1])),
+                                skr_v4f_mul(q[2], q[2])),
+                    skr_v4f_mul(q[3], q[3]));
+    /* !(len2 > 0) || !isfinite(len2) gives the identity. */
+    const skr_v4m good =
+        skr_v4m_and(skr_v4f_lt(skr_v4f_set1(0.0f), len2), skr_v4f_le(len2, skr_v4f_set1(FLT_MAX)));
+    const skr_v4f inv = skr_v4f_div(skr_v4f_set1(1.0f), skr_v4f_sqrt(len2));
+    const skr_v4f zero = skr_v4f_set1(0.0f);
+
+    q[0] = skr_v4f_sel(good, skr_v4f_mul(q[0], inv), zero);
+    q[1] = skr_v4f_sel(good, skr_v4f_mul(q[1], inv), zero);
+    q[2] = skr_v4f_sel(good, skr_v4f_mul(q[2], inv), zero);
+    q[3] = skr_v4f_sel(good, skr_v4f_mul(q[3], inv), skr_v4f_set1(1.0f));
+}
+
+/* Four tracks' (x, y, z, w) from rows: w rebuilt where it is not stored. */
+SKR_INLINE void skr_columns(const skr_v4f rows[4], skr_v4m four, skr_v4f q[4])
+{
+    memcpy(q, rows, 4 * sizeof q[0]);
+    skr_v4f_transpose(q);
+    q[3] = skr_v4f_sel(four, q[3], skr_rebuild_w(q));
+}
+
+/* Tracks i .. i + 3 of the batch into q (one quaternion each). */
+static void skr_rot_quad(const skr_rot_batch *rb, uint32_t i, skr_v4f q[4])
+{
+    const skr_v4m four = skr_v4m_flags(rb->four + i), rel = skr_v4m_flags(rb->rel + i);
+    skr_v4f a[4];
+    uint32_t c;
+
+    skr_columns(rb->a + i, four, a);
+    if (rb->blend) {
+        /* The nlerp of the two samples: each is unit already (w rebuilt) or
+         * is normalised here, and turning both into the bind frame changes
+         * neither their dot product nor the blend's direction, so the bind
+         * rotation is applied once. */
+        const skr_v4f t = skr_v4f_set1(rb->t), ta = skr_v4f_set1(1.0f - rb->t);
+        skr_v4f b[4], dot, tb;
+        skr_columns(rb->b + i, four, b);
+        if (skr_v4m_any(four)) {
+            skr_v4f na[4], nb[4];
+            memcpy(na, a, sizeof na);
+            memcpy(nb, b, sizeof nb);
+            skr_normalize4(na);
+            skr_normalize4(nb);
+            for (c = 0; c < 4; ++c) {
+                a[c] = skr_v4f_sel(four, na[c], a[c]);
+                b[c] = skr_v4f_sel(four, nb[c], b[c]);
+            }
+        }
+        dot = skr_v4f_add(skr_v4f_add(skr_v4f_add(skr_v4f_mul(a[0], b[0]), skr_v4f_mul(a[1], b[1])),
+                                      skr_v4f_mul(a[2], b[2])),
+                          skr_v4f_mul(a[3], b[3]));
+        tb = skr_v4f_negate_where(skr_v4f_lt(dot, skr_v4f_set1(0.0f)), t);
+        for (c = 0; c < 4; ++c)
+            a[c] = skr_v4f_add(skr_v4f_mul(ta, a[c]), skr_v4f_mul(tb, b[c]));
+    }
+    if (skr_v4m_any(rel)) {
+        /* skr_quat_mul_i(bind, a), term for term. */
+        skr_v4f bq[4], r[4];
+        for (c = 0; c < 4; ++c)
+            bq[c] = skr_v4f_load(rb->bind[i + c]);
+        skr_v4f_transpose(bq);
+#define SKR_M(x, y) skr_v4f_mul(bq[x], a[y])
+        r[0] = skr_v4f_sub(skr_v4f_add(skr_v4f_add(SKR_M(3, 0), SKR_M(0, 3)), SKR_M(1, 2)),
+                           SKR_M(2, 1));
+        r[1] = skr_v4f_add(skr_v4f_add(skr_v4f_sub(SKR_M(3, 1), SKR_M(0, 2)), SKR_M(1, 3)),
+                           SKR_M(2, 0));
+        r[2] = skr_v4f_add(skr_v4f_sub(skr_v4f_add(SKR_M(3, 2), SKR_M(0, 1)), SKR_M(1, 0)),
+                           SKR_M(2, 3));
+        r[3] = skr_v4f_sub(skr_v4f_sub(skr_v4f_sub(SKR_M(3, 3), SKR_M(0, 0)), SKR_M(1, 1)),
+                           SKR_M(2, 2));
+#undef SKR_M
+        for (c = 0; c < 4; ++c)
+            a[c] = skr_v4f_sel(rel, r[c], a[c]);
+    }
+    skr_normalize4(a);
+    skr_v4f_transpose(a);
+    memcpy(q, a, sizeof a);
+}
+
+/* Every track of the batch to its output; the last group of four is filled
+ * up with copies of the last track, written to a scratch quaternion. */
+static void skr_rot_flush(skr_rot_batch *rb)
+{
+    float scratch[4];
+    uint32_t i, k;
+
+    if (rb->count == 0)
+        return;
+    for (i = rb->count; i & 3u; ++i) {
+        rb->a[i] = rb->a[i - 1];
+        rb->b[i] = rb->b[i - 1];
+        rb->bind[i] = rb->bind[i - 1];
+        rb->four[i] = rb->four[i - 1];
+        rb->rel[i] = rb->rel[i - 1];
+        rb->out[i] = scratch;
+    }
+    for (i = 0; i < rb->count; i += 4u) {
+        skr_v4f q[4];
+        skr_rot_quad(rb, i, q);
+        for (k = 0; k < 4; ++k)
+            skr_v4f_store(rb->out[i + k], q[k]);
+    }
+    rb->count = 0;
+}
+
+/* ---- the integer phase ---------------------------------------------------- */
+
+/* (base + n) * step per component: a lattice point's value. */
+SKR_INLINE skr_v4f skr_lattice_value(const skr_track_data *d, skr_v4f n)
+{
+    return skr_v4f_mul(skr_v4f_add(skr_v4i_to_f(skr_v4i_load(d->base)), n), skr_v4f_set1(d->step));
+}
+
+/* A quantized track at the cursor: a translation or scale into out, a
+ * rotation into the batch (flushed when full) to land in out. */
+static void skr_quantized(const skr_pack *pack, const skr_track *track, skr_cursor *cur, float frac,
+                          skr_rot_batch *rb, float *out)
+{
+    const skr_track_data *d = track->data;
+    skr_v4f n0, n1;
+
+    skr_track_positions(cur, d, &n0, &n1);
+    if (track->kind == SKP_TRACK_ROTATION) {
+        const uint32_t i = rb->count;
+        rb->a[i] = skr_lattice_value(d, n0);
+        rb->b[i] = skr_lattice_value(d, n1);
+        rb->bind[i] = pack->joints[track->joint].rotation;
+        rb->four[i] = d->comps == 4;
+        rb->rel[i] = d->flags & SKP_TRACK_RELATIVE_TO_BIND;
+        rb->out[i] = out;
+        if (++rb->count == SKR_ROT_BATCH)
+            skr_rot_flush(rb);
+        return;
+    }
+    /* Linear, in lattice space: positions are at most 2^25 apart, and every
+     * value between two lattice points is inside the range the record
+     * declares, so nothing overflows. */
+    if (rb->blend)
+        n0 = skr_v4f_add(n0, skr_v4f_mul(skr_v4f_sub(n1, n0), skr_v4f_set1(frac)));
+    skr_v4f_store3(out, skr_lattice_value(d, n0));
 }
 
 /* a + (b - a) t per component; rotations along the shortest arc, not
  * normalised. */
-SKR_INLINE void skr_mix(uint8_t kind, const float a[4], const float b[4], float t, float out[4])
+static void skr_mix(uint8_t kind, const float a[4], const float b[4], float t, float out[4])
 {
     uint32_t c;
 
@@ -459,80 +636,6 @@ SKR_INLINE void skr_mix(uint8_t kind, const float a[4], const float b[4], float 
     /* In double: b - a of two finite floats can overflow a float. */
     for (c = 0; c < 3; ++c)
         out[c] = (float)((double)a[c] + ((double)b[c] - (double)a[c]) * (double)t);
-}
-
-/* Data bits of a track's segment, from its (checked) header. */
-SKR_INLINE uint64_t skr_data_bits(const skr_cursor *cur, uint64_t H, uint32_t comps)
-{
-    uint64_t bits = 0;
-    uint32_t d;
-
-    if (H & 1u)
-        return (uint64_t)skr_popcount((uint32_t)(H >> 6) & skr_inner_mask(cur->S)) * comps *
-               ((uint32_t)(H >> 1) & 31u);
-    for (d = 1; d <= cur->g; ++d)
-        bits += (uint64_t)cur->counts[d] * comps * ((uint32_t)(H >> (5u * d - 4u)) & 31u);
-    return bits;
-}
-
-/* The positions of frames u0, u1 of a quantized track with comps
- * components; cur->data moves past its data. */
-SKR_INLINE void skr_track_positions(skr_cursor *cur, const skr_track_data *d, uint32_t comps,
-                                    uint32_t u1, float n0[4], float n1[4])
-{
-    const uint32_t kb = d->key_bits;
-    const int32_t top = (int32_t)(((uint32_t)1 << kb) - 1u);
-    const skr_i4 K0 = skr_readn(cur->p, cur->row0 + d->key_offset, kb, comps);
-    uint32_t c;
-
-    if (cur->segments) {
-        const skr_i4 K1 = skr_readn(cur->p, cur->row1 + d->key_offset, kb, comps);
-        uint64_t raw, H;
-        memcpy(&raw, cur->headers + (size_t)d->slot * cur->header_stride, sizeof raw);
-        H = raw & cur->hb_mask;
-        cur->data += skr_positions(cur, H, cur->data, &K0, &K1, top, comps, cur->u0, u1, n0, n1);
-        return;
-    }
-    for (c = 0; c < comps; ++c)
-        n0[c] = n1[c] = (float)K0.v[c];
-}
-
-/* Samples f and f + 1 of a quantized track blended by frac; cur->data
- * moves past its data. */
-static void skr_quantized(const skr_pack *pack, const skr_track *track, skr_cursor *cur, float frac,
-                          float out[4])
-{
-    const skr_track_data *d = track->data;
-    const uint32_t u1 = frac > 0.0f ? cur->u1 : cur->u0;
-    float n0[4], n1[4], a[4];
-
-    if (d->comps == 4)
-        skr_track_positions(cur, d, 4, u1, n0, n1);
-    else
-        skr_track_positions(cur, d, 3, u1, n0, n1);
-    skr_value(d, track->kind, n0, a);
-    if (u1 != cur->u0) {
-        /* For rotations the nlerp of the two samples: each is unit already
-         * (w rebuilt) or is normalised below with the blend, and turning
-         * both into the bind frame changes neither their dot product nor
-         * the blend's direction, so the bind rotation is applied once. */
-        float b[4];
-        skr_value(d, track->kind, n1, b);
-        if (track->kind == SKP_TRACK_ROTATION && d->comps == 4) {
-            skr_quat_normalize_fi(a, a);
-            skr_quat_normalize_fi(b, b);
-        }
-        skr_mix(track->kind, a, b, frac, a);
-    }
-    if (track->kind == SKP_TRACK_ROTATION) {
-        if (d->flags & SKP_TRACK_RELATIVE_TO_BIND) {
-            float r[4];
-            skr_quat_mul_i(r, pack->joints[track->joint].rotation, a);
-            memcpy(a, r, sizeof r);
-        }
-        skr_quat_normalize_fi(a, a);
-    }
-    memcpy(out, a, sizeof a);
 }
 
 static void skr_float_track(const skr_clip *clip, const skr_track *track, uint32_t f, float frac,
@@ -557,18 +660,15 @@ static void skr_float_track(const skr_clip *clip, const skr_track *track, uint32
     }
 }
 
-static void skr_store(skr_transform *x, uint8_t kind, const float v[4])
+static float *skr_slot(skr_transform *x, uint8_t kind)
 {
     switch (kind) {
     case SKP_TRACK_TRANSLATION:
-        memcpy(x->translation, v, sizeof x->translation);
-        break;
+        return x->translation;
     case SKP_TRACK_ROTATION:
-        memcpy(x->rotation, v, sizeof x->rotation);
-        break;
+        return x->rotation;
     default:
-        memcpy(x->scale, v, sizeof x->scale);
-        break;
+        return x->scale;
     }
 }
 
@@ -583,23 +683,34 @@ static int skr_track_usable(const skr_pack *pack, const skr_clip *clip, const sk
 void skr_clip_decode_all(const skr_pack *pack, const skr_clip *clip, uint32_t f, float frac,
                          skr_transform *output, uint32_t output_count)
 {
+    skr_rot_batch rb;
     skr_cursor cur;
     uint32_t i;
 
-    if (clip->stream)
-        skr_cursor_open(clip, f, &cur);
+    rb.count = 0;
+    rb.t = frac;
+    rb.blend = 0;
+    if (clip->stream) {
+        skr_cursor_open(clip, f, frac > 0.0f, &cur);
+        rb.blend = cur.u1 != cur.u0;
+    }
     for (i = 0; i < clip->track_count; ++i) {
         const skr_track *track = &clip->tracks[i];
-        float v[4];
 
-        if (!skr_track_usable(pack, clip, track) || track->joint >= output_count)
+        if (!skr_track_usable(pack, clip, track))
             continue;
+        if (track->joint >= output_count) {
+            if (track->encoding == SKP_TRACK_QUANTIZED)
+                skr_track_skip(&cur, track->data);
+            continue;
+        }
         if (track->encoding == SKP_TRACK_QUANTIZED)
-            skr_quantized(pack, track, &cur, frac, v);
+            skr_quantized(pack, track, &cur, frac, &rb,
+                          skr_slot(&output[track->joint], track->kind));
         else
-            skr_float_track(clip, track, f, frac, v);
-        skr_store(&output[track->joint], track->kind, v);
+            skr_float_track(clip, track, f, frac, skr_slot(&output[track->joint], track->kind));
     }
+    skr_rot_flush(&rb);
 }
 
 void skr_clip_decode_track(const skr_pack *pack, const skr_clip *clip, uint32_t track_index,
@@ -610,18 +721,21 @@ void skr_clip_decode_track(const skr_pack *pack, const skr_clip *clip, uint32_t 
 
     if (skr_track_usable(pack, clip, track)) {
         if (track->encoding == SKP_TRACK_QUANTIZED) {
+            skr_rot_batch rb;
             skr_cursor cur;
             uint32_t i;
-            skr_cursor_open(clip, f, &cur);
+            skr_cursor_open(clip, f, frac > 0.0f, &cur);
+            rb.count = 0;
+            rb.t = frac;
+            rb.blend = cur.u1 != cur.u0;
             /* The data of the quantized tracks before this one. */
             for (i = 0; i < track_index; ++i) {
                 const skr_track *t = &clip->tracks[i];
-                if (t->encoding == SKP_TRACK_QUANTIZED && skr_track_usable(pack, clip, t)) {
-                    float skip[4];
-                    skr_quantized(pack, t, &cur, 0.0f, skip);
-                }
+                if (t->encoding == SKP_TRACK_QUANTIZED && skr_track_usable(pack, clip, t))
+                    skr_track_skip(&cur, t->data);
             }
-            skr_quantized(pack, track, &cur, frac, v);
+            skr_quantized(pack, track, &cur, frac, &rb, v);
+            skr_rot_flush(&rb);
         } else {
             skr_float_track(clip, track, f, frac, v);
         }
@@ -699,7 +813,7 @@ skr_result skr_track_stored_bits(const skr_clip *clip, uint32_t track_index, uin
     for (s = 0; s < st->segment_count; ++s) {
         skr_cursor cur;
         uint64_t raw;
-        skr_cursor_open(clip, s << st->log2, &cur);
+        skr_cursor_open(clip, s << st->log2, 0, &cur);
         memcpy(&raw, cur.headers + (size_t)t->data->slot * cur.header_stride, sizeof raw);
         total += 8u * cur.hb + skr_data_bits(&cur, raw & cur.hb_mask, t->data->comps);
     }

@@ -3,8 +3,6 @@
  * inverse, the decomposition) are done in double. */
 #include "skr_math.h"
 
-#include "skr_quat_inline.h"
-
 #include <math.h>
 #include <string.h>
 
@@ -34,14 +32,35 @@ void skr_quat_normalize(float out[4], const float q[4])
     out[3] = (float)(w * inv);
 }
 
+/* The clip decoder (skr_clip_decode.c) runs these same operations in the
+ * same order on four tracks at a time, and the converter's encoder calls
+ * these two to measure its error the way the runtime decodes:
+ * tests/test_clip_decode_ref.c checks that the bits agree. */
 void skr_quat_normalize_f(float out[4], const float q[4])
 {
-    skr_quat_normalize_fi(out, q);
+    const float len2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+    float inv;
+
+    if (!(len2 > 0.0f) || !isfinite(len2)) {
+        skr_quat_identity(out);
+        return;
+    }
+    inv = 1.0f / sqrtf(len2);
+    out[0] = q[0] * inv;
+    out[1] = q[1] * inv;
+    out[2] = q[2] * inv;
+    out[3] = q[3] * inv;
 }
 
 void skr_quat_mul(float out[4], const float a[4], const float b[4])
 {
-    skr_quat_mul_i(out, a, b);
+    const float ax = a[0], ay = a[1], az = a[2], aw = a[3];
+    const float bx = b[0], by = b[1], bz = b[2], bw = b[3];
+
+    out[0] = aw * bx + ax * bw + ay * bz - az * by;
+    out[1] = aw * by - ax * bz + ay * bw + az * bx;
+    out[2] = aw * bz + ax * by - ay * bx + az * bw;
+    out[3] = aw * bw - ax * bx - ay * by - az * bz;
 }
 
 void skr_quat_conjugate(float out[4], const float q[4])
