@@ -45,6 +45,17 @@ function(skelconv_warnings target)
   endif()
 endfunction()
 
+# The clip encoder measures its error with the very float operations the
+# decoder runs (tools/skelconv/skc_anim_track.c, runtime/src/skr_clip_decode.c),
+# so neither may fuse a * b + c into one rounding where the other does not:
+# GCC contracts by default in GNU C mode whenever the target has FMA
+# (-march=native on x86-64, aarch64). Explicit FMA intrinsics are unaffected.
+function(skelconv_exact_float target)
+  if(NOT MSVC)
+    target_compile_options(${target} PRIVATE -ffp-contract=off)
+  endif()
+endfunction()
+
 # ---- runtime: libc, libm, zstd and meshoptimizer only ---------------------
 add_library(skr STATIC
   runtime/src/skr_result.c
@@ -72,6 +83,7 @@ target_link_libraries(skr PUBLIC PkgConfig::ZSTD meshoptimizer::meshoptimizer ${
 set_target_properties(skr PROPERTIES OUTPUT_NAME skelconv-runtime EXPORT_NAME runtime)
 add_library(skelconv::runtime ALIAS skr)
 skelconv_warnings(skr)
+skelconv_exact_float(skr)
 
 # ---- converter -------------------------------------------------------------
 if(SKELCONV_BUILD_CONVERTER)
@@ -122,6 +134,7 @@ if(SKELCONV_BUILD_CONVERTER)
   target_link_libraries(skc_core PUBLIC skr PkgConfig::ZSTD PkgConfig::CJSON PkgConfig::STB
                         ${SKELCONV_LIBM} Threads::Threads)
   skelconv_warnings(skc_core)
+  skelconv_exact_float(skc_core)
 
   # The importer (the only files that see assimp) and --verify, which reads
   # the source through assimp too.
