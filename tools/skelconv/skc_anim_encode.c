@@ -78,7 +78,7 @@ static double joint_error(skc_enc_clip *e, size_t j)
             e->lossy[i] = local;
         else
             skc_xform_mul(&e->lossy[i], &e->lossy[f * e->J + (size_t)p], &local);
-        const double err = skc_vertex_error(&e->ref[i], &e->lossy[i], e->reach[j]);
+        const double err = skc_vertex_error_at(&e->ref[i], &e->lossy[i], e->o_reach[i]);
         worst = err > worst ? err : worst;
     }
     return worst;
@@ -98,7 +98,7 @@ static int joint_within(skc_enc_clip *e, size_t j, double limit)
             e->lossy[i] = local;
         else
             skc_xform_mul(&e->lossy[i], &e->lossy[f * e->J + (size_t)p], &local);
-        if (skc_vertex_error(&e->ref[i], &e->lossy[i], e->reach[j]) > limit)
+        if (skc_vertex_error_at(&e->ref[i], &e->lossy[i], e->o_reach[i]) > limit)
             return 0;
     }
     return 1;
@@ -403,6 +403,8 @@ static int clip_alloc(skc_enc_clip *e)
     e->lr = malloc(FJ * sizeof(*e->lr));
     e->ls = malloc(FJ * sizeof(*e->ls));
     e->ref = calloc(FJ ? FJ : 1, sizeof(*e->ref));
+    e->o_shell = malloc((FJ ? FJ : 1) * sizeof(*e->o_shell));
+    e->o_reach = malloc((FJ ? FJ : 1) * sizeof(*e->o_reach));
     e->lossy = calloc(FJ ? FJ : 1, sizeof(*e->lossy));
     e->reach = malloc(e->J * sizeof(double));
     e->share = malloc(e->J * sizeof(double));
@@ -416,8 +418,8 @@ static int clip_alloc(skc_enc_clip *e)
     e->saved = malloc((FJ ? FJ : 1) * sizeof(*e->saved));
     e->saved_local = malloc(e->pad * sizeof(*e->saved_local));
     return e->parents && e->rt && e->rr && e->rs && e->lt && e->lr && e->ls && e->ref && e->lossy &&
-                   e->reach && e->share && e->tracks && e->x && e->n && e->rec && e->samples &&
-                   e->sub && e->in_sub && e->saved && e->saved_local
+                   e->o_shell && e->o_reach && e->reach && e->share && e->tracks && e->x && e->n &&
+                   e->rec && e->samples && e->sub && e->in_sub && e->saved && e->saved_local
                ? 0
                : -1;
 }
@@ -436,6 +438,8 @@ static void clip_release(skc_enc_clip *e)
     free(e->lr);
     free(e->ls);
     free(e->ref);
+    free(e->o_shell);
+    free(e->o_reach);
     free(e->lossy);
     free(e->reach);
     free(e->share);
@@ -520,13 +524,20 @@ static void clip_reference(skc_enc_clip *e)
     }
     free(depth);
     free(below);
+    for (size_t f = 0; f < F; ++f) {
+        for (size_t j = 0; j < J; ++j) {
+            const size_t i = f * J + j;
+            skc_vertex_offsets(&e->ref[i], e->shell, e->o_shell[i]);
+            skc_vertex_offsets(&e->ref[i], e->reach[j], e->o_reach[i]);
+        }
+    }
 }
 
 static double clip_metric(skc_enc_clip *e)
 {
     double worst = 0.0;
     for (size_t i = 0; i < e->F * e->J; ++i) {
-        const double err = skc_vertex_error(&e->ref[i], &e->lossy[i], e->shell);
+        const double err = skc_vertex_error_at(&e->ref[i], &e->lossy[i], e->o_shell[i]);
         worst = err > worst ? err : worst;
     }
     return worst;
@@ -603,7 +614,7 @@ static int subtree_within(skc_enc_clip *e, size_t n)
                 e->lossy[x] = local;
             else
                 skc_xform_mul(&e->lossy[x], &e->lossy[f * e->J + (size_t)p], &local);
-            if (skc_vertex_error(&e->ref[x], &e->lossy[x], e->shell) > e->eps)
+            if (skc_vertex_error_at(&e->ref[x], &e->lossy[x], e->o_shell[x]) > e->eps)
                 return 0;
         }
     }

@@ -37,24 +37,38 @@ void skc_xform_mul(skc_xform *out, const skc_xform *pa, const skc_xform *lo)
     }
 }
 
-double skc_vertex_error(const skc_xform *ref, const skc_xform *lossy, double shell)
+void skc_vertex_offsets(const skc_xform *ref, double shell, double o[3])
+{
+    for (int c = 0; c < 3; ++c) {
+        const double *ra = &ref->a[c * 3];
+        const double len = sqrt(ra[0] * ra[0] + ra[1] * ra[1] + ra[2] * ra[2]);
+        /* The vertex's local offset puts it shell units from the joint in
+         * the reference; a joint scaled to nothing has no axis to follow. */
+        o[c] = len > 0.0 ? shell / len : 0.0;
+    }
+}
+
+double skc_vertex_error_at(const skc_xform *ref, const skc_xform *lossy, const double o[3])
 {
     double worst = 0.0;
     for (int c = 0; c < 3; ++c) {
         const double *ra = &ref->a[c * 3], *la = &lossy->a[c * 3];
-        const double len = sqrt(ra[0] * ra[0] + ra[1] * ra[1] + ra[2] * ra[2]);
-        /* The vertex's local offset puts it shell units from the joint in
-         * the reference; a joint scaled to nothing has no axis to follow. */
-        const double o = len > 0.0 ? shell / len : 0.0;
         double d2 = 0.0;
         for (int row = 0; row < 3; ++row) {
-            const double d = (la[row] - ra[row]) * o + (lossy->p[row] - ref->p[row]);
+            const double d = (la[row] - ra[row]) * o[c] + (lossy->p[row] - ref->p[row]);
             d2 += d * d;
         }
         if (d2 > worst)
             worst = d2;
     }
     return sqrt(worst);
+}
+
+double skc_vertex_error(const skc_xform *ref, const skc_xform *lossy, double shell)
+{
+    double o[3];
+    skc_vertex_offsets(ref, shell, o);
+    return skc_vertex_error_at(ref, lossy, o);
 }
 
 void skc_model_space(const int32_t *parents, size_t joint_count, const skc_xform *local,

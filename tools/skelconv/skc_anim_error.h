@@ -51,6 +51,12 @@ void skc_xform_mul(skc_xform *out, const skc_xform *parent, const skc_xform *loc
  * between ref and lossy. */
 double skc_vertex_error(const skc_xform *ref, const skc_xform *lossy, double shell);
 
+/* The same in two steps, for a caller that measures many lossy transforms
+ * against one ref: the vertices' offsets along ref's three axes for a
+ * shell, then the error with them (bit for bit skc_vertex_error). */
+void skc_vertex_offsets(const skc_xform *ref, double shell, double o[3]);
+double skc_vertex_error_at(const skc_xform *ref, const skc_xform *lossy, const double o[3]);
+
 /* Model transforms of a pose: local[j] composed up the hierarchy (parents
  * come first). */
 void skc_model_space(const int32_t *parents, size_t joint_count, const skc_xform *local,

@@ -67,6 +67,9 @@ typedef struct skc_enc_clip {
     float (*rt)[3], (*rr)[4], (*rs)[3];
     float (*lt)[3], (*lr)[4], (*ls)[3];
     skc_xform *ref, *lossy; /* model transforms [f * J + j] */
+    /* The virtual vertices' offsets along each ref transform's axes
+     * (skc_vertex_offsets) at the shell and at the joint's reach. */
+    double (*o_shell)[3], (*o_reach)[3];
     double *reach, *share;
     skc_enc_track *tracks; /* 3 per joint: [j * 3 + kind - 1] */
     int failed;            /* out of memory */
