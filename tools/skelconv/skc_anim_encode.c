@@ -417,9 +417,13 @@ static int clip_alloc(skc_enc_clip *e)
     e->in_sub = malloc(e->J ? e->J : 1);
     e->saved = malloc((FJ ? FJ : 1) * sizeof(*e->saved));
     e->saved_local = malloc(e->pad * sizeof(*e->saved_local));
+    e->worst_f = calloc(e->J ? e->J : 1, sizeof(*e->worst_f));
+    e->new_worst_f = calloc(e->J ? e->J : 1, sizeof(*e->new_worst_f));
+    e->path = calloc(e->J ? e->J : 1, sizeof(*e->path));
     return e->parents && e->rt && e->rr && e->rs && e->lt && e->lr && e->ls && e->ref && e->lossy &&
                    e->o_shell && e->o_reach && e->reach && e->share && e->tracks && e->x && e->n &&
-                   e->rec && e->samples && e->sub && e->in_sub && e->saved && e->saved_local
+                   e->rec && e->samples && e->sub && e->in_sub && e->saved && e->saved_local &&
+                   e->worst_f && e->new_worst_f && e->path
                ? 0
                : -1;
 }
@@ -452,6 +456,9 @@ static void clip_release(skc_enc_clip *e)
     free(e->in_sub);
     free(e->saved);
     free(e->saved_local);
+    free(e->worst_f);
+    free(e->new_worst_f);
+    free(e->path);
 }
 
 /* Reference locals, model transforms, reach and shares. */
@@ -600,12 +607,13 @@ static void subtree_keep(skc_enc_clip *e, size_t n, int restore)
 
 /* The lossy model transforms of the n joints of e->sub from their locals;
  * whether each stays within the tolerance at the shell (stops at the first
- * that does not). */
+ * that does not). When all do, e->worst_f holds their new worst frames. */
 static int subtree_within(skc_enc_clip *e, size_t n)
 {
     for (size_t i = 0; i < n; ++i) {
         const size_t j = e->sub[i];
         const int32_t p = e->parents[j];
+        double worst = -1.0;
         for (size_t f = 0; f < e->F; ++f) {
             const size_t x = f * e->J + j;
             skc_xform local;
@@ -614,11 +622,69 @@ static int subtree_within(skc_enc_clip *e, size_t n)
                 e->lossy[x] = local;
             else
                 skc_xform_mul(&e->lossy[x], &e->lossy[f * e->J + (size_t)p], &local);
-            if (skc_vertex_error_at(&e->ref[x], &e->lossy[x], e->o_shell[x]) > e->eps)
+            const double err = skc_vertex_error_at(&e->ref[x], &e->lossy[x], e->o_shell[x]);
+            if (err > e->eps)
                 return 0;
+            if (err > worst) {
+                worst = err;
+                e->new_worst_f[i] = (uint32_t)f;
+            }
         }
     }
+    for (size_t i = 0; i < n; ++i)
+        e->worst_f[e->sub[i]] = e->new_worst_f[i];
     return 1;
+}
+
+/* A quick no: whether each of the n joints of e->sub (the subtree of
+ * e->sub[0]) stays within the tolerance at the frame of its largest error
+ * so far, composed down from the joint's lossy parent with the current
+ * locals (nothing stored). Most coarser lattices that fail, fail there. */
+static int subtree_likely(skc_enc_clip *e, size_t n)
+{
+    const size_t top = e->sub[0];
+    for (size_t i = 0; i < n; ++i) {
+        const size_t f = e->worst_f[e->sub[i]];
+        size_t depth = 0;
+        for (size_t k = e->sub[i];; k = (size_t)e->parents[k]) {
+            e->path[depth++] = (uint32_t)k;
+            if (k == top)
+                break;
+        }
+        skc_xform m;
+        const int32_t p = e->parents[top];
+        for (size_t d = depth; d-- > 0;) {
+            const size_t x = f * e->J + e->path[d];
+            skc_xform local, next;
+            skc_xform_from_trs(&local, e->lt[x], e->lr[x], e->ls[x]);
+            if (d == depth - 1 && p < 0) {
+                m = local;
+                continue;
+            }
+            skc_xform_mul(&next, d == depth - 1 ? &e->lossy[f * e->J + (size_t)p] : &m, &local);
+            m = next;
+        }
+        const size_t x = f * e->J + e->sub[i];
+        if (skc_vertex_error_at(&e->ref[x], &m, e->o_shell[x]) > e->eps)
+            return 0;
+    }
+    return 1;
+}
+
+/* e->worst_f of every joint from the current lossy transforms. */
+static void worst_frames(skc_enc_clip *e)
+{
+    for (size_t j = 0; j < e->J; ++j) {
+        double worst = -1.0;
+        for (size_t f = 0; f < e->F; ++f) {
+            const size_t x = f * e->J + j;
+            const double err = skc_vertex_error_at(&e->ref[x], &e->lossy[x], e->o_shell[x]);
+            if (err > worst) {
+                worst = err;
+                e->worst_f[j] = (uint32_t)f;
+            }
+        }
+    }
 }
 
 static void refine_track(skc_enc_clip *e, size_t j, uint8_t kind)
@@ -639,8 +705,14 @@ static void refine_track(skc_enc_clip *e, size_t j, uint8_t kind)
     const size_t n = subtree(e, j);
     for (size_t f = 0; f < e->F; ++f)
         memcpy(e->saved_local[f], local_slot(e, kind, f, j), comps * sizeof(float));
-    subtree_keep(e, n, 0);
     set_samples(e, kind, j);
+    if (!subtree_likely(e, n)) {
+        skc_enc_code_free(&c);
+        for (size_t f = 0; f < e->F; ++f)
+            memcpy(local_slot(e, kind, f, j), e->saved_local[f], comps * sizeof(float));
+        return;
+    }
+    subtree_keep(e, n, 0);
     if (subtree_within(e, n)) {
         skc_enc_code_free(&t->code);
         t->code = c;
@@ -655,6 +727,7 @@ static void refine_track(skc_enc_clip *e, size_t j, uint8_t kind)
 /* The clip meets the tolerance and e->lossy holds its model transforms. */
 static void clip_refine(skc_enc_clip *e)
 {
+    worst_frames(e);
     for (int pass = 0; pass < SKC_REFINE_PASSES; ++pass) {
         for (size_t j = 0; j < e->J; ++j) {
             for (uint8_t kind = 1; kind <= 3; ++kind)

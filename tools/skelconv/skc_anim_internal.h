@@ -86,6 +86,9 @@ typedef struct skc_enc_clip {
     uint8_t *in_sub;
     skc_xform *saved;
     float (*saved_local)[4];
+    /* Per joint: the frame of its largest error at the shell, and scratch
+     * for a subtree's new ones and for a path down the hierarchy. */
+    uint32_t *worst_f, *new_worst_f, *path;
     double err; /* final metric */
 } skc_enc_clip;
 
