@@ -256,6 +256,7 @@ static void search_track(skc_enc_clip *e, size_t j, uint8_t kind, double limit, 
             pass = d;
             skc_enc_code_free(&best);
             best = c;
+            memcpy(e->best_samples, e->samples, e->F * sizeof(*e->samples));
         } else {
             fail = d;
             skc_enc_code_free(&c);
@@ -278,11 +279,7 @@ static void search_track(skc_enc_clip *e, size_t j, uint8_t kind, double limit, 
         /* The samples of the kept code. */
         t->status = SKC_ENC_QUANT;
         t->code = best;
-        track_values(e, j, kind, flags);
-        skc_enc_code again;
-        memset(&again, 0, sizeof(again));
-        skc_enc_code_track(e, kind, best.flags, bind, pass, &again);
-        skc_enc_code_free(&again);
+        memcpy(e->samples, e->best_samples, e->F * sizeof(*e->samples));
         set_samples(e, kind, j);
     } else {
         /* Beyond what 24-bit indices reach: keep the floats. */
@@ -417,13 +414,14 @@ static int clip_alloc(skc_enc_clip *e)
     e->in_sub = malloc(e->J ? e->J : 1);
     e->saved = malloc((FJ ? FJ : 1) * sizeof(*e->saved));
     e->saved_local = malloc(e->pad * sizeof(*e->saved_local));
+    e->best_samples = malloc(e->pad * sizeof(*e->best_samples));
     e->worst_f = calloc(e->J ? e->J : 1, sizeof(*e->worst_f));
     e->new_worst_f = calloc(e->J ? e->J : 1, sizeof(*e->new_worst_f));
     e->path = calloc(e->J ? e->J : 1, sizeof(*e->path));
     return e->parents && e->rt && e->rr && e->rs && e->lt && e->lr && e->ls && e->ref && e->lossy &&
                    e->o_shell && e->o_reach && e->reach && e->share && e->tracks && e->x && e->n &&
                    e->rec && e->samples && e->sub && e->in_sub && e->saved && e->saved_local &&
-                   e->worst_f && e->new_worst_f && e->path
+                   e->best_samples && e->worst_f && e->new_worst_f && e->path
                ? 0
                : -1;
 }
@@ -456,6 +454,7 @@ static void clip_release(skc_enc_clip *e)
     free(e->in_sub);
     free(e->saved);
     free(e->saved_local);
+    free(e->best_samples);
     free(e->worst_f);
     free(e->new_worst_f);
     free(e->path);

@@ -79,7 +79,8 @@ typedef struct skc_enc_clip {
     double (*x)[4];  /* values to code, padded */
     int64_t (*n)[4]; /* their lattice indices */
     int64_t (*rec)[4];
-    float (*samples)[4]; /* decoded samples of real frames */
+    float (*samples)[4];      /* decoded samples of real frames */
+    float (*best_samples)[4]; /* the search's: those of the best code so far */
     /* Scratch for the refinement: a joint's subtree, the lossy model
      * transforms and a track's locals as they were before a trial. */
     uint32_t *sub;
