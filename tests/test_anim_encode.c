@@ -215,6 +215,28 @@ int main(void)
         CHECK(cst && cst->encoding == SKP_TRACK_CONSTANT, "the constant translation stays one");
         const skr_track *cr = find(c, 6, SKP_TRACK_ROTATION);
         CHECK(cr && cr->encoding == SKP_TRACK_CONSTANT, "the constant rotation stays one");
+        /* Constants keep few significant bits (zstd stores zeros cheaply):
+         * x, y and z of both with their low 8 mantissa bits clear, which a
+         * float midpoint of the range has by chance once in 256. */
+        for (int which = 0; which < 2 && cst && cr; ++which) {
+            const skr_track *t = which ? cr : cst;
+            const uint32_t index = (uint32_t)(t - c->tracks);
+            size_t need = 0;
+            float *all = NULL, v[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+            CHECK(skr_track_unpack(pack, c, index, NULL, 0, &need) == SKR_OK && need >= 3 &&
+                      (all = malloc(need * sizeof(float))) != NULL &&
+                      skr_track_unpack(pack, c, index, all, need, NULL) == SKR_OK,
+                  "constant unpacks");
+            if (all)
+                memcpy(v, all, 3 * sizeof(float));
+            free(all);
+            for (int i = 0; i < 3; ++i) {
+                uint32_t u;
+                memcpy(&u, &v[i], sizeof u);
+                CHECK((u & 0xFFu) == 0, "constant %s component %d (%.9g) keeps its full mantissa",
+                      which ? "rotation" : "translation", i, (double)v[i]);
+            }
+        }
         const skr_track *spin = find(c, 0, SKP_TRACK_ROTATION);
         skr_track_lattice lat;
         CHECK(spin && spin->encoding == SKP_TRACK_QUANTIZED &&
