@@ -64,12 +64,18 @@ static const double k_kind_weight[4] = {0.0, 0.3, 0.7, 0.1};
 
 /* ---- errors --------------------------------------------------------------- */
 
-/* Joint j's error at its reach over every frame, with the lossy locals and
- * the lossy model transforms of its ancestors; fills lossy[.. j]. */
-static double joint_error(skc_enc_clip *e, size_t j)
+/* Joint j's lossy model transforms from its lossy locals and its
+ * parent's lossy model transforms (lossy[.. j] at every frame), and its
+ * largest error over the frames with the virtual-vertex offsets o; it
+ * stops at the first frame whose error is above limit and returns that
+ * error. worst_frame, when not NULL, gets the frame of the largest. */
+static double joint_pass(skc_enc_clip *e, size_t j, double (*o)[3], double limit,
+                         uint32_t *worst_frame)
 {
     const int32_t p = e->parents[j];
     double worst = 0.0;
+    if (worst_frame)
+        *worst_frame = 0;
     for (size_t f = 0; f < e->F; ++f) {
         const size_t i = f * e->J + j;
         skc_xform local;
@@ -78,10 +84,23 @@ static double joint_error(skc_enc_clip *e, size_t j)
             e->lossy[i] = local;
         else
             skc_xform_mul(&e->lossy[i], &e->lossy[f * e->J + (size_t)p], &local);
-        const double err = skc_vertex_error_at(&e->ref[i], &e->lossy[i], e->o_reach[i]);
-        worst = err > worst ? err : worst;
+        const double err = skc_vertex_error_at(&e->ref[i], &e->lossy[i], o[i]);
+        if (err > limit)
+            return err;
+        if (err > worst) {
+            worst = err;
+            if (worst_frame)
+                *worst_frame = (uint32_t)f;
+        }
     }
     return worst;
+}
+
+/* Joint j's error at its reach over every frame, with the lossy locals and
+ * the lossy model transforms of its ancestors; fills lossy[.. j]. */
+static double joint_error(skc_enc_clip *e, size_t j)
+{
+    return joint_pass(e, j, e->o_reach, INFINITY, NULL);
 }
 
 /* Whether joint j stays within limit at its reach over every frame (the
@@ -89,19 +108,7 @@ static double joint_error(skc_enc_clip *e, size_t j)
  * lossy[.. j] partly filled; joint_error fills it again). */
 static int joint_within(skc_enc_clip *e, size_t j, double limit)
 {
-    const int32_t p = e->parents[j];
-    for (size_t f = 0; f < e->F; ++f) {
-        const size_t i = f * e->J + j;
-        skc_xform local;
-        skc_xform_from_trs(&local, e->lt[i], e->lr[i], e->ls[i]);
-        if (p < 0)
-            e->lossy[i] = local;
-        else
-            skc_xform_mul(&e->lossy[i], &e->lossy[f * e->J + (size_t)p], &local);
-        if (skc_vertex_error_at(&e->ref[i], &e->lossy[i], e->o_reach[i]) > limit)
-            return 0;
-    }
-    return 1;
+    return joint_pass(e, j, e->o_reach, limit, NULL) <= limit;
 }
 
 /* The local-array slot of (joint, kind) at frame f. */
@@ -610,25 +617,8 @@ static void subtree_keep(skc_enc_clip *e, size_t n, int restore)
 static int subtree_within(skc_enc_clip *e, size_t n)
 {
     for (size_t i = 0; i < n; ++i) {
-        const size_t j = e->sub[i];
-        const int32_t p = e->parents[j];
-        double worst = -1.0;
-        for (size_t f = 0; f < e->F; ++f) {
-            const size_t x = f * e->J + j;
-            skc_xform local;
-            skc_xform_from_trs(&local, e->lt[x], e->lr[x], e->ls[x]);
-            if (p < 0)
-                e->lossy[x] = local;
-            else
-                skc_xform_mul(&e->lossy[x], &e->lossy[f * e->J + (size_t)p], &local);
-            const double err = skc_vertex_error_at(&e->ref[x], &e->lossy[x], e->o_shell[x]);
-            if (err > e->eps)
-                return 0;
-            if (err > worst) {
-                worst = err;
-                e->new_worst_f[i] = (uint32_t)f;
-            }
-        }
+        if (joint_pass(e, e->sub[i], e->o_shell, e->eps, &e->new_worst_f[i]) > e->eps)
+            return 0;
     }
     for (size_t i = 0; i < n; ++i)
         e->worst_f[e->sub[i]] = e->new_worst_f[i];
