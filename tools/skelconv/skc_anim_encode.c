@@ -598,6 +598,18 @@ static size_t subtree(skc_enc_clip *e, size_t j)
     return n;
 }
 
+/* Track (j, kind)'s lossy locals into e->saved_local, or back. */
+static void locals_keep(skc_enc_clip *e, uint8_t kind, size_t j, int restore)
+{
+    const size_t n = (kind == SKP_TRACK_ROTATION ? 4 : 3) * sizeof(float);
+    for (size_t f = 0; f < e->F; ++f) {
+        if (restore)
+            memcpy(local_slot(e, kind, f, j), e->saved_local[f], n);
+        else
+            memcpy(e->saved_local[f], local_slot(e, kind, f, j), n);
+    }
+}
+
 static void subtree_keep(skc_enc_clip *e, size_t n, int restore)
 {
     for (size_t i = 0; i < n; ++i) {
@@ -640,20 +652,23 @@ static int subtree_likely(skc_enc_clip *e, size_t n)
             if (k == top)
                 break;
         }
-        skc_xform m;
+        /* path[depth - 1] is top, path[0] the joint itself. */
         const int32_t p = e->parents[top];
-        for (size_t d = depth; d-- > 0;) {
-            const size_t x = f * e->J + e->path[d];
-            skc_xform local, next;
+        skc_xform m, local;
+        size_t x = f * e->J + top;
+        skc_xform_from_trs(&local, e->lt[x], e->lr[x], e->ls[x]);
+        if (p < 0)
+            m = local;
+        else
+            skc_xform_mul(&m, &e->lossy[f * e->J + (size_t)p], &local);
+        for (size_t d = depth - 1; d-- > 0;) {
+            skc_xform next;
+            x = f * e->J + e->path[d];
             skc_xform_from_trs(&local, e->lt[x], e->lr[x], e->ls[x]);
-            if (d == depth - 1 && p < 0) {
-                m = local;
-                continue;
-            }
-            skc_xform_mul(&next, d == depth - 1 ? &e->lossy[f * e->J + (size_t)p] : &m, &local);
+            skc_xform_mul(&next, &m, &local);
             m = next;
         }
-        const size_t x = f * e->J + e->sub[i];
+        x = f * e->J + e->sub[i];
         if (skc_vertex_error_at(&e->ref[x], &m, e->o_shell[x]) > e->eps)
             return 0;
     }
@@ -679,7 +694,6 @@ static void worst_frames(skc_enc_clip *e)
 static void refine_track(skc_enc_clip *e, size_t j, uint8_t kind)
 {
     skc_enc_track *t = &e->tracks[j * 3 + kind - 1];
-    const size_t comps = kind == SKP_TRACK_ROTATION ? 4 : 3;
     skc_enc_code c;
     if (t->status != SKC_ENC_QUANT)
         return;
@@ -692,13 +706,11 @@ static void refine_track(skc_enc_clip *e, size_t j, uint8_t kind)
         return;
     }
     const size_t n = subtree(e, j);
-    for (size_t f = 0; f < e->F; ++f)
-        memcpy(e->saved_local[f], local_slot(e, kind, f, j), comps * sizeof(float));
+    locals_keep(e, kind, j, 0);
     set_samples(e, kind, j);
     if (!subtree_likely(e, n)) {
         skc_enc_code_free(&c);
-        for (size_t f = 0; f < e->F; ++f)
-            memcpy(local_slot(e, kind, f, j), e->saved_local[f], comps * sizeof(float));
+        locals_keep(e, kind, j, 1);
         return;
     }
     subtree_keep(e, n, 0);
@@ -708,8 +720,7 @@ static void refine_track(skc_enc_clip *e, size_t j, uint8_t kind)
         return;
     }
     skc_enc_code_free(&c);
-    for (size_t f = 0; f < e->F; ++f)
-        memcpy(local_slot(e, kind, f, j), e->saved_local[f], comps * sizeof(float));
+    locals_keep(e, kind, j, 1);
     subtree_keep(e, n, 1);
 }
 
