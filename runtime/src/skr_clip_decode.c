@@ -408,6 +408,16 @@ SKR_INLINE void skr_keys(const skr_cursor *cur, uint64_t H, uint64_t bit, skr_v4
     }
 }
 
+/* A quantized track's header for the cursor's segment (the clip has
+ * segments). */
+SKR_INLINE uint64_t skr_track_header(const skr_cursor *cur, const skr_track_data *d)
+{
+    uint64_t raw;
+
+    memcpy(&raw, cur->headers + (size_t)d->slot * cur->header_stride, sizeof raw);
+    return raw & cur->hb_mask;
+}
+
 /* The positions of frames u0, u1 of a quantized track; cur->data moves
  * past its data. */
 SKR_INLINE void skr_track_positions(skr_cursor *cur, const skr_track_data *d, skr_v4f *n0,
@@ -419,9 +429,7 @@ SKR_INLINE void skr_track_positions(skr_cursor *cur, const skr_track_data *d, sk
 
     if (cur->segments) {
         const skr_v4i K1 = skr_v4i_fields(cur->p, cur->row1 + d->key_offset, kb);
-        uint64_t raw, H;
-        memcpy(&raw, cur->headers + (size_t)d->slot * cur->header_stride, sizeof raw);
-        H = raw & cur->hb_mask;
+        const uint64_t H = skr_track_header(cur, d);
         if (H & 1u)
             skr_keys(cur, H, cur->data, K0, K1, top, comps, n0, n1);
         else
@@ -435,12 +443,8 @@ SKR_INLINE void skr_track_positions(skr_cursor *cur, const skr_track_data *d, sk
 /* Moves cur->data past a quantized track's data. */
 static void skr_track_skip(skr_cursor *cur, const skr_track_data *d)
 {
-    uint64_t raw;
-
-    if (!cur->segments)
-        return;
-    memcpy(&raw, cur->headers + (size_t)d->slot * cur->header_stride, sizeof raw);
-    cur->data += skr_data_bits(cur, raw & cur->hb_mask, d->comps);
+    if (cur->segments)
+        cur->data += skr_data_bits(cur, skr_track_header(cur, d), d->comps);
 }
 
 /* ---- the float phase: rotations in batches ------------------------------- */
@@ -680,6 +684,20 @@ static int skr_track_usable(const skr_pack *pack, const skr_clip *clip, const sk
            (track->encoding != SKP_TRACK_QUANTIZED || clip->stream);
 }
 
+/* The cursor at sample f (blended with f + 1 by frac) when the clip has a
+ * stream, and an empty rotation batch that blends when the cursor does. */
+static void skr_decode_begin(const skr_clip *clip, uint32_t f, float frac, skr_cursor *cur,
+                             skr_rot_batch *rb)
+{
+    rb->count = 0;
+    rb->t = frac;
+    rb->blend = 0;
+    if (clip->stream) {
+        skr_cursor_open(clip, f, frac > 0.0f, cur);
+        rb->blend = cur->u1 != cur->u0;
+    }
+}
+
 void skr_clip_decode_all(const skr_pack *pack, const skr_clip *clip, uint32_t f, float frac,
                          skr_transform *output, uint32_t output_count)
 {
@@ -687,13 +705,7 @@ void skr_clip_decode_all(const skr_pack *pack, const skr_clip *clip, uint32_t f,
     skr_cursor cur;
     uint32_t i;
 
-    rb.count = 0;
-    rb.t = frac;
-    rb.blend = 0;
-    if (clip->stream) {
-        skr_cursor_open(clip, f, frac > 0.0f, &cur);
-        rb.blend = cur.u1 != cur.u0;
-    }
+    skr_decode_begin(clip, f, frac, &cur, &rb);
     for (i = 0; i < clip->track_count; ++i) {
         const skr_track *track = &clip->tracks[i];
 
@@ -724,10 +736,7 @@ void skr_clip_decode_track(const skr_pack *pack, const skr_clip *clip, uint32_t 
             skr_rot_batch rb;
             skr_cursor cur;
             uint32_t i;
-            skr_cursor_open(clip, f, frac > 0.0f, &cur);
-            rb.count = 0;
-            rb.t = frac;
-            rb.blend = cur.u1 != cur.u0;
+            skr_decode_begin(clip, f, frac, &cur, &rb);
             /* The data of the quantized tracks before this one. */
             for (i = 0; i < track_index; ++i) {
                 const skr_track *t = &clip->tracks[i];
@@ -812,10 +821,8 @@ skr_result skr_track_stored_bits(const skr_clip *clip, uint32_t track_index, uin
     total = ((uint64_t)st->segment_count + 1u) * t->data->comps * t->data->key_bits;
     for (s = 0; s < st->segment_count; ++s) {
         skr_cursor cur;
-        uint64_t raw;
         skr_cursor_open(clip, s << st->log2, 0, &cur);
-        memcpy(&raw, cur.headers + (size_t)t->data->slot * cur.header_stride, sizeof raw);
-        total += 8u * cur.hb + skr_data_bits(&cur, raw & cur.hb_mask, t->data->comps);
+        total += 8u * cur.hb + skr_data_bits(&cur, skr_track_header(&cur, t->data), t->data->comps);
     }
     *bits = total;
     return SKR_OK;
