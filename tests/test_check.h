@@ -1,7 +1,8 @@
 /*
  * test_check.h - what every test program shares: CHECK, its counters, the
- * summary line that ends a run, and near-equality for floats, vectors and
- * rotations. Header-only (static functions) so each test stays one .c file.
+ * summary line that ends a run, near-equality for floats, vectors and
+ * rotations, and a fixed random sequence (tc_rand01). Header-only (static
+ * functions) so each test stays one .c file.
  *
  *   CHECK(cond)                  counts a check; prints "FAIL FILE:LINE: cond"
  *   CHECK(cond, fmt, ...)        the same, followed by ": " and the message
@@ -18,6 +19,7 @@
 #define TEST_CHECK_H
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -86,6 +88,15 @@ static inline int tc_summary(const char *name)
 }
 
 /* ---- near-equality --------------------------------------------------------- */
+
+/* A fixed sequence of floats in [0, 1) (a linear congruential generator
+ * seeded with 12345), the same in every run of a test. */
+static inline float tc_rand01(void)
+{
+    static uint32_t state = 12345u;
+    state = state * 1664525u + 1013904223u;
+    return (float)(state >> 8) / 16777216.0f;
+}
 
 static inline int near(float a, float b, float tol)
 {

@@ -303,14 +303,6 @@ static const float *pose_slot(const skr_transform *x, uint8_t kind)
                                          : x->scale;
 }
 
-static uint32_t g_rng = 12345u;
-
-static float rnd01(void)
-{
-    g_rng = g_rng * 1664525u + 1013904223u;
-    return (float)(g_rng >> 8) / 16777216.0f;
-}
-
 /* Float rounding of a blended component: a few ulps of the largest value
  * the track can take. */
 static double blend_tolerance(const skr_track *tr, const double ref[4], int comps)
@@ -376,8 +368,8 @@ static void check_pack(const skr_pack *pack, const char *what, ref_stats *st)
             }
         }
         for (uint32_t k = 0; k < 8u * F + 8u && F > 1; ++k) {
-            const uint32_t f = (uint32_t)(rnd01() * (float)(F - 1));
-            const float frac = k == 0 ? 0.5f : rnd01();
+            const uint32_t f = (uint32_t)(tc_rand01() * (float)(F - 1));
+            const float frac = k == 0 ? 0.5f : tc_rand01();
             const uint32_t f1 = f + 1 < F ? f + 1 : f;
             if (!(frac > 0.0f) || f >= F - 1)
                 continue;

@@ -14,13 +14,6 @@
 #include "skr.h"
 #include "test_check.h"
 
-static uint32_t rng = 12345u;
-static float frand(void)
-{
-    rng = rng * 1664525u + 1013904223u;
-    return (float)(rng >> 8) / 16777216.0f;
-}
-
 static void test_quantisers(void)
 {
     /* Weights: exactly 255, each within 1 of w * 255. */
@@ -28,7 +21,7 @@ static void test_quantisers(void)
     for (int i = 0; i < 20000; ++i) {
         float w[4], s = 0.0f;
         for (int c = 0; c < 4; ++c) {
-            w[c] = (i % 5 == c) ? 0.0f : frand();
+            w[c] = (i % 5 == c) ? 0.0f : tc_rand01();
             s += w[c];
         }
         for (int c = 0; c < 4; ++c)
@@ -54,7 +47,7 @@ static void test_quantisers(void)
         double l;
         do {
             for (int c = 0; c < 3; ++c)
-                n[c] = 2.0f * frand() - 1.0f;
+                n[c] = 2.0f * tc_rand01() - 1.0f;
             l = sqrt((double)n[0] * n[0] + (double)n[1] * n[1] + (double)n[2] * n[2]);
         } while (l < 0.1 || l > 1.0);
         int8_t o[4];
@@ -74,7 +67,7 @@ static void test_quantisers(void)
     const float min[3] = {-2.0f, 0.0f, 5.0f}, max[3] = {2.0f, 1.0f, 5.0f};
     int within = 1;
     for (int i = 0; i < 10000; ++i) {
-        const float p[3] = {-2.0f + 4.0f * frand(), frand(), 5.0f};
+        const float p[3] = {-2.0f + 4.0f * tc_rand01(), tc_rand01(), 5.0f};
         uint16_t u[4];
         skc_quant_position(p, min, max, u);
         for (int c = 0; c < 3; ++c) {
