@@ -6,8 +6,9 @@
  * error never exceeds the tolerance, at whole samples and between them.
  * Also: bind-pose tracks go, constants stay constants, a spin through more
  * than half a turn uses four components, a looser tolerance gives fewer
- * bytes, the output does not depend on the number of threads, and
- * --lossless leaves the floats alone. */
+ * bytes, the output does not depend on the number of threads, a moving
+ * child codes its rotation under its parents' lossy ones (compensation),
+ * and --lossless leaves the floats alone. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -175,6 +176,94 @@ static const skr_track *find(const skr_clip *c, uint16_t joint, uint8_t kind)
     return NULL;
 }
 
+/* Compensation, on a lever: a root that turns (with noise about 0.2
+ * degrees), a short bone to a joint that turns smoothly, and a long bone
+ * from there to a joint with no track. The root's rotation error reaches
+ * the tip only through the short bone, so its lattice is coarse; the
+ * joint's, which turns the long bone, is fine. The joint codes the local
+ * rotation that turns it as the reference does under the root's lossy
+ * rotation, so what it stores lies closer to that than to its own
+ * reference local (which it would quantize without, and the root's error
+ * would then turn the long bone). */
+static void lever_rotation(int j, int f, float q[4])
+{
+    const float t = (float)f / k_rate;
+    if (j == 0)
+        axis_angle(q, 0, 0, 1, 0.3f * sinf(2.0f * t) + 0.0035f * noise());
+    else
+        axis_angle(q, 1, 0, 0, 0.5f * sinf(3.0f * t));
+}
+
+static void test_compensation(void)
+{
+    skc_model m;
+    memset(&m, 0, sizeof(m));
+    g_rng = 777u;
+    m.joint_count = 3;
+    m.joints = calloc(3, sizeof(skc_joint));
+    static const float k_offset[3] = {0.0f, 0.05f, 1.0f};
+    for (int j = 0; j < 3; ++j) {
+        char name[16];
+        snprintf(name, sizeof(name), "lever%d", j);
+        m.joints[j].name = skc_strdup(name);
+        m.joints[j].parent = j - 1;
+        m.joints[j].translation[1] = k_offset[j];
+        m.joints[j].rotation[3] = 1.0f;
+        m.joints[j].scale[0] = m.joints[j].scale[1] = m.joints[j].scale[2] = 1.0f;
+        skr_mat4_identity(m.joints[j].inverse_bind);
+    }
+    m.clip_count = 1;
+    m.clips = calloc(1, sizeof(skc_clip));
+    skc_clip *c = &m.clips[0];
+    c->name = skc_strdup("lever");
+    c->sample_rate = k_rate;
+    c->frame_count = FRAMES;
+    c->duration = (float)(FRAMES - 1) / k_rate;
+    c->tracks = calloc(2, sizeof(skc_track));
+    float ref[2][FRAMES][4];
+    for (int j = 0; j < 2; ++j) {
+        skc_track *t = &c->tracks[c->track_count++];
+        t->joint = (uint16_t)j;
+        t->kind = SKP_TRACK_ROTATION;
+        t->encoding = SKP_TRACK_UNIFORM;
+        t->values = malloc(sizeof(float) * 4 * FRAMES);
+        for (int f = 0; f < FRAMES; ++f) {
+            lever_rotation(j, f, ref[j][f]);
+            memcpy(t->values + 4 * f, ref[j][f], sizeof(float) * 4);
+        }
+    }
+    uint8_t *bytes = NULL;
+    size_t size = 0;
+    skc_compress_desc desc = {0};
+    skr_pack *pack = bake(&m, &desc, &bytes, &size);
+    double to_target = 0.0, to_local = 0.0;
+    for (int f = 0; pack && f < FRAMES; ++f) {
+        skr_transform out[3];
+        skr_sample_job job = {pack, &pack->clips[0], (float)f / k_rate, SKR_WRAP_CLAMP, out, 3};
+        CHECK(skr_sample_job_run(&job) == SKR_OK, "lever sample %d", f);
+        float inv[4], t[4], target[4];
+        skr_quat_conjugate(inv, out[0].rotation);
+        skr_quat_mul(t, inv, ref[0][f]);
+        skr_quat_mul(target, t, ref[1][f]);
+        const double a = skr_quat_angle(out[1].rotation, target);
+        const double b = skr_quat_angle(out[1].rotation, ref[1][f]);
+        to_target += a * a;
+        to_local += b * b;
+    }
+    to_target = sqrt(to_target / FRAMES);
+    to_local = sqrt(to_local / FRAMES);
+    printf("lever: the joint's rotation is %.3g rad rms from the compensated target, %.3g from "
+           "its own local\n",
+           to_target, to_local);
+    CHECK(to_target < 0.5 * to_local,
+          "the joint should code its rotation under the root's lossy one: rms %g from that, %g "
+          "from its own local",
+          to_target, to_local);
+    skr_pack_free(pack);
+    free(bytes);
+    skc_model_free(&m);
+}
+
 int main(void)
 {
     skc_model ref_model, m;
@@ -287,6 +376,7 @@ int main(void)
         printf("spin: %llu bits, smooth rotation %llu bits over %d frames\n",
                (unsigned long long)spin_bits, (unsigned long long)smooth_bits, FRAMES);
         CHECK(spin_bits > 0 && smooth_bits > 0);
+
         skr_pack_free(pack);
         free(bytes);
         skc_model_free(&m);
@@ -294,5 +384,6 @@ int main(void)
     skr_pack_free(ref);
     free(ref_bytes);
     skc_model_free(&ref_model);
+    test_compensation();
     return tc_summary("test_anim_encode");
 }

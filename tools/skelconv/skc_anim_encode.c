@@ -8,10 +8,17 @@
  *      the model transforms they give (skc_anim_error.h).
  *   2. Joints in hierarchy order. Each joint gets a share of the error
  *      budget, sqrt((depth + 1) / (depth + 1 + height below it)), measured at
- *      virtual vertices as far out as its farthest descendant's shell (its
- *      "reach"): what a parent's error does to its children is then part of
- *      the parent's own measure, and the leaves keep the whole budget for
- *      what is left. Its ancestors are already lossy, so their errors count.
+ *      virtual vertices as far out as its errors carry (its "reach"): what a
+ *      parent's error does to its children is then part of the parent's own
+ *      measure, and the leaves keep the whole budget for what is left. Its
+ *      ancestors are already lossy, so their errors count. A joint that
+ *      moves is compensated: it codes the local rotation that turns it as
+ *      the reference does under its parent's lossy rotation, so a parent's
+ *      rotation error reaches it only as the shift of its position, and the
+ *      parent's reach ends at its moving children (the hip's reach is its
+ *      bones to the legs and spine, not the whole body: its lattice is 5-7x
+ *      coarser). A child that does not move turns with its parent, and the
+ *      parent reaches through it.
  *   3. Per track of the joint: the bind pose if that stays inside the share,
  *      else one constant value if that does, else a quantized track whose
  *      lattice step is searched (bisection in octaves) for the coarsest one
@@ -27,7 +34,9 @@
  *      resort with float tracks.
  *   5. Refinement: each quantized track is tried with a coarser lattice,
  *      kept where the clip still meets the tolerance (the shares are a
- *      model; the measured errors leave room).
+ *      model; the measured errors leave room). Then the clip is measured
+ *      halfway between its samples too, as --verify does; an overshoot
+ *      there codes it again as in 4.
  *   6. The stream is laid out as the format says.
  *
  * This file holds steps 1-5 (the search); skc_anim_track.c codes one track
@@ -142,6 +151,13 @@ static void set_reference(skc_enc_clip *e, uint8_t kind, size_t j)
         memcpy(local_slot(e, kind, f, j), skc_enc_ref_slot(e, kind, f, j), n * sizeof(float));
 }
 
+/* Rotation (j): the target rotation_target computed, as its locals. */
+static void set_target(skc_enc_clip *e, size_t j)
+{
+    for (size_t f = 0; f < e->F; ++f)
+        memcpy(local_slot(e, SKP_TRACK_ROTATION, f, j), e->tq[f], sizeof(e->tq[f]));
+}
+
 static void set_samples(skc_enc_clip *e, uint8_t kind, size_t j)
 {
     const size_t n = kind == SKP_TRACK_ROTATION ? 4 : 3;
@@ -150,6 +166,45 @@ static void set_samples(skc_enc_clip *e, uint8_t kind, size_t j)
 }
 
 /* ---- choosing each track ----------------------------------------------------- */
+
+static void dquat_mul(double out[4], const double a[4], const double b[4])
+{
+    out[0] = a[3] * b[0] + a[0] * b[3] + a[1] * b[2] - a[2] * b[1];
+    out[1] = a[3] * b[1] - a[0] * b[2] + a[1] * b[3] + a[2] * b[0];
+    out[2] = a[3] * b[2] + a[0] * b[1] - a[1] * b[0] + a[2] * b[3];
+    out[3] = a[3] * b[3] - a[0] * b[0] - a[1] * b[1] - a[2] * b[2];
+}
+
+/* e->tq: the rotation joint j codes at each frame. */
+static void rotation_target(skc_enc_clip *e, size_t j)
+{
+    const int32_t p = e->parents[j];
+    for (size_t f = 0; f < e->F; ++f) {
+        const float *r = e->rr[f * e->J + j];
+        if (p < 0 || !e->moves[j]) {
+            memcpy(e->tq[f], r, sizeof(e->tq[f]));
+            continue;
+        }
+        /* conj(lossy parent) * ref parent, from the root down. */
+        double lq[4] = {0, 0, 0, 1}, rq[4] = {0, 0, 0, 1}, t[4];
+        for (int32_t k = p; k >= 0; k = e->parents[k]) {
+            const float *a = e->lr[f * e->J + (size_t)k], *b = e->rr[f * e->J + (size_t)k];
+            const double da[4] = {a[0], a[1], a[2], a[3]}, db[4] = {b[0], b[1], b[2], b[3]};
+            dquat_mul(t, da, lq);
+            memcpy(lq, t, sizeof(t));
+            dquat_mul(t, db, rq);
+            memcpy(rq, t, sizeof(t));
+        }
+        const double cl[4] = {-lq[0], -lq[1], -lq[2], lq[3]};
+        const double dr[4] = {r[0], r[1], r[2], r[3]};
+        double u[4];
+        dquat_mul(t, cl, rq);
+        dquat_mul(u, t, dr);
+        const double n = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2] + u[3] * u[3]);
+        for (int k = 0; k < 4; ++k)
+            e->tq[f][k] = (float)(u[k] / n);
+    }
+}
 
 /* The values a quantized rotation stores, relative to the bind rotation
  * when relative is set: with four components the whole quaternion, its
@@ -164,7 +219,7 @@ static int rotation_values(skc_enc_clip *e, size_t j, int relative, int four)
     int continuous = 1;
     skr_quat_conjugate(inv, bind);
     for (size_t f = 0; f < e->pad; ++f) {
-        const float *q = skc_enc_ref_slot(e, SKP_TRACK_ROTATION, f < e->F ? f : e->F - 1, j);
+        const float *q = e->tq[f < e->F ? f : e->F - 1];
         float r[4], u[4];
         if (relative)
             skr_quat_mul(r, inv, q);
@@ -322,8 +377,11 @@ static void constant_rounded(uint8_t kind, const float v[4], int bits, float out
 static void code_joint(skc_enc_clip *e, size_t j)
 {
     const double budget = e->share[j] * e->eps * e->tighten;
-    const double base_err = joint_error(e, j);
     int anim[4] = {0, 0, 0, 0};
+    rotation_target(e, j);
+    if (e->tracks[j * 3 + SKP_TRACK_ROTATION - 1].present)
+        set_target(e, j);
+    const double base_err = joint_error(e, j);
     /* Bind or constant, each tested alone with the others as they are. */
     for (uint8_t kind = 1; kind <= 3; ++kind) {
         skc_enc_track *t = &e->tracks[j * 3 + kind - 1];
@@ -342,9 +400,11 @@ static void code_joint(skc_enc_clip *e, size_t j)
             lo[k] = INFINITY;
             hi[k] = -INFINITY;
         }
-        const float *first = skc_enc_ref_slot(e, kind, 0, j);
+        const float *first =
+            kind == SKP_TRACK_ROTATION ? e->tq[0] : skc_enc_ref_slot(e, kind, 0, j);
         for (size_t f = 0; f < e->F; ++f) {
-            const float *v = skc_enc_ref_slot(e, kind, f, j);
+            const float *v =
+                kind == SKP_TRACK_ROTATION ? e->tq[f] : skc_enc_ref_slot(e, kind, f, j);
             const float sign =
                 kind == SKP_TRACK_ROTATION && skr_quat_dot(v, first) < 0.0f ? -1.0f : 1.0f;
             for (size_t k = 0; k < n; ++k) {
@@ -375,7 +435,10 @@ static void code_joint(skc_enc_clip *e, size_t j)
             memcpy(t->value, mid, n * sizeof(float));
             continue;
         }
-        set_reference(e, kind, j);
+        if (kind == SKP_TRACK_ROTATION)
+            set_target(e, j);
+        else
+            set_reference(e, kind, j);
         anim[kind] = 1;
     }
     double weight = 0.0;
@@ -425,10 +488,14 @@ static int clip_alloc(skc_enc_clip *e)
     e->worst_f = calloc(e->J ? e->J : 1, sizeof(*e->worst_f));
     e->new_worst_f = calloc(e->J ? e->J : 1, sizeof(*e->new_worst_f));
     e->path = calloc(e->J ? e->J : 1, sizeof(*e->path));
+    e->tq = malloc(e->pad * sizeof(*e->tq));
+    e->moves = calloc(e->J ? e->J : 1, 1);
+    e->mid = malloc((e->J ? e->J : 1) * 2 * sizeof(*e->mid));
     return e->parents && e->rt && e->rr && e->rs && e->lt && e->lr && e->ls && e->ref && e->lossy &&
                    e->o_shell && e->o_reach && e->reach && e->share && e->tracks && e->x && e->n &&
                    e->rec && e->samples && e->sub && e->in_sub && e->saved && e->saved_local &&
-                   e->best_samples && e->worst_f && e->new_worst_f && e->path
+                   e->best_samples && e->worst_f && e->new_worst_f && e->path && e->tq &&
+                   e->moves && e->mid
                ? 0
                : -1;
 }
@@ -465,6 +532,9 @@ static void clip_release(skc_enc_clip *e)
     free(e->worst_f);
     free(e->new_worst_f);
     free(e->path);
+    free(e->tq);
+    free(e->moves);
+    free(e->mid);
 }
 
 /* Reference locals, model transforms, reach and shares. */
@@ -492,6 +562,15 @@ static void clip_reference(skc_enc_clip *e)
             memcpy(dst, v, n * sizeof(float));
         }
         e->tracks[tr->joint * 3 + tr->kind - 1].present = 1;
+        if (tr->kind == SKP_TRACK_ROTATION && tr->encoding == SKP_TRACK_UNIFORM) {
+            /* It moves when it turns further from its first sample than
+             * the angle that moves its shell by the tolerance. */
+            const double lim = e->eps / e->shell;
+            for (size_t f = 1; f < F && !e->moves[tr->joint]; ++f) {
+                const double d = fabs(skr_quat_dot(tr->values + f * 4, tr->values));
+                e->moves[tr->joint] |= 2.0 * acos(fmin(1.0, d)) > lim;
+            }
+        }
     }
     for (size_t f = 0; f < F; ++f) {
         for (size_t j = 0; j < J; ++j) {
@@ -522,7 +601,11 @@ static void clip_reference(skc_enc_clip *e)
             const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
             d = fmax(d, sqrt(dx * dx + dy * dy + dz * dz));
         }
-        e->reach[p] = fmax(e->reach[p], e->reach[j] + d);
+        /* A child that moves compensates its parent's rotation errors (its
+         * own rotation is coded under the parent's lossy one): what reaches
+         * it is the parent's error at its position, carried down the chain
+         * as a translation. One that does not move turns with the parent. */
+        e->reach[p] = fmax(e->reach[p], e->moves[j] ? d : e->reach[j] + d);
         if (below)
             below[p] = below[p] > below[j] + 1 ? below[p] : below[j] + 1;
     }
@@ -554,6 +637,52 @@ static double clip_metric(skc_enc_clip *e)
         worst = err > worst ? err : worst;
     }
     return worst;
+}
+
+/* The clip's largest error at blend w between each two samples, where the
+ * runtime blends them (translations and scales linearly, rotations by
+ * nlerp). */
+static double clip_metric_at(skc_enc_clip *e, float w)
+{
+    double worst = 0.0;
+    skc_xform *ref = e->mid, *lossy = e->mid + e->J;
+    for (size_t f = 0; f + 1 < e->F; ++f) {
+        for (size_t j = 0; j < e->J; ++j) {
+            const size_t a = f * e->J + j, b = a + e->J;
+            const int32_t p = e->parents[j];
+            float t[2][3], r[2][4], sc[2][3];
+            for (int k = 0; k < 3; ++k) {
+                t[0][k] = e->rt[a][k] + (e->rt[b][k] - e->rt[a][k]) * w;
+                t[1][k] = e->lt[a][k] + (e->lt[b][k] - e->lt[a][k]) * w;
+                sc[0][k] = e->rs[a][k] + (e->rs[b][k] - e->rs[a][k]) * w;
+                sc[1][k] = e->ls[a][k] + (e->ls[b][k] - e->ls[a][k]) * w;
+            }
+            skr_quat_nlerp(r[0], e->rr[a], e->rr[b], w);
+            skr_quat_nlerp(r[1], e->lr[a], e->lr[b], w);
+            skc_xform lr, ll;
+            skc_xform_from_trs(&lr, t[0], r[0], sc[0]);
+            skc_xform_from_trs(&ll, t[1], r[1], sc[1]);
+            if (p < 0) {
+                ref[j] = lr;
+                lossy[j] = ll;
+            } else {
+                skc_xform_mul(&ref[j], &ref[p], &lr);
+                skc_xform_mul(&lossy[j], &lossy[p], &ll);
+            }
+            worst = fmax(worst, skc_vertex_error(&ref[j], &lossy[j], e->shell));
+        }
+    }
+    return worst;
+}
+
+/* The clip's largest error halfway between its samples, as --verify and
+ * a player meet it. The search works at the samples; halfway the errors
+ * of the hierarchy mostly stay inside the two around, but a child's
+ * rotation coded under its parent's lossy one (compensation) moves with
+ * both. */
+static double clip_metric_between(skc_enc_clip *e)
+{
+    return clip_metric_at(e, 0.5f);
 }
 
 static void clip_code(skc_enc_clip *e)
@@ -698,6 +827,8 @@ static void refine_track(skc_enc_clip *e, size_t j, uint8_t kind)
     if (t->status != SKC_ENC_QUANT)
         return;
     memset(&c, 0, sizeof(c));
+    if (kind == SKP_TRACK_ROTATION)
+        rotation_target(e, j);
     track_values(e, j, kind, t->code.flags);
     if (skc_enc_code_track(e, kind, t->code.flags, e->model->joints[j].rotation,
                            t->code.delta * k_refine_factor, &c) != 0 ||
@@ -737,6 +868,24 @@ static void clip_refine(skc_enc_clip *e)
     e->err = clip_metric(e);
 }
 
+/* What the search leaves of the tolerance for the runtime's rounding: the
+ * runtime hands out float transforms, so a joint far from the origin is
+ * placed to within a float step of its coordinates (a capture clip 300
+ * units out, 3e-5, a third of a percent of its tolerance), and the
+ * lattice's blends between samples round otherwise than the search's.
+ * Two float steps of the largest coordinate, at most a tenth of the
+ * tolerance. */
+static double float_margin(const skc_enc_clip *e, double eps)
+{
+    double far = 0.0;
+    for (size_t i = 0; i < e->F * e->J; ++i) {
+        for (int k = 0; k < 3; ++k)
+            far = fmax(far, fabs(e->ref[i].p[k]));
+    }
+    const float f = (float)far;
+    return fmin(2.0 * (double)(nextafterf(f, INFINITY) - f), 0.1 * eps);
+}
+
 /* Compress one clip in place; 0, or -1 when out of memory. */
 static int compress_clip(const skc_model *model, skc_clip *cl, double eps, double shell)
 {
@@ -757,17 +906,20 @@ static int compress_clip(const skc_model *model, skc_clip *cl, double eps, doubl
     if (clip_alloc(&e) != 0)
         goto done;
     clip_reference(&e);
+    e.eps = eps - float_margin(&e, eps);
     for (int attempt = 0; attempt < 4; ++attempt) {
         clip_code(&e);
-        if (e.err <= eps)
-            break;
+        if (e.err <= e.eps) {
+            clip_refine(&e);
+            e.err = fmax(e.err, clip_metric_between(&e));
+            if (e.err <= e.eps)
+                break;
+        }
         for (size_t i = 0; i < e.J * 3; ++i)
             skc_enc_code_free(&e.tracks[i].code);
-        e.tighten *= attempt < 2 ? fmin(0.97, 0.99 * eps / e.err) : 0.25;
+        e.tighten *= attempt < 2 ? fmin(0.97, 0.99 * e.eps / e.err) : 0.25;
     }
-    if (e.err <= eps)
-        clip_refine(&e);
-    if (e.err > eps) {
+    if (e.err > e.eps) {
         /* Every track as floats: the reference itself. */
         for (size_t i = 0; i < e.J * 3; ++i) {
             skc_enc_code_free(&e.tracks[i].code);

@@ -90,7 +90,14 @@ typedef struct skc_enc_clip {
     /* Per joint: the frame of its largest error at the shell, and scratch
      * for a subtree's new ones and for a path down the hierarchy. */
     uint32_t *worst_f, *new_worst_f, *path;
-    double err; /* final metric */
+    /* Compensation: a joint that moves (moves[j]) codes the local rotation
+     * that turns it as the reference does under its parent's lossy model
+     * rotation (tq: the joint being coded, F frames), so that a parent's
+     * rotation error does not turn its children. */
+    float (*tq)[4];
+    uint8_t *moves;
+    skc_xform *mid; /* 2 J: reference and lossy model transforms between two samples */
+    double err;     /* final metric */
 } skc_enc_clip;
 
 /* The reference value of (joint j, kind) at frame f. */
