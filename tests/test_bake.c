@@ -23,6 +23,7 @@
 
 #include "skc_bake.h"
 #include "skc_depfile.h"
+#include "skr.h"
 #include "test_check.h"
 #include "test_log_capture.h"
 #include "test_spawn.h"
@@ -236,6 +237,75 @@ static void test_missing_texture(void)
     skc_bake_result_free(&result);
 }
 
+/* A texture whose header reads but whose pixels do not (a PNG cut short)
+ * is found out while the pack is laid out: the pack is laid out again
+ * without it, its material keeps its colour, the other texture stays, and
+ * the notes of the first layout are not said twice. */
+static void test_undecodable_texture(void)
+{
+    const char *model = at(g_dir, "cut.x");
+    static const char cut_x[] = "xof 0303txt 0032\n"
+                                "Frame Root {\n"
+                                "  Mesh { 4; 0.0;0.0;0.0;, 1.0;0.0;0.0;, 0.0;1.0;0.0;, "
+                                "1.0;1.0;0.0;;\n"
+                                "    2; 3;0,1,2;, 3;1,3,2;;\n"
+                                "    MeshMaterialList { 2; 2; 0, 1;;\n"
+                                "      Material Whole { 1.0;1.0;1.0;1.0;; 1.0; 0.0;0.0;0.0;; "
+                                "0.0;0.0;0.0;;\n"
+                                "        TextureFilename { \"sample_skin.png\"; } }\n"
+                                "      Material Cut { 0.5;0.25;1.0;1.0;; 1.0; 0.0;0.0;0.0;; "
+                                "0.0;0.0;0.0;;\n"
+                                "        TextureFilename { \"cut.png\"; } }\n"
+                                "    }\n"
+                                "  }\n"
+                                "}\n";
+    spawn_write_file(model, cut_x, strlen(cut_x));
+    size_t png_size = 0;
+    char *png = spawn_slurp(at(g_dir, "sample_skin.png"), &png_size);
+    CHECK(png && png_size > 1000, "sample_skin.png is there to cut");
+    if (!png) {
+        return;
+    }
+    spawn_write_file(at(g_dir, "cut.png"), png, png_size / 2);
+    free(png);
+    const char *out = at(g_root, "cut.pack");
+    skc_bake_result result;
+    memset(&result, 0, sizeof(result));
+    capture cap = {{0}};
+    cap.quiet = 1;
+    skc_logger log = {capture_fn, &cap};
+    skc_bake_desc desc;
+    memset(&desc, 0, sizeof(desc));
+    desc.input = model;
+    desc.output = out;
+    desc.result = &result;
+    CHECK(skc_bake(&desc, &log) == 0 && cap.count[SKC_MSG_TEXTURE_UNDECODABLE] == 1 &&
+              strstr(cap.last_warning, "material 'Cut'") && result.texture_count == 1,
+          "cut.x bakes with one TEXTURE_UNDECODABLE warning and one texture (%zu): %s",
+          result.texture_count, cap.last_warning);
+    CHECK(cap.count[SKC_MSG_MESH_ENCODED] == 2,
+          "each of the two meshes' notes is said once: %d notes", cap.count[SKC_MSG_MESH_ENCODED]);
+    skr_pack *pack = NULL;
+    CHECK(skr_pack_load_file(out, NULL, &pack) == SKR_OK && pack, "cut.pack loads");
+    if (pack) {
+        int whole = -1, cut = -1;
+        for (uint32_t i = 0; i < pack->material_count; ++i) {
+            const char *name = pack->materials[i].name;
+            if (name && strcmp(name, "Whole") == 0) {
+                whole = (int)i;
+            } else if (name && strcmp(name, "Cut") == 0) {
+                cut = (int)i;
+            }
+        }
+        CHECK(pack->texture_count == 1 && whole >= 0 && cut >= 0 &&
+                  pack->materials[whole].texture == 0 && pack->materials[cut].texture == SKP_NONE &&
+                  pack->materials[cut].diffuse[1] == 0.25f,
+              "the pack holds the whole texture only; 'Cut' keeps its colour");
+        skr_pack_free(pack);
+    }
+    skc_bake_result_free(&result);
+}
+
 /* ---- the same bytes ----------------------------------------------------------- */
 
 static void test_deterministic(void)
@@ -382,6 +452,7 @@ int main(int argc, char **argv)
     test_escape();
     test_sample();
     test_missing_texture();
+    test_undecodable_texture();
     test_deterministic();
     test_refusals();
     spawn_remove_tree(g_root);

@@ -446,20 +446,33 @@ static int run(bake_ctx *b)
     if (fill_meta(b) != 0) {
         return -1;
     }
-    /* The clips are compressed while the textures decode: the model's
-     * textures are needed again only to write them. */
-    skc_texture_check_finish(&b->textures, &b->model, in, log);
-    if (failed(b)) {
-        return -1;
-    }
-    /* The depfile goes first: a pack that is new without one would look up
-     * to date to a build system that does not know what it depends on. */
+    /* The clips are compressed and the pack laid out while the textures
+     * decode (the writer only reads their bytes); a texture that does not
+     * decode is dropped, and then the pack is laid out again without it. */
     uint8_t *bytes = NULL;
     size_t size = 0;
     if (skc_write_pack_memory(&b->model, &bytes, &size, log) != 0 || failed(b)) {
         free(bytes);
         return -1;
     }
+    const size_t textures = b->model.texture_count;
+    skc_texture_check_finish(&b->textures, &b->model, in, log);
+    if (!failed(b) && b->model.texture_count != textures) {
+        /* Its notes were said the first time. */
+        skc_logger quiet = {skc_log_errors_only, log, 0, 0, 0};
+        free(bytes);
+        bytes = NULL;
+        if (skc_write_pack_memory(&b->model, &bytes, &size, &quiet) != 0) {
+            free(bytes);
+            return -1;
+        }
+    }
+    if (failed(b)) {
+        free(bytes);
+        return -1;
+    }
+    /* The depfile goes first: a pack that is new without one would look up
+     * to date to a build system that does not know what it depends on. */
     if (d->depfile && skc_depfile_write(d->depfile, d->output, &r->files, log) != 0) {
         free(bytes);
         return -1;
