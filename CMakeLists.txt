@@ -108,6 +108,7 @@ if(SKELCONV_BUILD_CONVERTER)
     tools/skelconv/skc_validate.c
     tools/skelconv/skc_anim_error.c
     tools/skelconv/skc_anim_encode.c
+    tools/skelconv/skc_anim_refine.c
     tools/skelconv/skc_anim_stream.c
     tools/skelconv/skc_anim_track.c
     tools/skelconv/skc_mesh_quant.c

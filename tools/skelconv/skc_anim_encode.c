@@ -39,9 +39,9 @@
  *      there codes it again as in 4.
  *   6. The stream is laid out as the format says.
  *
- * This file holds steps 1-5 (the search); skc_anim_track.c codes one track
- * on a lattice, skc_anim_stream.c lays out the stream
- * (skc_anim_internal.h).
+ * This file holds steps 1-4 (the search); skc_anim_refine.c holds step 5,
+ * skc_anim_track.c codes one track on a lattice, and skc_anim_stream.c
+ * lays out the stream (skc_anim_internal.h).
  *
  * Everything is computed the way the runtime decodes it (integer lattice
  * indices, the same float operations for values and quaternions), so the
@@ -73,13 +73,8 @@ static const double k_kind_weight[4] = {0.0, 0.3, 0.7, 0.1};
 
 /* ---- errors --------------------------------------------------------------- */
 
-/* Joint j's lossy model transforms from its lossy locals and its
- * parent's lossy model transforms (lossy[.. j] at every frame), and its
- * largest error over the frames with the virtual-vertex offsets o; it
- * stops at the first frame whose error is above limit and returns that
- * error. worst_frame, when not NULL, gets the frame of the largest. */
-static double joint_pass(skc_enc_clip *e, size_t j, double (*o)[3], double limit,
-                         uint32_t *worst_frame)
+double skc_enc_joint_pass(skc_enc_clip *e, size_t j, double (*o)[3], double limit,
+                          uint32_t *worst_frame)
 {
     const int32_t p = e->parents[j];
     double worst = 0.0;
@@ -109,7 +104,7 @@ static double joint_pass(skc_enc_clip *e, size_t j, double (*o)[3], double limit
  * the lossy model transforms of its ancestors; fills lossy[.. j]. */
 static double joint_error(skc_enc_clip *e, size_t j)
 {
-    return joint_pass(e, j, e->o_reach, INFINITY, NULL);
+    return skc_enc_joint_pass(e, j, e->o_reach, INFINITY, NULL);
 }
 
 /* Whether joint j stays within limit at its reach over every frame (the
@@ -117,11 +112,10 @@ static double joint_error(skc_enc_clip *e, size_t j)
  * lossy[.. j] partly filled; joint_error fills it again). */
 static int joint_within(skc_enc_clip *e, size_t j, double limit)
 {
-    return joint_pass(e, j, e->o_reach, limit, NULL) <= limit;
+    return skc_enc_joint_pass(e, j, e->o_reach, limit, NULL) <= limit;
 }
 
-/* The local-array slot of (joint, kind) at frame f. */
-static float *local_slot(skc_enc_clip *e, uint8_t kind, size_t f, size_t j)
+float *skc_enc_local_slot(skc_enc_clip *e, uint8_t kind, size_t f, size_t j)
 {
     const size_t i = f * e->J + j;
     return kind == SKP_TRACK_TRANSLATION ? e->lt[i]
@@ -141,28 +135,29 @@ static void set_constant(skc_enc_clip *e, uint8_t kind, size_t j, const float *v
 {
     const size_t n = kind == SKP_TRACK_ROTATION ? 4 : 3;
     for (size_t f = 0; f < e->F; ++f)
-        memcpy(local_slot(e, kind, f, j), v, n * sizeof(float));
+        memcpy(skc_enc_local_slot(e, kind, f, j), v, n * sizeof(float));
 }
 
 static void set_reference(skc_enc_clip *e, uint8_t kind, size_t j)
 {
     const size_t n = kind == SKP_TRACK_ROTATION ? 4 : 3;
     for (size_t f = 0; f < e->F; ++f)
-        memcpy(local_slot(e, kind, f, j), skc_enc_ref_slot(e, kind, f, j), n * sizeof(float));
+        memcpy(skc_enc_local_slot(e, kind, f, j), skc_enc_ref_slot(e, kind, f, j),
+               n * sizeof(float));
 }
 
-/* Rotation (j): the target rotation_target computed, as its locals. */
+/* Rotation (j): the target skc_enc_rotation_target computed, as its locals. */
 static void set_target(skc_enc_clip *e, size_t j)
 {
     for (size_t f = 0; f < e->F; ++f)
-        memcpy(local_slot(e, SKP_TRACK_ROTATION, f, j), e->tq[f], sizeof(e->tq[f]));
+        memcpy(skc_enc_local_slot(e, SKP_TRACK_ROTATION, f, j), e->tq[f], sizeof(e->tq[f]));
 }
 
-static void set_samples(skc_enc_clip *e, uint8_t kind, size_t j)
+void skc_enc_set_samples(skc_enc_clip *e, uint8_t kind, size_t j)
 {
     const size_t n = kind == SKP_TRACK_ROTATION ? 4 : 3;
     for (size_t f = 0; f < e->F; ++f)
-        memcpy(local_slot(e, kind, f, j), e->samples[f], n * sizeof(float));
+        memcpy(skc_enc_local_slot(e, kind, f, j), e->samples[f], n * sizeof(float));
 }
 
 /* ---- choosing each track ----------------------------------------------------- */
@@ -175,8 +170,7 @@ static void dquat_mul(double out[4], const double a[4], const double b[4])
     out[3] = a[3] * b[3] - a[0] * b[0] - a[1] * b[1] - a[2] * b[2];
 }
 
-/* e->tq: the rotation joint j codes at each frame. */
-static void rotation_target(skc_enc_clip *e, size_t j)
+void skc_enc_rotation_target(skc_enc_clip *e, size_t j)
 {
     const int32_t p = e->parents[j];
     for (size_t f = 0; f < e->F; ++f) {
@@ -253,8 +247,7 @@ static double values_range(const skc_enc_clip *e)
     return r;
 }
 
-/* e->x and e->C: the values track (j, kind) codes with these flags. */
-static void track_values(skc_enc_clip *e, size_t j, uint8_t kind, uint8_t flags)
+void skc_enc_track_values(skc_enc_clip *e, size_t j, uint8_t kind, uint8_t flags)
 {
     if (kind == SKP_TRACK_ROTATION) {
         const int four = (flags & SKP_TRACK_FOUR_COMPONENTS) != 0;
@@ -294,7 +287,7 @@ static void search_track(skc_enc_clip *e, size_t j, uint8_t kind, double limit, 
         flags = (uint8_t)((relative ? SKP_TRACK_RELATIVE_TO_BIND : 0) |
                           (four ? SKP_TRACK_FOUR_COMPONENTS : 0));
     }
-    track_values(e, j, kind, flags);
+    skc_enc_track_values(e, j, kind, flags);
     const double range = values_range(e);
     /* A first guess from the reach (rotations) or the limit itself, then a
      * bisection in octaves between a passing and a failing tolerance. */
@@ -311,7 +304,7 @@ static void search_track(skc_enc_clip *e, size_t j, uint8_t kind, double limit, 
         memset(&c, 0, sizeof(c));
         int ok = skc_enc_code_track(e, kind, flags, bind, d, &c) == 0;
         if (ok) {
-            set_samples(e, kind, j);
+            skc_enc_set_samples(e, kind, j);
             ok = joint_within(e, j, limit);
         }
         if (ok) {
@@ -342,7 +335,7 @@ static void search_track(skc_enc_clip *e, size_t j, uint8_t kind, double limit, 
         t->status = SKC_ENC_QUANT;
         t->code = best;
         memcpy(e->samples, e->best_samples, e->F * sizeof(*e->samples));
-        set_samples(e, kind, j);
+        skc_enc_set_samples(e, kind, j);
     } else {
         /* Beyond what 24-bit indices reach: keep the floats. */
         skc_enc_code_free(&best);
@@ -378,7 +371,7 @@ static void code_joint(skc_enc_clip *e, size_t j)
 {
     const double budget = e->share[j] * e->eps * e->tighten;
     int anim[4] = {0, 0, 0, 0};
-    rotation_target(e, j);
+    skc_enc_rotation_target(e, j);
     if (e->tracks[j * 3 + SKP_TRACK_ROTATION - 1].present)
         set_target(e, j);
     const double base_err = joint_error(e, j);
@@ -629,7 +622,7 @@ static void clip_reference(skc_enc_clip *e)
     }
 }
 
-static double clip_metric(skc_enc_clip *e)
+double skc_enc_clip_metric(skc_enc_clip *e)
 {
     double worst = 0.0;
     for (size_t i = 0; i < e->F * e->J; ++i) {
@@ -698,174 +691,7 @@ static void clip_code(skc_enc_clip *e)
     memcpy(e->ls, e->rs, e->F * e->J * sizeof(*e->ls));
     for (size_t j = 0; j < e->J; ++j)
         code_joint(e, j);
-    e->err = clip_metric(e);
-}
-
-/* ---- refinement -----------------------------------------------------------
- * The shares of step 2 model how errors add up along a chain; what is
- * measured afterwards mostly stays below that model. Each quantized track,
- * in hierarchy order, is tried again with a coarser lattice and kept when it
- * needs fewer bits and its joint and every joint below it (the only model
- * transforms that change) still meet the tolerance at the true shell. */
-
-#define SKC_REFINE_PASSES 2
-static const double k_refine_factor = 1.5;
-
-/* Joint j and its descendants, in hierarchy order, into e->sub. */
-static size_t subtree(skc_enc_clip *e, size_t j)
-{
-    size_t n = 0;
-    memset(e->in_sub, 0, e->J);
-    e->in_sub[j] = 1;
-    e->sub[n++] = (uint32_t)j;
-    for (size_t k = j + 1; k < e->J; ++k) {
-        if (e->parents[k] >= 0 && e->in_sub[e->parents[k]]) {
-            e->in_sub[k] = 1;
-            e->sub[n++] = (uint32_t)k;
-        }
-    }
-    return n;
-}
-
-/* Track (j, kind)'s lossy locals into e->saved_local, or back. */
-static void locals_keep(skc_enc_clip *e, uint8_t kind, size_t j, int restore)
-{
-    const size_t n = (kind == SKP_TRACK_ROTATION ? 4 : 3) * sizeof(float);
-    for (size_t f = 0; f < e->F; ++f) {
-        if (restore)
-            memcpy(local_slot(e, kind, f, j), e->saved_local[f], n);
-        else
-            memcpy(e->saved_local[f], local_slot(e, kind, f, j), n);
-    }
-}
-
-static void subtree_keep(skc_enc_clip *e, size_t n, int restore)
-{
-    for (size_t i = 0; i < n; ++i) {
-        for (size_t f = 0; f < e->F; ++f) {
-            const size_t x = f * e->J + e->sub[i];
-            if (restore)
-                e->lossy[x] = e->saved[x];
-            else
-                e->saved[x] = e->lossy[x];
-        }
-    }
-}
-
-/* The lossy model transforms of the n joints of e->sub from their locals;
- * whether each stays within the tolerance at the shell (stops at the first
- * that does not). When all do, e->worst_f holds their new worst frames. */
-static int subtree_within(skc_enc_clip *e, size_t n)
-{
-    for (size_t i = 0; i < n; ++i) {
-        if (joint_pass(e, e->sub[i], e->o_shell, e->eps, &e->new_worst_f[i]) > e->eps)
-            return 0;
-    }
-    for (size_t i = 0; i < n; ++i)
-        e->worst_f[e->sub[i]] = e->new_worst_f[i];
-    return 1;
-}
-
-/* A quick no: whether each of the n joints of e->sub (the subtree of
- * e->sub[0]) stays within the tolerance at the frame of its largest error
- * so far, composed down from the joint's lossy parent with the current
- * locals (nothing stored). Most coarser lattices that fail, fail there. */
-static int subtree_likely(skc_enc_clip *e, size_t n)
-{
-    const size_t top = e->sub[0];
-    for (size_t i = 0; i < n; ++i) {
-        const size_t f = e->worst_f[e->sub[i]];
-        size_t depth = 0;
-        for (size_t k = e->sub[i];; k = (size_t)e->parents[k]) {
-            e->path[depth++] = (uint32_t)k;
-            if (k == top)
-                break;
-        }
-        /* path[depth - 1] is top, path[0] the joint itself. */
-        const int32_t p = e->parents[top];
-        skc_xform m, local;
-        size_t x = f * e->J + top;
-        skc_xform_from_trs(&local, e->lt[x], e->lr[x], e->ls[x]);
-        if (p < 0)
-            m = local;
-        else
-            skc_xform_mul(&m, &e->lossy[f * e->J + (size_t)p], &local);
-        for (size_t d = depth - 1; d-- > 0;) {
-            skc_xform next;
-            x = f * e->J + e->path[d];
-            skc_xform_from_trs(&local, e->lt[x], e->lr[x], e->ls[x]);
-            skc_xform_mul(&next, &m, &local);
-            m = next;
-        }
-        x = f * e->J + e->sub[i];
-        if (skc_vertex_error_at(&e->ref[x], &m, e->o_shell[x]) > e->eps)
-            return 0;
-    }
-    return 1;
-}
-
-/* e->worst_f of every joint from the current lossy transforms. */
-static void worst_frames(skc_enc_clip *e)
-{
-    for (size_t j = 0; j < e->J; ++j) {
-        double worst = -1.0;
-        for (size_t f = 0; f < e->F; ++f) {
-            const size_t x = f * e->J + j;
-            const double err = skc_vertex_error_at(&e->ref[x], &e->lossy[x], e->o_shell[x]);
-            if (err > worst) {
-                worst = err;
-                e->worst_f[j] = (uint32_t)f;
-            }
-        }
-    }
-}
-
-static void refine_track(skc_enc_clip *e, size_t j, uint8_t kind)
-{
-    skc_enc_track *t = &e->tracks[j * 3 + kind - 1];
-    skc_enc_code c;
-    if (t->status != SKC_ENC_QUANT)
-        return;
-    memset(&c, 0, sizeof(c));
-    if (kind == SKP_TRACK_ROTATION)
-        rotation_target(e, j);
-    track_values(e, j, kind, t->code.flags);
-    if (skc_enc_code_track(e, kind, t->code.flags, e->model->joints[j].rotation,
-                           t->code.delta * k_refine_factor, &c) != 0 ||
-        c.bits >= t->code.bits) {
-        skc_enc_code_free(&c);
-        return;
-    }
-    const size_t n = subtree(e, j);
-    locals_keep(e, kind, j, 0);
-    set_samples(e, kind, j);
-    if (!subtree_likely(e, n)) {
-        skc_enc_code_free(&c);
-        locals_keep(e, kind, j, 1);
-        return;
-    }
-    subtree_keep(e, n, 0);
-    if (subtree_within(e, n)) {
-        skc_enc_code_free(&t->code);
-        t->code = c;
-        return;
-    }
-    skc_enc_code_free(&c);
-    locals_keep(e, kind, j, 1);
-    subtree_keep(e, n, 1);
-}
-
-/* The clip meets the tolerance and e->lossy holds its model transforms. */
-static void clip_refine(skc_enc_clip *e)
-{
-    worst_frames(e);
-    for (int pass = 0; pass < SKC_REFINE_PASSES; ++pass) {
-        for (size_t j = 0; j < e->J; ++j) {
-            for (uint8_t kind = 1; kind <= 3; ++kind)
-                refine_track(e, j, kind);
-        }
-    }
-    e->err = clip_metric(e);
+    e->err = skc_enc_clip_metric(e);
 }
 
 /* What the search leaves of the tolerance for the runtime's rounding: the
@@ -910,7 +736,7 @@ static int compress_clip(const skc_model *model, skc_clip *cl, double eps, doubl
     for (int attempt = 0; attempt < 4; ++attempt) {
         clip_code(&e);
         if (e.err <= e.eps) {
-            clip_refine(&e);
+            skc_enc_clip_refine(&e);
             e.err = fmax(e.err, clip_metric_between(&e));
             if (e.err <= e.eps)
                 break;

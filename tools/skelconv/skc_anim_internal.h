@@ -120,6 +120,39 @@ void skc_enc_code_free(skc_enc_code *c);
 int skc_enc_code_track(skc_enc_clip *e, uint8_t kind, uint8_t flags, const float bind[4],
                        double delta, skc_enc_code *c);
 
+/* Shared by the search (skc_anim_encode.c) and the refinement
+ * (skc_anim_refine.c). */
+
+/* Joint j's lossy model transforms from its lossy locals and its parent's
+ * lossy model transforms (lossy[.. j] at every frame), and its largest
+ * error over the frames with the virtual-vertex offsets o; it stops at the
+ * first frame whose error is above limit and returns that error.
+ * worst_frame, when not NULL, gets the frame of the largest. */
+double skc_enc_joint_pass(skc_enc_clip *e, size_t j, double (*o)[3], double limit,
+                          uint32_t *worst_frame);
+
+/* The lossy local of (joint j, kind) at frame f. */
+float *skc_enc_local_slot(skc_enc_clip *e, uint8_t kind, size_t f, size_t j);
+
+/* e->samples (what skc_enc_code_track decoded) as the lossy locals of
+ * (j, kind). */
+void skc_enc_set_samples(skc_enc_clip *e, uint8_t kind, size_t j);
+
+/* e->tq: the rotation joint j codes at each frame, under its parent's
+ * lossy rotation when it moves (compensation). */
+void skc_enc_rotation_target(skc_enc_clip *e, size_t j);
+
+/* e->x and e->C: the values track (j, kind) codes with these flags. */
+void skc_enc_track_values(skc_enc_clip *e, size_t j, uint8_t kind, uint8_t flags);
+
+/* The clip's largest error at the samples, from e->lossy, at the shell. */
+double skc_enc_clip_metric(skc_enc_clip *e);
+
+/* Refinement: e meets the tolerance and e->lossy holds its model
+ * transforms; each quantized track is tried on a coarser lattice and kept
+ * where the clip still meets it. Sets e->err. */
+void skc_enc_clip_refine(skc_enc_clip *e);
+
 /* Replaces cl's tracks with what e chose and lays out its stream; 0, or -1
  * when memory ran out (cl unchanged). */
 int skc_enc_clip_store(const skc_enc_clip *e, skc_clip *cl);
