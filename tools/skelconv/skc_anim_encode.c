@@ -170,6 +170,25 @@ static void dquat_mul(double out[4], const double a[4], const double b[4])
     out[3] = a[3] * b[3] - a[0] * b[0] - a[1] * b[1] - a[2] * b[2];
 }
 
+/* q[f * J + j] = q[f * J + parent] * local rotation, over the frames. */
+static void chain_quats(const skc_enc_clip *e, size_t j, float (*local)[4], double (*q)[4])
+{
+    const int32_t p = e->parents[j];
+    for (size_t f = 0; f < e->F; ++f) {
+        const size_t i = f * e->J + j;
+        const double l[4] = {local[i][0], local[i][1], local[i][2], local[i][3]};
+        if (p < 0)
+            memcpy(q[i], l, sizeof(l));
+        else
+            dquat_mul(q[i], q[f * e->J + (size_t)p], l);
+    }
+}
+
+void skc_enc_lossy_quats(skc_enc_clip *e, size_t j)
+{
+    chain_quats(e, j, e->lr, e->qlossy);
+}
+
 void skc_enc_rotation_target(skc_enc_clip *e, size_t j)
 {
     const int32_t p = e->parents[j];
@@ -179,19 +198,11 @@ void skc_enc_rotation_target(skc_enc_clip *e, size_t j)
             memcpy(e->tq[f], r, sizeof(e->tq[f]));
             continue;
         }
-        /* conj(lossy parent) * ref parent, from the root down. */
-        double lq[4] = {0, 0, 0, 1}, rq[4] = {0, 0, 0, 1}, t[4];
-        for (int32_t k = p; k >= 0; k = e->parents[k]) {
-            const float *a = e->lr[f * e->J + (size_t)k], *b = e->rr[f * e->J + (size_t)k];
-            const double da[4] = {a[0], a[1], a[2], a[3]}, db[4] = {b[0], b[1], b[2], b[3]};
-            dquat_mul(t, da, lq);
-            memcpy(lq, t, sizeof(t));
-            dquat_mul(t, db, rq);
-            memcpy(rq, t, sizeof(t));
-        }
+        /* conj(lossy parent) * ref parent * ref local. */
+        const double *lq = e->qlossy[f * e->J + (size_t)p], *rq = e->qref[f * e->J + (size_t)p];
         const double cl[4] = {-lq[0], -lq[1], -lq[2], lq[3]};
         const double dr[4] = {r[0], r[1], r[2], r[3]};
-        double u[4];
+        double t[4], u[4];
         dquat_mul(t, cl, rq);
         dquat_mul(u, t, dr);
         const double n = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2] + u[3] * u[3]);
@@ -448,6 +459,7 @@ static void code_joint(skc_enc_clip *e, size_t j)
         search_track(e, j, kind, limit, &e->tracks[j * 3 + kind - 1]);
     }
     joint_error(e, j);
+    skc_enc_lossy_quats(e, j);
 }
 
 /* ---- one clip ----------------------------------------------------------------- */
@@ -483,12 +495,14 @@ static int clip_alloc(skc_enc_clip *e)
     e->path = calloc(e->J ? e->J : 1, sizeof(*e->path));
     e->tq = malloc(e->pad * sizeof(*e->tq));
     e->moves = calloc(e->J ? e->J : 1, 1);
+    e->qref = malloc((FJ ? FJ : 1) * sizeof(*e->qref));
+    e->qlossy = malloc((FJ ? FJ : 1) * sizeof(*e->qlossy));
     e->mid = malloc((e->J ? e->J : 1) * 2 * sizeof(*e->mid));
     return e->parents && e->rt && e->rr && e->rs && e->lt && e->lr && e->ls && e->ref && e->lossy &&
                    e->o_shell && e->o_reach && e->reach && e->share && e->tracks && e->x && e->n &&
                    e->rec && e->samples && e->sub && e->in_sub && e->saved && e->saved_local &&
                    e->best_samples && e->worst_f && e->new_worst_f && e->path && e->tq &&
-                   e->moves && e->mid
+                   e->moves && e->mid && e->qref && e->qlossy
                ? 0
                : -1;
 }
@@ -528,6 +542,8 @@ static void clip_release(skc_enc_clip *e)
     free(e->tq);
     free(e->moves);
     free(e->mid);
+    free(e->qref);
+    free(e->qlossy);
 }
 
 /* Reference locals, model transforms, reach and shares. */
@@ -576,6 +592,8 @@ static void clip_reference(skc_enc_clip *e)
                 skc_xform_mul(&e->ref[i], &e->ref[f * J + (size_t)e->parents[j]], &local);
         }
     }
+    for (size_t j = 0; j < J; ++j)
+        chain_quats(e, j, e->rr, e->qref);
     /* Reach: the shell, or the farthest descendant's reach plus the
      * distance to it. Depth and height below for the shares. */
     int *depth = calloc(J, sizeof(int)), *below = calloc(J, sizeof(int));
