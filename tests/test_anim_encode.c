@@ -194,33 +194,34 @@ static void lever_rotation(int j, int f, float q[4])
         axis_angle(q, 1, 0, 0, 0.5f * sinf(3.0f * t));
 }
 
-static void test_compensation(void)
+/* The lever model; the root's bind scale is mirror_x along x (-1: a
+ * mirrored rig, as exporters write the other side of a body). */
+static void build_lever(skc_model *m, float mirror_x, float ref[2][FRAMES][4])
 {
-    skc_model m;
-    memset(&m, 0, sizeof(m));
+    memset(m, 0, sizeof(*m));
     g_rng = 777u;
-    m.joint_count = 3;
-    m.joints = calloc(3, sizeof(skc_joint));
+    m->joint_count = 3;
+    m->joints = calloc(3, sizeof(skc_joint));
     static const float k_offset[3] = {0.0f, 0.05f, 1.0f};
     for (int j = 0; j < 3; ++j) {
         char name[16];
         snprintf(name, sizeof(name), "lever%d", j);
-        m.joints[j].name = skc_strdup(name);
-        m.joints[j].parent = j - 1;
-        m.joints[j].translation[1] = k_offset[j];
-        m.joints[j].rotation[3] = 1.0f;
-        m.joints[j].scale[0] = m.joints[j].scale[1] = m.joints[j].scale[2] = 1.0f;
-        skr_mat4_identity(m.joints[j].inverse_bind);
+        m->joints[j].name = skc_strdup(name);
+        m->joints[j].parent = j - 1;
+        m->joints[j].translation[1] = k_offset[j];
+        m->joints[j].rotation[3] = 1.0f;
+        m->joints[j].scale[0] = m->joints[j].scale[1] = m->joints[j].scale[2] = 1.0f;
+        skr_mat4_identity(m->joints[j].inverse_bind);
     }
-    m.clip_count = 1;
-    m.clips = calloc(1, sizeof(skc_clip));
-    skc_clip *c = &m.clips[0];
+    m->joints[0].scale[0] = mirror_x;
+    m->clip_count = 1;
+    m->clips = calloc(1, sizeof(skc_clip));
+    skc_clip *c = &m->clips[0];
     c->name = skc_strdup("lever");
     c->sample_rate = k_rate;
     c->frame_count = FRAMES;
     c->duration = (float)(FRAMES - 1) / k_rate;
     c->tracks = calloc(2, sizeof(skc_track));
-    float ref[2][FRAMES][4];
     for (int j = 0; j < 2; ++j) {
         skc_track *t = &c->tracks[c->track_count++];
         t->joint = (uint16_t)j;
@@ -232,6 +233,13 @@ static void test_compensation(void)
             memcpy(t->values + 4 * f, ref[j][f], sizeof(float) * 4);
         }
     }
+}
+
+static void test_compensation(void)
+{
+    static float ref[2][FRAMES][4];
+    skc_model m;
+    build_lever(&m, 1.0f, ref);
     uint8_t *bytes = NULL;
     size_t size = 0;
     skc_compress_desc desc = {0};
@@ -259,8 +267,40 @@ static void test_compensation(void)
           "the joint should code its rotation under the root's lossy one: rms %g from that, %g "
           "from its own local",
           to_target, to_local);
+    const uint32_t plain = pack ? pack->clips[0].stream_size : 0;
     skr_pack_free(pack);
     free(bytes);
+    skc_model_free(&m);
+
+    /* Mirrored: the compensation works on the parents' whole transforms,
+     * so the same motion costs about the same and stays inside the
+     * tolerance (composing rotations alone would double the root's error
+     * at the joint instead of taking it out). */
+    skc_compress_desc lossless = {0};
+    lossless.lossless = 1;
+    uint8_t *ref_bytes = NULL;
+    size_t ref_size = 0;
+    build_lever(&m, -1.0f, ref);
+    const double height = skc_model_height(&m);
+    skr_pack *lossless_pack = bake(&m, &lossless, &ref_bytes, &ref_size);
+    skc_model_free(&m);
+    build_lever(&m, -1.0f, ref);
+    pack = bake(&m, &desc, &bytes, &size);
+    if (pack && lossless_pack) {
+        const double eps = SKC_DEFAULT_MAX_ERROR * height;
+        const double err = measure(pack, lossless_pack, SKC_DEFAULT_SHELL * height);
+        const uint32_t mirrored = pack->clips[0].stream_size;
+        printf("lever: %u stream bytes, mirrored %u (error %.3f of the tolerance)\n", plain,
+               mirrored, err / eps);
+        CHECK(err <= eps * 1.0001, "mirrored: error %g above the tolerance %g", err, eps);
+        CHECK(mirrored <= plain + plain / 8,
+              "mirrored, the same motion should cost about the same: %u bytes against %u", mirrored,
+              plain);
+    }
+    skr_pack_free(pack);
+    skr_pack_free(lossless_pack);
+    free(bytes);
+    free(ref_bytes);
     skc_model_free(&m);
 }
 

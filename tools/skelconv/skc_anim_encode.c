@@ -13,7 +13,8 @@
  *      measure, and the leaves keep the whole budget for what is left. Its
  *      ancestors are already lossy, so their errors count. A joint that
  *      moves is compensated: it codes the local rotation that turns it as
- *      the reference does under its parent's lossy rotation, so a parent's
+ *      the reference does under its parent's lossy transform (the whole
+ *      transform, so scaled and mirrored parents too), so a parent's
  *      rotation error reaches it only as the shift of its position, and the
  *      parent's reach ends at its moving children (the hip's reach is its
  *      bones to the legs and spine, not the whole body: its lattice is 5-7x
@@ -170,23 +171,65 @@ static void dquat_mul(double out[4], const double a[4], const double b[4])
     out[3] = a[3] * b[3] - a[0] * b[0] - a[1] * b[1] - a[2] * b[2];
 }
 
-/* q[f * J + j] = q[f * J + parent] * local rotation, over the frames. */
-static void chain_quats(const skc_enc_clip *e, size_t j, float (*local)[4], double (*q)[4])
+/* The rotation nearest the 3x3 matrix m (column-major, m[c * 3 + r] the
+ * element of row r and column c), as x y z w. */
+static void matrix_quat(const double m[9], double q[4])
 {
-    const int32_t p = e->parents[j];
-    for (size_t f = 0; f < e->F; ++f) {
-        const size_t i = f * e->J + j;
-        const double l[4] = {local[i][0], local[i][1], local[i][2], local[i][3]};
-        if (p < 0)
-            memcpy(q[i], l, sizeof(l));
-        else
-            dquat_mul(q[i], q[f * e->J + (size_t)p], l);
+#define M(r, c) m[(c)*3 + (r)]
+    const double t = M(0, 0) + M(1, 1) + M(2, 2);
+    if (t > 0.0) {
+        const double s = 2.0 * sqrt(t + 1.0);
+        q[3] = 0.25 * s;
+        q[0] = (M(2, 1) - M(1, 2)) / s;
+        q[1] = (M(0, 2) - M(2, 0)) / s;
+        q[2] = (M(1, 0) - M(0, 1)) / s;
+    } else if (M(0, 0) > M(1, 1) && M(0, 0) > M(2, 2)) {
+        const double s = 2.0 * sqrt(fmax(1.0 + M(0, 0) - M(1, 1) - M(2, 2), 1e-30));
+        q[3] = (M(2, 1) - M(1, 2)) / s;
+        q[0] = 0.25 * s;
+        q[1] = (M(0, 1) + M(1, 0)) / s;
+        q[2] = (M(0, 2) + M(2, 0)) / s;
+    } else if (M(1, 1) > M(2, 2)) {
+        const double s = 2.0 * sqrt(fmax(1.0 + M(1, 1) - M(0, 0) - M(2, 2), 1e-30));
+        q[3] = (M(0, 2) - M(2, 0)) / s;
+        q[0] = (M(0, 1) + M(1, 0)) / s;
+        q[1] = 0.25 * s;
+        q[2] = (M(1, 2) + M(2, 1)) / s;
+    } else {
+        const double s = 2.0 * sqrt(fmax(1.0 + M(2, 2) - M(0, 0) - M(1, 1), 1e-30));
+        q[3] = (M(1, 0) - M(0, 1)) / s;
+        q[0] = (M(0, 2) + M(2, 0)) / s;
+        q[1] = (M(1, 2) + M(2, 1)) / s;
+        q[2] = 0.25 * s;
     }
+#undef M
 }
 
-void skc_enc_lossy_quats(skc_enc_clip *e, size_t j)
+/* inverse(l) * r of two 3x3 matrices (column-major); 0 when l is singular. */
+static int left_divide(const double l[9], const double r[9], double out[9])
 {
-    chain_quats(e, j, e->lr, e->qlossy);
+    /* The inverse's columns from the cross products of l's columns. */
+    const double *c0 = l, *c1 = l + 3, *c2 = l + 6;
+    double x[3][3];
+    x[0][0] = c1[1] * c2[2] - c1[2] * c2[1];
+    x[0][1] = c1[2] * c2[0] - c1[0] * c2[2];
+    x[0][2] = c1[0] * c2[1] - c1[1] * c2[0];
+    x[1][0] = c2[1] * c0[2] - c2[2] * c0[1];
+    x[1][1] = c2[2] * c0[0] - c2[0] * c0[2];
+    x[1][2] = c2[0] * c0[1] - c2[1] * c0[0];
+    x[2][0] = c0[1] * c1[2] - c0[2] * c1[1];
+    x[2][1] = c0[2] * c1[0] - c0[0] * c1[2];
+    x[2][2] = c0[0] * c1[1] - c0[1] * c1[0];
+    const double det = c0[0] * x[0][0] + c0[1] * x[0][1] + c0[2] * x[0][2];
+    if (!(fabs(det) > 1e-300))
+        return 0;
+    /* Row i of inverse(l) is x[i] / det. */
+    for (int c = 0; c < 3; ++c) {
+        for (int i = 0; i < 3; ++i)
+            out[c * 3 + i] =
+                (x[i][0] * r[c * 3] + x[i][1] * r[c * 3 + 1] + x[i][2] * r[c * 3 + 2]) / det;
+    }
+    return 1;
 }
 
 void skc_enc_rotation_target(skc_enc_clip *e, size_t j)
@@ -194,17 +237,18 @@ void skc_enc_rotation_target(skc_enc_clip *e, size_t j)
     const int32_t p = e->parents[j];
     for (size_t f = 0; f < e->F; ++f) {
         const float *r = e->rr[f * e->J + j];
-        if (p < 0 || !e->moves[j]) {
+        double d[9], qd[4];
+        /* inverse(lossy parent) * reference parent, whatever they scale
+         * (mirrors included), as the rotation nearest it. */
+        if (p < 0 || !e->moves[j] ||
+            !left_divide(e->lossy[f * e->J + (size_t)p].a, e->ref[f * e->J + (size_t)p].a, d)) {
             memcpy(e->tq[f], r, sizeof(e->tq[f]));
             continue;
         }
-        /* conj(lossy parent) * ref parent * ref local. */
-        const double *lq = e->qlossy[f * e->J + (size_t)p], *rq = e->qref[f * e->J + (size_t)p];
-        const double cl[4] = {-lq[0], -lq[1], -lq[2], lq[3]};
+        matrix_quat(d, qd);
         const double dr[4] = {r[0], r[1], r[2], r[3]};
-        double t[4], u[4];
-        dquat_mul(t, cl, rq);
-        dquat_mul(u, t, dr);
+        double u[4];
+        dquat_mul(u, qd, dr);
         const double n = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2] + u[3] * u[3]);
         for (int k = 0; k < 4; ++k)
             e->tq[f][k] = (float)(u[k] / n);
@@ -459,7 +503,6 @@ static void code_joint(skc_enc_clip *e, size_t j)
         search_track(e, j, kind, limit, &e->tracks[j * 3 + kind - 1]);
     }
     joint_error(e, j);
-    skc_enc_lossy_quats(e, j);
 }
 
 /* ---- one clip ----------------------------------------------------------------- */
@@ -495,14 +538,12 @@ static int clip_alloc(skc_enc_clip *e)
     e->path = calloc(e->J ? e->J : 1, sizeof(*e->path));
     e->tq = malloc(e->pad * sizeof(*e->tq));
     e->moves = calloc(e->J ? e->J : 1, 1);
-    e->qref = malloc((FJ ? FJ : 1) * sizeof(*e->qref));
-    e->qlossy = malloc((FJ ? FJ : 1) * sizeof(*e->qlossy));
     e->mid = malloc((e->J ? e->J : 1) * 2 * sizeof(*e->mid));
     return e->parents && e->rt && e->rr && e->rs && e->lt && e->lr && e->ls && e->ref && e->lossy &&
                    e->o_shell && e->o_reach && e->reach && e->share && e->tracks && e->x && e->n &&
                    e->rec && e->samples && e->sub && e->in_sub && e->saved && e->saved_local &&
                    e->best_samples && e->worst_f && e->new_worst_f && e->path && e->tq &&
-                   e->moves && e->mid && e->qref && e->qlossy
+                   e->moves && e->mid
                ? 0
                : -1;
 }
@@ -542,8 +583,6 @@ static void clip_release(skc_enc_clip *e)
     free(e->tq);
     free(e->moves);
     free(e->mid);
-    free(e->qref);
-    free(e->qlossy);
 }
 
 /* Reference locals, model transforms, reach and shares. */
@@ -592,8 +631,6 @@ static void clip_reference(skc_enc_clip *e)
                 skc_xform_mul(&e->ref[i], &e->ref[f * J + (size_t)e->parents[j]], &local);
         }
     }
-    for (size_t j = 0; j < J; ++j)
-        chain_quats(e, j, e->rr, e->qref);
     /* Reach: the shell, or the farthest descendant's reach plus the
      * distance to it. Depth and height below for the shares. */
     int *depth = calloc(J, sizeof(int)), *below = calloc(J, sizeof(int));

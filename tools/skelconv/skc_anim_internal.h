@@ -97,10 +97,7 @@ typedef struct skc_enc_clip {
     float (*tq)[4];
     uint8_t *moves;
     skc_xform *mid; /* 2 J: reference and lossy model transforms between two samples */
-    /* The model rotations the locals' rotations chain to [f * J + j]
-     * (scale left out): reference, and lossy as coded so far. */
-    double (*qref)[4], (*qlossy)[4];
-    double err; /* final metric */
+    double err;     /* final metric */
 } skc_enc_clip;
 
 /* The reference value of (joint j, kind) at frame f. */
@@ -142,12 +139,9 @@ float *skc_enc_local_slot(skc_enc_clip *e, uint8_t kind, size_t f, size_t j);
 void skc_enc_set_samples(skc_enc_clip *e, uint8_t kind, size_t j);
 
 /* e->tq: the rotation joint j codes at each frame, under its parent's
- * lossy rotation when it moves (compensation). */
+ * lossy model transform (e->lossy, current) when it moves
+ * (compensation). */
 void skc_enc_rotation_target(skc_enc_clip *e, size_t j);
-
-/* e->qlossy of joint j from its lossy locals and its parent's (after
- * joint j's rotation changed). */
-void skc_enc_lossy_quats(skc_enc_clip *e, size_t j);
 
 /* e->x and e->C: the values track (j, kind) codes with these flags. */
 void skc_enc_track_values(skc_enc_clip *e, size_t j, uint8_t kind, uint8_t flags);

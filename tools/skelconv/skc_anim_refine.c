@@ -162,10 +162,6 @@ static void refine_track(skc_enc_clip *e, size_t j, uint8_t kind)
     if (subtree_within(e, n)) {
         skc_enc_code_free(&t->code);
         t->code = c;
-        if (kind == SKP_TRACK_ROTATION) {
-            for (size_t i = 0; i < n; ++i)
-                skc_enc_lossy_quats(e, e->sub[i]);
-        }
         return;
     }
     skc_enc_code_free(&c);
