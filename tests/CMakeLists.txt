@@ -23,6 +23,25 @@ skelconv_test(test_clip_decode test_pack_builder.c)
 # White-box: the reference decoder reads the clip's stream (skr_clip_internal.h).
 skelconv_test(test_clip_decode_ref test_pack_builder.c)
 target_include_directories(test_clip_decode_ref PRIVATE ${CMAKE_SOURCE_DIR}/runtime/src)
+# The same against the runtime built with the decoder's plain-C path
+# (runtime/src/skr_v4.h, SKR_V4_PORTABLE), which targets without SSE2 take.
+get_target_property(SKELCONV_RUNTIME_SOURCES skr SOURCES)
+list(TRANSFORM SKELCONV_RUNTIME_SOURCES PREPEND "${CMAKE_SOURCE_DIR}/")
+add_library(skr_portable STATIC ${SKELCONV_RUNTIME_SOURCES})
+target_compile_definitions(skr_portable PRIVATE SKR_V4_PORTABLE)
+target_include_directories(skr_portable PUBLIC ${CMAKE_SOURCE_DIR}/runtime/include
+                           ${CMAKE_SOURCE_DIR}/formats)
+target_link_libraries(skr_portable PUBLIC PkgConfig::ZSTD meshoptimizer::meshoptimizer
+                      ${SKELCONV_LIBM})
+skelconv_warnings(skr_portable)
+skelconv_exact_float(skr_portable)
+add_executable(test_clip_decode_ref_portable test_clip_decode_ref.c test_pack_builder.c)
+target_include_directories(test_clip_decode_ref_portable PRIVATE ${CMAKE_SOURCE_DIR}/runtime/src)
+target_link_libraries(test_clip_decode_ref_portable PRIVATE skr_portable)
+skelconv_warnings(test_clip_decode_ref_portable)
+add_test(NAME test_clip_decode_ref_portable COMMAND test_clip_decode_ref_portable)
+set_tests_properties(test_clip_decode_ref_portable PROPERTIES
+  ENVIRONMENT "SKELCONV_SOURCE_DIR=${CMAKE_SOURCE_DIR}" SKIP_RETURN_CODE 77)
 skelconv_test(test_mesh_decode)
 # END runtime tests
 
