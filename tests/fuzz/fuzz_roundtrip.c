@@ -10,6 +10,13 @@
  * index out of range, ...); then the writer must refuse, with an error
  * through the logger and *out untouched, never hand out a pack and never
  * report its own self-check failing (that would be a writer bug).
+ *
+ * A valid model then goes through the clip codec when a byte after the
+ * model's asks for it (inputs that end before it never do): skc_compress
+ * must succeed at the tolerance that byte picks, on one thread or two, the
+ * pack must load, every clip must sample at and halfway between its
+ * samples to finite values, and the error each clip records (the codec's
+ * own measure) must be within the tolerance.
  */
 #include <math.h>
 #include <stdio.h>
@@ -17,6 +24,7 @@
 #include <string.h>
 
 #include "fuzz_check.h"
+#include "skc_anim_error.h"
 #include "skc_pipeline.h"
 #include "skr.h"
 #include "../test_mesh_match.h"
@@ -448,6 +456,66 @@ static int rt_corrupt(rt_src *s, skc_model *m, size_t *hidden_joints)
     }
 }
 
+/* ---- the clip codec ----------------------------------------------------------- */
+
+static int rt_finite(const float *v, size_t n)
+{
+    for (size_t i = 0; i < n; ++i) {
+        if (!isfinite(v[i]))
+            return 0;
+    }
+    return 1;
+}
+
+/* The codec's and the writer's errors, printed: any is a broken contract. */
+static void rt_print_fn(void *user, skc_level level, skc_msg id, const char *file,
+                        const char *message)
+{
+    (void)user;
+    (void)id;
+    (void)file;
+    if (level == SKC_LEVEL_ERROR)
+        fprintf(stderr, "fuzz_roundtrip: codec: %s\n", message);
+}
+
+static void rt_compress(rt_src *s, skc_model *m)
+{
+    const uint8_t ask = rt_u8(s);
+    skc_compress_desc d;
+    skc_logger log;
+    uint8_t *bytes = NULL;
+    size_t size = 0;
+    skr_pack *p = NULL;
+    if (!(ask & 1) || m->clip_count == 0)
+        return;
+    memset(&d, 0, sizeof d);
+    memset(&log, 0, sizeof log);
+    log.fn = rt_print_fn;
+    d.max_error = SKC_DEFAULT_MAX_ERROR * (double)(1u << ((ask >> 1) & 7)); /* up to 128x */
+    d.threads = 1 + ((ask >> 4) & 1);
+    const double eps = d.max_error * skc_model_height(m);
+    FUZZ_CHECK(skc_compress(m, &d, "fuzz", &log) == 0 && log.error_count == 0);
+    FUZZ_CHECK(skc_write_pack_memory(m, &bytes, &size, &log) == 0);
+    FUZZ_CHECK(skr_pack_load_memory(bytes, size, NULL, &p) == SKR_OK);
+    for (uint32_t i = 0; i < p->clip_count; ++i) {
+        const skr_clip *c = &p->clips[i];
+        skr_transform out[RT_MAX_JOINTS];
+        FUZZ_CHECK(c->max_error >= 0.0f && (double)c->max_error <= eps * (1.0 + 1e-6));
+        const uint32_t steps = c->frame_count > 1 ? 2 * (c->frame_count - 1) : 0;
+        for (uint32_t k = 0; k <= steps; ++k) {
+            const float t = steps ? (float)((double)c->duration * k / steps) : 0.0f;
+            skr_sample_job job = {p, c, t, SKR_WRAP_CLAMP, out, p->joint_count};
+            FUZZ_CHECK(skr_sample_job_run(&job) == SKR_OK);
+            for (uint32_t j = 0; j < p->joint_count; ++j) {
+                FUZZ_CHECK(rt_finite(out[j].translation, 3) && rt_finite(out[j].rotation, 4) &&
+                           rt_finite(out[j].scale, 3));
+            }
+        }
+    }
+    skr_pack_free(p);
+    free(bytes);
+}
+
 /* ---- the round trip ---------------------------------------------------------- */
 
 typedef struct rt_log {
@@ -602,6 +670,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         FUZZ_CHECK(again_size == bytes_size && memcmp(again, bytes, bytes_size) == 0);
         free(again);
         free(bytes);
+        rt_compress(&s, &model);
     }
     if (hidden_joints)
         model.joint_count = hidden_joints;

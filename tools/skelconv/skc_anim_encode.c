@@ -408,8 +408,10 @@ static float round_significant(float v, int bits)
 }
 
 /* A constant rounded to bits significant bits per component; a rotation's
- * x, y and z, with w rebuilt (so that it stays unit). */
-static void constant_rounded(uint8_t kind, const float v[4], int bits, float out[4])
+ * x, y and z, with w rebuilt (so that it stays unit). Returns 0 for a
+ * rotation whose rounded x, y and z leave no w (they round up past unit
+ * length: a quaternion the format refuses). */
+static int constant_rounded(uint8_t kind, const float v[4], int bits, float out[4])
 {
     for (int k = 0; k < 3; ++k)
         out[k] = round_significant(v[k], bits);
@@ -417,9 +419,12 @@ static void constant_rounded(uint8_t kind, const float v[4], int bits, float out
     if (kind == SKP_TRACK_ROTATION) {
         const double len2 =
             (double)out[0] * out[0] + (double)out[1] * out[1] + (double)out[2] * out[2];
-        const double w = len2 < 1.0 ? sqrt(1.0 - len2) : 0.0;
+        if (len2 > 1.0)
+            return 0;
+        const double w = sqrt(1.0 - len2);
         out[3] = (float)(v[3] < 0.0f ? -w : w);
     }
+    return 1;
 }
 
 static void code_joint(skc_enc_clip *e, size_t j)
@@ -471,7 +476,8 @@ static void code_joint(skc_enc_clip *e, size_t j)
              * clips 2 % smaller). */
             for (int bits = 2; bits < 24; ++bits) {
                 float v[4];
-                constant_rounded(kind, mid, bits, v);
+                if (!constant_rounded(kind, mid, bits, v))
+                    continue;
                 set_constant(e, kind, j, v);
                 if (joint_error(e, j) <= quick) {
                     memcpy(mid, v, sizeof(v));
