@@ -10,6 +10,7 @@
 #include "skc_anim_internal.h"
 
 #include <assert.h>
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -310,7 +311,10 @@ int skc_enc_code_track(skc_enc_clip *e, uint8_t kind, uint8_t flags, const float
     skc_enc_code_free(c);
     c->step = round_step(want);
     c->delta = delta;
-    if (!(c->step > 0.0f))
+    /* Again with the step itself, up to 6 % below want; and finite. */
+    if (!(c->step > 0.0f) || !isfinite(c->step) ||
+        range / c->step > (double)((1u << SKP_MAX_KEY_BITS) - 2) ||
+        mag / c->step > (double)(SKP_MAX_LATTICE_BASE - 2))
         return -1;
     c->flags = flags;
     c->comps = C;
@@ -327,6 +331,13 @@ int skc_enc_code_track(skc_enc_clip *e, uint8_t kind, uint8_t flags, const float
     }
     c->key_bits = bits_for(maxn);
     if (c->key_bits > SKP_MAX_KEY_BITS)
+        return -1;
+    /* Every value the record allows must be a finite float
+     * (formats/pack.md): values near FLT_MAX are not. */
+    double reach = 0.0;
+    for (uint32_t k = 0; k < C; ++k)
+        reach = fmax(reach, fabs((double)c->base[k]));
+    if (!((reach + ldexp(1.0, c->key_bits)) * (double)c->step <= (double)FLT_MAX))
         return -1;
     c->keys = malloc((N + 1) * C * sizeof(int64_t));
     c->segs = calloc(N ? N : 1, sizeof(skc_enc_seg));
