@@ -408,13 +408,16 @@ static float round_significant(float v, int bits)
 }
 
 /* A constant rounded to bits significant bits per component; a rotation's
- * x, y and z, with w rebuilt (so that it stays unit). Returns 0 for a
- * rotation whose rounded x, y and z leave no w (they round up past unit
- * length: a quaternion the format refuses). */
+ * x, y and z, with w rebuilt (so that it stays unit). Returns 0 when that
+ * gives what the format refuses: a value rounded up past FLT_MAX, or a
+ * rotation whose rounded x, y and z leave no w (past unit length). */
 static int constant_rounded(uint8_t kind, const float v[4], int bits, float out[4])
 {
-    for (int k = 0; k < 3; ++k)
+    for (int k = 0; k < 3; ++k) {
         out[k] = round_significant(v[k], bits);
+        if (!isfinite(out[k])) /* rounded up past FLT_MAX */
+            return 0;
+    }
     out[3] = 0.0f;
     if (kind == SKP_TRACK_ROTATION) {
         const double len2 =
@@ -466,7 +469,7 @@ static void code_joint(skc_enc_clip *e, size_t j)
             }
         }
         for (size_t k = 0; k < n; ++k)
-            mid[k] = 0.5f * (lo[k] + hi[k]);
+            mid[k] = (float)(0.5 * ((double)lo[k] + (double)hi[k])); /* no overflow */
         if (kind == SKP_TRACK_ROTATION)
             skr_quat_normalize(mid, mid);
         set_constant(e, kind, j, mid);
