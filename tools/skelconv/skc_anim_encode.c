@@ -696,6 +696,13 @@ double skc_enc_clip_metric(skc_enc_clip *e)
     return worst;
 }
 
+/* a + (b - a) w in double, rounded once: b - a of two finite floats can
+ * overflow a float. */
+static float lerp_once(float a, float b, float w)
+{
+    return (float)((double)a + ((double)b - (double)a) * (double)w);
+}
+
 /* The clip's largest error at blend w between each two samples, where the
  * runtime blends them (translations and scales linearly, rotations by
  * nlerp). */
@@ -709,10 +716,10 @@ static double clip_metric_at(skc_enc_clip *e, float w)
             const int32_t p = e->parents[j];
             float t[2][3], r[2][4], sc[2][3];
             for (int k = 0; k < 3; ++k) {
-                t[0][k] = e->rt[a][k] + (e->rt[b][k] - e->rt[a][k]) * w;
-                t[1][k] = e->lt[a][k] + (e->lt[b][k] - e->lt[a][k]) * w;
-                sc[0][k] = e->rs[a][k] + (e->rs[b][k] - e->rs[a][k]) * w;
-                sc[1][k] = e->ls[a][k] + (e->ls[b][k] - e->ls[a][k]) * w;
+                t[0][k] = lerp_once(e->rt[a][k], e->rt[b][k], w);
+                t[1][k] = lerp_once(e->lt[a][k], e->lt[b][k], w);
+                sc[0][k] = lerp_once(e->rs[a][k], e->rs[b][k], w);
+                sc[1][k] = lerp_once(e->ls[a][k], e->ls[b][k], w);
             }
             skr_quat_nlerp(r[0], e->rr[a], e->rr[b], w);
             skr_quat_nlerp(r[1], e->lr[a], e->lr[b], w);
