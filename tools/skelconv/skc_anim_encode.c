@@ -8,10 +8,11 @@
  *      the model transforms they give (skc_anim_error.h).
  *   2. Joints in hierarchy order. Each joint gets a share of the error
  *      budget, sqrt((depth + 1) / (depth + 1 + height below it)), measured at
- *      virtual vertices as far out as its errors carry (its "reach"): what a
- *      parent's error does to its children is then part of the parent's own
- *      measure, and the leaves keep the whole budget for what is left. Its
- *      ancestors are already lossy, so their errors count. A joint that
+ *      its own virtual vertices and at the points its errors carry to (its
+ *      reach: reach_points): what a parent's error does to its children is
+ *      then part of the parent's own measure, and the leaves keep the whole
+ *      budget for what is left. Its ancestors are already lossy, so their
+ *      errors count. A joint that
  *      moves is compensated: it codes the local rotation that turns it as
  *      the reference does under its parent's lossy transform (the whole
  *      transform, so scaled and mirrored parents too), so a parent's
@@ -89,7 +90,24 @@ double skc_enc_joint_pass(skc_enc_clip *e, size_t j, double (*o)[3], double limi
             e->lossy[i] = local;
         else
             skc_xform_mul(&e->lossy[i], &e->lossy[f * e->J + (size_t)p], &local);
-        const double err = skc_vertex_error_at(&e->ref[i], &e->lossy[i], o[i]);
+        double err;
+        if (o == e->o_reach && e->pt_start) {
+            err = skc_vertex_error_at(&e->ref[i], &e->lossy[i], e->o_shell[i]);
+            const skc_xform *r = &e->ref[i], *l = &e->lossy[i];
+            for (size_t k = e->pt_start[j]; k < e->pt_start[j + 1]; ++k) {
+                const double *q = e->pt_q[f * e->P + k];
+                double d2 = 0.0;
+                for (int row = 0; row < 3; ++row) {
+                    const double d =
+                        (l->a[row] - r->a[row]) * q[0] + (l->a[3 + row] - r->a[3 + row]) * q[1] +
+                        (l->a[6 + row] - r->a[6 + row]) * q[2] + (l->p[row] - r->p[row]);
+                    d2 += d * d;
+                }
+                err = fmax(err, sqrt(d2));
+            }
+        } else {
+            err = skc_vertex_error_at(&e->ref[i], &e->lossy[i], o[i]);
+        }
         if (err > limit)
             return err;
         if (err > worst) {
@@ -592,6 +610,107 @@ static void clip_release(skc_enc_clip *e)
     free(e->tq);
     free(e->moves);
     free(e->mid);
+    free(e->pt_start);
+    free(e->pt_q);
+}
+
+/* x with a x = b for a 3x3 matrix a (column-major); 0 when singular. */
+static int solve3(const double a[9], const double b[3], double x[3])
+{
+    const double *c0 = a, *c1 = a + 3, *c2 = a + 6;
+    double r0[3], r1[3], r2[3]; /* rows of the adjugate: c1 x c2, c2 x c0, c0 x c1 */
+    r0[0] = c1[1] * c2[2] - c1[2] * c2[1];
+    r0[1] = c1[2] * c2[0] - c1[0] * c2[2];
+    r0[2] = c1[0] * c2[1] - c1[1] * c2[0];
+    r1[0] = c2[1] * c0[2] - c2[2] * c0[1];
+    r1[1] = c2[2] * c0[0] - c2[0] * c0[2];
+    r1[2] = c2[0] * c0[1] - c2[1] * c0[0];
+    r2[0] = c0[1] * c1[2] - c0[2] * c1[1];
+    r2[1] = c0[2] * c1[0] - c0[0] * c1[2];
+    r2[2] = c0[0] * c1[1] - c0[1] * c1[0];
+    const double det = c0[0] * r0[0] + c0[1] * r0[1] + c0[2] * r0[2];
+    if (!(fabs(det) > 1e-300))
+        return 0;
+    x[0] = (r0[0] * b[0] + r0[1] * b[1] + r0[2] * b[2]) / det;
+    x[1] = (r1[0] * b[0] + r1[1] * b[1] + r1[2] * b[2]) / det;
+    x[2] = (r2[0] * b[0] + r2[1] * b[1] + r2[2] * b[2]) / det;
+    return 1;
+}
+
+/* The points each joint's reach measure looks at besides its own shell:
+ * where its errors carry. A child that moves: its position (its rotation
+ * is compensated, so only the shift reaches it). A child that does not
+ * move turns with the joint: its position pushed out by a shell, and what
+ * its own children give, down to the first joints that move. In the
+ * joint's reference frame, per frame (pt_q). Three vertices on the joint's
+ * axes as far out as the farthest of these, as before, see up to 1.22x
+ * less than a point off the axes gets, and more than a child on an axis
+ * gets from a turn about that axis: the dwarf's own clip overshot twice at
+ * fingers that do not move under a hand that does, and was coded three
+ * times; now once, and the seed characters' clips are 1-2 % smaller. When
+ * memory runs out here the search uses those vertices (e->o_reach); the
+ * clip is measured at the true shell all the same. */
+static void reach_points(skc_enc_clip *e)
+{
+    const size_t J = e->J, F = e->F;
+    size_t P = 0;
+    size_t *start = calloc(J + 1, sizeof(size_t));
+    if (!start)
+        return;
+    P = 0;
+    for (size_t j = 0; j < J; ++j) {
+        start[j] = P;
+        for (size_t d = j + 1; d < J; ++d) {
+            int32_t a = e->parents[d];
+            while (a >= 0 && (size_t)a != j && !e->moves[a])
+                a = e->parents[a];
+            if (a >= 0 && (size_t)a == j)
+                ++P;
+        }
+    }
+    start[J] = P;
+    uint32_t *who = malloc((P ? P : 1) * sizeof(uint32_t));
+    double(*q)[3] = malloc((F * P > 0 ? F * P : 1) * sizeof(*q));
+    if (!who || !q) {
+        free(start);
+        free(who);
+        free(q);
+        return;
+    }
+    for (size_t j = 0, k = 0; j < J; ++j) {
+        for (size_t d = j + 1; d < J; ++d) {
+            int32_t a = e->parents[d];
+            while (a >= 0 && (size_t)a != j && !e->moves[a])
+                a = e->parents[a];
+            if (a >= 0 && (size_t)a == j)
+                who[k++] = (uint32_t)d;
+        }
+    }
+    for (size_t f = 0; f < F; ++f) {
+        for (size_t j = 0; j < J; ++j) {
+            const skc_xform *r = &e->ref[f * J + j];
+            for (size_t k = start[j]; k < start[j + 1]; ++k) {
+                const size_t d = who[k];
+                const double *pd = e->ref[f * J + d].p;
+                double v[3] = {pd[0] - r->p[0], pd[1] - r->p[1], pd[2] - r->p[2]};
+                /* A joint that turns with j carries its shell vertices
+                 * with it: a shell further out. */
+                if (!e->moves[d]) {
+                    const double len = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+                    const double grow = len > 0.0 ? (len + e->shell) / len : 0.0;
+                    for (int c = 0; c < 3; ++c)
+                        v[c] *= grow;
+                }
+                double *out = q[f * P + k];
+                if (!solve3(r->a, v, out))
+                    out[0] = out[1] = out[2] = 0.0;
+            }
+        }
+    }
+    free(who);
+    e->pt_start = start;
+    e->pt_q = q;
+    e->P = P;
 }
 
 /* Reference locals, model transforms, reach and shares. */
@@ -640,8 +759,10 @@ static void clip_reference(skc_enc_clip *e)
                 skc_xform_mul(&e->ref[i], &e->ref[f * J + (size_t)e->parents[j]], &local);
         }
     }
-    /* Reach: the shell, or the farthest descendant's reach plus the
-     * distance to it. Depth and height below for the shares. */
+    /* Reach as one distance (the search's first guess, and the axis
+     * vertices if reach_points runs out of memory): the shell, or the
+     * farthest descendant's reach plus the distance to it. Depth and
+     * height below for the shares. */
     int *depth = calloc(J, sizeof(int)), *below = calloc(J, sizeof(int));
     for (size_t j = 0; j < J; ++j) {
         e->reach[j] = e->shell;
@@ -684,6 +805,7 @@ static void clip_reference(skc_enc_clip *e)
             skc_vertex_offsets(&e->ref[i], e->reach[j], e->o_reach[i]);
         }
     }
+    reach_points(e);
 }
 
 double skc_enc_clip_metric(skc_enc_clip *e)

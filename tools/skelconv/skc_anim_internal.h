@@ -71,6 +71,11 @@ typedef struct skc_enc_clip {
      * (skc_vertex_offsets) at the shell and at the joint's reach. */
     double (*o_shell)[3], (*o_reach)[3];
     double *reach, *share;
+    /* The reach measure's points (reach_points): joint j's are pt_q[f * P
+     * + k] for k in pt_start[j] .. pt_start[j + 1], in its reference frame.
+     * NULL: the axis vertices at the reach instead. */
+    size_t *pt_start, P;
+    double (*pt_q)[3];
     skc_enc_track *tracks; /* 3 per joint: [j * 3 + kind - 1] */
     int failed;            /* out of memory */
     /* Scratch for one track: F padded frames. */
