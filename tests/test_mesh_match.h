@@ -168,14 +168,13 @@ static const char *tmm_check(const tmm_source *src, const skr_mesh *d)
     const tmm_bounds b = tmm_bounds_of(d);
     const uint32_t ts = src->index_count / 3;
     unsigned char *used = (unsigned char *)calloc(src->vertex_count + 1, 1);
-    unsigned char *taken = (unsigned char *)calloc(ts + 1, 1);
     uint32_t *first = (uint32_t *)calloc(src->vertex_count + 2, sizeof(uint32_t));
     uint32_t *tris = (uint32_t *)malloc((src->index_count + 1) * sizeof(uint32_t));
     tmm_sorted ss = {NULL, NULL, 0}, ds = {NULL, NULL, 0};
     const char *result = NULL;
-    uint32_t s, v, t, i;
+    uint32_t s, v, t, i, w;
 
-    if (!used || !taken || !first || !tris || tmm_sort(&ss, src->positions, src->vertex_count) ||
+    if (!used || !first || !tris || tmm_sort(&ss, src->positions, src->vertex_count) ||
         tmm_sort(&ds, d->positions, d->vertex_count)) {
         result = "out of memory";
         goto done;
@@ -230,40 +229,110 @@ static const char *tmm_check(const tmm_source *src, const skr_mesh *d)
             result = msg;
         }
     }
-    /* Each pack triangle: a source triangle not yet taken, found among the
-     * triangles of the source vertices that match its first corner. */
-    for (t = 0; t < d->index_count / 3 && !result; ++t) {
-        const uint32_t *dt = d->indices + 3 * t;
-        const double x = d->positions[3 * dt[0]];
-        int found = 0;
-        for (i = tmm_lower(&ss, x - b.position[0]);
-             i < ss.count && (double)src->positions[3 * ss.order[i]] <= x + b.position[0] && !found;
-             ++i) {
-            const uint32_t sv = ss.order[i];
-            if (!used[sv] || !tmm_vertex_match(src, sv, d, dt[0], &b))
-                continue;
-            for (uint32_t k = first[sv]; k < first[sv + 1] && !found; ++k) {
-                const uint32_t u = tris[k];
-                const uint32_t *st = src->indices + 3 * u;
-                if (taken[u])
+    /* Each pack triangle matched to its own source triangle: the candidates
+     * of a pack triangle are found among the triangles of the source
+     * vertices that match its first corner; then a bipartite matching
+     * (augmenting paths, Kuhn's), because a greedy choice can take the one
+     * source triangle another pack triangle needed when corners at one
+     * position match more than one pack vertex (normals a rounding apart). */
+    {
+        uint32_t *cand_first = (uint32_t *)calloc((size_t)ts + 2, sizeof(uint32_t));
+        uint32_t *cand = NULL, cand_count = 0, cand_cap = 0;
+        uint32_t *owner = (uint32_t *)malloc(((size_t)ts + 1) * sizeof(uint32_t));
+        uint32_t *stamp = (uint32_t *)calloc((size_t)ts + 1, sizeof(uint32_t));
+        uint32_t *stack = (uint32_t *)malloc(((size_t)ts + 1) * 2 * sizeof(uint32_t));
+        if (!cand_first || !owner || !stamp || !stack) {
+            result = "out of memory";
+        }
+        for (t = 0; t < d->index_count / 3 && !result; ++t) {
+            const uint32_t *dt = d->indices + 3 * t;
+            const double x = d->positions[3 * dt[0]];
+            cand_first[t] = cand_count;
+            for (i = tmm_lower(&ss, x - b.position[0]);
+                 i < ss.count && (double)src->positions[3 * ss.order[i]] <= x + b.position[0] &&
+                 !result;
+                 ++i) {
+                const uint32_t sv = ss.order[i];
+                if (!used[sv] || !tmm_vertex_match(src, sv, d, dt[0], &b))
                     continue;
-                for (int rot = 0; rot < 3 && !found; ++rot) {
-                    if (st[rot] == sv && tmm_vertex_match(src, st[(rot + 1) % 3], d, dt[1], &b) &&
-                        tmm_vertex_match(src, st[(rot + 2) % 3], d, dt[2], &b)) {
-                        taken[u] = 1;
-                        found = 1;
+                for (uint32_t k = first[sv]; k < first[sv + 1]; ++k) {
+                    const uint32_t u = tris[k];
+                    const uint32_t *st = src->indices + 3 * u;
+                    int found = 0;
+                    for (int rot = 0; rot < 3 && !found; ++rot)
+                        found = st[rot] == sv &&
+                                tmm_vertex_match(src, st[(rot + 1) % 3], d, dt[1], &b) &&
+                                tmm_vertex_match(src, st[(rot + 2) % 3], d, dt[2], &b);
+                    if (!found)
+                        continue;
+                    if (cand_count == cand_cap) {
+                        const uint32_t cap = cand_cap ? 2 * cand_cap : 64;
+                        uint32_t *grown = (uint32_t *)realloc(cand, cap * sizeof(uint32_t));
+                        if (!grown) {
+                            result = "out of memory";
+                            break;
+                        }
+                        cand = grown;
+                        cand_cap = cap;
                     }
+                    cand[cand_count++] = u;
                 }
             }
+            if (!result && cand_count == cand_first[t]) {
+                snprintf(msg, sizeof msg, "pack triangle %u matches no source triangle", t);
+                result = msg;
+            }
         }
-        if (!found) {
-            snprintf(msg, sizeof msg, "pack triangle %u matches no source triangle", t);
-            result = msg;
+        cand_first[d->index_count / 3] = cand_count;
+        for (w = 0; w < ts && !result; ++w)
+            owner[w] = UINT32_MAX;
+        /* One augmenting search per pack triangle, iterative (a stack of
+         * (pack triangle, next candidate) pairs). */
+        for (t = 0; t < d->index_count / 3 && !result; ++t) {
+            uint32_t depth = 0, ok = 0;
+            stack[0] = t;
+            stack[1] = cand_first[t];
+            depth = 1;
+            while (depth && !ok) {
+                uint32_t *top = stack + 2 * (depth - 1);
+                if (top[1] == cand_first[top[0] + 1]) {
+                    --depth; /* no candidate left here */
+                    continue;
+                }
+                const uint32_t cu = cand[top[1]++];
+                if (stamp[cu] == t + 1)
+                    continue;
+                stamp[cu] = t + 1;
+                if (owner[cu] == UINT32_MAX) {
+                    /* Free: flip the path. */
+                    for (uint32_t level = depth; level-- > 0;) {
+                        const uint32_t pt = stack[2 * level];
+                        const uint32_t took = cand[stack[2 * level + 1] - 1];
+                        owner[took] = pt;
+                    }
+                    ok = 1;
+                } else {
+                    stack[2 * depth] = owner[cu];
+                    stack[2 * depth + 1] = cand_first[owner[cu]];
+                    ++depth;
+                }
+            }
+            if (!ok) {
+                snprintf(msg, sizeof msg,
+                         "pack triangle %u has no source triangle of its own (more pack "
+                         "triangles than source ones match)",
+                         t);
+                result = msg;
+            }
         }
+        free(cand_first);
+        free(cand);
+        free(owner);
+        free(stamp);
+        free(stack);
     }
 done:
     free(used);
-    free(taken);
     free(first);
     free(tris);
     free(ss.order);
