@@ -12,15 +12,14 @@
  *      reach: reach_points): what a parent's error does to its children is
  *      then part of the parent's own measure, and the leaves keep the whole
  *      budget for what is left. Its ancestors are already lossy, so their
- *      errors count. A joint that
- *      moves is compensated: it codes the local rotation that turns it as
- *      the reference does under its parent's lossy transform (the whole
- *      transform, so scaled and mirrored parents too), so a parent's
- *      rotation error reaches it only as the shift of its position, and the
- *      parent's reach ends at its moving children (the hip's reach is its
- *      bones to the legs and spine, not the whole body: its lattice is 5-7x
- *      coarser). A child that does not move turns with its parent, and the
- *      parent reaches through it.
+ *      errors count. A joint that moves is compensated: it codes the local
+ *      rotation that turns it as the reference does under its parent's
+ *      lossy transform (the whole transform, so scaled and mirrored parents
+ *      too), so a parent's rotation error reaches it only as the shift of
+ *      its position, and the parent's reach ends at its moving children
+ *      (the hip's reach is its bones to the legs and spine, not the whole
+ *      body: its lattice is 5-7x coarser). A child that does not move turns
+ *      with its parent, and the parent reaches through it.
  *   3. Per track of the joint: the bind pose if that stays inside the share,
  *      else one constant value if that does, else a quantized track whose
  *      lattice step is searched (bisection in octaves) for the coarsest one
@@ -223,29 +222,36 @@ static void matrix_quat(const double m[9], double q[4])
 #undef M
 }
 
-/* inverse(l) * r of two 3x3 matrices (column-major); 0 when l is singular. */
-static int left_divide(const double l[9], const double r[9], double out[9])
+/* x with a x = b for a 3x3 matrix a (column-major); 0 when singular. */
+static int solve3(const double a[9], const double b[3], double x[3])
 {
-    /* The inverse's columns from the cross products of l's columns. */
-    const double *c0 = l, *c1 = l + 3, *c2 = l + 6;
-    double x[3][3];
-    x[0][0] = c1[1] * c2[2] - c1[2] * c2[1];
-    x[0][1] = c1[2] * c2[0] - c1[0] * c2[2];
-    x[0][2] = c1[0] * c2[1] - c1[1] * c2[0];
-    x[1][0] = c2[1] * c0[2] - c2[2] * c0[1];
-    x[1][1] = c2[2] * c0[0] - c2[0] * c0[2];
-    x[1][2] = c2[0] * c0[1] - c2[1] * c0[0];
-    x[2][0] = c0[1] * c1[2] - c0[2] * c1[1];
-    x[2][1] = c0[2] * c1[0] - c0[0] * c1[2];
-    x[2][2] = c0[0] * c1[1] - c0[1] * c1[0];
-    const double det = c0[0] * x[0][0] + c0[1] * x[0][1] + c0[2] * x[0][2];
+    const double *c0 = a, *c1 = a + 3, *c2 = a + 6;
+    double r0[3], r1[3], r2[3]; /* rows of the adjugate: c1 x c2, c2 x c0, c0 x c1 */
+    r0[0] = c1[1] * c2[2] - c1[2] * c2[1];
+    r0[1] = c1[2] * c2[0] - c1[0] * c2[2];
+    r0[2] = c1[0] * c2[1] - c1[1] * c2[0];
+    r1[0] = c2[1] * c0[2] - c2[2] * c0[1];
+    r1[1] = c2[2] * c0[0] - c2[0] * c0[2];
+    r1[2] = c2[0] * c0[1] - c2[1] * c0[0];
+    r2[0] = c0[1] * c1[2] - c0[2] * c1[1];
+    r2[1] = c0[2] * c1[0] - c0[0] * c1[2];
+    r2[2] = c0[0] * c1[1] - c0[1] * c1[0];
+    const double det = c0[0] * r0[0] + c0[1] * r0[1] + c0[2] * r0[2];
     if (!(fabs(det) > 1e-300))
         return 0;
-    /* Row i of inverse(l) is x[i] / det. */
+    x[0] = (r0[0] * b[0] + r0[1] * b[1] + r0[2] * b[2]) / det;
+    x[1] = (r1[0] * b[0] + r1[1] * b[1] + r1[2] * b[2]) / det;
+    x[2] = (r2[0] * b[0] + r2[1] * b[1] + r2[2] * b[2]) / det;
+    return 1;
+}
+
+/* inverse(l) * r of two 3x3 matrices (column-major), column by column; 0
+ * when l is singular. */
+static int left_divide(const double l[9], const double r[9], double out[9])
+{
     for (int c = 0; c < 3; ++c) {
-        for (int i = 0; i < 3; ++i)
-            out[c * 3 + i] =
-                (x[i][0] * r[c * 3] + x[i][1] * r[c * 3 + 1] + x[i][2] * r[c * 3 + 2]) / det;
+        if (!solve3(l, r + 3 * c, out + 3 * c))
+            return 0;
     }
     return 1;
 }
@@ -612,29 +618,6 @@ static void clip_release(skc_enc_clip *e)
     free(e->mid);
     free(e->pt_start);
     free(e->pt_q);
-}
-
-/* x with a x = b for a 3x3 matrix a (column-major); 0 when singular. */
-static int solve3(const double a[9], const double b[3], double x[3])
-{
-    const double *c0 = a, *c1 = a + 3, *c2 = a + 6;
-    double r0[3], r1[3], r2[3]; /* rows of the adjugate: c1 x c2, c2 x c0, c0 x c1 */
-    r0[0] = c1[1] * c2[2] - c1[2] * c2[1];
-    r0[1] = c1[2] * c2[0] - c1[0] * c2[2];
-    r0[2] = c1[0] * c2[1] - c1[1] * c2[0];
-    r1[0] = c2[1] * c0[2] - c2[2] * c0[1];
-    r1[1] = c2[2] * c0[0] - c2[0] * c0[2];
-    r1[2] = c2[0] * c0[1] - c2[1] * c0[0];
-    r2[0] = c0[1] * c1[2] - c0[2] * c1[1];
-    r2[1] = c0[2] * c1[0] - c0[0] * c1[2];
-    r2[2] = c0[0] * c1[1] - c0[1] * c1[0];
-    const double det = c0[0] * r0[0] + c0[1] * r0[1] + c0[2] * r0[2];
-    if (!(fabs(det) > 1e-300))
-        return 0;
-    x[0] = (r0[0] * b[0] + r0[1] * b[1] + r0[2] * b[2]) / det;
-    x[1] = (r1[0] * b[0] + r1[1] * b[1] + r1[2] * b[2]) / det;
-    x[2] = (r2[0] * b[0] + r2[1] * b[1] + r2[2] * b[2]) / det;
-    return 1;
 }
 
 /* The points each joint's reach measure looks at besides its own shell:
