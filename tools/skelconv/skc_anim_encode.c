@@ -636,39 +636,39 @@ static void clip_release(skc_enc_clip *e)
 static void reach_points(skc_enc_clip *e)
 {
     const size_t J = e->J, F = e->F;
-    size_t P = 0;
+    /* d is a point of its parent, and of each joint above for as long as
+     * the joints on the way do not move: counted, then listed by joint. */
     size_t *start = calloc(J + 1, sizeof(size_t));
     if (!start)
         return;
-    P = 0;
-    for (size_t j = 0; j < J; ++j) {
-        start[j] = P;
-        for (size_t d = j + 1; d < J; ++d) {
-            int32_t a = e->parents[d];
-            while (a >= 0 && (size_t)a != j && !e->moves[a])
-                a = e->parents[a];
-            if (a >= 0 && (size_t)a == j)
-                ++P;
+    for (size_t d = 0; d < J; ++d) {
+        for (int32_t a = e->parents[d]; a >= 0; a = e->parents[a]) {
+            ++start[a + 1];
+            if (e->moves[a])
+                break;
         }
     }
-    start[J] = P;
+    for (size_t j = 0; j < J; ++j)
+        start[j + 1] += start[j];
+    const size_t P = start[J];
     uint32_t *who = malloc((P ? P : 1) * sizeof(uint32_t));
+    size_t *fill = calloc(J ? J : 1, sizeof(size_t));
     double(*q)[3] = malloc((F * P > 0 ? F * P : 1) * sizeof(*q));
-    if (!who || !q) {
+    if (!who || !fill || !q) {
         free(start);
         free(who);
+        free(fill);
         free(q);
         return;
     }
-    for (size_t j = 0, k = 0; j < J; ++j) {
-        for (size_t d = j + 1; d < J; ++d) {
-            int32_t a = e->parents[d];
-            while (a >= 0 && (size_t)a != j && !e->moves[a])
-                a = e->parents[a];
-            if (a >= 0 && (size_t)a == j)
-                who[k++] = (uint32_t)d;
+    for (size_t d = 0; d < J; ++d) {
+        for (int32_t a = e->parents[d]; a >= 0; a = e->parents[a]) {
+            who[start[a] + fill[a]++] = (uint32_t)d;
+            if (e->moves[a])
+                break;
         }
     }
+    free(fill);
     for (size_t f = 0; f < F; ++f) {
         for (size_t j = 0; j < J; ++j) {
             const skc_xform *r = &e->ref[f * J + j];
