@@ -68,6 +68,9 @@
  * a small part of the stream (measured on the seed characters). */
 #define SKC_SEGMENT_LOG2 3u
 
+/* The most points a joint's reach is measured at (reach_points). */
+#define SKC_MAX_REACH_POINTS 16u
+
 /* Budget split between the kinds a joint animates (normalised over the
  * ones it does): rotation errors grow with the reach, translations not. */
 static const double k_kind_weight[4] = {0.0, 0.3, 0.7, 0.1};
@@ -650,15 +653,13 @@ static void reach_points(skc_enc_clip *e)
     }
     for (size_t j = 0; j < J; ++j)
         start[j + 1] += start[j];
-    const size_t P = start[J];
-    uint32_t *who = malloc((P ? P : 1) * sizeof(uint32_t));
+    const size_t total = start[J];
+    uint32_t *who = malloc((total ? total : 1) * sizeof(uint32_t));
     size_t *fill = calloc(J ? J : 1, sizeof(size_t));
-    double(*q)[3] = malloc((F * P > 0 ? F * P : 1) * sizeof(*q));
-    if (!who || !fill || !q) {
+    if (!who || !fill) {
         free(start);
         free(who);
         free(fill);
-        free(q);
         return;
     }
     for (size_t d = 0; d < J; ++d) {
@@ -669,6 +670,46 @@ static void reach_points(skc_enc_clip *e)
         }
     }
     free(fill);
+    /* At most SKC_MAX_REACH_POINTS per joint, the farthest in the first
+     * frame (a joint over hundreds of joints that do not move would
+     * otherwise measure hundreds of points at every frame of every trial;
+     * the nearer ones matter least, and the clip is measured in full at
+     * the end all the same). */
+    size_t kept = 0;
+    for (size_t j = 0; j < J; ++j) {
+        const size_t b = start[j], n = start[j + 1] - b;
+        uint32_t *list = who + b;
+        if (n > SKC_MAX_REACH_POINTS) {
+            for (size_t x = 0; x < SKC_MAX_REACH_POINTS; ++x) {
+                size_t best = x;
+                double far = -1.0;
+                for (size_t y = x; y < n; ++y) {
+                    const double *pd = e->ref[list[y]].p, *pj = e->ref[j].p;
+                    const double dx = pd[0] - pj[0], dy = pd[1] - pj[1], dz = pd[2] - pj[2];
+                    const double d2 = dx * dx + dy * dy + dz * dz;
+                    if (d2 > far) {
+                        far = d2;
+                        best = y;
+                    }
+                }
+                const uint32_t t = list[x];
+                list[x] = list[best];
+                list[best] = t;
+            }
+        }
+        const size_t keep = n < SKC_MAX_REACH_POINTS ? n : SKC_MAX_REACH_POINTS;
+        memmove(who + kept, list, keep * sizeof(uint32_t));
+        start[j] = kept;
+        kept += keep;
+    }
+    start[J] = kept;
+    const size_t P = kept;
+    double(*q)[3] = malloc((F * P > 0 ? F * P : 1) * sizeof(*q));
+    if (!q) {
+        free(start);
+        free(who);
+        return;
+    }
     for (size_t f = 0; f < F; ++f) {
         for (size_t j = 0; j < J; ++j) {
             const skc_xform *r = &e->ref[f * J + j];
