@@ -764,8 +764,11 @@ static void clip_reference(skc_enc_clip *e)
         e->tracks[tr->joint * 3 + tr->kind - 1].present = 1;
         if (tr->kind == SKP_TRACK_ROTATION && tr->encoding == SKP_TRACK_UNIFORM) {
             /* It moves when it turns further from its first sample than
-             * the angle that moves its shell by the tolerance. */
-            const double lim = e->eps / e->shell;
+             * twice the angle that moves its shell by the tolerance (one
+             * that turns less is mostly a constant, which compensation
+             * would make a quantized track; once the angle: 0.5 % larger
+             * on ArmyPilot, 1 % on bvh_test3, no input smaller). */
+            const double lim = 2.0 * e->eps / e->shell;
             for (size_t f = 1; f < F && !e->moves[tr->joint]; ++f) {
                 const double d = fabs(skr_quat_dot(tr->values + f * 4, tr->values));
                 e->moves[tr->joint] |= 2.0 * acos(fmin(1.0, d)) > lim;

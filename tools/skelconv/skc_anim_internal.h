@@ -95,9 +95,10 @@ typedef struct skc_enc_clip {
     /* Per joint: the frame of its largest error at the shell, and scratch
      * for a subtree's new ones and for a path down the hierarchy. */
     uint32_t *worst_f, *new_worst_f, *path;
-    /* Compensation: a joint that moves (moves[j]) codes the local rotation
+    /* Compensation: a joint that moves (moves[j]: it turns further than
+     * twice the tolerance's angle at the shell) codes the local rotation
      * that turns it as the reference does under its parent's lossy model
-     * rotation (tq: the joint being coded, F frames), so that a parent's
+     * transform (tq: the joint being coded, F frames), so that a parent's
      * rotation error does not turn its children. */
     float (*tq)[4];
     uint8_t *moves;
