@@ -76,16 +76,6 @@ static uint8_t *fuzz_fix_checksums(const uint8_t *data, size_t size)
 
 /* ---- what a loaded pack promises ---------------------------------------- */
 
-static int fuzz_finite(const float *v, size_t n)
-{
-    size_t i;
-    for (i = 0; i < n; ++i) {
-        if (!isfinite(v[i]))
-            return 0;
-    }
-    return 1;
-}
-
 static void fuzz_check_structure(const skr_pack *pack)
 {
     uint32_t i, j;

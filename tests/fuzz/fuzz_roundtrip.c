@@ -458,15 +458,6 @@ static int rt_corrupt(rt_src *s, skc_model *m, size_t *hidden_joints)
 
 /* ---- the clip codec ----------------------------------------------------------- */
 
-static int rt_finite(const float *v, size_t n)
-{
-    for (size_t i = 0; i < n; ++i) {
-        if (!isfinite(v[i]))
-            return 0;
-    }
-    return 1;
-}
-
 /* The codec's and the writer's errors, printed: any is a broken contract. */
 static void rt_print_fn(void *user, skc_level level, skc_msg id, const char *file,
                         const char *message)
@@ -507,8 +498,8 @@ static void rt_compress(rt_src *s, skc_model *m)
             skr_sample_job job = {p, c, t, SKR_WRAP_CLAMP, out, p->joint_count};
             FUZZ_CHECK(skr_sample_job_run(&job) == SKR_OK);
             for (uint32_t j = 0; j < p->joint_count; ++j) {
-                FUZZ_CHECK(rt_finite(out[j].translation, 3) && rt_finite(out[j].rotation, 4) &&
-                           rt_finite(out[j].scale, 3));
+                FUZZ_CHECK(fuzz_finite(out[j].translation, 3) && fuzz_finite(out[j].rotation, 4) &&
+                           fuzz_finite(out[j].scale, 3));
             }
         }
     }
