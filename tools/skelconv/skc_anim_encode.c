@@ -77,7 +77,19 @@ static const double k_kind_weight[4] = {0.0, 0.3, 0.7, 0.1};
 
 /* ---- errors --------------------------------------------------------------- */
 
-double skc_enc_joint_pass(skc_enc_clip *e, size_t j, double (*o)[3], double limit,
+/* Joint j's error at frame f (transform i) where at says. */
+static double joint_error_at(const skc_enc_clip *e, size_t j, size_t f, size_t i,
+                             skc_enc_measure at)
+{
+    double err = skc_vertex_error_at(&e->ref[i], &e->lossy[i], e->o_shell[i]);
+    if (at == SKC_ENC_AT_REACH) {
+        for (size_t k = e->pt_start[j]; k < e->pt_start[j + 1]; ++k)
+            err = fmax(err, skc_point_error(&e->ref[i], &e->lossy[i], e->pt_q[f * e->P + k]));
+    }
+    return err;
+}
+
+double skc_enc_joint_pass(skc_enc_clip *e, size_t j, skc_enc_measure at, double limit,
                           uint32_t *worst_frame)
 {
     const int32_t p = e->parents[j];
@@ -92,24 +104,7 @@ double skc_enc_joint_pass(skc_enc_clip *e, size_t j, double (*o)[3], double limi
             e->lossy[i] = local;
         else
             skc_xform_mul(&e->lossy[i], &e->lossy[f * e->J + (size_t)p], &local);
-        double err;
-        if (o == e->o_reach && e->pt_start) {
-            err = skc_vertex_error_at(&e->ref[i], &e->lossy[i], e->o_shell[i]);
-            const skc_xform *r = &e->ref[i], *l = &e->lossy[i];
-            for (size_t k = e->pt_start[j]; k < e->pt_start[j + 1]; ++k) {
-                const double *q = e->pt_q[f * e->P + k];
-                double d2 = 0.0;
-                for (int row = 0; row < 3; ++row) {
-                    const double d =
-                        (l->a[row] - r->a[row]) * q[0] + (l->a[3 + row] - r->a[3 + row]) * q[1] +
-                        (l->a[6 + row] - r->a[6 + row]) * q[2] + (l->p[row] - r->p[row]);
-                    d2 += d * d;
-                }
-                err = fmax(err, sqrt(d2));
-            }
-        } else {
-            err = skc_vertex_error_at(&e->ref[i], &e->lossy[i], o[i]);
-        }
+        const double err = joint_error_at(e, j, f, i, at);
         if (err > limit)
             return err;
         if (err > worst) {
@@ -125,7 +120,7 @@ double skc_enc_joint_pass(skc_enc_clip *e, size_t j, double (*o)[3], double limi
  * the lossy model transforms of its ancestors; fills lossy[.. j]. */
 static double joint_error(skc_enc_clip *e, size_t j)
 {
-    return skc_enc_joint_pass(e, j, e->o_reach, INFINITY, NULL);
+    return skc_enc_joint_pass(e, j, SKC_ENC_AT_REACH, INFINITY, NULL);
 }
 
 /* Whether joint j stays within limit at its reach over every frame (the
@@ -133,7 +128,7 @@ static double joint_error(skc_enc_clip *e, size_t j)
  * lossy[.. j] partly filled; joint_error fills it again). */
 static int joint_within(skc_enc_clip *e, size_t j, double limit)
 {
-    return skc_enc_joint_pass(e, j, e->o_reach, limit, NULL) <= limit;
+    return skc_enc_joint_pass(e, j, SKC_ENC_AT_REACH, limit, NULL) <= limit;
 }
 
 float *skc_enc_local_slot(skc_enc_clip *e, uint8_t kind, size_t f, size_t j)
@@ -555,7 +550,6 @@ static int clip_alloc(skc_enc_clip *e)
     e->ls = malloc(FJ * sizeof(*e->ls));
     e->ref = calloc(FJ ? FJ : 1, sizeof(*e->ref));
     e->o_shell = malloc((FJ ? FJ : 1) * sizeof(*e->o_shell));
-    e->o_reach = malloc((FJ ? FJ : 1) * sizeof(*e->o_reach));
     e->lossy = calloc(FJ ? FJ : 1, sizeof(*e->lossy));
     e->reach = malloc(e->J * sizeof(double));
     e->share = malloc(e->J * sizeof(double));
@@ -576,8 +570,8 @@ static int clip_alloc(skc_enc_clip *e)
     e->moves = calloc(e->J ? e->J : 1, 1);
     e->mid = malloc((e->J ? e->J : 1) * 2 * sizeof(*e->mid));
     return e->parents && e->rt && e->rr && e->rs && e->lt && e->lr && e->ls && e->ref && e->lossy &&
-                   e->o_shell && e->o_reach && e->reach && e->share && e->tracks && e->x && e->n &&
-                   e->rec && e->samples && e->sub && e->in_sub && e->saved && e->saved_local &&
+                   e->o_shell && e->reach && e->share && e->tracks && e->x && e->n && e->rec &&
+                   e->samples && e->sub && e->in_sub && e->saved && e->saved_local &&
                    e->best_samples && e->worst_f && e->new_worst_f && e->path && e->tq &&
                    e->moves && e->mid
                ? 0
@@ -599,7 +593,6 @@ static void clip_release(skc_enc_clip *e)
     free(e->ls);
     free(e->ref);
     free(e->o_shell);
-    free(e->o_reach);
     free(e->lossy);
     free(e->reach);
     free(e->share);
@@ -633,17 +626,16 @@ static void clip_release(skc_enc_clip *e)
  * less than a point off the axes gets, and more than a child on an axis
  * gets from a turn about that axis: the dwarf's own clip overshot twice at
  * fingers that do not move under a hand that does, and was coded three
- * times; now once, and the seed characters' clips are 1-2 % smaller. When
- * memory runs out here the search uses those vertices (e->o_reach); the
- * clip is measured at the true shell all the same. */
-static void reach_points(skc_enc_clip *e)
+ * times; now once, and the seed characters' clips are 1-2 % smaller.
+ * Returns 0, or -1 when memory ran out. */
+static int reach_points(skc_enc_clip *e)
 {
     const size_t J = e->J, F = e->F;
     /* d is a point of its parent, and of each joint above for as long as
      * the joints on the way do not move: counted, then listed by joint. */
     size_t *start = calloc(J + 1, sizeof(size_t));
     if (!start)
-        return;
+        return -1;
     for (size_t d = 0; d < J; ++d) {
         for (int32_t a = e->parents[d]; a >= 0; a = e->parents[a]) {
             ++start[a + 1];
@@ -660,7 +652,7 @@ static void reach_points(skc_enc_clip *e)
         free(start);
         free(who);
         free(fill);
-        return;
+        return -1;
     }
     for (size_t d = 0; d < J; ++d) {
         for (int32_t a = e->parents[d]; a >= 0; a = e->parents[a]) {
@@ -708,7 +700,7 @@ static void reach_points(skc_enc_clip *e)
     if (!q) {
         free(start);
         free(who);
-        return;
+        return -1;
     }
     for (size_t f = 0; f < F; ++f) {
         for (size_t j = 0; j < J; ++j) {
@@ -735,10 +727,12 @@ static void reach_points(skc_enc_clip *e)
     e->pt_start = start;
     e->pt_q = q;
     e->P = P;
+    return 0;
 }
 
-/* Reference locals, model transforms, reach and shares. */
-static void clip_reference(skc_enc_clip *e)
+/* Reference locals, model transforms, reach, shares and the reach's
+ * points; 0, or -1 when memory ran out. */
+static int clip_reference(skc_enc_clip *e)
 {
     const skc_clip *cl = e->clip;
     const size_t F = e->F, J = e->J;
@@ -786,8 +780,7 @@ static void clip_reference(skc_enc_clip *e)
                 skc_xform_mul(&e->ref[i], &e->ref[f * J + (size_t)e->parents[j]], &local);
         }
     }
-    /* Reach as one distance (the search's first guess, and the axis
-     * vertices if reach_points runs out of memory): the shell, or the
+    /* Reach as one distance (the search's first guess): the shell, or the
      * farthest descendant's reach plus the distance to it. Depth and
      * height below for the shares. */
     int *depth = calloc(J, sizeof(int)), *below = calloc(J, sizeof(int));
@@ -829,10 +822,9 @@ static void clip_reference(skc_enc_clip *e)
         for (size_t j = 0; j < J; ++j) {
             const size_t i = f * J + j;
             skc_vertex_offsets(&e->ref[i], e->shell, e->o_shell[i]);
-            skc_vertex_offsets(&e->ref[i], e->reach[j], e->o_reach[i]);
         }
     }
-    reach_points(e);
+    return reach_points(e);
 }
 
 double skc_enc_clip_metric(skc_enc_clip *e)
@@ -852,11 +844,15 @@ static float lerp_once(float a, float b, float w)
     return (float)((double)a + ((double)b - (double)a) * (double)w);
 }
 
-/* The clip's largest error at blend w between each two samples, where the
- * runtime blends them (translations and scales linearly, rotations by
- * nlerp). */
-static double clip_metric_at(skc_enc_clip *e, float w)
+/* The clip's largest error halfway between its samples, where the runtime
+ * blends them (translations and scales linearly, rotations by nlerp), as
+ * --verify and a player meet it. The search works at the samples; halfway
+ * the errors of the hierarchy mostly stay inside the two around, but a
+ * child's rotation coded under its parent's lossy one (compensation) moves
+ * with both. */
+static double clip_metric_between(skc_enc_clip *e)
 {
+    const float w = 0.5f;
     double worst = 0.0;
     skc_xform *ref = e->mid, *lossy = e->mid + e->J;
     for (size_t f = 0; f + 1 < e->F; ++f) {
@@ -886,16 +882,6 @@ static double clip_metric_at(skc_enc_clip *e, float w)
         }
     }
     return worst;
-}
-
-/* The clip's largest error halfway between its samples, as --verify and
- * a player meet it. The search works at the samples; halfway the errors
- * of the hierarchy mostly stay inside the two around, but a child's
- * rotation coded under its parent's lossy one (compensation) moves with
- * both. */
-static double clip_metric_between(skc_enc_clip *e)
-{
-    return clip_metric_at(e, 0.5f);
 }
 
 static void clip_code(skc_enc_clip *e)
@@ -949,9 +935,8 @@ static int compress_clip(const skc_model *model, skc_clip *cl, double eps, doubl
     e.shell = shell;
     e.tighten = 1.0;
     int rc = -1;
-    if (clip_alloc(&e) != 0)
+    if (clip_alloc(&e) != 0 || clip_reference(&e) != 0)
         goto done;
-    clip_reference(&e);
     e.eps = eps - float_margin(&e, eps);
     for (int attempt = 0; attempt < 4; ++attempt) {
         clip_code(&e);

@@ -64,6 +64,18 @@ double skc_vertex_error_at(const skc_xform *ref, const skc_xform *lossy, const d
     return sqrt(worst);
 }
 
+double skc_point_error(const skc_xform *ref, const skc_xform *lossy, const double q[3])
+{
+    double d2 = 0.0;
+    for (int row = 0; row < 3; ++row) {
+        const double d =
+            (lossy->a[row] - ref->a[row]) * q[0] + (lossy->a[3 + row] - ref->a[3 + row]) * q[1] +
+            (lossy->a[6 + row] - ref->a[6 + row]) * q[2] + (lossy->p[row] - ref->p[row]);
+        d2 += d * d;
+    }
+    return sqrt(d2);
+}
+
 double skc_vertex_error(const skc_xform *ref, const skc_xform *lossy, double shell)
 {
     double o[3];

@@ -57,6 +57,11 @@ double skc_vertex_error(const skc_xform *ref, const skc_xform *lossy, double she
 void skc_vertex_offsets(const skc_xform *ref, double shell, double o[3]);
 double skc_vertex_error_at(const skc_xform *ref, const skc_xform *lossy, const double o[3]);
 
+/* How far a point fixed to the joint lands between ref and lossy: q in the
+ * joint's own coordinates (ref's frame; skc_vertex_error_at's vertices are
+ * the points o[c] along axis c). */
+double skc_point_error(const skc_xform *ref, const skc_xform *lossy, const double q[3]);
+
 /* Model transforms of a pose: local[j] composed up the hierarchy (parents
  * come first). */
 void skc_model_space(const int32_t *parents, size_t joint_count, const skc_xform *local,

@@ -47,6 +47,11 @@ typedef enum skc_enc_status {
     SKC_ENC_FLOAT
 } skc_enc_status;
 
+/* Where a joint's error is measured: at its own virtual vertices (the
+ * metric), or there and at the points its reach carries its errors to (the
+ * search's share of a joint: pt_start, pt_q). */
+typedef enum skc_enc_measure { SKC_ENC_AT_SHELL, SKC_ENC_AT_REACH } skc_enc_measure;
+
 typedef struct skc_enc_track {
     uint16_t joint;
     uint8_t kind;
@@ -68,12 +73,13 @@ typedef struct skc_enc_clip {
     float (*lt)[3], (*lr)[4], (*ls)[3];
     skc_xform *ref, *lossy; /* model transforms [f * J + j] */
     /* The virtual vertices' offsets along each ref transform's axes
-     * (skc_vertex_offsets) at the shell and at the joint's reach. */
-    double (*o_shell)[3], (*o_reach)[3];
+     * (skc_vertex_offsets) at the shell. */
+    double (*o_shell)[3];
+    /* reach: how far out a joint's errors carry, as one distance (the
+     * search's first guess); share: its part of the budget. */
     double *reach, *share;
     /* The reach measure's points (reach_points): joint j's are pt_q[f * P
-     * + k] for k in pt_start[j] .. pt_start[j + 1], in its reference frame.
-     * NULL: the axis vertices at the reach instead. */
+     * + k] for k in pt_start[j] .. pt_start[j + 1], in its reference frame. */
     size_t *pt_start, P;
     double (*pt_q)[3];
     skc_enc_track *tracks; /* 3 per joint: [j * 3 + kind - 1] */
@@ -134,7 +140,7 @@ int skc_enc_code_track(skc_enc_clip *e, uint8_t kind, uint8_t flags, const float
  * error over the frames with the virtual-vertex offsets o; it stops at the
  * first frame whose error is above limit and returns that error.
  * worst_frame, when not NULL, gets the frame of the largest. */
-double skc_enc_joint_pass(skc_enc_clip *e, size_t j, double (*o)[3], double limit,
+double skc_enc_joint_pass(skc_enc_clip *e, size_t j, skc_enc_measure at, double limit,
                           uint32_t *worst_frame);
 
 /* The lossy local of (joint j, kind) at frame f. */

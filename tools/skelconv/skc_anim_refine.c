@@ -72,7 +72,7 @@ static void subtree_keep(skc_enc_clip *e, size_t n, int restore)
 static int subtree_within(skc_enc_clip *e, size_t n)
 {
     for (size_t i = 0; i < n; ++i) {
-        if (skc_enc_joint_pass(e, e->sub[i], e->o_shell, e->eps, &e->new_worst_f[i]) > e->eps)
+        if (skc_enc_joint_pass(e, e->sub[i], SKC_ENC_AT_SHELL, e->eps, &e->new_worst_f[i]) > e->eps)
             return 0;
     }
     for (size_t i = 0; i < n; ++i)
