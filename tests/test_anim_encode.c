@@ -104,18 +104,21 @@ static int motion(int j, uint8_t kind, int f, float out[4])
     }
 }
 
-static void build(skc_model *m)
+/* m as a chain of count joints named prefix0, prefix1, ..., each offset_y[j]
+ * above its parent in a bind pose of no turn and unit scale, with one clip
+ * (clip_name, FRAMES frames at k_rate) and room for track_cap tracks. */
+static skc_clip *chain_model(skc_model *m, int count, const char *prefix, const float *offset_y,
+                             const char *clip_name, size_t track_cap)
 {
-    g_rng = 12345u; /* the same noise every time */
     memset(m, 0, sizeof(*m));
-    m->joint_count = JOINTS;
-    m->joints = calloc(JOINTS, sizeof(skc_joint));
-    for (int j = 0; j < JOINTS; ++j) {
+    m->joint_count = (uint32_t)count;
+    m->joints = calloc((size_t)count, sizeof(skc_joint));
+    for (int j = 0; j < count; ++j) {
         char name[16];
-        snprintf(name, sizeof(name), "j%d", j);
+        snprintf(name, sizeof(name), "%s%d", prefix, j);
         m->joints[j].name = skc_strdup(name);
         m->joints[j].parent = j - 1;
-        m->joints[j].translation[1] = j == 0 ? 0.9f : 0.3f;
+        m->joints[j].translation[1] = offset_y[j];
         m->joints[j].rotation[3] = 1.0f;
         m->joints[j].scale[0] = m->joints[j].scale[1] = m->joints[j].scale[2] = 1.0f;
         skr_mat4_identity(m->joints[j].inverse_bind);
@@ -123,13 +126,23 @@ static void build(skc_model *m)
     m->clip_count = 1;
     m->clips = calloc(1, sizeof(skc_clip));
     skc_clip *c = &m->clips[0];
-    c->name = skc_strdup("motion");
+    c->name = skc_strdup(clip_name);
     c->sample_rate = k_rate;
     c->frame_count = FRAMES;
     c->duration = (float)(FRAMES - 1) / k_rate;
+    c->tracks = calloc(track_cap, sizeof(skc_track));
+    return c;
+}
+
+static void build(skc_model *m)
+{
+    g_rng = 12345u; /* the same noise every time */
+    float offset[JOINTS];
+    for (int j = 0; j < JOINTS; ++j)
+        offset[j] = j == 0 ? 0.9f : 0.3f;
+    skc_clip *c = chain_model(m, JOINTS, "j", offset, "motion", 3 * JOINTS);
     c->root_joint = 0;
     c->flags = SKP_CLIP_LOOP;
-    c->tracks = calloc(3 * JOINTS, sizeof(skc_track));
     for (int j = 0; j < JOINTS; ++j) {
         for (uint8_t kind = 1; kind <= 3; ++kind) {
             float v[4];
@@ -198,30 +211,10 @@ static void lever_rotation(int j, int f, float q[4])
  * mirrored rig, as exporters write the other side of a body). */
 static void build_lever(skc_model *m, float mirror_x, float ref[2][FRAMES][4])
 {
-    memset(m, 0, sizeof(*m));
-    g_rng = 777u;
-    m->joint_count = 3;
-    m->joints = calloc(3, sizeof(skc_joint));
     static const float k_offset[3] = {0.0f, 0.05f, 1.0f};
-    for (int j = 0; j < 3; ++j) {
-        char name[16];
-        snprintf(name, sizeof(name), "lever%d", j);
-        m->joints[j].name = skc_strdup(name);
-        m->joints[j].parent = j - 1;
-        m->joints[j].translation[1] = k_offset[j];
-        m->joints[j].rotation[3] = 1.0f;
-        m->joints[j].scale[0] = m->joints[j].scale[1] = m->joints[j].scale[2] = 1.0f;
-        skr_mat4_identity(m->joints[j].inverse_bind);
-    }
+    g_rng = 777u;
+    skc_clip *c = chain_model(m, 3, "lever", k_offset, "lever", 2);
     m->joints[0].scale[0] = mirror_x;
-    m->clip_count = 1;
-    m->clips = calloc(1, sizeof(skc_clip));
-    skc_clip *c = &m->clips[0];
-    c->name = skc_strdup("lever");
-    c->sample_rate = k_rate;
-    c->frame_count = FRAMES;
-    c->duration = (float)(FRAMES - 1) / k_rate;
-    c->tracks = calloc(2, sizeof(skc_track));
     for (int j = 0; j < 2; ++j) {
         skc_track *t = &c->tracks[c->track_count++];
         t->joint = (uint16_t)j;

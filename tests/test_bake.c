@@ -97,6 +97,24 @@ static int bake_sample(const char *model, const char *walk, const char *map, con
     return bake_sample_threads(model, walk, map, out, depfile, 0, result, cap);
 }
 
+/* model alone (no motion) into out, with a depfile when dep is set; the
+ * notes captured quietly into a fresh cap, the files into a fresh result. */
+static int bake_model(const char *model, const char *out, const char *dep, skc_bake_result *result,
+                      capture *cap)
+{
+    memset(result, 0, sizeof(*result));
+    memset(cap, 0, sizeof(*cap));
+    cap->quiet = 1;
+    skc_logger log = {capture_fn, cap};
+    skc_bake_desc desc;
+    memset(&desc, 0, sizeof(desc));
+    desc.input = model;
+    desc.output = out;
+    desc.depfile = dep;
+    desc.result = result;
+    return skc_bake(&desc, &log);
+}
+
 /* ---- the depfile's own rules -------------------------------------------------- */
 
 static void test_escape(void)
@@ -195,17 +213,9 @@ static void test_missing_texture(void)
     const char *out = at(g_root, "lost.pack");
     const char *dep = at(g_root, "lost.d");
     skc_bake_result result;
-    memset(&result, 0, sizeof(result));
-    capture cap = {{0}};
-    cap.quiet = 1;
-    skc_logger log = {capture_fn, &cap};
-    skc_bake_desc desc;
-    memset(&desc, 0, sizeof(desc));
-    desc.input = model;
-    desc.output = out;
-    desc.depfile = dep;
-    desc.result = &result;
-    CHECK(skc_bake(&desc, &log) == 0 && cap.count[SKC_MSG_TEXTURE_MISSING] == 1,
+    capture cap;
+    CHECK(bake_model(model, out, dep, &result, &cap) == 0 &&
+              cap.count[SKC_MSG_TEXTURE_MISSING] == 1,
           "lost.x bakes with a TEXTURE_MISSING warning");
     char want[2][PATH_MAX];
     char *dir_real = realpath(g_dir, NULL);
@@ -226,10 +236,8 @@ static void test_missing_texture(void)
     /* Once the texture is there, it is read and no longer missing. */
     mkdir(at(g_dir, "maps"), 0755);
     copy(at(g_dir, "sample_skin.png"), at(g_dir, "maps/not here.png"));
-    memset(&result, 0, sizeof(result));
-    memset(&cap, 0, sizeof(cap));
-    cap.quiet = 1;
-    CHECK(skc_bake(&desc, &log) == 0 && cap.count[SKC_MSG_TEXTURE_MISSING] == 0,
+    CHECK(bake_model(model, out, dep, &result, &cap) == 0 &&
+              cap.count[SKC_MSG_TEXTURE_MISSING] == 0,
           "lost.x finds its texture once it exists");
     CHECK(result.files.missing_count == 0 &&
               contains(result.files.read, result.files.read_count, at(g_dir, "maps/not here.png")),
@@ -270,16 +278,9 @@ static void test_undecodable_texture(void)
     free(png);
     const char *out = at(g_root, "cut.pack");
     skc_bake_result result;
-    memset(&result, 0, sizeof(result));
-    capture cap = {{0}};
-    cap.quiet = 1;
-    skc_logger log = {capture_fn, &cap};
-    skc_bake_desc desc;
-    memset(&desc, 0, sizeof(desc));
-    desc.input = model;
-    desc.output = out;
-    desc.result = &result;
-    CHECK(skc_bake(&desc, &log) == 0 && cap.count[SKC_MSG_TEXTURE_UNDECODABLE] == 1 &&
+    capture cap;
+    CHECK(bake_model(model, out, NULL, &result, &cap) == 0 &&
+              cap.count[SKC_MSG_TEXTURE_UNDECODABLE] == 1 &&
               strstr(cap.last_warning, "material 'Cut'") && result.texture_count == 1,
           "cut.x bakes with one TEXTURE_UNDECODABLE warning and one texture (%zu): %s",
           result.texture_count, cap.last_warning);
