@@ -303,15 +303,11 @@ int skc_enc_code_track(skc_enc_clip *e, uint8_t kind, uint8_t flags, const float
     double range = 0.0;
     for (uint32_t k = 0; k < C; ++k)
         range = fmax(range, hi[k] - lo[k]);
-    double want = 2.0 * delta;
-    /* Indices and origins must fit their fields. */
-    if (range / want > (double)((1u << SKP_MAX_KEY_BITS) - 2) ||
-        mag / want > (double)(SKP_MAX_LATTICE_BASE - 2))
-        return -1;
     skc_enc_code_free(c);
-    c->step = round_step(want);
+    c->step = round_step(2.0 * delta);
     c->delta = delta;
-    /* Again with the step itself, up to 6 % below want; and finite. */
+    /* Indices and origins must fit their fields, with the step itself (up
+     * to 6 % below the one asked for); and the step finite. */
     if (!(c->step > 0.0f) || !isfinite(c->step) ||
         range / c->step > (double)((1u << SKP_MAX_KEY_BITS) - 2) ||
         mag / c->step > (double)(SKP_MAX_LATTICE_BASE - 2))
