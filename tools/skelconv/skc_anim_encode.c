@@ -456,9 +456,10 @@ static void code_joint(skc_enc_clip *e, size_t j)
 {
     const double budget = e->share[j] * e->eps * e->tighten;
     int anim[4] = {0, 0, 0, 0};
-    skc_enc_rotation_target(e, j);
-    if (e->tracks[j * 3 + SKP_TRACK_ROTATION - 1].present)
+    if (e->tracks[j * 3 + SKP_TRACK_ROTATION - 1].present) {
+        skc_enc_rotation_target(e, j);
         set_target(e, j);
+    }
     const double base_err = joint_error(e, j);
     /* Bind or constant, each tested alone with the others as they are. */
     for (uint8_t kind = 1; kind <= 3; ++kind) {
