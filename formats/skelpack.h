@@ -43,7 +43,7 @@ extern "C" {
  * SKP_VERSION_MAJOR_OLDEST to SKP_VERSION_MAJOR; version 1 files use only
  * the encodings version 1 defined (formats/pack.md, "Compatibility"). */
 #define SKP_VERSION_MAJOR 2
-#define SKP_VERSION_MINOR 0
+#define SKP_VERSION_MINOR 1
 #define SKP_VERSION_MAJOR_OLDEST 1
 
 /* Section tags are four ASCII characters read as a little-endian uint32. */
@@ -319,13 +319,21 @@ typedef struct skp_track {
     uint8_t encoding; /* enum skp_track_encoding */
     uint32_t data;    /* encodings 1, 2: blob of float values; 3: 0 */
     /* 2.0 (a version 1 record ends here, at 8 bytes) */
-    float step;        /* quantized: lattice step, > 0 */
-    int32_t base[4];   /* quantized: value = (base + n) * step, |base| <= 2^24; [3] only with
-                          SKP_TRACK_FOUR_COMPONENTS, else 0 */
-    uint8_t key_bits;  /* quantized: bits of a lattice index n, 0 .. 24 */
-    uint8_t flags;     /* enum skp_track_flags */
-    uint16_t reserved; /* 0 */
+    float step;       /* quantized: lattice step, > 0 */
+    int32_t base[4];  /* quantized: value = (base + n) * step, |base| <= 2^24; [3] only with
+                         SKP_TRACK_FOUR_COMPONENTS, else 0 */
+    uint8_t key_bits; /* quantized: bits of a lattice index n, 0 .. 24 */
+    uint8_t flags;    /* enum skp_track_flags */
+    uint16_t shifts;  /* 2.1, quantized: component c's residual width shift in bits 4c .. 4c + 3
+                         (SKP_TRACK_SHIFT); else 0, and 0 before 2.1 */
 } skp_track;
+
+/* Component c's residual width shift: its residuals take max(0, w - shift)
+ * bits where the segment header says w. */
+#define SKP_TRACK_SHIFT(shifts, c) (((uint32_t)(shifts) >> (4u * (uint32_t)(c))) & 15u)
+#define SKP_MAX_WIDTH_SHIFT 15u
+/* The first minor version of major 2 with shifts. */
+#define SKP_VERSION_MINOR_SHIFTS 1
 
 /* A version 1 track record is the first 8 bytes of skp_track. */
 #define SKP_TRACK_V1_SIZE 8u

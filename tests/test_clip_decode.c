@@ -57,14 +57,21 @@ static void make_motion(uint32_t frames, int big_turn)
     }
 }
 
+/* Residual width shifts (2.1) for the four tracks below: a different one
+ * per component, none on some. */
+static const uint32_t k_shifts[4] = {0x520u, 0x7301u, 0x206u, 0x044u};
+
 static skr_pack *build(uint32_t frames, uint32_t g, int keys_mode, int relative, int four,
-                       float step)
+                       int shifted, float step)
 {
     const tpb_track_desc tracks[4] = {
-        {0, SKP_TRACK_TRANSLATION, SKP_TRACK_QUANTIZED, &g_t[0][0], 0, 0},
-        {1, SKP_TRACK_ROTATION, SKP_TRACK_QUANTIZED, &g_r[0][0], relative, four},
-        {2, SKP_TRACK_ROTATION, SKP_TRACK_QUANTIZED, &g_r2[0][0], relative, 0},
-        {2, SKP_TRACK_SCALE, SKP_TRACK_QUANTIZED, &g_s[0][0], 0, 0},
+        {0, SKP_TRACK_TRANSLATION, SKP_TRACK_QUANTIZED, &g_t[0][0], 0, 0,
+         shifted ? k_shifts[0] : 0u},
+        {1, SKP_TRACK_ROTATION, SKP_TRACK_QUANTIZED, &g_r[0][0], relative, four,
+         shifted ? (four ? k_shifts[1] : k_shifts[1] & 0xFFFu) : 0u},
+        {2, SKP_TRACK_ROTATION, SKP_TRACK_QUANTIZED, &g_r2[0][0], relative, 0,
+         shifted ? k_shifts[2] : 0u},
+        {2, SKP_TRACK_SCALE, SKP_TRACK_QUANTIZED, &g_s[0][0], 0, 0, shifted ? k_shifts[3] : 0u},
     };
     const tpb_clip_desc clip = {
         "clip",   (float)(frames - 1) / 32.0f, 32.0f, frames, SKP_CLIP_LOOP, 0, tracks, 4, step, g,
@@ -192,16 +199,17 @@ static void test_sampling(void)
     for (uint32_t g = 1; g <= SKP_MAX_SEGMENT_LOG2; ++g) {
         for (size_t fc = 0; fc < sizeof frame_counts / sizeof frame_counts[0]; ++fc) {
             for (int keys = 0; keys <= 1; ++keys) {
-                for (int variant = 0; variant < 3; ++variant) {
+                for (int variant = 0; variant < 6; ++variant) {
                     const uint32_t frames = frame_counts[fc];
-                    const int relative = variant >= 1, four = variant == 2;
+                    const int relative = variant % 3 >= 1, four = variant % 3 == 2;
+                    const int shifted = variant >= 3;
                     char what[128];
                     skr_pack *pack;
                     make_motion(frames, four);
-                    pack = build(frames, g, keys, relative, four, step);
-                    snprintf(what, sizeof what, "g %u, %u frames, %s, %s%s", g, frames,
+                    pack = build(frames, g, keys, relative, four, shifted, step);
+                    snprintf(what, sizeof what, "g %u, %u frames, %s, %s%s%s", g, frames,
                              keys ? "keys" : "levels", relative ? "relative" : "absolute",
-                             four ? ", four components" : "");
+                             four ? ", four components" : "", shifted ? ", width shifts" : "");
                     bad = 0;
                     check_lattice(pack, frames, relative, four, step, what, &bad);
                     check_clip(pack, what, &bad);
@@ -213,6 +221,55 @@ static void test_sampling(void)
         }
     }
     printf("  %d clips: whole samples exact, blends between, unpack agrees, order-free\n", cases);
+}
+
+/* Shifts that suit the motion: the root's travel along x is a line and
+ * along z a parabola, whose residuals are far smaller than those of its bob
+ * along y, so shifting x and z by 3 bits keeps every residual and takes
+ * fewer bits; the samples are the same. */
+static void test_shifts_smaller(void)
+{
+    const float step = 1.0f / 4096.0f;
+    const tpb_track_desc plain_track = {
+        0, SKP_TRACK_TRANSLATION, SKP_TRACK_QUANTIZED, &g_t[0][0], 0, 0, 0};
+    tpb_track_desc shifted_track = plain_track;
+    printf("width shifts that suit the motion: same samples, fewer bits\n");
+    shifted_track.shifts = 0x303u;
+    make_motion(71, 0);
+    for (int keys = 0; keys <= 1; ++keys) {
+        const tpb_clip_desc plain_clip = {"clip", 70.0f / 32.0f, 32.0f, 71,  0, 0, &plain_track,
+                                          1,      step,          4,     keys};
+        tpb_clip_desc shifted_clip = plain_clip;
+        skr_pack *plain, *shifted;
+        uint64_t bits_plain = 0, bits_shifted = 0;
+        uint32_t f;
+        int same = 1;
+        shifted_clip.tracks = &shifted_track;
+        plain = tpb_load_clips(k_joints, JOINTS, &plain_clip, 1);
+        shifted = tpb_load_clips(k_joints, JOINTS, &shifted_clip, 1);
+        CHECK(skr_track_stored_bits(&plain->clips[0], 0, &bits_plain) == SKR_OK, "stored bits");
+        CHECK(skr_track_stored_bits(&shifted->clips[0], 0, &bits_shifted) == SKR_OK, "stored bits");
+        for (f = 0; f < 71 && same; ++f) {
+            skr_transform a[JOINTS], c[JOINTS];
+            skr_sample_job job = {
+                plain, &plain->clips[0], ((float)f + 0.5f) / 32.0f, SKR_WRAP_CLAMP, a, JOINTS};
+            skr_sample_job_run(&job);
+            job.pack = shifted;
+            job.clip = &shifted->clips[0];
+            job.output = c;
+            skr_sample_job_run(&job);
+            same = memcmp(a, c, sizeof a) == 0;
+        }
+        CHECK(same, "%s: shifted and plain tracks sample alike", keys ? "keys" : "levels");
+        CHECK(bits_shifted < bits_plain, "%s: shifted track takes %llu bits, plain %llu",
+              keys ? "keys" : "levels", (unsigned long long)bits_shifted,
+              (unsigned long long)bits_plain);
+        printf("  %s: %llu bits plain, %llu with shifts, samples identical\n",
+               keys ? "keys" : "levels", (unsigned long long)bits_plain,
+               (unsigned long long)bits_shifted);
+        skr_pack_free(plain);
+        skr_pack_free(shifted);
+    }
 }
 
 /* ---- the reader's rules ---------------------------------------------------- */
@@ -275,14 +332,20 @@ static void test_rules(void)
     make_motion(20, 0);
     {
         const tpb_track_desc tracks[4] = {
-            {0, SKP_TRACK_TRANSLATION, SKP_TRACK_QUANTIZED, &g_t[0][0], 0, 0},
-            {1, SKP_TRACK_ROTATION, SKP_TRACK_QUANTIZED, &g_r[0][0], 1, 0},
-            {2, SKP_TRACK_ROTATION, SKP_TRACK_QUANTIZED, &g_r2[0][0], 0, 0},
-            {2, SKP_TRACK_SCALE, SKP_TRACK_QUANTIZED, &g_s[0][0], 0, 0},
+            {0, SKP_TRACK_TRANSLATION, SKP_TRACK_QUANTIZED, &g_t[0][0], 0, 0, 0},
+            {1, SKP_TRACK_ROTATION, SKP_TRACK_QUANTIZED, &g_r[0][0], 1, 0, 0},
+            {2, SKP_TRACK_ROTATION, SKP_TRACK_QUANTIZED, &g_r2[0][0], 0, 0, 0},
+            {2, SKP_TRACK_SCALE, SKP_TRACK_QUANTIZED, &g_s[0][0], 0, 0, 0},
+        };
+        const tpb_track_desc shifted[4] = {
+            {0, SKP_TRACK_TRANSLATION, SKP_TRACK_QUANTIZED, &g_t[0][0], 0, 0, k_shifts[0]},
+            {1, SKP_TRACK_ROTATION, SKP_TRACK_QUANTIZED, &g_r[0][0], 1, 0, k_shifts[1] & 0xFFFu},
+            {2, SKP_TRACK_ROTATION, SKP_TRACK_QUANTIZED, &g_r2[0][0], 0, 0, k_shifts[2]},
+            {2, SKP_TRACK_SCALE, SKP_TRACK_QUANTIZED, &g_s[0][0], 0, 0, k_shifts[3]},
         };
         const tpb_clip_desc clips[2] = {
             {"a", 19.0f / 30.0f, 30.0f, 20, SKP_CLIP_LOOP, 0, tracks, 4, step, 3, 0},
-            {"b", 19.0f / 30.0f, 30.0f, 20, 0, 0, tracks, 4, step, 3, 1},
+            {"b", 19.0f / 30.0f, 30.0f, 20, 0, 0, shifted, 4, step, 3, 1},
         };
         tpb_make_clips(&base, k_joints, JOINTS, clips, 2);
     }
@@ -312,7 +375,11 @@ static void test_rules(void)
          wr8(&q, TRACK_AT(2, 3, flags), SKP_TRACK_FOUR_COMPONENTS));
     CASE("data set on a quantized track", SKR_ERR_CORRUPT_SECTION,
          wr32(&q, TRACK_AT(2, 0, data), 16));
-    CASE("track reserved 1", SKR_ERR_CORRUPT_SECTION, wr8(&q, TRACK_AT(2, 0, reserved), 1));
+    CASE("shift on a fourth component of a translation", SKR_ERR_CORRUPT_SECTION,
+         wr8(&q, TRACK_AT(2, 0, shifts) + 1, 0x10));
+    CASE("shifts in a 2.0 file", SKR_ERR_CORRUPT_SECTION, q.version_minor = 0);
+    CASE("a shift the stream was not laid out for", SKR_ERR_CORRUPT_SECTION,
+         wr8(&q, TRACK_AT(2, 4, shifts), 0x21));
     CASE("clips share their quantized tracks", SKR_ERR_CORRUPT_SECTION,
          wr32(&q, CLIP_AT(1, first_track), 0));
     CASE("a quantized track no clip claims", SKR_ERR_CORRUPT_SECTION,
@@ -417,9 +484,15 @@ static void test_every_byte(void)
             {2, SKP_TRACK_ROTATION, SKP_TRACK_QUANTIZED, &g_r2[0][0], 0, 0},
             {2, SKP_TRACK_SCALE, SKP_TRACK_QUANTIZED, &g_s[0][0], 0, 0},
         };
+        const tpb_track_desc shifted[4] = {
+            {0, SKP_TRACK_TRANSLATION, SKP_TRACK_QUANTIZED, &g_t[0][0], 0, 0, k_shifts[0]},
+            {1, SKP_TRACK_ROTATION, SKP_TRACK_QUANTIZED, &g_r[0][0], 1, 1, k_shifts[1]},
+            {2, SKP_TRACK_ROTATION, SKP_TRACK_QUANTIZED, &g_r2[0][0], 0, 0, k_shifts[2]},
+            {2, SKP_TRACK_SCALE, SKP_TRACK_QUANTIZED, &g_s[0][0], 0, 0, k_shifts[3]},
+        };
         const tpb_clip_desc clips[2] = {
             {"a", 12.0f / 30.0f, 30.0f, 13, SKP_CLIP_LOOP, 0, tracks, 4, step, 2, 0},
-            {"b", 12.0f / 30.0f, 30.0f, 13, 0, 0, tracks, 4, step, 3, 1},
+            {"b", 12.0f / 30.0f, 30.0f, 13, 0, 0, shifted, 4, step, 3, 1},
         };
         tpb_make_clips(&base, k_joints, JOINTS, clips, 2);
     }
@@ -452,6 +525,7 @@ static void test_every_byte(void)
 int main(void)
 {
     test_sampling();
+    test_shifts_smaller();
     test_rules();
     test_every_byte();
     return tc_summary("test_clip_decode");

@@ -8,10 +8,12 @@
  * n) * step, w rebuilt, the bind rotation, skr_quat_normalize_f). At every
  * whole sample the decoder must give the same bits; between samples the
  * reference blend (in double) within float rounding. On baked/sample-2.0.pack
+ * and sample-2.1.pack
  * (made by skelconv) and on packs from the test pack builder with many
  * tracks (more than one batch), every segment length, both segment modes,
  * three- and four-component, relative and absolute rotations, scale
- * tracks, float tracks among quantized ones, and clips of 1 and 2 frames.
+ * tracks, float tracks among quantized ones, tracks with and without width
+ * shifts (2.1), and clips of 1 and 2 frames.
  *
  * White-box: it reads the clip's stream and track records through the
  * runtime's private skr_clip_internal.h, and calls skr_clip_decode_all()
@@ -101,19 +103,37 @@ static uint32_t ref_length(const ref_layout *l, uint32_t s)
     return left < l->S ? left : l->S;
 }
 
-/* Bits of data of a track of C components with header H in a segment of L
- * real intervals. */
-static uint64_t ref_bits(const ref_layout *l, uint64_t H, uint32_t C, uint32_t L)
+/* The width of component c's residuals where the header says w: w less
+ * the track's shift for c (2.1), at least 0. */
+static uint32_t ref_width(const skr_track_data *d, uint32_t c, uint32_t w)
+{
+    const uint32_t s = (d->shifts >> (4u * c)) & 15u;
+    return w > s ? w - s : 0u;
+}
+
+/* Bits of one node's residuals, all components. */
+static uint64_t ref_node_bits(const skr_track_data *d, uint32_t w)
+{
+    uint64_t bits = 0;
+    for (uint32_t c = 0; c < d->comps; ++c)
+        bits += ref_width(d, c, w);
+    return bits;
+}
+
+/* Bits of data of track d with header H in a segment of L real
+ * intervals. */
+static uint64_t ref_bits(const ref_layout *l, uint64_t H, const skr_track_data *d, uint32_t L)
 {
     uint64_t bits = 0;
     if (H & 1u) {
         for (uint32_t j = 1; j < l->S; ++j)
             bits += (H >> (5u + j)) & 1u;
-        return bits * C * ((H >> 1) & 31u);
+        return bits * ref_node_bits(d, (uint32_t)(H >> 1) & 31u);
     }
-    for (uint32_t d = 1; d <= l->g; ++d) {
-        const uint32_t h = l->S >> d;
-        bits += (uint64_t)((L + 2u * h - 1u) / (2u * h)) * C * ((H >> (5u * d - 4u)) & 31u);
+    for (uint32_t level = 1; level <= l->g; ++level) {
+        const uint32_t h = l->S >> level;
+        bits += (uint64_t)((L + 2u * h - 1u) / (2u * h)) *
+                ref_node_bits(d, (uint32_t)(H >> (5u * level - 4u)) & 31u);
     }
     return bits;
 }
@@ -152,7 +172,7 @@ static void ref_position(const skr_clip *clip, uint32_t ti, uint32_t f, float po
     bit *= 8u;
     for (uint32_t t = 0, q = 0; t < ti; ++t) {
         if (clip->tracks[t].encoding == SKP_TRACK_QUANTIZED) {
-            bit += ref_bits(&l, ref_header(&l, q, s), clip->tracks[t].data->comps, L);
+            bit += ref_bits(&l, ref_header(&l, q, s), clip->tracks[t].data, L);
             ++q;
         }
     }
@@ -170,9 +190,13 @@ static void ref_position(const skr_clip *clip, uint32_t ti, uint32_t f, float po
             for (uint32_t i = 0; i < count; ++i) {
                 const uint32_t m = (2u * i + 1u) * h;
                 CHECK(known[m - h] && known[m + h], "node %u's parents are known", m);
-                for (uint32_t c = 0; c < C; ++c, bit += w)
-                    n[m][c] = ref_clamp(
-                        ref_floor_div(n[m - h][c] + n[m + h][c], 2) + ref_residual(l.p, bit, w), b);
+                for (uint32_t c = 0; c < C; ++c) {
+                    const uint32_t wc = ref_width(d, c, w);
+                    n[m][c] = ref_clamp(ref_floor_div(n[m - h][c] + n[m + h][c], 2) +
+                                            ref_residual(l.p, bit, wc),
+                                        b);
+                    bit += wc;
+                }
                 known[m] = 1;
             }
         }
@@ -187,10 +211,13 @@ static void ref_position(const skr_clip *clip, uint32_t ti, uint32_t f, float po
         for (uint32_t j = 1; j < l.S; ++j) {
             if (!((H >> (5u + j)) & 1u))
                 continue;
-            for (uint32_t c = 0; c < C; ++c, bit += w)
+            for (uint32_t c = 0; c < C; ++c) {
+                const uint32_t wc = ref_width(d, c, w);
                 n[j][c] = ref_clamp(K0[c] + ref_floor_div((K1[c] - K0[c]) * (int64_t)j, l.S) +
-                                        ref_residual(l.p, bit, w),
+                                        ref_residual(l.p, bit, wc),
                                     b);
+                bit += wc;
+            }
             known[j] = 1;
         }
         if (known[u]) {
@@ -460,10 +487,15 @@ static skr_pack *build_many(uint32_t frames, uint32_t g, int keys_mode)
                                            j == 12 ? SKP_TRACK_UNIFORM : SKP_TRACK_QUANTIZED,
                                            &tr[j][0][0],
                                            0,
-                                           0};
-        tracks[n++] = (tpb_track_desc){
-            (uint16_t)j, SKP_TRACK_ROTATION, j == 10 ? SKP_TRACK_UNIFORM : SKP_TRACK_QUANTIZED,
-            &r[j][0][0], j % 3 == 0,         j % 5 == 0};
+                                           0,
+                                           j % 8 == 0 ? 0x303u : 0u};
+        tracks[n++] = (tpb_track_desc){(uint16_t)j,
+                                       SKP_TRACK_ROTATION,
+                                       j == 10 ? SKP_TRACK_UNIFORM : SKP_TRACK_QUANTIZED,
+                                       &r[j][0][0],
+                                       j % 3 == 0,
+                                       j % 5 == 0,
+                                       j % 2 == 0 ? (j % 5 == 0 ? 0x1203u : 0x102u) : 0u};
         if (j % 7 == 0)
             tracks[n++] = (tpb_track_desc){
                 (uint16_t)j, SKP_TRACK_SCALE, SKP_TRACK_QUANTIZED, &sc[j][0][0], 0, 0};
@@ -528,8 +560,12 @@ int main(int argc, char **argv)
         char path[4096];
         snprintf(path, sizeof path, "%s/baked/sample-2.0.pack", dir);
         test_file(path, 1);
+        /* 2.1: most of its tracks have width shifts. */
+        snprintf(path, sizeof path, "%s/baked/sample-2.1.pack", dir);
+        test_file(path, 1);
     } else {
-        printf("SKIP: SKELCONV_SOURCE_DIR is not set: baked/sample-2.0.pack not checked\n");
+        printf("SKIP: SKELCONV_SOURCE_DIR is not set: baked/sample-2.0.pack and sample-2.1.pack "
+               "not checked\n");
     }
     for (int i = 1; i < argc; ++i)
         test_file(argv[i], 0);

@@ -19,6 +19,7 @@
 #define _POSIX_C_SOURCE 200809L
 
 #include <stdarg.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -445,7 +446,7 @@ static void test_dump(const char *baked)
 {
     size_t size = 0;
     uint8_t *pack = (uint8_t *)spawn_slurp(baked, &size);
-    char path[1024], expect_text[64];
+    char path[1024], expect_text[128];
     skp_file_header h;
 
     printf("packs given to --dump\n");
@@ -472,6 +473,37 @@ static void test_dump(const char *baked)
         run_case("--dump --json of major version 2", MUST_FAIL, path, "too new", 0, args);
     }
     free(pack);
+
+    /* A newer minor version that uses a field this reader requires to be
+     * 0 (a translation's width shift for a fourth component): refused, and
+     * the message says the file is newer than the reader. */
+    {
+        static const tpb_joint_desc joints[1] = {{"root", -1, {0, 0, 0}, {0, 0, 0, 1}, {1, 1, 1}}};
+        static float t[9][3];
+        const tpb_track_desc track = {0, SKP_TRACK_TRANSLATION, SKP_TRACK_QUANTIZED, &t[0][0], 0, 0,
+                                      0};
+        const tpb_clip_desc clip = {"move", 8.0f / 30.0f, 30.0f, 9, 0, 0, &track,
+                                    1,      1.0f / 1024,  3,     0};
+        tpb_pack q;
+        size_t qsize = 0;
+        for (int f = 0; f < 9; ++f)
+            t[f][0] = 0.1f * (float)f;
+        tpb_make_clips(&q, joints, 1, &clip, 1);
+        q.version_minor = SKP_VERSION_MINOR + 1;
+        *(uint8_t *)tpb_at(&q, SKP_TAG_CLIPS,
+                           16 + sizeof(skp_clip) + offsetof(skp_track, shifts) + 1) = 0x10;
+        uint8_t *file = tpb_assemble(&q, &qsize);
+        work_path(path, sizeof path, "newer_minor.pack");
+        write_bytes(path, file, qsize);
+        snprintf(expect_text, sizeof expect_text,
+                 "file is format %u.%u, this reader is %u.%u (a newer skelconv", SKP_VERSION_MAJOR,
+                 SKP_VERSION_MINOR + 1, SKP_VERSION_MAJOR, SKP_VERSION_MINOR);
+        const char *args[] = {"--dump", path, NULL};
+        run_case("--dump a newer minor's pack using a new field", MUST_FAIL, path, expect_text, 0,
+                 args);
+        free(file);
+        tpb_pack_free(&q);
+    }
     pack = (uint8_t *)spawn_slurp(baked, &size);
 
     work_path(path, sizeof path, "half.pack");

@@ -648,7 +648,36 @@ typedef struct tpb_qtrack {
     int32_t base[4];
     uint32_t key_bits;
     uint32_t comps;
+    uint32_t shifts;
 } tpb_qtrack;
+
+/* The header width of residuals whose component c spans lo[c] .. hi[c]
+ * (component c takes that width less its shift), and each component's
+ * width. */
+static uint32_t tpb_header_width(const tpb_qtrack *q, const int64_t lo[4], const int64_t hi[4],
+                                 uint32_t widths[4])
+{
+    uint32_t W = 0, c;
+
+    for (c = 0; c < q->comps; ++c) {
+        const uint32_t need = tpb_width(lo[c], hi[c]);
+        const uint32_t at = need ? need + SKP_TRACK_SHIFT(q->shifts, c) : 0u;
+        W = at > W ? at : W;
+    }
+    if (W > SKP_MAX_RESIDUAL_BITS)
+        tpb_die("a residual needs more than 25 bits with these shifts");
+    for (c = 0; c < 4; ++c) {
+        const uint32_t s = SKP_TRACK_SHIFT(q->shifts, c);
+        widths[c] = W > s ? W - s : 0u;
+    }
+    return W;
+}
+
+static void tpb_put_residual(tpb_bits *w, int64_t r, uint32_t width)
+{
+    if (width)
+        tpb_put_bits(w, (uint64_t)(r + ((int64_t)1 << (width - 1))), width);
+}
 
 /* The stream of clip c (its quantized tracks q[0 .. count)). */
 static void tpb_stream(tpb_buf *out, const tpb_clip_desc *c, const tpb_qtrack *q, uint32_t count)
@@ -695,44 +724,40 @@ static void tpb_stream(tpb_buf *out, const tpb_clip_desc *c, const tpb_qtrack *q
             uint64_t H = c->keys_mode ? 1u : 0u;
             if (c->keys_mode) {
                 const uint32_t last = L < S - 1 ? L : S - 1;
-                int64_t lo = 0, hi = 0, r;
-                uint32_t j, wd;
+                int64_t lo[4] = {0, 0, 0, 0}, hi[4] = {0, 0, 0, 0}, r;
+                uint32_t j, wd[4];
                 for (j = 1; j <= last; ++j)
                     for (i = 0; i < C; ++i) {
                         r = n[s * S + j][i] - (K0[i] + tpb_floor_div((K1[i] - K0[i]) * j, S));
-                        lo = r < lo ? r : lo;
-                        hi = r > hi ? r : hi;
+                        lo[i] = r < lo[i] ? r : lo[i];
+                        hi[i] = r > hi[i] ? r : hi[i];
                     }
-                wd = tpb_width(lo, hi);
-                H |= (uint64_t)wd << 1;
+                H |= (uint64_t)tpb_header_width(&q[t], lo, hi, wd) << 1;
                 for (j = 1; j <= last; ++j) {
                     H |= (uint64_t)1 << (5 + j);
                     for (i = 0; i < C; ++i) {
                         r = n[s * S + j][i] - (K0[i] + tpb_floor_div((K1[i] - K0[i]) * j, S));
-                        if (wd)
-                            tpb_put_bits(&dw, (uint64_t)(r + ((int64_t)1 << (wd - 1))), wd);
+                        tpb_put_residual(&dw, r, wd[i]);
                     }
                 }
             } else {
                 for (d = 1; d <= g; ++d) {
                     const uint32_t h = S >> d, cnt = (L + 2 * h - 1) / (2 * h);
-                    int64_t lo = 0, hi = 0, r;
-                    uint32_t wd;
+                    int64_t lo[4] = {0, 0, 0, 0}, hi[4] = {0, 0, 0, 0}, r;
+                    uint32_t wd[4];
                     for (i = 0; i < cnt; ++i)
                         for (k = 0; k < C; ++k) {
                             const uint32_t m = s * S + (2 * i + 1) * h;
                             r = n[m][k] - tpb_floor_div(n[m - h][k] + n[m + h][k], 2);
-                            lo = r < lo ? r : lo;
-                            hi = r > hi ? r : hi;
+                            lo[k] = r < lo[k] ? r : lo[k];
+                            hi[k] = r > hi[k] ? r : hi[k];
                         }
-                    wd = tpb_width(lo, hi);
-                    H |= (uint64_t)wd << (1 + 5 * (d - 1));
+                    H |= (uint64_t)tpb_header_width(&q[t], lo, hi, wd) << (1 + 5 * (d - 1));
                     for (i = 0; i < cnt; ++i)
                         for (k = 0; k < C; ++k) {
                             const uint32_t m = s * S + (2 * i + 1) * h;
                             r = n[m][k] - tpb_floor_div(n[m - h][k] + n[m + h][k], 2);
-                            if (wd)
-                                tpb_put_bits(&dw, (uint64_t)(r + ((int64_t)1 << (wd - 1))), wd);
+                            tpb_put_residual(&dw, r, wd[k]);
                         }
                 }
             }
@@ -856,6 +881,8 @@ void tpb_make_clips(tpb_pack *p, const tpb_joint_desc *joints, uint32_t joint_co
                 tr.key_bits = (uint8_t)qt->key_bits;
                 tr.flags = (uint8_t)((td->relative ? SKP_TRACK_RELATIVE_TO_BIND : 0) |
                                      (td->four ? SKP_TRACK_FOUR_COMPONENTS : 0));
+                qt->shifts = td->shifts;
+                tr.shifts = (uint16_t)td->shifts;
             }
             tpb_aux_record(&w, first + t, &tr, sizeof tr);
         }

@@ -152,8 +152,9 @@ typedef struct tpb_track_desc {
     uint8_t kind;     /* enum skp_track_kind */
     uint8_t encoding; /* enum skp_track_encoding */
     const float *values;
-    int relative; /* quantized rotation: relative to the bind rotation */
-    int four;     /* quantized rotation: four components, sign kept continuous */
+    int relative;    /* quantized rotation: relative to the bind rotation */
+    int four;        /* quantized rotation: four components, sign kept continuous */
+    uint32_t shifts; /* quantized (2.1): residual width shifts, as skp_track's */
 } tpb_track_desc;
 
 typedef struct tpb_clip_desc {

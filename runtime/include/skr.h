@@ -342,6 +342,8 @@ typedef struct skr_track_lattice {
     uint32_t key_bits;
     uint32_t components; /* 3, or 4 */
     uint32_t relative_to_bind;
+    uint32_t width_shift[4]; /* 2.1: a component's residuals take max(0, w - this) bits of the
+                                header's w; 0 past components */
 } skr_track_lattice;
 
 /* The lattice of clip->tracks[track_index] into *out. Results: SKR_OK, or

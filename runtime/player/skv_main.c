@@ -44,6 +44,12 @@ static skr_pack *skv_load_pack(const char *path)
     if (r == SKR_ERR_VERSION_TOO_NEW || r == SKR_ERR_VERSION_TOO_OLD)
         fprintf(stderr, " (file version %u.%u, this player reads %u.x)", report.file_major,
                 report.file_minor, (unsigned)SKP_VERSION_MAJOR);
+    else if (report.file_major == SKP_VERSION_MAJOR && report.file_minor > SKP_VERSION_MINOR)
+        fprintf(stderr,
+                " (file version %u.%u, newer than this player's %u.%u: a newer player "
+                "may read it)",
+                report.file_major, report.file_minor, (unsigned)SKP_VERSION_MAJOR,
+                (unsigned)SKP_VERSION_MINOR);
     fprintf(stderr, "\n");
     return NULL;
 }

@@ -67,23 +67,23 @@ static void skr_level_counts(uint32_t g, uint32_t L, uint32_t counts[SKP_MAX_SEG
     }
 }
 
-/* Data bits of a track with comps components whose header is H, or
- * UINT64_MAX when a field is out of its range. */
-static uint64_t skr_header_bits(uint64_t H, uint32_t g, uint32_t L, uint32_t comps,
+/* Data bits of track d whose header is H, or UINT64_MAX when a field is
+ * out of its range. */
+static uint64_t skr_header_bits(uint64_t H, uint32_t g, uint32_t L, const skr_track_data *d,
                                 const uint32_t counts[SKP_MAX_SEGMENT_LOG2 + 1])
 {
     const uint32_t S = 1u << g;
     uint64_t bits = 0;
-    uint32_t d;
+    uint32_t level;
 
     if (!(H & 1u)) {
         if (H >> (1u + 5u * g))
             return UINT64_MAX;
-        for (d = 1; d <= g; ++d) {
-            const uint32_t w = (uint32_t)(H >> (5u * d - 4u)) & 31u;
+        for (level = 1; level <= g; ++level) {
+            const uint32_t w = (uint32_t)(H >> (5u * level - 4u)) & 31u;
             if (w > SKP_MAX_RESIDUAL_BITS)
                 return UINT64_MAX;
-            bits += (uint64_t)counts[d] * comps * w;
+            bits += (uint64_t)counts[level] * d->node_bits[w];
         }
         return bits;
     }
@@ -96,7 +96,7 @@ static uint64_t skr_header_bits(uint64_t H, uint32_t g, uint32_t L, uint32_t com
 
         if (w > SKP_MAX_RESIDUAL_BITS || (mask & ~allowed))
             return UINT64_MAX;
-        return (uint64_t)skr_popcount((uint32_t)mask) * comps * w;
+        return (uint64_t)skr_popcount((uint32_t)mask) * d->node_bits[w];
     }
 }
 
@@ -159,8 +159,8 @@ uint64_t skr_clip_stream_check(const skr_clip_stream *st, uint32_t frame_count,
                 if (tracks[t].encoding != SKP_TRACK_QUANTIZED)
                     continue;
                 hat = headers + ((uint64_t)slot++ * st->segment_count + s) * st->header_bytes;
-                bits = skr_header_bits(skr_le(p + hat, st->header_bytes), g, L,
-                                       tracks[t].data->comps, counts);
+                bits = skr_header_bits(skr_le(p + hat, st->header_bytes), g, L, tracks[t].data,
+                                       counts);
                 if (bits == UINT64_MAX)
                     return hat + 1;
                 data_bits += bits;
@@ -311,18 +311,18 @@ SKR_INLINE uint32_t skr_lowest_bit(uint32_t v) /* v != 0 */
 #endif
 }
 
-/* Data bits of a track's segment, from its (checked) header. */
-SKR_INLINE uint64_t skr_data_bits(const skr_cursor *cur, uint64_t H, uint32_t comps)
+/* Data bits of track t's segment, from its (checked) header. */
+SKR_INLINE uint64_t skr_data_bits(const skr_cursor *cur, uint64_t H, const skr_track_data *t)
 {
     uint64_t bits = 0;
     uint32_t d;
 
     if (H & 1u)
-        return (uint64_t)skr_popcount((uint32_t)(H >> 6) & cur->inner) * comps *
-               ((uint32_t)(H >> 1) & 31u);
+        return (uint64_t)skr_popcount((uint32_t)(H >> 6) & cur->inner) *
+               t->node_bits[(H >> 1) & 31u];
     for (d = 1; d <= cur->g; ++d)
-        bits += (uint64_t)cur->counts[d] * ((uint32_t)(H >> (5u * d - 4u)) & 31u);
-    return bits * comps;
+        bits += (uint64_t)cur->counts[d] * t->node_bits[(H >> (5u * d - 4u)) & 31u];
+    return bits;
 }
 
 /* A lattice point's indices are the lanes of a skr_v4i (lane 3 is junk for
@@ -330,17 +330,27 @@ SKR_INLINE uint64_t skr_data_bits(const skr_cursor *cur, uint64_t H, uint32_t co
  * the stream: a field starts inside the data the loader checked, and the
  * stream ends in SKP_STREAM_TAIL zero bytes. */
 
-/* The residuals of w bits at bit (w = 0: no bits, all 0), less their
- * offset 2^(w - 1). */
-SKR_INLINE skr_v4i skr_residuals(const uint8_t *p, uint64_t bit, uint32_t w)
+/* Track t's residuals of one node at bit, for the header's width w: each
+ * less its offset 2^(width - 1) (width 0: no bits, 0). Component c has w
+ * bits, or w less its shift (2.1). */
+SKR_INLINE skr_v4i skr_residuals(const uint8_t *p, uint64_t bit, uint32_t w,
+                                 const skr_track_data *t)
 {
-    return skr_v4i_sub(skr_v4i_fields(p, bit, w), skr_v4i_set1((int32_t)(((uint32_t)1 << w) >> 1)));
+    uint32_t w0, w1, w2;
+
+    if (!t->shifts)
+        return skr_v4i_sub(skr_v4i_fields(p, bit, w),
+                           skr_v4i_set1((int32_t)(((uint32_t)1 << w) >> 1)));
+    w0 = w > (uint32_t)t->lane_shift[0] ? w - (uint32_t)t->lane_shift[0] : 0u;
+    w1 = w > (uint32_t)t->lane_shift[1] ? w - (uint32_t)t->lane_shift[1] : 0u;
+    w2 = w > (uint32_t)t->lane_shift[2] ? w - (uint32_t)t->lane_shift[2] : 0u;
+    return skr_v4i_residuals_shifted(p, bit, w, skr_v4i_load(t->lane_shift), w0, w1, w2);
 }
 
 /* Lattice positions of frames u0 and u1 of a levels-mode segment whose
  * data starts at bit: the way the cursor found, straight down. */
 SKR_INLINE void skr_levels(const skr_cursor *cur, uint64_t H, uint64_t bit, skr_v4i K0, skr_v4i K1,
-                           int32_t top, uint32_t comps, skr_v4f *n0, skr_v4f *n1)
+                           int32_t top, const skr_track_data *t, skr_v4f *n0, skr_v4f *n1)
 {
     skr_v4i lo = K0, hi = K1, a0 = cur->u0 ? K1 : K0, a1 = cur->u1 ? K1 : K0;
     uint64_t level = bit;
@@ -348,12 +358,13 @@ SKR_INLINE void skr_levels(const skr_cursor *cur, uint64_t H, uint64_t bit, skr_
 
     for (d = 1; d <= cur->depth; ++d) {
         const uint32_t w = (uint32_t)(H >> (5u * d - 4u)) & 31u;
-        const skr_v4i r = skr_residuals(cur->p, level + (uint64_t)cur->node[d] * comps * w, w);
+        const uint32_t nb = t->node_bits[w];
+        const skr_v4i r = skr_residuals(cur->p, level + (uint64_t)cur->node[d] * nb, w, t);
         /* clamp(floor((lo + hi) / 2) + r): lo + hi >= 0. */
         const skr_v4i mid =
             skr_v4i_clamp(skr_v4i_add(skr_v4i_floor_shift(skr_v4i_add(lo, hi), 1), r), top);
 
-        level += (uint64_t)cur->counts[d] * comps * w;
+        level += (uint64_t)cur->counts[d] * nb;
         if (d == cur->found0)
             a0 = mid;
         if (d == cur->found1)
@@ -377,10 +388,10 @@ SKR_INLINE skr_v4i skr_key(skr_v4i K0, skr_v4i K1, uint32_t k, uint32_t g, skr_v
 /* The same for a keys-mode segment: the track's keys pk <= u0 < qk of the
  * segment (u1 <= qk), and the frames between them on the line. */
 SKR_INLINE void skr_keys(const skr_cursor *cur, uint64_t H, uint64_t bit, skr_v4i K0, skr_v4i K1,
-                         int32_t top, uint32_t comps, skr_v4f *n0, skr_v4f *n1)
+                         int32_t top, const skr_track_data *t, skr_v4f *n0, skr_v4f *n1)
 {
     const uint32_t S = cur->S, u0 = cur->u0, u1 = cur->u1;
-    const uint32_t w = (uint32_t)(H >> 1) & 31u;
+    const uint32_t w = (uint32_t)(H >> 1) & 31u, nb = t->node_bits[w];
     const uint32_t mask = (uint32_t)(H >> 6) & cur->inner;
     /* Bit j - 1 of mask is frame j: frames 1 .. u0 are at or before u0. */
     const uint32_t upto = mask & cur->upto;
@@ -392,12 +403,12 @@ SKR_INLINE void skr_keys(const skr_cursor *cur, uint64_t H, uint64_t bit, skr_v4
     if (upto) {
         pk = skr_highest_bit(upto) + 1u;
         np = skr_key(K0, K1, pk, cur->g,
-                     skr_residuals(cur->p, bit + (uint64_t)(nupto - 1u) * comps * w, w), top);
+                     skr_residuals(cur->p, bit + (uint64_t)(nupto - 1u) * nb, w, t), top);
     }
     if (after) {
         qk = u0 + 1u + skr_lowest_bit(after);
-        nq = skr_key(K0, K1, qk, cur->g,
-                     skr_residuals(cur->p, bit + (uint64_t)nupto * comps * w, w), top);
+        nq = skr_key(K0, K1, qk, cur->g, skr_residuals(cur->p, bit + (uint64_t)nupto * nb, w, t),
+                     top);
     }
     {
         const float span = (float)(qk - pk);
@@ -423,7 +434,7 @@ SKR_INLINE uint64_t skr_track_header(const skr_cursor *cur, const skr_track_data
 SKR_INLINE void skr_track_positions(skr_cursor *cur, const skr_track_data *d, skr_v4f *n0,
                                     skr_v4f *n1)
 {
-    const uint32_t kb = d->key_bits, comps = d->comps;
+    const uint32_t kb = d->key_bits;
     const int32_t top = (int32_t)(((uint32_t)1 << kb) - 1u);
     const skr_v4i K0 = skr_v4i_fields(cur->p, cur->row0 + d->key_offset, kb);
 
@@ -431,10 +442,10 @@ SKR_INLINE void skr_track_positions(skr_cursor *cur, const skr_track_data *d, sk
         const skr_v4i K1 = skr_v4i_fields(cur->p, cur->row1 + d->key_offset, kb);
         const uint64_t H = skr_track_header(cur, d);
         if (H & 1u)
-            skr_keys(cur, H, cur->data, K0, K1, top, comps, n0, n1);
+            skr_keys(cur, H, cur->data, K0, K1, top, d, n0, n1);
         else
-            skr_levels(cur, H, cur->data, K0, K1, top, comps, n0, n1);
-        cur->data += skr_data_bits(cur, H, comps);
+            skr_levels(cur, H, cur->data, K0, K1, top, d, n0, n1);
+        cur->data += skr_data_bits(cur, H, d);
         return;
     }
     *n0 = *n1 = skr_v4i_to_f(K0);
@@ -444,7 +455,7 @@ SKR_INLINE void skr_track_positions(skr_cursor *cur, const skr_track_data *d, sk
 static void skr_track_skip(skr_cursor *cur, const skr_track_data *d)
 {
     if (cur->segments)
-        cur->data += skr_data_bits(cur, skr_track_header(cur, d), d->comps);
+        cur->data += skr_data_bits(cur, skr_track_header(cur, d), d);
 }
 
 /* ---- the float phase: rotations in batches ------------------------------- */
@@ -788,6 +799,7 @@ skr_result skr_track_quantization(const skr_clip *clip, uint32_t track_index,
                                   skr_track_lattice *out)
 {
     const skr_track *t;
+    uint32_t s;
 
     if (!clip || !out || track_index >= clip->track_count)
         return SKR_ERR_INVALID_ARGUMENT;
@@ -799,6 +811,8 @@ skr_result skr_track_quantization(const skr_clip *clip, uint32_t track_index,
     out->key_bits = t->data->key_bits;
     out->components = t->data->comps;
     out->relative_to_bind = (t->data->flags & SKP_TRACK_RELATIVE_TO_BIND) ? 1u : 0u;
+    for (s = 0; s < 4; ++s)
+        out->width_shift[s] = SKP_TRACK_SHIFT(t->data->shifts, s);
     return SKR_OK;
 }
 
@@ -822,7 +836,7 @@ skr_result skr_track_stored_bits(const skr_clip *clip, uint32_t track_index, uin
     for (s = 0; s < st->segment_count; ++s) {
         skr_cursor cur;
         skr_cursor_open(clip, s << st->log2, 0, &cur);
-        total += 8u * cur.hb + skr_data_bits(&cur, skr_track_header(&cur, t->data), t->data->comps);
+        total += 8u * cur.hb + skr_data_bits(&cur, skr_track_header(&cur, t->data), t->data);
     }
     *bits = total;
     return SKR_OK;

@@ -16,9 +16,16 @@ struct skr_track_data {
     const float *floats; /* encodings 1, 2: 1 or frame_count values of 3 or 4 */
     float step;          /* encoding 3: value = (base + n) * step */
     int32_t base[4];
-    uint32_t key_bits;   /* b: indices are 0 .. 2^b - 1 */
-    uint32_t flags;      /* enum skp_track_flags */
-    uint32_t comps;      /* indices per sample: 3, or 4 (SKP_TRACK_FOUR_COMPONENTS) */
+    uint32_t key_bits; /* b: indices are 0 .. 2^b - 1 */
+    uint32_t flags;    /* enum skp_track_flags */
+    uint32_t comps;    /* indices per sample: 3, or 4 (SKP_TRACK_FOUR_COMPONENTS) */
+    uint32_t shifts;   /* 2.1: component c's residual width shift (SKP_TRACK_SHIFT) */
+    /* The same, one per lane; 31 for a fourth lane the track lacks, so that
+     * its width is 0. */
+    int32_t lane_shift[4];
+    /* Bits of one node's (or key's) residuals, all components, at each
+     * header width w: the sum over c of max(0, w - shift c). */
+    uint8_t node_bits[SKP_MAX_RESIDUAL_BITS + 1];
     uint32_t key_offset; /* bit of the track's first index within a key row */
     uint32_t slot;       /* index among the clip's quantized tracks */
     uint32_t owner;      /* loader scratch: index of the clip that claimed it */

@@ -41,6 +41,32 @@ static int skr_lattice_ok(const skp_track *t)
     return 1;
 }
 
+/* The file's version has the tracks' width shifts (2.1). */
+static int skr_has_shifts(const skr_ctx *ctx)
+{
+    return ctx->file_major > 2 ||
+           (ctx->file_major == 2 && ctx->file_minor >= SKP_VERSION_MINOR_SHIFTS);
+}
+
+/* A quantized track's shifts and, for each header width, the bits of one
+ * node's residuals. */
+static void skr_node_bits(skr_track_data *d, uint32_t shifts)
+{
+    uint32_t w, c;
+
+    d->shifts = shifts;
+    for (c = 0; c < 4; ++c)
+        d->lane_shift[c] = c < d->comps ? (int32_t)SKP_TRACK_SHIFT(shifts, c) : 31;
+    for (w = 0; w <= SKP_MAX_RESIDUAL_BITS; ++w) {
+        uint32_t bits = 0;
+        for (c = 0; c < d->comps; ++c) {
+            const uint32_t s = SKP_TRACK_SHIFT(shifts, c);
+            bits += w > s ? w - s : 0u;
+        }
+        d->node_bits[w] = (uint8_t)bits;
+    }
+}
+
 static skr_result skr_load_tracks(const skr_ctx *ctx, const skr_payload *p, uint32_t joint_count,
                                   skr_track *tracks, skr_track_data *data)
 {
@@ -59,7 +85,6 @@ static skr_result skr_load_tracks(const skr_ctx *ctx, const skr_payload *p, uint
                         t.encoding <=
                             (ctx->file_major < 2 ? SKP_TRACK_UNIFORM : SKP_TRACK_QUANTIZED),
                     SKR_ERR_CORRUPT_SECTION, p, at + 3);
-        SKR_REQUIRE(t.reserved == 0, SKR_ERR_CORRUPT_SECTION, p, at + 30);
         if (t.encoding == SKP_TRACK_QUANTIZED) {
             SKR_REQUIRE(skr_lattice_ok(&t), SKR_ERR_CORRUPT_SECTION, p, at + 4);
             d->step = t.step;
@@ -67,10 +92,16 @@ static skr_result skr_load_tracks(const skr_ctx *ctx, const skr_payload *p, uint
             d->key_bits = t.key_bits;
             d->flags = t.flags;
             d->comps = (t.flags & SKP_TRACK_FOUR_COMPONENTS) ? 4u : 3u;
+            /* Shifts are 2.1; none for a component the track lacks. */
+            SKR_REQUIRE(t.shifts == 0 ||
+                            (skr_has_shifts(ctx) && (t.shifts >> (4u * d->comps)) == 0),
+                        SKR_ERR_CORRUPT_SECTION, p, at + 30);
+            skr_node_bits(d, t.shifts);
         } else {
             SKR_REQUIRE(t.step == 0.0f && t.base[0] == 0 && t.base[1] == 0 && t.base[2] == 0 &&
                             t.base[3] == 0 && t.key_bits == 0 && t.flags == 0,
                         SKR_ERR_CORRUPT_SECTION, p, at + 8);
+            SKR_REQUIRE(t.shifts == 0, SKR_ERR_CORRUPT_SECTION, p, at + 30);
         }
         d->owner = SKP_NONE;
         tracks[i].joint = t.joint;

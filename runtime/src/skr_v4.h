@@ -54,6 +54,39 @@ SKR_V4_INLINE skr_v4i skr_v4i_fields(const uint8_t *p, uint64_t bit, uint32_t w)
     return _mm_and_si128(t, _mm_set1_epi32((int)(((uint32_t)1 << w) - 1u)));
 }
 
+/* The residuals of one node of a track with width shifts (formats/pack.md
+ * 2.1): four fields one after the other at bit offset bit of p, field c of
+ * w_c = max(0, W - shift[c]) bits (each <= 25; w0, w1, w2 given, the
+ * caller's scalars), each less 2^(w_c - 1) (0 when w_c = 0). Two 8-byte
+ * little-endian reads, as skr_v4i_fields. SSE2 has no shift by lane: the
+ * two 64-bit halves are shifted as scalars, and 2^w_c comes from a float's
+ * exponent. */
+SKR_V4_INLINE skr_v4i skr_v4i_residuals_shifted(const uint8_t *p, uint64_t bit, uint32_t W,
+                                                skr_v4i shift, uint32_t w0, uint32_t w1,
+                                                uint32_t w2)
+{
+    const uint64_t bit2 = bit + w0 + w1;
+    const __m128i zero = _mm_setzero_si128();
+    uint64_t v01, v23;
+    __m128i t, u, w, pow2;
+
+    memcpy(&v01, p + (bit >> 3), sizeof v01);
+    memcpy(&v23, p + (bit2 >> 3), sizeof v23);
+    v01 >>= bit & 7u;
+    v23 >>= bit2 & 7u;
+    t = _mm_set_epi64x((long long)v23, (long long)v01);
+    u = _mm_set_epi64x((long long)(v23 >> w2), (long long)(v01 >> w0));
+    t = _mm_castps_si128(
+        _mm_shuffle_ps(_mm_castsi128_ps(t), _mm_castsi128_ps(u), _MM_SHUFFLE(2, 0, 2, 0)));
+    t = _mm_shuffle_epi32(t, _MM_SHUFFLE(3, 1, 2, 0));
+    w = _mm_sub_epi32(_mm_set1_epi32((int)W), shift);
+    w = _mm_andnot_si128(_mm_cmpgt_epi32(zero, w), w);
+    pow2 = _mm_cvttps_epi32(
+        _mm_castsi128_ps(_mm_slli_epi32(_mm_add_epi32(w, _mm_set1_epi32(127)), 23)));
+    return _mm_sub_epi32(_mm_and_si128(t, _mm_sub_epi32(pow2, _mm_set1_epi32(1))),
+                         _mm_srli_epi32(pow2, 1));
+}
+
 SKR_V4_INLINE skr_v4i skr_v4i_load(const int32_t v[4])
 {
     return _mm_loadu_si128((const __m128i *)(const void *)v);
@@ -217,6 +250,29 @@ SKR_V4_INLINE skr_v4i skr_v4i_fields(const uint8_t *p, uint64_t bit, uint32_t w)
     r.v[1] = (int32_t)((v01 >> w) & m);
     r.v[2] = (int32_t)(v23 & m);
     r.v[3] = (int32_t)((v23 >> w) & m);
+    return r;
+}
+
+/* See the SSE2 version. */
+SKR_V4_INLINE skr_v4i skr_v4i_residuals_shifted(const uint8_t *p, uint64_t bit, uint32_t W,
+                                                skr_v4i shift, uint32_t w0, uint32_t w1,
+                                                uint32_t w2)
+{
+    const uint64_t bit2 = bit + w0 + w1;
+    const uint32_t w3 = W > (uint32_t)shift.v[3] ? W - (uint32_t)shift.v[3] : 0u;
+    uint64_t v01, v23;
+    skr_v4i r;
+
+    memcpy(&v01, p + (bit >> 3), sizeof v01);
+    memcpy(&v23, p + (bit2 >> 3), sizeof v23);
+    v01 >>= bit & 7u;
+    v23 >>= bit2 & 7u;
+    r.v[0] = (int32_t)(v01 & (((uint64_t)1 << w0) - 1u)) - (int32_t)(((uint32_t)1 << w0) >> 1);
+    r.v[1] =
+        (int32_t)((v01 >> w0) & (((uint64_t)1 << w1) - 1u)) - (int32_t)(((uint32_t)1 << w1) >> 1);
+    r.v[2] = (int32_t)(v23 & (((uint64_t)1 << w2) - 1u)) - (int32_t)(((uint32_t)1 << w2) >> 1);
+    r.v[3] =
+        (int32_t)((v23 >> w2) & (((uint64_t)1 << w3) - 1u)) - (int32_t)(((uint32_t)1 << w3) >> 1);
     return r;
 }
 

@@ -146,6 +146,20 @@ int main(int argc, char **argv)
         tpb_make_clips(&p, joints, 2, clips, 2);
         failed |= write_seed(argv[1], "builder_raw_quantized_clips.pack", &p);
         tpb_pack_free(&p);
+        /* 2.1: the same tracks with residual width shifts. */
+        {
+            tpb_track_desc shifted[3];
+            tpb_clip_desc shifted_clips[2];
+            memcpy(shifted, tracks, sizeof shifted);
+            memcpy(shifted_clips, clips, sizeof shifted_clips);
+            shifted[0].shifts = 0x302u;
+            shifted[1].shifts = 0x1020u;
+            shifted[2].shifts = 0x011u;
+            shifted_clips[0].tracks = shifted_clips[1].tracks = shifted;
+            tpb_make_clips(&p, joints, 2, shifted_clips, 2);
+            failed |= write_seed(argv[1], "builder_raw_shifted_clips.pack", &p);
+            tpb_pack_free(&p);
+        }
     }
     return failed;
 }

@@ -41,7 +41,7 @@ static int load(const char *path, skr_pack **out, skc_logger *log)
     if (res == SKR_OK) {
         return 0;
     }
-    char where[96] = "";
+    char where[192] = "";
     if (report.section_tag) {
         char tag[5];
         skr_tag_str(report.section_tag, tag);
@@ -50,12 +50,16 @@ static int load(const char *path, skr_pack **out, skc_logger *log)
     } else if (res != SKR_ERR_IO && res != SKR_ERR_OUT_OF_MEMORY) {
         snprintf(where, sizeof(where), " (file offset %llu)", (unsigned long long)report.offset);
     }
-    if (res == SKR_ERR_VERSION_TOO_NEW || res == SKR_ERR_VERSION_TOO_OLD) {
+    /* A newer minor version may give a meaning to what this reader
+     * requires to be 0 (formats/pack.md, "Compatibility rules"). */
+    const int newer_minor =
+        report.file_major == SKP_VERSION_MAJOR && report.file_minor > SKP_VERSION_MINOR;
+    if (res == SKR_ERR_VERSION_TOO_NEW || res == SKR_ERR_VERSION_TOO_OLD || newer_minor) {
         size_t n = strlen(where);
-        snprintf(where + n, sizeof(where) - n,
-                 "; file is format %u.%u, this "
-                 "reader is %u.%u",
-                 report.file_major, report.file_minor, SKP_VERSION_MAJOR, SKP_VERSION_MINOR);
+        snprintf(where + n, sizeof(where) - n, "; file is format %u.%u, this reader is %u.%u%s",
+                 report.file_major, report.file_minor, SKP_VERSION_MAJOR, SKP_VERSION_MINOR,
+                 newer_minor && res != SKR_ERR_VERSION_TOO_NEW ? " (a newer skelconv may read it)"
+                                                               : "");
     }
     if (res == SKR_ERR_IO) {
         skc_log(log, SKC_LEVEL_ERROR, SKC_MSG_FILE_UNREADABLE, path, "cannot read: %s",
@@ -164,6 +168,7 @@ static const char *codec_name(uint32_t codec)
 
 typedef struct clip_stats {
     uint32_t quantized, constant, uniform;
+    uint32_t shifted;                     /* quantized tracks with residual width shifts (2.1) */
     uint64_t bytes;                       /* the clip's stream and float values */
     double bits_min, bits_mean, bits_max; /* per quantized track and frame */
 } clip_stats;
@@ -183,6 +188,10 @@ static clip_stats clip_stats_of(const skr_clip *c)
             s.bits_max = per > s.bits_max ? per : s.bits_max;
             s.bits_mean += per;
             s.quantized++;
+            skr_track_lattice lat;
+            if (skr_track_quantization(c, i, &lat) == SKR_OK &&
+                (lat.width_shift[0] | lat.width_shift[1] | lat.width_shift[2] | lat.width_shift[3]))
+                s.shifted++;
             continue;
         }
         s.bytes += bits / 8;
@@ -364,8 +373,10 @@ static int dump_text(const char *path, const skr_pack *p, FILE *out)
                 s.quantized, s.uniform, s.constant, plural(s.constant), (unsigned long long)s.bytes,
                 plural(s.bytes));
         if (s.quantized)
-            fprintf(out, ", %.3g bits per quantized track and frame (min %.3g, max %.3g)",
-                    s.bits_mean, s.bits_min, s.bits_max);
+            fprintf(out,
+                    ", %.3g bits per quantized track and frame (min %.3g, max %.3g), %u with "
+                    "width shifts",
+                    s.bits_mean, s.bits_min, s.bits_max, s.shifted);
         fprintf(out, ", error %.3g, root joint %s%s\n", c->max_error, root ? root : "(none)",
                 (c->flags & SKP_CLIP_LOOP) ? ", loops" : "");
     }
@@ -516,6 +527,7 @@ static cJSON *pack_to_json(const skr_pack *p)
         cJSON_AddNumberToObject(o, "sample_rate", json_float(c->sample_rate));
         cJSON_AddNumberToObject(o, "frames", c->frame_count);
         cJSON_AddNumberToObject(o, "quantized_tracks", s.quantized);
+        cJSON_AddNumberToObject(o, "shifted_tracks", s.shifted);
         cJSON_AddNumberToObject(o, "float_tracks", s.uniform);
         cJSON_AddNumberToObject(o, "constant_tracks", s.constant);
         cJSON_AddNumberToObject(o, "bytes", (double)s.bytes);

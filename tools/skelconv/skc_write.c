@@ -311,6 +311,7 @@ static void build_clips(skc_buf *b, skc_strtab *st, const skc_model *m)
                 memcpy(tk.base, tr->base, sizeof(tk.base));
                 tk.key_bits = tr->key_bits;
                 tk.flags = tr->flags;
+                tk.shifts = tr->shifts;
             } else {
                 tk.data = skc_buf_blob(b, tr->values, width * count * sizeof(float));
             }
