@@ -111,6 +111,7 @@ if(SKELCONV_BUILD_CONVERTER)
     tools/skelconv/skc_anim_refine.c
     tools/skelconv/skc_anim_stream.c
     tools/skelconv/skc_anim_track.c
+    tools/skelconv/skc_anim_shift.c
     tools/skelconv/skc_mesh_quant.c
     tools/skelconv/skc_mesh_error.c
     tools/skelconv/skc_mesh_encode.c

@@ -365,6 +365,19 @@ int main(void)
                   skr_track_quantization(c, (uint32_t)(spin - c->tracks), &lat) == SKR_OK &&
                   lat.components == 4,
               "the spin through more than half a turn is quantized with four components");
+        /* The root's walk along z is a line, which its levels predict all
+         * but exactly, and its bob along y has a kink at every step: z's
+         * residuals take fewer bits than y's (a width shift, format 2.1). */
+        const skr_track *walk = find(c, 0, SKP_TRACK_TRANSLATION);
+        CHECK(walk && walk->encoding == SKP_TRACK_QUANTIZED &&
+                  skr_track_quantization(c, (uint32_t)(walk - c->tracks), &lat) == SKR_OK &&
+                  lat.width_shift[2] > lat.width_shift[1] && lat.width_shift[3] == 0,
+              "the root's translation shifts z's residual width (x %u, y %u, z %u)",
+              walk ? lat.width_shift[0] : 0u, walk ? lat.width_shift[1] : 0u,
+              walk ? lat.width_shift[2] : 0u);
+        if (walk)
+            printf("  root translation: width shifts x %u, y %u, z %u\n", lat.width_shift[0],
+                   lat.width_shift[1], lat.width_shift[2]);
         skr_pack_free(pack);
         if (k == 2) {
             /* The default tolerance with one thread and with four: the

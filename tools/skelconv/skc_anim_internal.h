@@ -29,6 +29,7 @@ typedef struct skc_enc_code {
     double delta; /* the tolerance per component it was coded with */
     int32_t base[4];
     uint8_t key_bits, flags;
+    uint16_t shifts;   /* residual width shifts (SKP_TRACK_SHIFT) */
     uint32_t comps;    /* C: 3, or 4 for SKP_TRACK_FOUR_COMPONENTS */
     int64_t *keys;     /* (N + 1) * C */
     skc_enc_seg *segs; /* N */
@@ -131,6 +132,16 @@ void skc_enc_code_free(skc_enc_code *c);
  * bits) or memory ran out. */
 int skc_enc_code_track(skc_enc_clip *e, uint8_t kind, uint8_t flags, const float bind[4],
                        double delta, skc_enc_code *c);
+
+/* Bits of residuals from lo to hi: the w with -2^(w-1) <= r < 2^(w-1)
+ * for both (0 when both are 0). */
+uint8_t skc_enc_residual_width(int64_t lo, int64_t hi);
+
+/* The residual width shifts of coded track c that make its data smallest
+ * (skc_anim_shift.c): sets c->shifts and, where they are not all 0, each
+ * segment's header widths, residual widths and bits, and c->bits. The
+ * residuals do not change. 0, or -1 when memory ran out (c unchanged). */
+int skc_enc_code_shift(const skc_enc_clip *e, skc_enc_code *c);
 
 /* Shared by the search (skc_anim_encode.c) and the refinement
  * (skc_anim_refine.c). */

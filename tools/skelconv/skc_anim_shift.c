@@ -97,13 +97,13 @@ static uint64_t groups_bits(const shift_groups *g, const uint32_t sh[4], uint32_
 }
 
 /* Calls row(ctx, sg, width slot, first node, nodes) for each row of
- * segment s: its levels, or its keys. */
+ * segment s coded as sg (C components): its levels, or its keys. */
 typedef void (*row_fn)(void *ctx, skc_enc_seg *sg, uint32_t slot, size_t first, size_t nodes);
 
-static void each_row(const skc_enc_clip *e, skc_enc_code *c, size_t s, row_fn row, void *ctx)
+static void each_row(const skc_enc_clip *e, size_t s, skc_enc_seg *sg, uint32_t C, row_fn row,
+                     void *ctx)
 {
-    skc_enc_seg *sg = &c->segs[s];
-    const size_t nodes = sg->res_count / c->comps;
+    const size_t nodes = sg->res_count / C;
     if (sg->keys) {
         row(ctx, sg, 0, 0, nodes);
         return;
@@ -119,7 +119,7 @@ static void each_row(const skc_enc_clip *e, skc_enc_code *c, size_t s, row_fn ro
 
 typedef struct shift_ctx {
     shift_groups *groups;
-    const skc_enc_code *c;
+    uint32_t C;
     uint32_t sh[4];
 } shift_ctx;
 
@@ -128,14 +128,14 @@ static void collect_row(void *ctx, skc_enc_seg *sg, uint32_t slot, size_t first,
     shift_ctx *x = ctx;
     uint8_t need[4];
     (void)slot;
-    row_needs(sg->res, first, nodes, x->c->comps, need);
+    row_needs(sg->res, first, nodes, x->C, need);
     add_row(x->groups, need, nodes);
 }
 
 static void apply_row(void *ctx, skc_enc_seg *sg, uint32_t slot, size_t first, size_t nodes)
 {
     shift_ctx *x = ctx;
-    const uint32_t C = x->c->comps;
+    const uint32_t C = x->C;
     uint8_t need[4];
     row_needs(sg->res, first, nodes, C, need);
     const uint32_t W = header_width(need, x->sh, C);
@@ -157,9 +157,9 @@ int skc_enc_code_shift(const skc_enc_clip *e, skc_enc_code *c)
         return -1;
     groups->count = 0;
     groups->full = 0;
-    shift_ctx x = {groups, c, {0, 0, 0, 0}};
+    shift_ctx x = {groups, C, {0, 0, 0, 0}};
     for (size_t s = 0; s < e->N; ++s)
-        each_row(e, c, s, collect_row, &x);
+        each_row(e, s, &c->segs[s], C, collect_row, &x);
     uint64_t best = groups_bits(groups, x.sh, C);
     /* Coordinate descent: each component's shift in turn, 0 .. 15, until
      * none helps. */
@@ -197,7 +197,7 @@ int skc_enc_code_shift(const skc_enc_clip *e, skc_enc_code *c)
     c->bits = (uint64_t)(e->N + 1) * C * c->key_bits;
     for (size_t s = 0; s < e->N; ++s) {
         c->segs[s].bits = 0;
-        each_row(e, c, s, apply_row, &x);
+        each_row(e, s, &c->segs[s], C, apply_row, &x);
         c->bits += 8u * SKP_SEGMENT_HEADER_BYTES(e->g) + c->segs[s].bits;
     }
     return 0;

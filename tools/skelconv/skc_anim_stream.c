@@ -70,6 +70,7 @@ int skc_enc_clip_store(const skc_enc_clip *e, skc_clip *cl)
                 memcpy(o->base, t->code.base, sizeof(o->base));
                 o->key_bits = t->code.key_bits;
                 o->flags = t->code.flags;
+                o->shifts = t->code.shifts;
                 row_bits += (uint64_t)t->code.comps * t->code.key_bits;
             }
             if (o->encoding != SKP_TRACK_QUANTIZED && !o->values) {

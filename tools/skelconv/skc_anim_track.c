@@ -46,8 +46,7 @@ static uint8_t bits_for(int64_t maxn)
     return b;
 }
 
-/* Bits of a residual r: the w with -2^(w-1) <= r < 2^(w-1). */
-static uint8_t residual_width(int64_t lo, int64_t hi)
+uint8_t skc_enc_residual_width(int64_t lo, int64_t hi)
 {
     uint8_t w = 0;
     if (lo == 0 && hi == 0)
@@ -149,7 +148,7 @@ static void code_levels(skc_enc_clip *e, const skc_enc_code *c, uint32_t s, doub
                     drop = 0;
             }
         }
-        const uint8_t w = drop ? 0 : residual_width(lo, hi);
+        const uint8_t w = drop ? 0 : skc_enc_residual_width(lo, hi);
         sg->width[d] = w;
         for (uint32_t i = 0; i < count; ++i) {
             const uint32_t m = a0 + (2 * i + 1) * h;
@@ -225,7 +224,7 @@ static void code_keys(skc_enc_clip *e, const skc_enc_code *c, uint32_t s, double
             hi = r[i][k] > hi ? r[i][k] : hi;
         }
     }
-    const uint8_t w = residual_width(lo, hi);
+    const uint8_t w = skc_enc_residual_width(lo, hi);
     sg->keys = 1;
     sg->width[0] = w;
     sg->mask = 0;
@@ -378,5 +377,7 @@ int skc_enc_code_track(skc_enc_clip *e, uint8_t kind, uint8_t flags, const float
     }
     if (rc == 0 && N == 0)
         frame_sample(c, kind, bind, e->rec[0], e->rec[0], 0.0f, e->samples[0]);
+    if (rc == 0)
+        rc = skc_enc_code_shift(e, c);
     return rc;
 }
