@@ -47,7 +47,11 @@ if(SKELCONV_BUILD_TESTS)
   # and compressed clips, the sample's wave and its retargeted walk.
   add_test(NAME test_pack_every_byte_2_0 COMMAND test_pack_every_byte
            ${CMAKE_SOURCE_DIR}/baked/sample-2.0.pack)
-  set_tests_properties(test_pack_every_byte test_pack_every_byte_2_0 PROPERTIES
+  # And over baked/sample-2.1.pack, whose clip tracks have width shifts.
+  add_test(NAME test_pack_every_byte_2_1 COMMAND test_pack_every_byte
+           ${CMAKE_SOURCE_DIR}/baked/sample-2.1.pack)
+  set_tests_properties(test_pack_every_byte test_pack_every_byte_2_0 test_pack_every_byte_2_1
+                       PROPERTIES
                        SKIP_RETURN_CODE 77)
 
   # Writes the synthetic seeds of corpus/pack_load (run by hand; see

@@ -63,10 +63,16 @@
 #include "skelpack.h"
 #include "skr_math.h"
 
-/* Segment length 2^SKC_SEGMENT_LOG2 frames: short enough that a segment's
- * residual widths follow the motion, long enough that keys and headers stay
- * a small part of the stream (measured on the seed characters). */
-#define SKC_SEGMENT_LOG2 3u
+/* Segment length 2^g frames: short enough that a segment's residual widths
+ * follow the motion, long enough that keys and headers stay a small part of
+ * the stream. Measured (docs/compression.md): 8 frames is the smallest at
+ * 30 Hz (the seed characters; 4 and 16 cost 1-12 % more), 16 frames at 60
+ * and 120 Hz (the sample's walk, the capture clip and the CMU walk: 1-4 %
+ * less than 8). */
+static uint32_t segment_log2(float sample_rate)
+{
+    return sample_rate > 45.0f ? 4u : 3u;
+}
 
 /* The most points a joint's reach is measured at (reach_points). */
 #define SKC_MAX_REACH_POINTS 16u
@@ -928,7 +934,7 @@ static int compress_clip(const skc_model *model, skc_clip *cl, double eps, doubl
     e.clip = cl;
     e.F = cl->frame_count;
     e.J = model->joint_count;
-    e.g = SKC_SEGMENT_LOG2;
+    e.g = segment_log2(cl->sample_rate);
     e.S = 1u << e.g;
     e.N = e.F > 1 ? (e.F - 2) / e.S + 1 : 0;
     e.pad = e.N * e.S + 1;
