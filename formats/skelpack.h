@@ -317,7 +317,11 @@ typedef struct skp_track {
     uint16_t joint;   /* index into SKEL */
     uint8_t kind;     /* enum skp_track_kind */
     uint8_t encoding; /* enum skp_track_encoding */
-    uint32_t data;    /* encodings 1, 2: blob of float values; 3: 0 */
+    union {
+        uint32_t data;       /* encodings 1, 2: blob of float values */
+        uint32_t key_shifts; /* 2.1, quantized: component c's key width shift in bits 4c .. 4c + 3
+                                (SKP_TRACK_SHIFT); 0 before 2.1 */
+    };
     /* 2.0 (a version 1 record ends here, at 8 bytes) */
     float step;       /* quantized: lattice step, > 0 */
     int32_t base[4];  /* quantized: value = (base + n) * step, |base| <= 2^24; [3] only with
@@ -328,8 +332,9 @@ typedef struct skp_track {
                          (SKP_TRACK_SHIFT); else 0, and 0 before 2.1 */
 } skp_track;
 
-/* Component c's residual width shift: its residuals take max(0, w - shift)
- * bits where the segment header says w. */
+/* Component c's residual width shift (shifts): its residuals take max(0, w
+ * - shift) bits where the segment header says w; or its key width shift
+ * (key_shifts): its indices take max(0, key_bits - shift) bits. */
 #define SKP_TRACK_SHIFT(shifts, c) (((uint32_t)(shifts) >> (4u * (uint32_t)(c))) & 15u)
 #define SKP_MAX_WIDTH_SHIFT 15u
 /* The first minor version of major 2 with shifts. */

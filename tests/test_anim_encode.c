@@ -375,9 +375,15 @@ int main(void)
               "the root's translation shifts z's residual width (x %u, y %u, z %u)",
               walk ? lat.width_shift[0] : 0u, walk ? lat.width_shift[1] : 0u,
               walk ? lat.width_shift[2] : 0u);
+        /* And its keys: the walk spans 2.4 units, the sway 0.04. */
+        CHECK(walk && lat.key_bits_of[2] == lat.key_bits && lat.key_bits_of[0] < lat.key_bits,
+              "the root's keys: %u bits, x %u, z %u", lat.key_bits, lat.key_bits_of[0],
+              lat.key_bits_of[2]);
         if (walk)
-            printf("  root translation: width shifts x %u, y %u, z %u\n", lat.width_shift[0],
-                   lat.width_shift[1], lat.width_shift[2]);
+            printf("  root translation: width shifts x %u, y %u, z %u; key bits %u, x %u, y %u, "
+                   "z %u\n",
+                   lat.width_shift[0], lat.width_shift[1], lat.width_shift[2], lat.key_bits,
+                   lat.key_bits_of[0], lat.key_bits_of[1], lat.key_bits_of[2]);
         skr_pack_free(pack);
         if (k == 2) {
             /* The default tolerance with one thread and with four: the

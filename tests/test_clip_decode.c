@@ -66,12 +66,13 @@ static skr_pack *build(uint32_t frames, uint32_t g, int keys_mode, int relative,
 {
     const tpb_track_desc tracks[4] = {
         {0, SKP_TRACK_TRANSLATION, SKP_TRACK_QUANTIZED, &g_t[0][0], 0, 0,
-         shifted ? k_shifts[0] : 0u},
+         shifted ? k_shifts[0] : 0u, shifted},
         {1, SKP_TRACK_ROTATION, SKP_TRACK_QUANTIZED, &g_r[0][0], relative, four,
-         shifted ? (four ? k_shifts[1] : k_shifts[1] & 0xFFFu) : 0u},
+         shifted ? (four ? k_shifts[1] : k_shifts[1] & 0xFFFu) : 0u, shifted},
         {2, SKP_TRACK_ROTATION, SKP_TRACK_QUANTIZED, &g_r2[0][0], relative, 0,
-         shifted ? k_shifts[2] : 0u},
-        {2, SKP_TRACK_SCALE, SKP_TRACK_QUANTIZED, &g_s[0][0], 0, 0, shifted ? k_shifts[3] : 0u},
+         shifted ? k_shifts[2] : 0u, shifted},
+        {2, SKP_TRACK_SCALE, SKP_TRACK_QUANTIZED, &g_s[0][0], 0, 0, shifted ? k_shifts[3] : 0u,
+         shifted},
     };
     const tpb_clip_desc clip = {
         "clip",   (float)(frames - 1) / 32.0f, 32.0f, frames, SKP_CLIP_LOOP, 0, tracks, 4, step, g,
@@ -226,7 +227,8 @@ static void test_sampling(void)
 /* Shifts that suit the motion: the root's travel along x is a line and
  * along z a parabola, whose residuals are far smaller than those of its bob
  * along y, so shifting x and z by 3 bits keeps every residual and takes
- * fewer bits; the samples are the same. */
+ * fewer bits; and each component's keys take the bits its range needs (key
+ * shifts). The samples are the same. */
 static void test_shifts_smaller(void)
 {
     const float step = 1.0f / 4096.0f;
@@ -235,6 +237,7 @@ static void test_shifts_smaller(void)
     tpb_track_desc shifted_track = plain_track;
     printf("width shifts that suit the motion: same samples, fewer bits\n");
     shifted_track.shifts = 0x303u;
+    shifted_track.tight_keys = 1;
     make_motion(71, 0);
     for (int keys = 0; keys <= 1; ++keys) {
         const tpb_clip_desc plain_clip = {"clip", 70.0f / 32.0f, 32.0f, 71,  0, 0, &plain_track,
@@ -261,6 +264,16 @@ static void test_shifts_smaller(void)
             same = memcmp(a, c, sizeof a) == 0;
         }
         CHECK(same, "%s: shifted and plain tracks sample alike", keys ? "keys" : "levels");
+        {
+            /* The bob along y spans far fewer lattice points than the
+             * travel along x: its keys take fewer bits (a key shift). */
+            skr_track_lattice lat;
+            CHECK(skr_track_quantization(&shifted->clips[0], 0, &lat) == SKR_OK &&
+                      lat.key_bits_of[0] == lat.key_bits && lat.key_bits_of[1] < lat.key_bits &&
+                      lat.key_bits_of[3] == 0,
+                  "key bits %u: x %u, y %u, z %u", lat.key_bits, lat.key_bits_of[0],
+                  lat.key_bits_of[1], lat.key_bits_of[2]);
+        }
         CHECK(bits_shifted < bits_plain, "%s: shifted track takes %llu bits, plain %llu",
               keys ? "keys" : "levels", (unsigned long long)bits_shifted,
               (unsigned long long)bits_plain);
@@ -338,10 +351,10 @@ static void test_rules(void)
             {2, SKP_TRACK_SCALE, SKP_TRACK_QUANTIZED, &g_s[0][0], 0, 0, 0},
         };
         const tpb_track_desc shifted[4] = {
-            {0, SKP_TRACK_TRANSLATION, SKP_TRACK_QUANTIZED, &g_t[0][0], 0, 0, k_shifts[0]},
-            {1, SKP_TRACK_ROTATION, SKP_TRACK_QUANTIZED, &g_r[0][0], 1, 0, k_shifts[1] & 0xFFFu},
-            {2, SKP_TRACK_ROTATION, SKP_TRACK_QUANTIZED, &g_r2[0][0], 0, 0, k_shifts[2]},
-            {2, SKP_TRACK_SCALE, SKP_TRACK_QUANTIZED, &g_s[0][0], 0, 0, k_shifts[3]},
+            {0, SKP_TRACK_TRANSLATION, SKP_TRACK_QUANTIZED, &g_t[0][0], 0, 0, k_shifts[0], 1},
+            {1, SKP_TRACK_ROTATION, SKP_TRACK_QUANTIZED, &g_r[0][0], 1, 0, k_shifts[1] & 0xFFFu, 1},
+            {2, SKP_TRACK_ROTATION, SKP_TRACK_QUANTIZED, &g_r2[0][0], 0, 0, k_shifts[2], 1},
+            {2, SKP_TRACK_SCALE, SKP_TRACK_QUANTIZED, &g_s[0][0], 0, 0, k_shifts[3], 1},
         };
         const tpb_clip_desc clips[2] = {
             {"a", 19.0f / 30.0f, 30.0f, 20, SKP_CLIP_LOOP, 0, tracks, 4, step, 3, 0},
@@ -378,6 +391,11 @@ static void test_rules(void)
     CASE("shift on a fourth component of a translation", SKR_ERR_CORRUPT_SECTION,
          wr8(&q, TRACK_AT(2, 0, shifts) + 1, 0x10));
     CASE("shifts in a 2.0 file", SKR_ERR_CORRUPT_SECTION, q.version_minor = 0);
+    CASE("key shift on a fourth component of a translation", SKR_ERR_CORRUPT_SECTION,
+         wr8(&q, TRACK_AT(2, 4, key_shifts) + 1, 0x10));
+    CASE("a key shift the key rows were not laid out for", SKR_ERR_CORRUPT_SECTION,
+         wr8(&q, TRACK_AT(2, 4, key_shifts),
+             *(uint8_t *)tpb_at(&q, SKP_TAG_CLIPS, TRACK_AT(2, 4, key_shifts)) ^ 1u));
     CASE("a shift the stream was not laid out for", SKR_ERR_CORRUPT_SECTION,
          wr8(&q, TRACK_AT(2, 4, shifts), 0x21));
     CASE("clips share their quantized tracks", SKR_ERR_CORRUPT_SECTION,
@@ -485,10 +503,10 @@ static void test_every_byte(void)
             {2, SKP_TRACK_SCALE, SKP_TRACK_QUANTIZED, &g_s[0][0], 0, 0},
         };
         const tpb_track_desc shifted[4] = {
-            {0, SKP_TRACK_TRANSLATION, SKP_TRACK_QUANTIZED, &g_t[0][0], 0, 0, k_shifts[0]},
-            {1, SKP_TRACK_ROTATION, SKP_TRACK_QUANTIZED, &g_r[0][0], 1, 1, k_shifts[1]},
-            {2, SKP_TRACK_ROTATION, SKP_TRACK_QUANTIZED, &g_r2[0][0], 0, 0, k_shifts[2]},
-            {2, SKP_TRACK_SCALE, SKP_TRACK_QUANTIZED, &g_s[0][0], 0, 0, k_shifts[3]},
+            {0, SKP_TRACK_TRANSLATION, SKP_TRACK_QUANTIZED, &g_t[0][0], 0, 0, k_shifts[0], 1},
+            {1, SKP_TRACK_ROTATION, SKP_TRACK_QUANTIZED, &g_r[0][0], 1, 1, k_shifts[1], 1},
+            {2, SKP_TRACK_ROTATION, SKP_TRACK_QUANTIZED, &g_r2[0][0], 0, 0, k_shifts[2], 1},
+            {2, SKP_TRACK_SCALE, SKP_TRACK_QUANTIZED, &g_s[0][0], 0, 0, k_shifts[3], 1},
         };
         const tpb_clip_desc clips[2] = {
             {"a", 12.0f / 30.0f, 30.0f, 13, SKP_CLIP_LOOP, 0, tracks, 4, step, 2, 0},

@@ -64,6 +64,24 @@ static int64_t ref_residual(const uint8_t *p, uint64_t bit, uint32_t w)
     return w ? (int64_t)ref_field(p, bit, w) - ((int64_t)1 << (w - 1)) : 0;
 }
 
+/* The bits of component c's indices: key_bits less its key shift (2.1),
+ * at least 0. */
+static uint32_t ref_key_bits(const skr_track_data *d, uint32_t c)
+{
+    const uint32_t s = (d->key_shifts >> (4u * c)) & 15u;
+    return d->key_bits > s ? d->key_bits - s : 0u;
+}
+
+/* The bits of a track's indices in a key row, and where component c's
+ * start among them. */
+static uint32_t ref_key_offset(const skr_track_data *d, uint32_t c)
+{
+    uint32_t bits = 0;
+    for (uint32_t k = 0; k < c; ++k)
+        bits += ref_key_bits(d, k);
+    return bits;
+}
+
 typedef struct ref_layout {
     const uint8_t *p;
     uint32_t F, g, S, N, R, hb;
@@ -82,7 +100,7 @@ static ref_layout ref_layout_of(const skr_clip *clip)
     for (uint32_t t = 0; t < clip->track_count; ++t) {
         const skr_track *tr = &clip->tracks[t];
         if (tr->encoding == SKP_TRACK_QUANTIZED)
-            l.R += tr->data->comps * tr->data->key_bits;
+            l.R += ref_key_offset(tr->data, tr->data->comps);
     }
     l.hb = SKP_SEGMENT_HEADER_BYTES(l.g);
     l.headers = (32u * (uint64_t)l.N + ((uint64_t)l.N + 1u) * l.R + 7u) / 8u;
@@ -144,17 +162,17 @@ static void ref_position(const skr_clip *clip, uint32_t ti, uint32_t f, float po
 {
     const ref_layout l = ref_layout_of(clip);
     const skr_track_data *d = clip->tracks[ti].data;
-    const uint32_t C = d->comps, b = d->key_bits;
+    const uint32_t C = d->comps;
     uint32_t slot = 0, koff = 0;
     for (uint32_t t = 0; t < ti; ++t) {
         if (clip->tracks[t].encoding == SKP_TRACK_QUANTIZED) {
             ++slot;
-            koff += clip->tracks[t].data->comps * clip->tracks[t].data->key_bits;
+            koff += ref_key_offset(clip->tracks[t].data, clip->tracks[t].data->comps);
         }
     }
     if (l.N == 0) {
         for (uint32_t c = 0; c < C; ++c)
-            pos[c] = (float)ref_field(l.p, koff + (uint64_t)c * b, b);
+            pos[c] = (float)ref_field(l.p, koff + ref_key_offset(d, c), ref_key_bits(d, c));
         return;
     }
     uint32_t s = f / l.S;
@@ -163,8 +181,9 @@ static void ref_position(const skr_clip *clip, uint32_t ti, uint32_t f, float po
     const uint32_t u = f - s * l.S, L = ref_length(&l, s);
     int64_t K0[4], K1[4];
     for (uint32_t c = 0; c < C; ++c) {
-        K0[c] = (int64_t)ref_field(l.p, 32u * l.N + (uint64_t)s * l.R + koff + c * b, b);
-        K1[c] = (int64_t)ref_field(l.p, 32u * l.N + (uint64_t)(s + 1u) * l.R + koff + c * b, b);
+        const uint32_t at = koff + ref_key_offset(d, c), bc = ref_key_bits(d, c);
+        K0[c] = (int64_t)ref_field(l.p, 32u * l.N + (uint64_t)s * l.R + at, bc);
+        K1[c] = (int64_t)ref_field(l.p, 32u * l.N + (uint64_t)(s + 1u) * l.R + at, bc);
     }
     uint64_t bit = 0;
     for (uint32_t k = 0; k < 4; ++k)
@@ -194,7 +213,7 @@ static void ref_position(const skr_clip *clip, uint32_t ti, uint32_t f, float po
                     const uint32_t wc = ref_width(d, c, w);
                     n[m][c] = ref_clamp(ref_floor_div(n[m - h][c] + n[m + h][c], 2) +
                                             ref_residual(l.p, bit, wc),
-                                        b);
+                                        ref_key_bits(d, c));
                     bit += wc;
                 }
                 known[m] = 1;
@@ -215,7 +234,7 @@ static void ref_position(const skr_clip *clip, uint32_t ti, uint32_t f, float po
                 const uint32_t wc = ref_width(d, c, w);
                 n[j][c] = ref_clamp(K0[c] + ref_floor_div((K1[c] - K0[c]) * (int64_t)j, l.S) +
                                         ref_residual(l.p, bit, wc),
-                                    b);
+                                    ref_key_bits(d, c));
                 bit += wc;
             }
             known[j] = 1;
@@ -488,14 +507,16 @@ static skr_pack *build_many(uint32_t frames, uint32_t g, int keys_mode)
                                            &tr[j][0][0],
                                            0,
                                            0,
-                                           j % 8 == 0 ? 0x303u : 0u};
+                                           j % 8 == 0 ? 0x303u : 0u,
+                                           j % 8 == 0};
         tracks[n++] = (tpb_track_desc){(uint16_t)j,
                                        SKP_TRACK_ROTATION,
                                        j == 10 ? SKP_TRACK_UNIFORM : SKP_TRACK_QUANTIZED,
                                        &r[j][0][0],
                                        j % 3 == 0,
                                        j % 5 == 0,
-                                       j % 2 == 0 ? (j % 5 == 0 ? 0x1203u : 0x102u) : 0u};
+                                       j % 2 == 0 ? (j % 5 == 0 ? 0x1203u : 0x102u) : 0u,
+                                       j % 4 == 0};
         if (j % 7 == 0)
             tracks[n++] = (tpb_track_desc){
                 (uint16_t)j, SKP_TRACK_SCALE, SKP_TRACK_QUANTIZED, &sc[j][0][0], 0, 0};

@@ -649,6 +649,7 @@ typedef struct tpb_qtrack {
     uint32_t key_bits;
     uint32_t comps;
     uint32_t shifts;
+    uint32_t key_bits_of[4]; /* per component (key shifts) */
 } tpb_qtrack;
 
 /* The header width of residuals whose component c spans lo[c] .. hi[c]
@@ -691,7 +692,8 @@ static void tpb_stream(tpb_buf *out, const tpb_clip_desc *c, const tpb_qtrack *q
 
     memset(out, 0, sizeof *out);
     for (t = 0; t < count; ++t)
-        row_bits += q[t].comps * q[t].key_bits;
+        for (i = 0; i < q[t].comps; ++i)
+            row_bits += q[t].key_bits_of[i];
     tpb_buf_zeros(out, 4u * (size_t)N);
     w.b = out;
     w.start = 0;
@@ -699,7 +701,7 @@ static void tpb_stream(tpb_buf *out, const tpb_clip_desc *c, const tpb_qtrack *q
     for (k = 0; k <= N; ++k)
         for (t = 0; t < count; ++t)
             for (i = 0; i < q[t].comps; ++i)
-                tpb_put_bits(&w, (uint64_t)q[t].n[k * S][i], q[t].key_bits);
+                tpb_put_bits(&w, (uint64_t)q[t].n[k * S][i], q[t].key_bits_of[i]);
     (void)row_bits;
     /* The key block ends at a byte; the header block (track-major) follows. */
     const size_t headers = out->size;
@@ -876,6 +878,22 @@ void tpb_make_clips(tpb_pack *p, const tpb_joint_desc *joints, uint32_t joint_co
                 qt->key_bits = 0;
                 while (((int64_t)1 << qt->key_bits) <= maxn)
                     ++qt->key_bits;
+                for (k = 0; k < qt->comps; ++k) {
+                    int64_t top = 0;
+                    uint32_t b = 0;
+                    for (f = 0; f < pad; ++f)
+                        top = qt->n[f][k] > top ? qt->n[f][k] : top;
+                    while (((int64_t)1 << b) <= top)
+                        ++b;
+                    {
+                        const uint32_t shift = !td->tight_keys ? 0u
+                                               : qt->key_bits - b > SKP_MAX_WIDTH_SHIFT
+                                                   ? SKP_MAX_WIDTH_SHIFT
+                                                   : qt->key_bits - b;
+                        qt->key_bits_of[k] = qt->key_bits - shift;
+                        tr.key_shifts |= shift << (4 * k);
+                    }
+                }
                 tr.step = cd->step;
                 memcpy(tr.base, qt->base, sizeof tr.base);
                 tr.key_bits = (uint8_t)qt->key_bits;

@@ -155,6 +155,8 @@ typedef struct tpb_track_desc {
     int relative;    /* quantized rotation: relative to the bind rotation */
     int four;        /* quantized rotation: four components, sign kept continuous */
     uint32_t shifts; /* quantized (2.1): residual width shifts, as skp_track's */
+    int tight_keys;  /* quantized (2.1): each component's key bits the least that hold its
+                        indices (key shifts) */
 } tpb_track_desc;
 
 typedef struct tpb_clip_desc {

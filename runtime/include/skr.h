@@ -332,8 +332,8 @@ skr_result skr_track_unpack(const skr_pack *pack, const skr_clip *clip, uint32_t
 skr_result skr_track_stored_bits(const skr_clip *clip, uint32_t track_index, uint64_t *bits);
 
 /* A quantized track's lattice (formats/pack.md, "Quantized tracks"): sample
- * values are (base[c] + n) * step with n in 0 .. 2^key_bits - 1, for
- * components c < components; rotations store x y z (w >= 0 rebuilt) or, with
+ * values are (base[c] + n) * step with n in 0 .. 2^key_bits_of[c] - 1 (at
+ * most key_bits), for components c < components; rotations store x y z (w >= 0 rebuilt) or, with
  * 4 components, x y z w, relative to the joint's bind rotation when
  * relative_to_bind is 1. */
 typedef struct skr_track_lattice {
@@ -344,6 +344,8 @@ typedef struct skr_track_lattice {
     uint32_t relative_to_bind;
     uint32_t width_shift[4]; /* 2.1: a component's residuals take max(0, w - this) bits of the
                                 header's w; 0 past components */
+    uint32_t key_bits_of[4]; /* 2.1: bits of each component's indices (key_bits less its key
+                                shift); 0 past components */
 } skr_track_lattice;
 
 /* The lattice of clip->tracks[track_index] into *out. Results: SKR_OK, or

@@ -350,7 +350,7 @@ SKR_INLINE skr_v4i skr_residuals(const uint8_t *p, uint64_t bit, uint32_t w,
 /* Lattice positions of frames u0 and u1 of a levels-mode segment whose
  * data starts at bit: the way the cursor found, straight down. */
 SKR_INLINE void skr_levels(const skr_cursor *cur, uint64_t H, uint64_t bit, skr_v4i K0, skr_v4i K1,
-                           int32_t top, const skr_track_data *t, skr_v4f *n0, skr_v4f *n1)
+                           skr_v4i top, const skr_track_data *t, skr_v4f *n0, skr_v4f *n1)
 {
     skr_v4i lo = K0, hi = K1, a0 = cur->u0 ? K1 : K0, a1 = cur->u1 ? K1 : K0;
     uint64_t level = bit;
@@ -379,7 +379,7 @@ SKR_INLINE void skr_levels(const skr_cursor *cur, uint64_t H, uint64_t bit, skr_
 }
 
 /* clamp(n_0 + floor((n_S - n_0) k / S) + r): key k's indices. */
-SKR_INLINE skr_v4i skr_key(skr_v4i K0, skr_v4i K1, uint32_t k, uint32_t g, skr_v4i r, int32_t top)
+SKR_INLINE skr_v4i skr_key(skr_v4i K0, skr_v4i K1, uint32_t k, uint32_t g, skr_v4i r, skr_v4i top)
 {
     const skr_v4i pred = skr_v4i_floor_shift(skr_v4i_mul(skr_v4i_sub(K1, K0), k), g);
     return skr_v4i_clamp(skr_v4i_add(skr_v4i_add(K0, pred), r), top);
@@ -388,7 +388,7 @@ SKR_INLINE skr_v4i skr_key(skr_v4i K0, skr_v4i K1, uint32_t k, uint32_t g, skr_v
 /* The same for a keys-mode segment: the track's keys pk <= u0 < qk of the
  * segment (u1 <= qk), and the frames between them on the line. */
 SKR_INLINE void skr_keys(const skr_cursor *cur, uint64_t H, uint64_t bit, skr_v4i K0, skr_v4i K1,
-                         int32_t top, const skr_track_data *t, skr_v4f *n0, skr_v4f *n1)
+                         skr_v4i top, const skr_track_data *t, skr_v4f *n0, skr_v4f *n1)
 {
     const uint32_t S = cur->S, u0 = cur->u0, u1 = cur->u1;
     const uint32_t w = (uint32_t)(H >> 1) & 31u, nb = t->node_bits[w];
@@ -431,15 +431,25 @@ SKR_INLINE uint64_t skr_track_header(const skr_cursor *cur, const skr_track_data
 
 /* The positions of frames u0, u1 of a quantized track; cur->data moves
  * past its data. */
+/* Track d's indices in the key row at bit: key_bits each, or b_c for
+ * component c (2.1). */
+SKR_INLINE skr_v4i skr_key_fields(const uint8_t *p, uint64_t bit, const skr_track_data *d,
+                                  skr_v4i top)
+{
+    if (!d->key_shifts)
+        return skr_v4i_fields(p, bit, d->key_bits);
+    return skr_v4i_fields_masked(p, bit, d->key_lane_bits[0], d->key_lane_bits[1],
+                                 d->key_lane_bits[2], top);
+}
+
 SKR_INLINE void skr_track_positions(skr_cursor *cur, const skr_track_data *d, skr_v4f *n0,
                                     skr_v4f *n1)
 {
-    const uint32_t kb = d->key_bits;
-    const int32_t top = (int32_t)(((uint32_t)1 << kb) - 1u);
-    const skr_v4i K0 = skr_v4i_fields(cur->p, cur->row0 + d->key_offset, kb);
+    const skr_v4i top = skr_v4i_load(d->key_top);
+    const skr_v4i K0 = skr_key_fields(cur->p, cur->row0 + d->key_offset, d, top);
 
     if (cur->segments) {
-        const skr_v4i K1 = skr_v4i_fields(cur->p, cur->row1 + d->key_offset, kb);
+        const skr_v4i K1 = skr_key_fields(cur->p, cur->row1 + d->key_offset, d, top);
         const uint64_t H = skr_track_header(cur, d);
         if (H & 1u)
             skr_keys(cur, H, cur->data, K0, K1, top, d, n0, n1);
@@ -811,8 +821,10 @@ skr_result skr_track_quantization(const skr_clip *clip, uint32_t track_index,
     out->key_bits = t->data->key_bits;
     out->components = t->data->comps;
     out->relative_to_bind = (t->data->flags & SKP_TRACK_RELATIVE_TO_BIND) ? 1u : 0u;
-    for (s = 0; s < 4; ++s)
+    for (s = 0; s < 4; ++s) {
         out->width_shift[s] = SKP_TRACK_SHIFT(t->data->shifts, s);
+        out->key_bits_of[s] = t->data->key_lane_bits[s];
+    }
     return SKR_OK;
 }
 
@@ -832,7 +844,7 @@ skr_result skr_track_stored_bits(const skr_clip *clip, uint32_t track_index, uin
         return SKR_OK;
     }
     st = clip->stream;
-    total = ((uint64_t)st->segment_count + 1u) * t->data->comps * t->data->key_bits;
+    total = ((uint64_t)st->segment_count + 1u) * t->data->key_row_bits;
     for (s = 0; s < st->segment_count; ++s) {
         skr_cursor cur;
         skr_cursor_open(clip, s << st->log2, 0, &cur);

@@ -23,6 +23,14 @@ struct skr_track_data {
     /* The same, one per lane; 31 for a fourth lane the track lacks, so that
      * its width is 0. */
     int32_t lane_shift[4];
+    /* 2.1: component c's key width shift (SKP_TRACK_SHIFT of key_shifts);
+     * the bits of its indices, b_c = max(0, key_bits - shift), one per lane
+     * (0 for a fourth lane the track lacks); the largest index of each,
+     * 2^b_c - 1; and the bits of the track's indices in a key row. */
+    uint32_t key_shifts;
+    uint32_t key_lane_bits[4];
+    int32_t key_top[4];
+    uint32_t key_row_bits;
     /* Bits of one node's (or key's) residuals, all components, at each
      * header width w: the sum over c of max(0, w - shift c). */
     uint8_t node_bits[SKP_MAX_RESIDUAL_BITS + 1];

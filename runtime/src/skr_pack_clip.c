@@ -22,7 +22,7 @@ static int skr_lattice_ok(const skp_track *t)
     const uint32_t comps = (t->flags & SKP_TRACK_FOUR_COMPONENTS) ? 4u : 3u;
     uint32_t c;
 
-    if (!(isfinite(t->step) && t->step > 0.0f) || t->key_bits > SKP_MAX_KEY_BITS || t->data != 0)
+    if (!(isfinite(t->step) && t->step > 0.0f) || t->key_bits > SKP_MAX_KEY_BITS)
         return 0;
     if (t->flags & ~(uint32_t)(SKP_TRACK_RELATIVE_TO_BIND | SKP_TRACK_FOUR_COMPONENTS))
         return 0;
@@ -67,6 +67,28 @@ static void skr_node_bits(skr_track_data *d, uint32_t shifts)
     }
 }
 
+/* A quantized track's key shifts and what follows from them. */
+static void skr_key_lanes(skr_track_data *d, uint32_t key_shifts)
+{
+    uint32_t c;
+
+    d->key_shifts = key_shifts;
+    d->key_row_bits = 0;
+    for (c = 0; c < 4; ++c) {
+        const uint32_t s = SKP_TRACK_SHIFT(key_shifts, c);
+        const uint32_t b = c < d->comps && d->key_bits > s ? d->key_bits - s : 0u;
+        d->key_lane_bits[c] = b;
+        d->key_top[c] = (int32_t)(((uint32_t)1 << b) - 1u);
+        d->key_row_bits += b;
+    }
+}
+
+/* Shifts are 2.1; none for a component the track lacks. */
+static int skr_shifts_ok(const skr_ctx *ctx, uint32_t shifts, uint32_t comps)
+{
+    return shifts == 0 || (skr_has_shifts(ctx) && (shifts >> (4u * comps)) == 0);
+}
+
 static skr_result skr_load_tracks(const skr_ctx *ctx, const skr_payload *p, uint32_t joint_count,
                                   skr_track *tracks, skr_track_data *data)
 {
@@ -92,10 +114,11 @@ static skr_result skr_load_tracks(const skr_ctx *ctx, const skr_payload *p, uint
             d->key_bits = t.key_bits;
             d->flags = t.flags;
             d->comps = (t.flags & SKP_TRACK_FOUR_COMPONENTS) ? 4u : 3u;
-            /* Shifts are 2.1; none for a component the track lacks. */
-            SKR_REQUIRE(t.shifts == 0 ||
-                            (skr_has_shifts(ctx) && (t.shifts >> (4u * d->comps)) == 0),
-                        SKR_ERR_CORRUPT_SECTION, p, at + 30);
+            SKR_REQUIRE(skr_shifts_ok(ctx, t.key_shifts, d->comps), SKR_ERR_CORRUPT_SECTION, p,
+                        at + 4);
+            SKR_REQUIRE(skr_shifts_ok(ctx, t.shifts, d->comps), SKR_ERR_CORRUPT_SECTION, p,
+                        at + 30);
+            skr_key_lanes(d, t.key_shifts);
             skr_node_bits(d, t.shifts);
         } else {
             SKR_REQUIRE(t.step == 0.0f && t.base[0] == 0 && t.base[1] == 0 && t.base[2] == 0 &&
@@ -158,7 +181,7 @@ static skr_result skr_load_stream(const skr_ctx *ctx, const skr_payload *p, uint
         d->owner = ci;
         d->slot = quantized++;
         d->key_offset = (uint32_t)row_bits;
-        row_bits += (uint64_t)d->comps * d->key_bits;
+        row_bits += d->key_row_bits;
     }
     if (quantized == 0) {
         SKR_REQUIRE(c->stream == 0 && c->stream_size == 0 && c->segment_log2 == 0,

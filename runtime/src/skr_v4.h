@@ -54,21 +54,17 @@ SKR_V4_INLINE skr_v4i skr_v4i_fields(const uint8_t *p, uint64_t bit, uint32_t w)
     return _mm_and_si128(t, _mm_set1_epi32((int)(((uint32_t)1 << w) - 1u)));
 }
 
-/* The residuals of one node of a track with width shifts (formats/pack.md
- * 2.1): four fields one after the other at bit offset bit of p, field c of
- * w_c = max(0, W - shift[c]) bits (each <= 25; w0, w1, w2 given, the
- * caller's scalars), each less 2^(w_c - 1) (0 when w_c = 0). Two 8-byte
- * little-endian reads, as skr_v4i_fields. SSE2 has no shift by lane: the
- * two 64-bit halves are shifted as scalars, and 2^w_c comes from a float's
- * exponent. */
-SKR_V4_INLINE skr_v4i skr_v4i_residuals_shifted(const uint8_t *p, uint64_t bit, uint32_t W,
-                                                skr_v4i shift, uint32_t w0, uint32_t w1,
-                                                uint32_t w2)
+/* Four fields one after the other at bit offset bit of p, of w0, w1, w2
+ * and a fourth width bits (each <= 25), cut with mask (lane c: 2^w_c - 1).
+ * Two 8-byte little-endian reads (the caller guarantees 8 readable bytes
+ * from the byte of bit and of bit + w0 + w1). SSE2 has no shift by lane:
+ * the two 64-bit halves are shifted as scalars. */
+SKR_V4_INLINE skr_v4i skr_v4i_fields_masked(const uint8_t *p, uint64_t bit, uint32_t w0,
+                                            uint32_t w1, uint32_t w2, skr_v4i mask)
 {
     const uint64_t bit2 = bit + w0 + w1;
-    const __m128i zero = _mm_setzero_si128();
     uint64_t v01, v23;
-    __m128i t, u, w, pow2;
+    __m128i t, u;
 
     memcpy(&v01, p + (bit >> 3), sizeof v01);
     memcpy(&v23, p + (bit2 >> 3), sizeof v23);
@@ -78,13 +74,26 @@ SKR_V4_INLINE skr_v4i skr_v4i_residuals_shifted(const uint8_t *p, uint64_t bit, 
     u = _mm_set_epi64x((long long)(v23 >> w2), (long long)(v01 >> w0));
     t = _mm_castps_si128(
         _mm_shuffle_ps(_mm_castsi128_ps(t), _mm_castsi128_ps(u), _MM_SHUFFLE(2, 0, 2, 0)));
-    t = _mm_shuffle_epi32(t, _MM_SHUFFLE(3, 1, 2, 0));
-    w = _mm_sub_epi32(_mm_set1_epi32((int)W), shift);
-    w = _mm_andnot_si128(_mm_cmpgt_epi32(zero, w), w);
+    return _mm_and_si128(_mm_shuffle_epi32(t, _MM_SHUFFLE(3, 1, 2, 0)), mask);
+}
+
+/* The residuals of one node of a track with width shifts (formats/pack.md
+ * 2.1): fields of w_c = max(0, W - shift[c]) bits (w0, w1, w2 given, the
+ * caller's scalars), each less 2^(w_c - 1) (0 when w_c = 0); 2^w_c comes
+ * from a float's exponent. */
+SKR_V4_INLINE skr_v4i skr_v4i_residuals_shifted(const uint8_t *p, uint64_t bit, uint32_t W,
+                                                skr_v4i shift, uint32_t w0, uint32_t w1,
+                                                uint32_t w2)
+{
+    __m128i w = _mm_sub_epi32(_mm_set1_epi32((int)W), shift);
+    __m128i pow2;
+
+    w = _mm_andnot_si128(_mm_cmpgt_epi32(_mm_setzero_si128(), w), w);
     pow2 = _mm_cvttps_epi32(
         _mm_castsi128_ps(_mm_slli_epi32(_mm_add_epi32(w, _mm_set1_epi32(127)), 23)));
-    return _mm_sub_epi32(_mm_and_si128(t, _mm_sub_epi32(pow2, _mm_set1_epi32(1))),
-                         _mm_srli_epi32(pow2, 1));
+    return _mm_sub_epi32(
+        skr_v4i_fields_masked(p, bit, w0, w1, w2, _mm_sub_epi32(pow2, _mm_set1_epi32(1))),
+        _mm_srli_epi32(pow2, 1));
 }
 
 SKR_V4_INLINE skr_v4i skr_v4i_load(const int32_t v[4])
@@ -123,10 +132,9 @@ SKR_V4_INLINE skr_v4i skr_v4i_mul(skr_v4i a, uint32_t k)
                               _mm_shuffle_epi32(odd, _MM_SHUFFLE(0, 0, 2, 0)));
 }
 
-/* Each lane into 0 .. top. */
-SKR_V4_INLINE skr_v4i skr_v4i_clamp(skr_v4i a, int32_t top)
+/* Each lane c into 0 .. top[c]. */
+SKR_V4_INLINE skr_v4i skr_v4i_clamp(skr_v4i a, skr_v4i t)
 {
-    const __m128i t = _mm_set1_epi32(top);
     const __m128i over = _mm_cmpgt_epi32(a, t);
     a = _mm_andnot_si128(_mm_srai_epi32(a, 31), a);
     return _mm_or_si128(_mm_andnot_si128(over, a), _mm_and_si128(over, t));
@@ -253,13 +261,11 @@ SKR_V4_INLINE skr_v4i skr_v4i_fields(const uint8_t *p, uint64_t bit, uint32_t w)
     return r;
 }
 
-/* See the SSE2 version. */
-SKR_V4_INLINE skr_v4i skr_v4i_residuals_shifted(const uint8_t *p, uint64_t bit, uint32_t W,
-                                                skr_v4i shift, uint32_t w0, uint32_t w1,
-                                                uint32_t w2)
+/* See the SSE2 versions. */
+SKR_V4_INLINE skr_v4i skr_v4i_fields_masked(const uint8_t *p, uint64_t bit, uint32_t w0,
+                                            uint32_t w1, uint32_t w2, skr_v4i mask)
 {
     const uint64_t bit2 = bit + w0 + w1;
-    const uint32_t w3 = W > (uint32_t)shift.v[3] ? W - (uint32_t)shift.v[3] : 0u;
     uint64_t v01, v23;
     skr_v4i r;
 
@@ -267,12 +273,27 @@ SKR_V4_INLINE skr_v4i skr_v4i_residuals_shifted(const uint8_t *p, uint64_t bit, 
     memcpy(&v23, p + (bit2 >> 3), sizeof v23);
     v01 >>= bit & 7u;
     v23 >>= bit2 & 7u;
-    r.v[0] = (int32_t)(v01 & (((uint64_t)1 << w0) - 1u)) - (int32_t)(((uint32_t)1 << w0) >> 1);
-    r.v[1] =
-        (int32_t)((v01 >> w0) & (((uint64_t)1 << w1) - 1u)) - (int32_t)(((uint32_t)1 << w1) >> 1);
-    r.v[2] = (int32_t)(v23 & (((uint64_t)1 << w2) - 1u)) - (int32_t)(((uint32_t)1 << w2) >> 1);
-    r.v[3] =
-        (int32_t)((v23 >> w2) & (((uint64_t)1 << w3) - 1u)) - (int32_t)(((uint32_t)1 << w3) >> 1);
+    r.v[0] = (int32_t)(v01 & (uint32_t)mask.v[0]);
+    r.v[1] = (int32_t)((v01 >> w0) & (uint32_t)mask.v[1]);
+    r.v[2] = (int32_t)(v23 & (uint32_t)mask.v[2]);
+    r.v[3] = (int32_t)((v23 >> w2) & (uint32_t)mask.v[3]);
+    return r;
+}
+
+SKR_V4_INLINE skr_v4i skr_v4i_residuals_shifted(const uint8_t *p, uint64_t bit, uint32_t W,
+                                                skr_v4i shift, uint32_t w0, uint32_t w1,
+                                                uint32_t w2)
+{
+    skr_v4i mask, r;
+    int c;
+
+    for (c = 0; c < 4; ++c) {
+        const uint32_t w = W > (uint32_t)shift.v[c] ? W - (uint32_t)shift.v[c] : 0u;
+        mask.v[c] = (int32_t)(((uint32_t)1 << w) - 1u);
+    }
+    r = skr_v4i_fields_masked(p, bit, w0, w1, w2, mask);
+    for (c = 0; c < 4; ++c)
+        r.v[c] -= (int32_t)(((uint32_t)mask.v[c] + 1u) >> 1);
     return r;
 }
 
@@ -325,10 +346,10 @@ SKR_V4_INLINE skr_v4i skr_v4i_mul(skr_v4i a, uint32_t k)
     return r;
 }
 
-SKR_V4_INLINE skr_v4i skr_v4i_clamp(skr_v4i a, int32_t top)
+SKR_V4_INLINE skr_v4i skr_v4i_clamp(skr_v4i a, skr_v4i top)
 {
     skr_v4i r;
-    SKR_V4_LANES(int32_t, a.v[c_] < 0 ? 0 : (a.v[c_] > top ? top : a.v[c_]));
+    SKR_V4_LANES(int32_t, a.v[c_] < 0 ? 0 : (a.v[c_] > top.v[c_] ? top.v[c_] : a.v[c_]));
     return r;
 }
 

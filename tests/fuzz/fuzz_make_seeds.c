@@ -146,7 +146,7 @@ int main(int argc, char **argv)
         tpb_make_clips(&p, joints, 2, clips, 2);
         failed |= write_seed(argv[1], "builder_raw_quantized_clips.pack", &p);
         tpb_pack_free(&p);
-        /* 2.1: the same tracks with residual width shifts. */
+        /* 2.1: the same tracks with residual and key width shifts. */
         {
             tpb_track_desc shifted[3];
             tpb_clip_desc shifted_clips[2];
@@ -155,6 +155,7 @@ int main(int argc, char **argv)
             shifted[0].shifts = 0x302u;
             shifted[1].shifts = 0x1020u;
             shifted[2].shifts = 0x011u;
+            shifted[0].tight_keys = shifted[1].tight_keys = shifted[2].tight_keys = 1;
             shifted_clips[0].tracks = shifted_clips[1].tracks = shifted;
             tpb_make_clips(&p, joints, 2, shifted_clips, 2);
             failed |= write_seed(argv[1], "builder_raw_shifted_clips.pack", &p);

@@ -29,10 +29,13 @@ typedef struct skc_enc_code {
     double delta; /* the tolerance per component it was coded with */
     int32_t base[4];
     uint8_t key_bits, flags;
-    uint16_t shifts;   /* residual width shifts (SKP_TRACK_SHIFT) */
-    uint32_t comps;    /* C: 3, or 4 for SKP_TRACK_FOUR_COMPONENTS */
-    int64_t *keys;     /* (N + 1) * C */
-    skc_enc_seg *segs; /* N */
+    uint16_t shifts;     /* residual width shifts (SKP_TRACK_SHIFT) */
+    uint16_t key_shifts; /* key width shifts: component k's indices take key_bits_of[k] bits */
+    uint8_t key_bits_of[4];
+    uint32_t key_row_bits; /* the sum of key_bits_of */
+    uint32_t comps;        /* C: 3, or 4 for SKP_TRACK_FOUR_COMPONENTS */
+    int64_t *keys;         /* (N + 1) * C */
+    skc_enc_seg *segs;     /* N */
     /* Every segment's residuals and widths (segs[s].res and .res_width
      * point into these): N + 1 slots of 4 S, one spare for the mode not
      * chosen. */

@@ -194,7 +194,7 @@ int skc_enc_code_shift(const skc_enc_clip *e, skc_enc_code *c)
     }
     if (!c->shifts)
         return 0;
-    c->bits = (uint64_t)(e->N + 1) * C * c->key_bits;
+    c->bits = (uint64_t)(e->N + 1) * c->key_row_bits;
     for (size_t s = 0; s < e->N; ++s) {
         c->segs[s].bits = 0;
         each_row(e, s, &c->segs[s], C, apply_row, &x);

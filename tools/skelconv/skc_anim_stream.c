@@ -71,7 +71,8 @@ int skc_enc_clip_store(const skc_enc_clip *e, skc_clip *cl)
                 o->key_bits = t->code.key_bits;
                 o->flags = t->code.flags;
                 o->shifts = t->code.shifts;
-                row_bits += (uint64_t)t->code.comps * t->code.key_bits;
+                o->key_shifts = t->code.key_shifts;
+                row_bits += t->code.key_row_bits;
             }
             if (o->encoding != SKP_TRACK_QUANTIZED && !o->values) {
                 for (size_t i = 0; i < out; ++i)
@@ -125,7 +126,7 @@ int skc_enc_clip_store(const skc_enc_clip *e, skc_clip *cl)
                     continue;
                 for (uint32_t c = 0; c < t->code.comps; ++c)
                     put_bits(&w, (uint64_t)t->code.keys[(size_t)t->code.comps * k + c],
-                             t->code.key_bits);
+                             t->code.key_bits_of[c]);
             }
         }
         for (size_t s = 0; s < N; ++s) {

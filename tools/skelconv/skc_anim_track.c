@@ -155,7 +155,7 @@ static void code_levels(skc_enc_clip *e, const skc_enc_code *c, uint32_t s, doub
             for (uint32_t k = 0; k < C; ++k) {
                 const int64_t pred = floor_shift(rec[m - h][k] + rec[m + h][k], 1);
                 const int64_t r = w ? e->n[m][k] - pred : 0;
-                rec[m][k] = clamp_n(pred + r, c->key_bits);
+                rec[m][k] = clamp_n(pred + r, c->key_bits_of[k]);
                 seg_push(sg, (int32_t)r, w, (size_t)4 * S);
             }
         }
@@ -263,7 +263,7 @@ static void decode_segment(skc_enc_clip *e, const skc_enc_code *c, uint32_t s,
         keyf[nk] = j;
         for (uint32_t k = 0; k < C; ++k) {
             const int64_t pred = K0[k] + floor_shift((K1[k] - K0[k]) * (int64_t)j, g);
-            keyn[nk][k] = clamp_n(pred + sg->res[ri++], c->key_bits);
+            keyn[nk][k] = clamp_n(pred + sg->res[ri++], c->key_bits_of[k]);
         }
         nk++;
     }
@@ -327,6 +327,20 @@ int skc_enc_code_track(skc_enc_clip *e, uint8_t kind, uint8_t flags, const float
     c->key_bits = bits_for(maxn);
     if (c->key_bits > SKP_MAX_KEY_BITS)
         return -1;
+    /* Each component's indices in the bits its own range needs (a key
+     * shift of at most 15). */
+    c->key_shifts = 0;
+    c->key_row_bits = 0;
+    for (uint32_t k = 0; k < C; ++k) {
+        int64_t top = 0;
+        for (size_t f = 0; f < e->pad; ++f)
+            top = e->n[f][k] > top ? e->n[f][k] : top;
+        const uint32_t need = bits_for(top), gap = c->key_bits - need;
+        const uint32_t shift = gap > SKP_MAX_WIDTH_SHIFT ? SKP_MAX_WIDTH_SHIFT : gap;
+        c->key_bits_of[k] = (uint8_t)(c->key_bits - shift);
+        c->key_shifts |= (uint16_t)(shift << (4 * k));
+        c->key_row_bits += c->key_bits_of[k];
+    }
     /* Every value the record allows must be a finite float
      * (formats/pack.md): values near FLT_MAX are not. */
     double reach = 0.0;
@@ -342,7 +356,7 @@ int skc_enc_code_track(skc_enc_clip *e, uint8_t kind, uint8_t flags, const float
         memcpy(&c->keys[(size_t)C * k], e->n[k * S], C * sizeof(int64_t));
         memcpy(e->rec[k * S], e->n[k * S], sizeof(e->n[0]));
     }
-    c->bits = (uint64_t)(N + 1) * C * c->key_bits;
+    c->bits = (uint64_t)(N + 1) * c->key_row_bits;
     c->res_pool = malloc((N + 1) * 4 * S * sizeof(int32_t));
     c->width_pool = malloc((N + 1) * 4 * S);
     if (!c->res_pool || !c->width_pool)

@@ -189,9 +189,12 @@ static clip_stats clip_stats_of(const skr_clip *c)
             s.bits_mean += per;
             s.quantized++;
             skr_track_lattice lat;
-            if (skr_track_quantization(c, i, &lat) == SKR_OK &&
-                (lat.width_shift[0] | lat.width_shift[1] | lat.width_shift[2] | lat.width_shift[3]))
-                s.shifted++;
+            if (skr_track_quantization(c, i, &lat) == SKR_OK) {
+                int shifted = 0;
+                for (uint32_t k = 0; k < lat.components; ++k)
+                    shifted |= lat.width_shift[k] != 0 || lat.key_bits_of[k] != lat.key_bits;
+                s.shifted += shifted ? 1u : 0u;
+            }
             continue;
         }
         s.bytes += bits / 8;

@@ -121,8 +121,9 @@ typedef struct skc_track {
     float step;
     int32_t base[4]; /* [3]: four-component rotations only, else 0 */
     uint8_t key_bits;
-    uint8_t flags;   /* enum skp_track_flags */
-    uint16_t shifts; /* residual width shifts (SKP_TRACK_SHIFT) */
+    uint8_t flags;       /* enum skp_track_flags */
+    uint16_t shifts;     /* residual width shifts (SKP_TRACK_SHIFT) */
+    uint16_t key_shifts; /* key width shifts (SKP_TRACK_SHIFT) */
 } skc_track;
 
 typedef struct skc_clip {

@@ -414,7 +414,8 @@ static void check_clips(skc_check *c, const skc_model *m)
                     (tr->flags &
                      ~(uint32_t)(SKP_TRACK_RELATIVE_TO_BIND | SKP_TRACK_FOUR_COMPONENTS)) ||
                     (tr->flags && tr->kind != SKP_TRACK_ROTATION) ||
-                    ((uint32_t)tr->shifts >> (4 * comps)) != 0) {
+                    ((uint32_t)tr->shifts >> (4 * comps)) != 0 ||
+                    ((uint32_t)tr->key_shifts >> (4 * comps)) != 0) {
                     refuse(c, "%s: track %zu (joint '%s') has a lattice the pack cannot hold", what,
                            t, jn);
                     break;

@@ -312,6 +312,7 @@ static void build_clips(skc_buf *b, skc_strtab *st, const skc_model *m)
                 tk.key_bits = tr->key_bits;
                 tk.flags = tr->flags;
                 tk.shifts = tr->shifts;
+                tk.key_shifts = tr->key_shifts;
             } else {
                 tk.data = skc_buf_blob(b, tr->values, width * count * sizeof(float));
             }
