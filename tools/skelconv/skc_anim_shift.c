@@ -162,7 +162,7 @@ int skc_enc_code_shift(const skc_enc_clip *e, skc_enc_code *c)
         each_row(e, s, &c->segs[s], C, collect_row, &x);
     uint64_t best = groups_bits(groups, x.sh, C);
     /* Coordinate descent: each component's shift in turn, 0 .. 15, until
-     * none helps. */
+     * none helps, at most four rounds. */
     for (int round = 0; round < 4 && !groups->full; ++round) {
         int better = 0;
         for (uint32_t k = 0; k < C; ++k) {
