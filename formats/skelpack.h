@@ -271,7 +271,8 @@ typedef struct skp_texture {
  * the bind pose. Sample i of a clip lies at time i / sample_rate seconds;
  * (frame_count - 1) / sample_rate equals duration to float precision. */
 enum skp_clip_flags {
-    SKP_CLIP_LOOP = 1u << 0 /* meant to loop */
+    SKP_CLIP_LOOP = 1u << 0,     /* meant to loop */
+    SKP_CLIP_SHORT_END = 1u << 1 /* 2.1: the last segment ends at the last frame */
 };
 
 typedef struct skp_clip {

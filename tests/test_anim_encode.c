@@ -365,6 +365,9 @@ int main(void)
                   skr_track_quantization(c, (uint32_t)(spin - c->tracks), &lat) == SKR_OK &&
                   lat.components == 4,
               "the spin through more than half a turn is quantized with four components");
+        /* 121 frames at 60 Hz, in segments of 16: the last segment has 8
+         * intervals and ends at the last frame (format 2.1). */
+        CHECK(c->flags & SKP_CLIP_SHORT_END, "the clip's last segment ends at its last frame");
         /* The root's walk along z is a line, which its levels predict all
          * but exactly, and its bob along y has a kink at every step: z's
          * residuals take fewer bits than y's (a width shift, format 2.1). */

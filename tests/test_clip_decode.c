@@ -62,7 +62,7 @@ static void make_motion(uint32_t frames, int big_turn)
 static const uint32_t k_shifts[4] = {0x520u, 0x7301u, 0x206u, 0x044u};
 
 static skr_pack *build(uint32_t frames, uint32_t g, int keys_mode, int relative, int four,
-                       int shifted, float step)
+                       int shifted, int short_end, float step)
 {
     const tpb_track_desc tracks[4] = {
         {0, SKP_TRACK_TRANSLATION, SKP_TRACK_QUANTIZED, &g_t[0][0], 0, 0,
@@ -74,9 +74,12 @@ static skr_pack *build(uint32_t frames, uint32_t g, int keys_mode, int relative,
         {2, SKP_TRACK_SCALE, SKP_TRACK_QUANTIZED, &g_s[0][0], 0, 0, shifted ? k_shifts[3] : 0u,
          shifted},
     };
-    const tpb_clip_desc clip = {
-        "clip",   (float)(frames - 1) / 32.0f, 32.0f, frames, SKP_CLIP_LOOP, 0, tracks, 4, step, g,
-        keys_mode};
+    const tpb_clip_desc clip = {"clip",        (float)(frames - 1) / 32.0f,
+                                32.0f,         frames,
+                                SKP_CLIP_LOOP, 0,
+                                tracks,        4,
+                                step,          g,
+                                keys_mode,     short_end};
     return tpb_load_clips(k_joints, JOINTS, &clip, 1);
 }
 
@@ -200,17 +203,18 @@ static void test_sampling(void)
     for (uint32_t g = 1; g <= SKP_MAX_SEGMENT_LOG2; ++g) {
         for (size_t fc = 0; fc < sizeof frame_counts / sizeof frame_counts[0]; ++fc) {
             for (int keys = 0; keys <= 1; ++keys) {
-                for (int variant = 0; variant < 6; ++variant) {
+                for (int variant = 0; variant < 12; ++variant) {
                     const uint32_t frames = frame_counts[fc];
                     const int relative = variant % 3 >= 1, four = variant % 3 == 2;
-                    const int shifted = variant >= 3;
-                    char what[128];
+                    const int shifted = variant % 6 >= 3, short_end = variant >= 6;
+                    char what[160];
                     skr_pack *pack;
                     make_motion(frames, four);
-                    pack = build(frames, g, keys, relative, four, shifted, step);
-                    snprintf(what, sizeof what, "g %u, %u frames, %s, %s%s%s", g, frames,
+                    pack = build(frames, g, keys, relative, four, shifted, short_end, step);
+                    snprintf(what, sizeof what, "g %u, %u frames, %s, %s%s%s%s", g, frames,
                              keys ? "keys" : "levels", relative ? "relative" : "absolute",
-                             four ? ", four components" : "", shifted ? ", width shifts" : "");
+                             four ? ", four components" : "", shifted ? ", width shifts" : "",
+                             short_end ? ", short end" : "");
                     bad = 0;
                     check_lattice(pack, frames, relative, four, step, what, &bad);
                     check_clip(pack, what, &bad);
@@ -358,7 +362,7 @@ static void test_rules(void)
         };
         const tpb_clip_desc clips[2] = {
             {"a", 19.0f / 30.0f, 30.0f, 20, SKP_CLIP_LOOP, 0, tracks, 4, step, 3, 0},
-            {"b", 19.0f / 30.0f, 30.0f, 20, 0, 0, shifted, 4, step, 3, 1},
+            {"b", 19.0f / 30.0f, 30.0f, 20, 0, 0, shifted, 4, step, 3, 1, 1},
         };
         tpb_make_clips(&base, k_joints, JOINTS, clips, 2);
     }
@@ -391,6 +395,10 @@ static void test_rules(void)
     CASE("shift on a fourth component of a translation", SKR_ERR_CORRUPT_SECTION,
          wr8(&q, TRACK_AT(2, 0, shifts) + 1, 0x10));
     CASE("shifts in a 2.0 file", SKR_ERR_CORRUPT_SECTION, q.version_minor = 0);
+    CASE("a short end on a stream laid out without it", SKR_ERR_CORRUPT_SECTION,
+         wr32(&q, CLIP_AT(0, flags), SKP_CLIP_LOOP | SKP_CLIP_SHORT_END));
+    CASE("clip flag bit 2", SKR_ERR_CORRUPT_SECTION,
+         wr32(&q, CLIP_AT(1, flags), SKP_CLIP_SHORT_END | 4u));
     CASE("key shift on a fourth component of a translation", SKR_ERR_CORRUPT_SECTION,
          wr8(&q, TRACK_AT(2, 4, key_shifts) + 1, 0x10));
     CASE("a key shift the key rows were not laid out for", SKR_ERR_CORRUPT_SECTION,
@@ -510,7 +518,7 @@ static void test_every_byte(void)
         };
         const tpb_clip_desc clips[2] = {
             {"a", 12.0f / 30.0f, 30.0f, 13, SKP_CLIP_LOOP, 0, tracks, 4, step, 2, 0},
-            {"b", 12.0f / 30.0f, 30.0f, 13, 0, 0, shifted, 4, step, 3, 1},
+            {"b", 12.0f / 30.0f, 30.0f, 13, 0, 0, shifted, 4, step, 3, 1, 1},
         };
         tpb_make_clips(&base, k_joints, JOINTS, clips, 2);
     }

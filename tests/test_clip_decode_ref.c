@@ -13,7 +13,8 @@
  * tracks (more than one batch), every segment length, both segment modes,
  * three- and four-component, relative and absolute rotations, scale
  * tracks, float tracks among quantized ones, tracks with and without width
- * shifts (2.1), and clips of 1 and 2 frames.
+ * shifts (2.1), clips whose last segment ends at their last frame (2.1),
+ * and clips of 1 and 2 frames.
  *
  * White-box: it reads the clip's stream and track records through the
  * runtime's private skr_clip_internal.h, and calls skr_clip_decode_all()
@@ -85,6 +86,7 @@ static uint32_t ref_key_offset(const skr_track_data *d, uint32_t c)
 typedef struct ref_layout {
     const uint8_t *p;
     uint32_t F, g, S, N, R, hb;
+    int short_end;    /* clip flag bit 1 (2.1) */
     uint64_t headers; /* byte offset of the header block */
 } ref_layout;
 
@@ -93,6 +95,7 @@ static ref_layout ref_layout_of(const skr_clip *clip)
     ref_layout l;
     l.p = clip->stream->bytes;
     l.F = clip->frame_count;
+    l.short_end = (clip->flags & SKP_CLIP_SHORT_END) != 0;
     l.g = clip->stream->log2;
     l.S = 1u << l.g;
     l.N = l.F > 1 ? (l.F - 2u) / l.S + 1u : 0u;
@@ -121,6 +124,24 @@ static uint32_t ref_length(const ref_layout *l, uint32_t s)
     return left < l->S ? left : l->S;
 }
 
+/* Segment s's end: frame S, or, with clip flag bit 1, frame L of the last
+ * segment (the clip's last frame, whose indices are key N's). */
+static uint32_t ref_end(const ref_layout *l, uint32_t s)
+{
+    const uint32_t L = ref_length(l, s);
+    return l->short_end && s + 1u == l->N ? L : l->S;
+}
+
+/* The nodes of level h stored in a segment of L real intervals that ends
+ * at frame end: those a real frame needs (2 i h < L) before the end. */
+static uint32_t ref_level_count(uint32_t h, uint32_t L, uint32_t end)
+{
+    uint32_t i = 0;
+    while (2u * i * h < L && (2u * i + 1u) * h < end)
+        ++i;
+    return i;
+}
+
 /* The width of component c's residuals where the header says w: w less
  * the track's shift for c (2.1), at least 0. */
 static uint32_t ref_width(const skr_track_data *d, uint32_t c, uint32_t w)
@@ -139,8 +160,9 @@ static uint64_t ref_node_bits(const skr_track_data *d, uint32_t w)
 }
 
 /* Bits of data of track d with header H in a segment of L real
- * intervals. */
-static uint64_t ref_bits(const ref_layout *l, uint64_t H, const skr_track_data *d, uint32_t L)
+ * intervals that ends at frame end. */
+static uint64_t ref_bits(const ref_layout *l, uint64_t H, const skr_track_data *d, uint32_t L,
+                         uint32_t end)
 {
     uint64_t bits = 0;
     if (H & 1u) {
@@ -150,7 +172,7 @@ static uint64_t ref_bits(const ref_layout *l, uint64_t H, const skr_track_data *
     }
     for (uint32_t level = 1; level <= l->g; ++level) {
         const uint32_t h = l->S >> level;
-        bits += (uint64_t)((L + 2u * h - 1u) / (2u * h)) *
+        bits += (uint64_t)ref_level_count(h, L, end) *
                 ref_node_bits(d, (uint32_t)(H >> (5u * level - 4u)) & 31u);
     }
     return bits;
@@ -178,7 +200,7 @@ static void ref_position(const skr_clip *clip, uint32_t ti, uint32_t f, float po
     uint32_t s = f / l.S;
     if (s >= l.N)
         s = l.N - 1u;
-    const uint32_t u = f - s * l.S, L = ref_length(&l, s);
+    const uint32_t u = f - s * l.S, L = ref_length(&l, s), end = ref_end(&l, s);
     int64_t K0[4], K1[4];
     for (uint32_t c = 0; c < C; ++c) {
         const uint32_t at = koff + ref_key_offset(d, c), bc = ref_key_bits(d, c);
@@ -191,7 +213,7 @@ static void ref_position(const skr_clip *clip, uint32_t ti, uint32_t f, float po
     bit *= 8u;
     for (uint32_t t = 0, q = 0; t < ti; ++t) {
         if (clip->tracks[t].encoding == SKP_TRACK_QUANTIZED) {
-            bit += ref_bits(&l, ref_header(&l, q, s), clip->tracks[t].data, L);
+            bit += ref_bits(&l, ref_header(&l, q, s), clip->tracks[t].data, L, end);
             ++q;
         }
     }
@@ -199,13 +221,17 @@ static void ref_position(const skr_clip *clip, uint32_t ti, uint32_t f, float po
     int64_t n[33][4];
     int known[33] = {0};
     memcpy(n[0], K0, sizeof K0);
-    memcpy(n[l.S], K1, sizeof K1);
-    known[0] = known[l.S] = 1;
+    /* From the segment's end on, every frame is the end key. */
+    for (uint32_t p = end; p <= l.S; ++p) {
+        memcpy(n[p], K1, sizeof K1);
+        known[p] = 1;
+    }
+    known[0] = 1;
     if (!(H & 1u)) {
         ++st->levels;
         for (uint32_t dd = 1; dd <= l.g; ++dd) {
             const uint32_t w = (uint32_t)(H >> (5u * dd - 4u)) & 31u, h = l.S >> dd;
-            const uint32_t count = (L + 2u * h - 1u) / (2u * h);
+            const uint32_t count = ref_level_count(h, L, end);
             for (uint32_t i = 0; i < count; ++i) {
                 const uint32_t m = (2u * i + 1u) * h;
                 CHECK(known[m - h] && known[m + h], "node %u's parents are known", m);
@@ -468,7 +494,7 @@ enum { JOINTS = 75, MAX_FRAMES = 71 };
  * relative to its bind rotation), every fourth a translation, every
  * seventh a scale; joint 10's rotation and joint 12's translation are float
  * tracks. 75 rotations: more than one batch of the decoder. */
-static skr_pack *build_many(uint32_t frames, uint32_t g, int keys_mode)
+static skr_pack *build_many(uint32_t frames, uint32_t g, int keys_mode, int short_end)
 {
     static char names[JOINTS][16];
     static float r[JOINTS][MAX_FRAMES][4], tr[JOINTS][MAX_FRAMES][3], sc[JOINTS][MAX_FRAMES][3];
@@ -527,7 +553,7 @@ static skr_pack *build_many(uint32_t frames, uint32_t g, int keys_mode)
                                     SKP_CLIP_LOOP,  0,
                                     tracks,         n,
                                     1.0f / 8192.0f, g,
-                                    keys_mode};
+                                    keys_mode,      short_end};
         return tpb_load_clips(joints, JOINTS, &clip, 1);
     }
 }
@@ -540,11 +566,12 @@ static void test_builder_packs(void)
     printf("the decoder against the reference on builder packs (%u joints)\n", JOINTS);
     for (uint32_t g = 1; g <= SKP_MAX_SEGMENT_LOG2; ++g) {
         for (size_t fc = 0; fc < sizeof frame_counts / sizeof frame_counts[0]; ++fc) {
-            for (int keys = 0; keys <= 1; ++keys) {
+            for (int variant = 0; variant < 4; ++variant) {
+                const int keys = variant & 1, short_end = variant >= 2;
                 char what[96];
-                skr_pack *pack = build_many(frame_counts[fc], g, keys);
-                snprintf(what, sizeof what, "g %u, %u frames, %s", g, frame_counts[fc],
-                         keys ? "keys" : "levels");
+                skr_pack *pack = build_many(frame_counts[fc], g, keys, short_end);
+                snprintf(what, sizeof what, "g %u, %u frames, %s%s", g, frame_counts[fc],
+                         keys ? "keys" : "levels", short_end ? ", short end" : "");
                 check_pack(pack, what, &st);
                 skr_pack_free(pack);
                 ++cases;

@@ -708,6 +708,8 @@ static void tpb_stream(tpb_buf *out, const tpb_clip_desc *c, const tpb_qtrack *q
     tpb_buf_zeros(out, (size_t)count * N * hb);
     for (s = 0; s < N; ++s) {
         const uint32_t L = c->frame_count - 1 - s * S < S ? c->frame_count - 1 - s * S : S;
+        /* The last segment ends at the last frame (clip flag bit 1). */
+        const int short_end = c->short_end && s + 1 == N && L < S;
         const size_t block = out->size;
         tpb_bits dw;
 
@@ -725,7 +727,7 @@ static void tpb_stream(tpb_buf *out, const tpb_clip_desc *c, const tpb_qtrack *q
             const int64_t *K0 = n[s * S], *K1 = n[(s + 1) * S];
             uint64_t H = c->keys_mode ? 1u : 0u;
             if (c->keys_mode) {
-                const uint32_t last = L < S - 1 ? L : S - 1;
+                const uint32_t last = short_end ? L - 1 : (L < S - 1 ? L : S - 1);
                 int64_t lo[4] = {0, 0, 0, 0}, hi[4] = {0, 0, 0, 0}, r;
                 uint32_t j, wd[4];
                 for (j = 1; j <= last; ++j)
@@ -744,7 +746,10 @@ static void tpb_stream(tpb_buf *out, const tpb_clip_desc *c, const tpb_qtrack *q
                 }
             } else {
                 for (d = 1; d <= g; ++d) {
-                    const uint32_t h = S >> d, cnt = (L + 2 * h - 1) / (2 * h);
+                    const uint32_t h = S >> d;
+                    /* With a short end, the nodes before frame L only. */
+                    const uint32_t cnt = short_end ? (L > h ? (L - h - 1) / (2 * h) + 1 : 0)
+                                                   : (L + 2 * h - 1) / (2 * h);
                     int64_t lo[4] = {0, 0, 0, 0}, hi[4] = {0, 0, 0, 0}, r;
                     uint32_t wd[4];
                     for (i = 0; i < cnt; ++i)
@@ -837,7 +842,7 @@ void tpb_make_clips(tpb_pack *p, const tpb_joint_desc *joints, uint32_t joint_co
         rec.first_track = first;
         rec.track_count = cd->track_count;
         rec.root_joint = cd->root_joint;
-        rec.flags = cd->flags;
+        rec.flags = cd->flags | (cd->short_end && N > 0 ? SKP_CLIP_SHORT_END : 0u);
         for (t = 0; t < cd->track_count; ++t) {
             const tpb_track_desc *td = &cd->tracks[t];
             const uint32_t comps = td->kind == SKP_TRACK_ROTATION ? 4u : 3u;

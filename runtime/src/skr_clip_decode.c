@@ -53,8 +53,12 @@ static uint32_t skr_inner_mask(uint32_t S)
     return S >= 2 && S <= 32 ? (uint32_t)(((uint64_t)1 << (S - 1u)) - 1u) : 0u;
 }
 
-/* Nodes per level of a segment with L real intervals: ceil(L / 2h). */
-static void skr_level_counts(uint32_t g, uint32_t L, uint32_t counts[SKP_MAX_SEGMENT_LOG2 + 1])
+/* Nodes per level of a segment with L real intervals: ceil(L / 2h), the
+ * nodes a real frame needs; or, where the segment ends at its last frame
+ * (short: clip flag bit 1, in the last segment), those before frame L,
+ * which is key N. The two agree when L = S. */
+static void skr_level_counts(uint32_t g, uint32_t L, int short_end,
+                             uint32_t counts[SKP_MAX_SEGMENT_LOG2 + 1])
 {
     uint32_t d;
 
@@ -63,13 +67,18 @@ static void skr_level_counts(uint32_t g, uint32_t L, uint32_t counts[SKP_MAX_SEG
         return;
     for (d = 1; d <= g; ++d) {
         const uint32_t shift = g - d + 1u; /* 2 h = 2^shift, h = S / 2^d */
-        counts[d] = (L + (1u << shift) - 1u) >> shift;
+        const uint32_t h = (1u << shift) >> 1;
+        if (short_end)
+            counts[d] = L > h ? ((L - h - 1u) >> shift) + 1u : 0u;
+        else
+            counts[d] = (L + (1u << shift) - 1u) >> shift;
     }
 }
 
 /* Data bits of track d whose header is H, or UINT64_MAX when a field is
  * out of its range. */
-static uint64_t skr_header_bits(uint64_t H, uint32_t g, uint32_t L, const skr_track_data *d,
+static uint64_t skr_header_bits(uint64_t H, uint32_t g, uint32_t L, int short_end,
+                                const skr_track_data *d,
                                 const uint32_t counts[SKP_MAX_SEGMENT_LOG2 + 1])
 {
     const uint32_t S = 1u << g;
@@ -90,9 +99,11 @@ static uint64_t skr_header_bits(uint64_t H, uint32_t g, uint32_t L, const skr_tr
     {
         const uint32_t w = (uint32_t)(H >> 1) & 31u;
         const uint64_t mask = H >> 6;
-        /* Frames 1 .. L may be keys, none past the clip's end. */
+        /* Frames 1 .. L may be keys, none past the clip's end; 1 .. L - 1
+         * where the segment ends at frame L. */
         const uint64_t inner = ((uint64_t)1 << (S - 1u)) - 1u;
-        const uint64_t allowed = L >= S ? inner : (((uint64_t)1 << L) - 1u) & inner;
+        const uint32_t last = short_end && L < S ? L - 1u : L;
+        const uint64_t allowed = last >= S ? inner : (((uint64_t)1 << last) - 1u) & inner;
 
         if (w > SKP_MAX_RESIDUAL_BITS || (mask & ~allowed))
             return UINT64_MAX;
@@ -153,14 +164,15 @@ uint64_t skr_clip_stream_check(const skr_clip_stream *st, uint32_t frame_count,
 
             if (skr_u32(p + 4 * s) != at)
                 return 4 * s + 1;
-            skr_level_counts(g, L, counts);
+            const int short_end = st->short_end && s + 1u == st->segment_count;
+            skr_level_counts(g, L, short_end, counts);
             for (t = 0; t < track_count; ++t) {
                 uint64_t hat, bits;
                 if (tracks[t].encoding != SKP_TRACK_QUANTIZED)
                     continue;
                 hat = headers + ((uint64_t)slot++ * st->segment_count + s) * st->header_bytes;
-                bits = skr_header_bits(skr_le(p + hat, st->header_bytes), g, L, tracks[t].data,
-                                       counts);
+                bits = skr_header_bits(skr_le(p + hat, st->header_bytes), g, L, short_end,
+                                       tracks[t].data, counts);
                 if (bits == UINT64_MAX)
                     return hat + 1;
                 data_bits += bits;
@@ -221,6 +233,11 @@ typedef struct skr_cursor {
     uint32_t depth, found0, found1;
     uint32_t node[SKP_MAX_SEGMENT_LOG2 + 1];
     uint32_t right[SKP_MAX_SEGMENT_LOG2 + 1];
+    /* The segment's end: frame S, or frame L where it ends at the clip's
+     * last frame (clip flag bit 1); a node at or past it is not stored and
+     * holds the end key's indices (implied[d]). */
+    uint32_t end;
+    uint32_t implied[SKP_MAX_SEGMENT_LOG2 + 1];
     /* Keys mode: frames 1 .. S - 1 of a header's mask, and those of them
      * at or before u0. */
     uint32_t inner, upto;
@@ -256,13 +273,19 @@ static void skr_cursor_open(const skr_clip *clip, uint32_t f, int blend, skr_cur
     cur->headers = st->bytes + skr_key_block_end(st) + (uint64_t)s * st->header_bytes;
     cur->header_stride = (uint64_t)st->segment_count * st->header_bytes;
     cur->data = 8u * (uint64_t)skr_u32(st->bytes + 4 * (size_t)s);
-    skr_level_counts(st->log2, skr_segment_length(st, clip->frame_count, s), cur->counts);
+    {
+        const uint32_t L = skr_segment_length(st, clip->frame_count, s);
+        const int short_end = st->short_end && s + 1u == st->segment_count;
+        skr_level_counts(st->log2, L, short_end, cur->counts);
+        cur->end = short_end ? L : cur->S;
+    }
 
     /* The way down: the node m between a and a + 2 half at each level; both
      * frames follow it until each is m (while both are open they are
-     * adjacent and neither is m, so they agree on the side). */
-    open0 = cur->u0 != 0 && cur->u0 != cur->S;
-    open1 = cur->u1 != 0 && cur->u1 != cur->S;
+     * adjacent and neither is m, so they agree on the side). A frame at the
+     * end is the end key. */
+    open0 = cur->u0 != 0 && cur->u0 < cur->end;
+    open1 = cur->u1 != 0 && cur->u1 < cur->end;
     a = 0;
     half = cur->S;
     for (d = 1; d <= cur->g && (open0 | open1); ++d) {
@@ -270,6 +293,7 @@ static void skr_cursor_open(const skr_clip *clip, uint32_t f, int blend, skr_cur
         half >>= 1;
         m = a + half;
         cur->node[d] = a >> (cur->g - d + 1u);
+        cur->implied[d] = m >= cur->end;
         if (open0 && cur->u0 == m) {
             cur->found0 = d;
             open0 = 0;
@@ -359,10 +383,12 @@ SKR_INLINE void skr_levels(const skr_cursor *cur, uint64_t H, uint64_t bit, skr_
     for (d = 1; d <= cur->depth; ++d) {
         const uint32_t w = (uint32_t)(H >> (5u * d - 4u)) & 31u;
         const uint32_t nb = t->node_bits[w];
-        const skr_v4i r = skr_residuals(cur->p, level + (uint64_t)cur->node[d] * nb, w, t);
-        /* clamp(floor((lo + hi) / 2) + r): lo + hi >= 0. */
-        const skr_v4i mid =
-            skr_v4i_clamp(skr_v4i_add(skr_v4i_floor_shift(skr_v4i_add(lo, hi), 1), r), top);
+        skr_v4i mid = K1;
+        if (!cur->implied[d]) {
+            const skr_v4i r = skr_residuals(cur->p, level + (uint64_t)cur->node[d] * nb, w, t);
+            /* clamp(floor((lo + hi) / 2) + r): lo + hi >= 0. */
+            mid = skr_v4i_clamp(skr_v4i_add(skr_v4i_floor_shift(skr_v4i_add(lo, hi), 1), r), top);
+        }
 
         level += (uint64_t)cur->counts[d] * nb;
         if (d == cur->found0)
@@ -397,7 +423,7 @@ SKR_INLINE void skr_keys(const skr_cursor *cur, uint64_t H, uint64_t bit, skr_v4
     const uint32_t upto = mask & cur->upto;
     const uint32_t after = u0 < S - 1u ? mask >> u0 : 0u; /* bit 0: frame u0 + 1 */
     const uint32_t nupto = skr_popcount(upto);
-    uint32_t pk = 0, qk = S;
+    uint32_t pk = 0, qk = cur->end;
     skr_v4i np = K0, nq = K1;
 
     if (upto) {

@@ -47,6 +47,7 @@ struct skr_clip_stream {
     uint32_t row_bits;      /* R: bits of one key row */
     uint32_t quantized;     /* quantized tracks in the clip */
     uint32_t header_bytes;  /* hb: header bytes per track and segment */
+    uint32_t short_end;     /* 2.1, clip flag bit 1: the last segment ends at the last frame */
 };
 
 /* The stream of a clip, validated against its tracks (tracks[0 ..

@@ -184,7 +184,8 @@ static skr_result skr_load_stream(const skr_ctx *ctx, const skr_payload *p, uint
         row_bits += d->key_row_bits;
     }
     if (quantized == 0) {
-        SKR_REQUIRE(c->stream == 0 && c->stream_size == 0 && c->segment_log2 == 0,
+        SKR_REQUIRE(c->stream == 0 && c->stream_size == 0 && c->segment_log2 == 0 &&
+                        !(c->flags & SKP_CLIP_SHORT_END),
                     SKR_ERR_CORRUPT_SECTION, p, at + 32);
         return SKR_OK;
     }
@@ -199,6 +200,7 @@ static skr_result skr_load_stream(const skr_ctx *ctx, const skr_payload *p, uint
     st->row_bits = (uint32_t)row_bits; /* at most 4096 * 3 * 4 * 24 */
     st->quantized = quantized;
     st->header_bytes = SKP_SEGMENT_HEADER_BYTES(c->segment_log2);
+    st->short_end = (c->flags & SKP_CLIP_SHORT_END) != 0;
     bad = skr_clip_stream_check(st, c->frame_count, tracks + c->first_track, c->track_count);
     SKR_REQUIRE(bad == 0, SKR_ERR_CORRUPT_SECTION, p, c->stream + (bad ? bad - 1 : 0));
     return SKR_OK;
@@ -235,7 +237,9 @@ skr_result skr_load_clips(const skr_ctx *ctx, const skr_payload *strs, const skr
                     SKR_ERR_OUT_OF_RANGE, p, at + 16);
         SKR_REQUIRE(c.root_joint == SKP_NONE || c.root_joint < joint_count, SKR_ERR_OUT_OF_RANGE, p,
                     at + 24);
-        SKR_REQUIRE((c.flags & ~(uint32_t)SKP_CLIP_LOOP) == 0, SKR_ERR_CORRUPT_SECTION, p, at + 28);
+        SKR_REQUIRE((c.flags & ~(uint32_t)(SKP_CLIP_LOOP |
+                                           (skr_has_shifts(ctx) ? SKP_CLIP_SHORT_END : 0u))) == 0,
+                    SKR_ERR_CORRUPT_SECTION, p, at + 28);
         SKR_REQUIRE(c.reserved0[0] == 0 && c.reserved0[1] == 0 && c.reserved0[2] == 0,
                     SKR_ERR_CORRUPT_SECTION, p, at + 41);
         SKR_REQUIRE(isfinite(c.max_error) && c.max_error >= 0.0f, SKR_ERR_CORRUPT_SECTION, p,

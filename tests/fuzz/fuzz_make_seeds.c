@@ -146,7 +146,8 @@ int main(int argc, char **argv)
         tpb_make_clips(&p, joints, 2, clips, 2);
         failed |= write_seed(argv[1], "builder_raw_quantized_clips.pack", &p);
         tpb_pack_free(&p);
-        /* 2.1: the same tracks with residual and key width shifts. */
+        /* 2.1: the same tracks with residual and key width shifts, and the
+         * last segments ending at the last frame. */
         {
             tpb_track_desc shifted[3];
             tpb_clip_desc shifted_clips[2];
@@ -157,6 +158,9 @@ int main(int argc, char **argv)
             shifted[2].shifts = 0x011u;
             shifted[0].tight_keys = shifted[1].tight_keys = shifted[2].tight_keys = 1;
             shifted_clips[0].tracks = shifted_clips[1].tracks = shifted;
+            /* 21 frames in segments of 8 and of 4: both end inside the
+             * last one. */
+            shifted_clips[0].short_end = shifted_clips[1].short_end = 1;
             tpb_make_clips(&p, joints, 2, shifted_clips, 2);
             failed |= write_seed(argv[1], "builder_raw_shifted_clips.pack", &p);
             tpb_pack_free(&p);

@@ -938,6 +938,7 @@ static int compress_clip(const skc_model *model, skc_clip *cl, double eps, doubl
     e.S = 1u << e.g;
     e.N = e.F > 1 ? (e.F - 2) / e.S + 1 : 0;
     e.pad = e.N * e.S + 1;
+    e.short_end = e.N > 0 && (e.F - 1) % e.S != 0;
     e.eps = eps;
     e.shell = shell;
     e.tighten = 1.0;

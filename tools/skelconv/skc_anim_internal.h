@@ -114,7 +114,32 @@ typedef struct skc_enc_clip {
     uint8_t *moves;
     skc_xform *mid; /* 2 J: reference and lossy model transforms between two samples */
     double err;     /* final metric */
+    int short_end;  /* the last segment ends at the last frame (SKP_CLIP_SHORT_END) */
 } skc_enc_clip;
+
+/* L, the real intervals of segment s. */
+static inline uint32_t skc_enc_seg_length(const skc_enc_clip *e, size_t s)
+{
+    const size_t left = e->F - 1 - s * e->S;
+    return (uint32_t)(left < e->S ? left : e->S);
+}
+
+/* Segment s's end: frame S, or frame L where the clip's last segment ends
+ * at its last frame (which is then key N). */
+static inline uint32_t skc_enc_seg_end(const skc_enc_clip *e, size_t s)
+{
+    return e->short_end && s + 1 == e->N ? skc_enc_seg_length(e, s) : e->S;
+}
+
+/* The nodes of level d in segment s that are stored: those before the
+ * segment's end, and of them those a real frame needs (formats/pack.md). */
+static inline uint32_t skc_enc_level_count(const skc_enc_clip *e, size_t s, uint32_t d)
+{
+    const uint32_t L = skc_enc_seg_length(e, s), h = e->S >> d;
+    if (skc_enc_seg_end(e, s) < e->S)
+        return L > h ? (L - h - 1) / (2 * h) + 1 : 0;
+    return (L + 2 * h - 1) / (2 * h);
+}
 
 /* The reference value of (joint j, kind) at frame f. */
 static inline const float *skc_enc_ref_slot(const skc_enc_clip *e, uint8_t kind, size_t f, size_t j)

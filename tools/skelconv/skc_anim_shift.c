@@ -108,10 +108,9 @@ static void each_row(const skc_enc_clip *e, size_t s, skc_enc_seg *sg, uint32_t 
         row(ctx, sg, 0, 0, nodes);
         return;
     }
-    const size_t a0 = s * e->S, L = e->F - 1 - a0 < e->S ? e->F - 1 - a0 : e->S;
     size_t first = 0;
     for (uint32_t d = 1; d <= e->g; ++d) {
-        const size_t span = (size_t)1 << (e->g - d + 1), count = (L + span - 1) / span;
+        const size_t count = skc_enc_level_count(e, s, d);
         row(ctx, sg, d, first, count);
         first += count;
     }

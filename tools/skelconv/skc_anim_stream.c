@@ -167,6 +167,9 @@ int skc_enc_clip_store(const skc_enc_clip *e, skc_clip *cl)
     cl->stream = stream;
     cl->stream_size = size;
     cl->segment_log2 = quantized ? (uint8_t)e->g : 0;
+    cl->flags &= ~(uint32_t)SKP_CLIP_SHORT_END;
+    if (quantized && e->short_end)
+        cl->flags |= SKP_CLIP_SHORT_END;
     cl->max_error = (float)e->err;
     return 0;
 }

@@ -129,12 +129,15 @@ static void code_levels(skc_enc_clip *e, const skc_enc_code *c, uint32_t s, doub
     assert(e->C >= 3 && e->C <= 4);
     const uint32_t C = e->C;
     const uint32_t S = e->S, g = e->g, a0 = s * S;
-    const uint32_t L = (uint32_t)((e->F - 1 - a0) < S ? (e->F - 1 - a0) : S);
+    const uint32_t end = skc_enc_seg_end(e, s);
     sg->keys = 0;
     sg->bits = 0;
     sg->res_count = 0;
+    /* Past a short segment's end every frame is the end key. */
+    for (uint32_t p = end; p < S; ++p)
+        memcpy(rec[a0 + p], rec[a0 + S], sizeof(rec[0]));
     for (uint32_t d = 1; d <= g; ++d) {
-        const uint32_t h = S >> d, span = 2 * h, count = (L + span - 1) / span;
+        const uint32_t h = S >> d, count = skc_enc_level_count(e, s, d);
         int64_t lo = 0, hi = 0;
         int drop = 1;
         for (uint32_t i = 0; i < count; ++i) {
@@ -198,11 +201,14 @@ static void code_keys(skc_enc_clip *e, const skc_enc_code *c, uint32_t s, double
     const int64_t *K0 = &c->keys[(size_t)C * s], *K1 = &c->keys[(size_t)C * ((size_t)s + 1)];
     uint32_t keyj[32];
     uint32_t nk = 0;
-    const uint32_t last_inner = L < S - 1 ? L : S - 1;
+    /* Frames before the segment's end may be keys: 1 .. S - 1, none past
+     * the clip's end, and at most L - 1 where the segment ends at frame L. */
+    const uint32_t end = skc_enc_seg_end(e, s);
+    const uint32_t last_inner = end < S ? end - 1 : (L < S - 1 ? L : S - 1);
     uint32_t p = 0;
     /* At most S - 1 inner keys: each is past the one before, below S. */
     while (nk < S - 1 && p < S - 1) {
-        if (keys_reach(e, c, a0, L, p, S, K1, delta))
+        if (keys_reach(e, c, a0, L, p, end, K1, delta))
             break;
         uint32_t best = p + 1;
         for (uint32_t q = p + 2; q <= last_inner; ++q) {
@@ -267,7 +273,7 @@ static void decode_segment(skc_enc_clip *e, const skc_enc_code *c, uint32_t s,
         }
         nk++;
     }
-    keyf[nk] = S;
+    keyf[nk] = skc_enc_seg_end(e, s);
     memcpy(keyn[nk++], K1, C * sizeof(int64_t));
     for (uint32_t i = 0; i + 1 < nk; ++i) {
         for (uint32_t u = keyf[i]; u <= keyf[i + 1] && u <= L; ++u) {
