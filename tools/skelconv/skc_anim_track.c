@@ -197,7 +197,7 @@ static void code_keys(skc_enc_clip *e, const skc_enc_code *c, uint32_t s, double
     assert(e->C >= 3 && e->C <= 4);
     const uint32_t C = e->C;
     const uint32_t S = e->S, g = e->g, a0 = s * S;
-    const uint32_t L = (uint32_t)((e->F - 1 - a0) < S ? (e->F - 1 - a0) : S);
+    const uint32_t L = skc_enc_seg_length(e, s);
     const int64_t *K0 = &c->keys[(size_t)C * s], *K1 = &c->keys[(size_t)C * ((size_t)s + 1)];
     uint32_t keyj[32];
     uint32_t nk = 0;
@@ -251,7 +251,7 @@ static void decode_segment(skc_enc_clip *e, const skc_enc_code *c, uint32_t s,
     assert(e->C >= 3 && e->C <= 4);
     const uint32_t C = e->C;
     const uint32_t S = e->S, g = e->g, a0 = s * S;
-    const uint32_t L = (uint32_t)((e->F - 1 - a0) < S ? (e->F - 1 - a0) : S);
+    const uint32_t L = skc_enc_seg_length(e, s);
     if (!sg->keys) {
         for (uint32_t u = 0; u <= L; ++u)
             frame_sample(c, kind, bind, rec[a0 + u], rec[a0 + u], 0.0f, e->samples[a0 + u]);
