@@ -338,7 +338,8 @@ typedef struct skp_track {
  * (key_shifts): its indices take max(0, key_bits - shift) bits. */
 #define SKP_TRACK_SHIFT(shifts, c) (((uint32_t)(shifts) >> (4u * (uint32_t)(c))) & 15u)
 #define SKP_MAX_WIDTH_SHIFT 15u
-/* The first minor version of major 2 with shifts. */
+/* The first minor version of major 2 with width shifts, key shifts and clip
+ * flag bit 1 (SKP_CLIP_SHORT_END). */
 #define SKP_VERSION_MINOR_SHIFTS 1
 
 /* A version 1 track record is the first 8 bytes of skp_track. */

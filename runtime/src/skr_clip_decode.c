@@ -126,6 +126,13 @@ static uint32_t skr_segment_length(const skr_clip_stream *st, uint32_t frame_cou
     return left < S ? left : S;
 }
 
+/* Segment s ends at the clip's last frame (clip flag bit 1: the last
+ * segment). */
+static int skr_segment_short(const skr_clip_stream *st, uint32_t s)
+{
+    return st->short_end && s + 1u == st->segment_count;
+}
+
 uint64_t skr_clip_stream_check(const skr_clip_stream *st, uint32_t frame_count,
                                const skr_track *tracks, uint32_t track_count)
 {
@@ -164,7 +171,7 @@ uint64_t skr_clip_stream_check(const skr_clip_stream *st, uint32_t frame_count,
 
             if (skr_u32(p + 4 * s) != at)
                 return 4 * s + 1;
-            const int short_end = st->short_end && s + 1u == st->segment_count;
+            const int short_end = skr_segment_short(st, (uint32_t)s);
             skr_level_counts(g, L, short_end, counts);
             for (t = 0; t < track_count; ++t) {
                 uint64_t hat, bits;
@@ -275,7 +282,7 @@ static void skr_cursor_open(const skr_clip *clip, uint32_t f, int blend, skr_cur
     cur->data = 8u * (uint64_t)skr_u32(st->bytes + 4 * (size_t)s);
     {
         const uint32_t L = skr_segment_length(st, clip->frame_count, s);
-        const int short_end = st->short_end && s + 1u == st->segment_count;
+        const int short_end = skr_segment_short(st, s);
         skr_level_counts(st->log2, L, short_end, cur->counts);
         cur->end = short_end ? L : cur->S;
     }

@@ -41,8 +41,8 @@ static int skr_lattice_ok(const skp_track *t)
     return 1;
 }
 
-/* The file's version has the tracks' width shifts (2.1). */
-static int skr_has_shifts(const skr_ctx *ctx)
+/* The file is 2.1 or later: width and key shifts, and clip flag bit 1. */
+static int skr_file_2_1(const skr_ctx *ctx)
 {
     return ctx->file_major > 2 ||
            (ctx->file_major == 2 && ctx->file_minor >= SKP_VERSION_MINOR_SHIFTS);
@@ -59,10 +59,8 @@ static void skr_node_bits(skr_track_data *d, uint32_t shifts)
         d->lane_shift[c] = c < d->comps ? (int32_t)SKP_TRACK_SHIFT(shifts, c) : 31;
     for (w = 0; w <= SKP_MAX_RESIDUAL_BITS; ++w) {
         uint32_t bits = 0;
-        for (c = 0; c < d->comps; ++c) {
-            const uint32_t s = SKP_TRACK_SHIFT(shifts, c);
-            bits += w > s ? w - s : 0u;
-        }
+        for (c = 0; c < d->comps; ++c)
+            bits += w > (uint32_t)d->lane_shift[c] ? w - (uint32_t)d->lane_shift[c] : 0u;
         d->node_bits[w] = (uint8_t)bits;
     }
 }
@@ -86,7 +84,7 @@ static void skr_key_lanes(skr_track_data *d, uint32_t key_shifts)
 /* Shifts are 2.1; none for a component the track lacks. */
 static int skr_shifts_ok(const skr_ctx *ctx, uint32_t shifts, uint32_t comps)
 {
-    return shifts == 0 || (skr_has_shifts(ctx) && (shifts >> (4u * comps)) == 0);
+    return shifts == 0 || (skr_file_2_1(ctx) && (shifts >> (4u * comps)) == 0);
 }
 
 static skr_result skr_load_tracks(const skr_ctx *ctx, const skr_payload *p, uint32_t joint_count,
@@ -238,7 +236,7 @@ skr_result skr_load_clips(const skr_ctx *ctx, const skr_payload *strs, const skr
         SKR_REQUIRE(c.root_joint == SKP_NONE || c.root_joint < joint_count, SKR_ERR_OUT_OF_RANGE, p,
                     at + 24);
         SKR_REQUIRE((c.flags & ~(uint32_t)(SKP_CLIP_LOOP |
-                                           (skr_has_shifts(ctx) ? SKP_CLIP_SHORT_END : 0u))) == 0,
+                                           (skr_file_2_1(ctx) ? SKP_CLIP_SHORT_END : 0u))) == 0,
                     SKR_ERR_CORRUPT_SECTION, p, at + 28);
         SKR_REQUIRE(c.reserved0[0] == 0 && c.reserved0[1] == 0 && c.reserved0[2] == 0,
                     SKR_ERR_CORRUPT_SECTION, p, at + 41);
