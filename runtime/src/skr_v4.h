@@ -244,23 +244,6 @@ typedef struct skr_v4m {
     uint32_t v[4];
 } skr_v4m;
 
-SKR_V4_INLINE skr_v4i skr_v4i_fields(const uint8_t *p, uint64_t bit, uint32_t w)
-{
-    const uint64_t bit2 = bit + 2u * w, m = ((uint64_t)1 << w) - 1u;
-    uint64_t v01, v23;
-    skr_v4i r;
-
-    memcpy(&v01, p + (bit >> 3), sizeof v01);
-    memcpy(&v23, p + (bit2 >> 3), sizeof v23);
-    v01 >>= bit & 7u;
-    v23 >>= bit2 & 7u;
-    r.v[0] = (int32_t)(v01 & m);
-    r.v[1] = (int32_t)((v01 >> w) & m);
-    r.v[2] = (int32_t)(v23 & m);
-    r.v[3] = (int32_t)((v23 >> w) & m);
-    return r;
-}
-
 /* See the SSE2 versions. */
 SKR_V4_INLINE skr_v4i skr_v4i_fields_masked(const uint8_t *p, uint64_t bit, uint32_t w0,
                                             uint32_t w1, uint32_t w2, skr_v4i mask)
@@ -308,6 +291,12 @@ SKR_V4_INLINE skr_v4i skr_v4i_set1(int32_t a)
 {
     skr_v4i r = {{a, a, a, a}};
     return r;
+}
+
+/* Every field of w bits: the masked read with one width. */
+SKR_V4_INLINE skr_v4i skr_v4i_fields(const uint8_t *p, uint64_t bit, uint32_t w)
+{
+    return skr_v4i_fields_masked(p, bit, w, w, w, skr_v4i_set1((int32_t)(((uint32_t)1 << w) - 1u)));
 }
 
 #define SKR_V4_LANES(T, expr)                                                                      \
