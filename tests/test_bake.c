@@ -72,7 +72,8 @@ static int same_bytes(const char *a, const char *b)
     return same;
 }
 
-/* The sample, its walk through its map, into out; depfile may be NULL. */
+/* The sample, its walk through its map (no motion file when walk is
+ * NULL), into out; depfile may be NULL. */
 static int bake_sample_threads(const char *model, const char *walk, const char *map,
                                const char *out, const char *depfile, int threads,
                                skc_bake_result *result, capture *cap)
@@ -83,8 +84,8 @@ static int bake_sample_threads(const char *model, const char *walk, const char *
     memset(&desc, 0, sizeof(desc));
     desc.input = model;
     desc.output = out;
-    desc.anims = anims;
-    desc.anim_count = 1;
+    desc.anims = walk ? anims : NULL;
+    desc.anim_count = walk ? 1 : 0;
     desc.depfile = depfile;
     desc.threads = threads;
     desc.result = result;
@@ -105,14 +106,7 @@ static int bake_model(const char *model, const char *out, const char *dep, skc_b
     memset(result, 0, sizeof(*result));
     memset(cap, 0, sizeof(*cap));
     cap->quiet = 1;
-    skc_logger log = {capture_fn, cap};
-    skc_bake_desc desc;
-    memset(&desc, 0, sizeof(desc));
-    desc.input = model;
-    desc.output = out;
-    desc.depfile = dep;
-    desc.result = result;
-    return skc_bake(&desc, &log);
+    return bake_sample_threads(model, NULL, NULL, out, dep, 0, result, cap);
 }
 
 /* ---- the depfile's own rules -------------------------------------------------- */
