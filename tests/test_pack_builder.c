@@ -857,7 +857,6 @@ void tpb_make_clips(tpb_pack *p, const tpb_joint_desc *joints, uint32_t joint_co
                 tr.data = tpb_blob(&w, td->values, n * comps * sizeof(float));
             } else {
                 tpb_qtrack *qt = &q[qn++];
-                int64_t maxn = 0;
                 uint32_t f, k;
                 qt->n = (int64_t(*)[4])calloc(pad, sizeof(int64_t[4]));
                 if (!qt->n)
@@ -870,34 +869,29 @@ void tpb_make_clips(tpb_pack *p, const tpb_joint_desc *joints, uint32_t joint_co
                         qt->n[f][k] = llround(x[k] / cd->step);
                 }
                 memset(qt->base, 0, sizeof qt->base);
+                /* Each component's origin, and the bits its indices need. */
+                uint32_t need[4] = {0, 0, 0, 0};
+                qt->key_bits = 0;
                 for (k = 0; k < qt->comps; ++k) {
-                    int64_t lo = qt->n[0][k];
+                    int64_t lo = qt->n[0][k], top = 0;
                     for (f = 0; f < pad; ++f)
                         lo = qt->n[f][k] < lo ? qt->n[f][k] : lo;
                     qt->base[k] = (int32_t)lo;
                     for (f = 0; f < pad; ++f) {
                         qt->n[f][k] -= lo;
-                        maxn = qt->n[f][k] > maxn ? qt->n[f][k] : maxn;
-                    }
-                }
-                qt->key_bits = 0;
-                while (((int64_t)1 << qt->key_bits) <= maxn)
-                    ++qt->key_bits;
-                for (k = 0; k < qt->comps; ++k) {
-                    int64_t top = 0;
-                    uint32_t b = 0;
-                    for (f = 0; f < pad; ++f)
                         top = qt->n[f][k] > top ? qt->n[f][k] : top;
-                    while (((int64_t)1 << b) <= top)
-                        ++b;
-                    {
-                        const uint32_t shift = !td->tight_keys ? 0u
-                                               : qt->key_bits - b > SKP_MAX_WIDTH_SHIFT
-                                                   ? SKP_MAX_WIDTH_SHIFT
-                                                   : qt->key_bits - b;
-                        qt->key_bits_of[k] = qt->key_bits - shift;
-                        tr.key_shifts |= shift << (4 * k);
                     }
+                    while (((int64_t)1 << need[k]) <= top)
+                        ++need[k];
+                    qt->key_bits = need[k] > qt->key_bits ? need[k] : qt->key_bits;
+                }
+                for (k = 0; k < qt->comps; ++k) {
+                    const uint32_t gap = qt->key_bits - need[k];
+                    const uint32_t shift = !td->tight_keys             ? 0u
+                                           : gap > SKP_MAX_WIDTH_SHIFT ? SKP_MAX_WIDTH_SHIFT
+                                                                       : gap;
+                    qt->key_bits_of[k] = qt->key_bits - shift;
+                    tr.key_shifts |= shift << (4 * k);
                 }
                 tr.step = cd->step;
                 memcpy(tr.base, qt->base, sizeof tr.base);
