@@ -319,7 +319,7 @@ int skc_enc_code_track(skc_enc_clip *e, uint8_t kind, uint8_t flags, const float
         return -1;
     c->flags = flags;
     c->comps = C;
-    int64_t maxn = 0;
+    int64_t maxn = 0, top[4] = {0, 0, 0, 0};
     for (uint32_t k = 0; k < C; ++k)
         c->base[k] = (int32_t)floor(lo[k] / c->step);
     for (size_t f = 0; f < e->pad; ++f) {
@@ -327,9 +327,11 @@ int skc_enc_code_track(skc_enc_clip *e, uint8_t kind, uint8_t flags, const float
             int64_t v = (int64_t)llround(e->x[f][k] / c->step) - c->base[k];
             v = v < 0 ? 0 : v;
             e->n[f][k] = v;
-            maxn = v > maxn ? v : maxn;
+            top[k] = v > top[k] ? v : top[k];
         }
     }
+    for (uint32_t k = 0; k < C; ++k)
+        maxn = top[k] > maxn ? top[k] : maxn;
     c->key_bits = bits_for(maxn);
     if (c->key_bits > SKP_MAX_KEY_BITS)
         return -1;
@@ -338,10 +340,7 @@ int skc_enc_code_track(skc_enc_clip *e, uint8_t kind, uint8_t flags, const float
     c->key_shifts = 0;
     c->key_row_bits = 0;
     for (uint32_t k = 0; k < C; ++k) {
-        int64_t top = 0;
-        for (size_t f = 0; f < e->pad; ++f)
-            top = e->n[f][k] > top ? e->n[f][k] : top;
-        const uint32_t need = bits_for(top), gap = c->key_bits - need;
+        const uint32_t need = bits_for(top[k]), gap = c->key_bits - need;
         const uint32_t shift = gap > SKP_MAX_WIDTH_SHIFT ? SKP_MAX_WIDTH_SHIFT : gap;
         c->key_bits_of[k] = (uint8_t)(c->key_bits - shift);
         c->key_shifts |= (uint16_t)(shift << (4 * k));
