@@ -387,6 +387,34 @@ static void test_sample(const char *src_dir)
     CHECK(r.status == 0, "5 Hz with loose tolerances: status %d: %s", r.status, r.err);
     spawn_result_free(&r);
 
+    /* A loose codec tolerance: the pack may be as far from the source as
+     * the codec allows on top of what resampling does, so each default
+     * grows by that (and a tolerance given does not). */
+    const char *loose = path_in("sample-loose.pack");
+    doc = verify_json("sample --max-error 5e-3",
+                      (const char *const[]){sample, "-o", loose, "--max-error", "5e-3", "--verify",
+                                            "--json", "-q", NULL},
+                      0);
+    if (doc) {
+        const cJSON *wave = clip_named(doc, "wave");
+        const cJSON *allow = cJSON_GetObjectItemCaseSensitive(doc, "codec_allowance");
+        const cJSON *rot_allow = cJSON_GetObjectItemCaseSensitive(allow, "rotation");
+        double rot = stat_of(wave, "keys", "rotation", "max");
+        double lim = stat_of(wave, "keys", "rotation", "limit");
+        printf("  sample --max-error 5e-3: rotation max %.3g deg (limit %g)\n", rot, lim);
+        CHECK(json_true(doc, "pass") && cJSON_IsNumber(rot_allow) &&
+                  fabs(lim - 2.0 - rot_allow->valuedouble) < 1e-6,
+              "loose codec: pass %d, rotation limit %g", json_true(doc, "pass"), lim);
+        /* The fixed default alone would have failed it. */
+        CHECK(rot > 2.0, "loose codec: rotation error only %g deg", rot);
+        check_codec("sample --max-error 5e-3", doc, 1);
+        cJSON_Delete(doc);
+    }
+    r = RUN("--verify", loose, sample, "--tolerance", "rotation=2");
+    CHECK(r.status == 1 && strstr(r.out, "FAIL"), "loose codec, rotation=2 given: status %d",
+          r.status);
+    spawn_result_free(&r);
+
     /* Lossless: no codec error to measure. */
     const char *exact = path_in("sample-lossless.pack");
     doc = verify_json(
@@ -395,6 +423,9 @@ static void test_sample(const char *src_dir)
         0);
     if (doc) {
         check_codec("sample --lossless", doc, 0);
+        CHECK(cJSON_IsNull(cJSON_GetObjectItemCaseSensitive(doc, "codec_allowance")) &&
+                  stat_of(clip_named(doc, "wave"), "keys", "rotation", "limit") == 2.0,
+              "sample --lossless: the defaults grew without a codec");
         cJSON_Delete(doc);
     }
     r = RUN("--verify", pack, sample);

@@ -987,6 +987,33 @@ static int check_limits(const skc_verify_limits *given, skc_verify_limits *out, 
     return 0;
 }
 
+/* The default tolerances cover importing and resampling; a pack whose
+ * clips are compressed may be off by what its codec's tolerance allows on
+ * top (skc_verify_codec_allow), so each default, and no tolerance the
+ * caller gave, grows by that. */
+static void widen_for_codec(vctx *v)
+{
+    skc_verify_report *r = v->rep;
+    r->allowance = skc_verify_codec_allow(v->pack, r->vertex_distance);
+    if (!r->allowance.lossy) {
+        return;
+    }
+    const double add[SKC_VERIFY_METRIC_COUNT] = {
+        [SKC_VERIFY_POSITION] = 100.0 * r->allowance.position / r->height,
+        [SKC_VERIFY_ROTATION] = r->allowance.rotation,
+        [SKC_VERIFY_VERTEX] = 100.0 * r->allowance.vertex / r->height,
+        [SKC_VERIFY_SKIN] = 100.0 * r->allowance.skin / r->height,
+    };
+    for (int m = 0; m < SKC_VERIFY_METRIC_COUNT; ++m) {
+        if (!(v->desc->keys.value[m] > 0.0)) {
+            r->keys.value[m] += add[m];
+        }
+        if (!(v->desc->between.value[m] > 0.0)) {
+            r->between.value[m] += add[m];
+        }
+    }
+}
+
 static void owns_free(vown *owns, size_t count)
 {
     for (size_t i = 0; owns && i < count; ++i) {
@@ -1160,6 +1187,7 @@ int skc_verify(const skc_verify_desc *desc, skc_verify_report *report, skc_logge
         goto done;
     }
     measure_height(&v);
+    widen_for_codec(&v);
 
     /* The bake records the options that change the output in META; a
      * --ticks-per-second it used applies here too unless one is given. */
@@ -1386,7 +1414,16 @@ static void print_json(const skc_verify_report *r, FILE *out)
         }
         fprintf(out, "}");
     }
-    fprintf(out, "},\n  \"clips\": [");
+    fprintf(out, "},\n  \"codec_allowance\": ");
+    if (r->allowance.lossy) {
+        fprintf(out,
+                "{\"position\": %.9g, \"rotation\": %.9g, \"vertex\": %.9g, \"skin\": %.9g}",
+                r->allowance.position, r->allowance.rotation, r->allowance.vertex,
+                r->allowance.skin);
+    } else {
+        fprintf(out, "null");
+    }
+    fprintf(out, ",\n  \"clips\": [");
     for (size_t i = 0; i < r->clip_count; ++i) {
         const skc_verify_clip *c = &r->clips[i];
         fprintf(out, "%s\n    {\"name\": ", i ? "," : "");
@@ -1486,6 +1523,14 @@ void skc_verify_print(const skc_verify_report *r, FILE *out, int json)
                 l->value[SKC_VERIFY_VERTEX], l->value[SKC_VERIFY_SKIN]);
     }
     fprintf(out, "\n");
+    if (r->allowance.lossy) {
+        const skc_verify_codec_allowance *a = &r->allowance;
+        fprintf(out,
+                "  (each default includes what the codec's tolerance allows: position %.3g%%, "
+                "rotation %.3g deg, vertex %.3g%%, skin %.3g%%)\n",
+                100.0 * a->position / r->height, a->rotation, 100.0 * a->vertex / r->height,
+                100.0 * a->skin / r->height);
+    }
     for (size_t i = 0; i < r->clip_count; ++i) {
         const skc_verify_clip *c = &r->clips[i];
         fprintf(out,

@@ -212,6 +212,9 @@ typedef struct skc_verify_report {
                                 META option, else 0 (the importer's rule) */
     skc_verify_limits keys;  /* tolerances used */
     skc_verify_limits between;
+    /* What the pack's compressed clips may add, added to each default
+     * tolerance (not to one --tolerance gave): skc_verify_codec.h */
+    skc_verify_codec_allowance allowance;
     skc_verify_clip *clips;
     size_t clip_count;
     char **unverified; /* pack clips no source explains */

@@ -43,6 +43,78 @@ static int pack_lossless(const skr_pack *pack)
     return 1;
 }
 
+/* The model-space bind position of the joint whose inverse bind matrix is
+ * m (column-major): the point m takes to the origin. Returns 0 when m's
+ * linear part is singular. */
+static int bind_origin(const float m[16], double out[3])
+{
+    const double a = m[0], b = m[4], c = m[8], d = m[1], e = m[5], f = m[9], g = m[2], h = m[6],
+                 i = m[10];
+    const double det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g);
+    if (!(fabs(det) > 1e-30) || !isfinite(det)) {
+        return 0;
+    }
+    /* Solve M x = -t by Cramer's rule. */
+    const double t0 = -m[12], t1 = -m[13], t2 = -m[14];
+    out[0] = (t0 * (e * i - f * h) - b * (t1 * i - f * t2) + c * (t1 * h - e * t2)) / det;
+    out[1] = (a * (t1 * i - f * t2) - t0 * (d * i - f * g) + c * (d * t2 - t1 * g)) / det;
+    out[2] = (a * (e * t2 - t1 * h) - b * (d * t2 - t1 * g) + t0 * (d * h - e * g)) / det;
+    return 1;
+}
+
+/* The largest weighted distance, over every skinned vertex of pack, from
+ * the vertex to the bind positions of the joints that weigh it: a vertex
+ * skinned by weights w_k moves by at most the sum of w_k times what joint k
+ * moves a point that far from it. */
+static double skin_reach(const skr_pack *pack)
+{
+    double reach = 0.0;
+    for (uint32_t m = 0; m < pack->mesh_count; ++m) {
+        const skr_mesh *mesh = &pack->meshes[m];
+        if (!mesh->joints || !mesh->weights || !mesh->positions) {
+            continue;
+        }
+        for (uint32_t v = 0; v < mesh->vertex_count; ++v) {
+            double r = 0.0;
+            for (int k = 0; k < 4; ++k) {
+                const uint32_t j = mesh->joints[v * 4 + k];
+                const double w = mesh->weights[v * 4 + k];
+                double o[3];
+                if (!(w > 0.0) || j >= pack->joint_count ||
+                    !bind_origin(pack->joints[j].inverse_bind, o)) {
+                    continue;
+                }
+                const float *p = &mesh->positions[v * 3];
+                const double dx = p[0] - o[0], dy = p[1] - o[1], dz = p[2] - o[2];
+                r += w * sqrt(dx * dx + dy * dy + dz * dz);
+            }
+            reach = isfinite(r) && r > reach ? r : reach;
+        }
+    }
+    return reach;
+}
+
+skc_verify_codec_allowance skc_verify_codec_allow(const skr_pack *pack, double vertex_distance)
+{
+    skc_verify_codec_allowance a;
+    memset(&a, 0, sizeof(a));
+    const double e = meta_number(pack, "compression.max_error");
+    const double shell = meta_number(pack, "compression.shell");
+    if (!pack->clip_count || pack_lossless(pack) || !(e > 0.0) || !(shell > 0.0)) {
+        return a;
+    }
+    /* Two of the three vertices at shell on the joint's axes move by the
+     * chord 2 shell sin(angle / 2) under a turn, less what the origin's own
+     * move (at most e) takes back: the chord is at most 2e. */
+    const double angle = 2.0 * asin(fmin(1.0, e / shell));
+    a.lossy = 1;
+    a.position = e;
+    a.rotation = angle * 180.0 / 3.14159265358979323846;
+    a.vertex = e + angle * vertex_distance;
+    a.skin = e + angle * skin_reach(pack);
+    return a;
+}
+
 /* Bakes desc's sources --lossless into dir/reference.pack and loads it. */
 static int bake_reference(const skc_verify_codec_desc *desc, const char *pack_path, char dir[4096],
                           skr_pack **ref, skc_logger *log)

@@ -43,6 +43,26 @@ typedef struct skc_verify_codec {
     int pass; /* every clip within the tolerance (1 when not measured) */
 } skc_verify_codec;
 
+/* What a pack's compressed clips may add to the errors --verify measures
+ * against the source, beyond what importing and resampling do: the codec
+ * keeps ACL's virtual vertices at `shell` from every joint within `e`
+ * (compression.max_error), so a joint's origin may move by e, its
+ * rotation turn by up to 2 asin(e / shell), and a point r from it move by
+ * e plus that angle times r. Model units and degrees. */
+typedef struct skc_verify_codec_allowance {
+    int lossy;       /* 0: nothing to add (no compressed clips, or a lossless pack) */
+    double position; /* e */
+    double rotation; /* degrees */
+    double vertex;   /* at the report's virtual vertices, vertex_distance from each joint */
+    double skin;     /* at the farthest skinned vertex from a joint that weighs it */
+} skc_verify_codec_allowance;
+
+/* The allowance of pack, whose virtual vertices lie vertex_distance from
+ * each joint; all 0 without compressed clips or without META
+ * compression.max_error and compression.shell (the codec part then
+ * reports that). */
+skc_verify_codec_allowance skc_verify_codec_allow(const skr_pack *pack, double vertex_distance);
+
 /* The sources of the bake, as skc_verify_desc has them, and the settings
  * the pack's META records. */
 typedef struct skc_verify_codec_desc {
