@@ -1416,8 +1416,7 @@ static void print_json(const skc_verify_report *r, FILE *out)
     }
     fprintf(out, "},\n  \"codec_allowance\": ");
     if (r->allowance.lossy) {
-        fprintf(out,
-                "{\"position\": %.9g, \"rotation\": %.9g, \"vertex\": %.9g, \"skin\": %.9g}",
+        fprintf(out, "{\"position\": %.9g, \"rotation\": %.9g, \"vertex\": %.9g, \"skin\": %.9g}",
                 r->allowance.position, r->allowance.rotation, r->allowance.vertex,
                 r->allowance.skin);
     } else {
