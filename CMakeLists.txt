@@ -66,6 +66,7 @@ add_library(skr STATIC
   runtime/src/skr_pack_mesh.c
   runtime/src/skr_mesh_decode.c
   runtime/src/skr_pack_clip.c
+  runtime/src/skr_track_table.c
   runtime/src/skr_clip_decode.c
   runtime/src/skr_zstd.c
   runtime/src/skr_sample.c

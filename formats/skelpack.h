@@ -43,7 +43,7 @@ extern "C" {
  * SKP_VERSION_MAJOR_OLDEST to SKP_VERSION_MAJOR; version 1 files use only
  * the encodings version 1 defined (formats/pack.md, "Compatibility"). */
 #define SKP_VERSION_MAJOR 2
-#define SKP_VERSION_MINOR 1
+#define SKP_VERSION_MINOR 2
 #define SKP_VERSION_MAJOR_OLDEST 1
 
 /* Section tags are four ASCII characters read as a little-endian uint32. */
@@ -341,6 +341,22 @@ typedef struct skp_track {
 /* The first minor version of major 2 with width shifts, key shifts and clip
  * flag bit 1 (SKP_CLIP_SHORT_END). */
 #define SKP_VERSION_MINOR_SHIFTS 1
+
+/* 2.2: the compact track table (formats/pack.md, "The compact track
+ * table"): a CLIP payload header with aux_record_size 0 and tracks keeps
+ * them as columns after the clip records. Each track takes at least
+ * SKP_TRACK_TABLE_MIN_BYTES there (its joint and kind entries); a varint is
+ * at most SKP_VARINT_MAX_BYTES long. */
+#define SKP_VERSION_MINOR_TRACK_TABLE 2
+#define SKP_TRACK_TABLE_MIN_BYTES 2u
+#define SKP_VARINT_MAX_BYTES 5u
+/* The kind column's byte: kind, encoding and flags of one track. */
+#define SKP_TRACK_TABLE_KIND(kind, encoding, flags)                                                \
+    ((uint8_t)((uint32_t)(kind) | ((uint32_t)(encoding) << 2) | ((uint32_t)(flags) << 4)))
+#define SKP_TRACK_TABLE_KIND_OF(b) ((uint32_t)(b)&3u)
+#define SKP_TRACK_TABLE_ENCODING_OF(b) (((uint32_t)(b) >> 2) & 3u)
+#define SKP_TRACK_TABLE_FLAGS_OF(b) (((uint32_t)(b) >> 4) & 3u)
+#define SKP_TRACK_TABLE_RESERVED_BITS 0xC0u
 
 /* A version 1 track record is the first 8 bytes of skp_track. */
 #define SKP_TRACK_V1_SIZE 8u

@@ -20,6 +20,7 @@ skelconv_test(test_math)
 skelconv_test(test_pack test_pack_builder.c)
 skelconv_test(test_sample test_pack_builder.c)
 skelconv_test(test_clip_decode test_pack_builder.c)
+skelconv_test(test_track_table test_pack_builder.c)
 # White-box: the reference decoder reads the clip's stream (skr_clip_internal.h).
 skelconv_test(test_clip_decode_ref test_pack_builder.c)
 target_include_directories(test_clip_decode_ref PRIVATE ${CMAKE_SOURCE_DIR}/runtime/src)

@@ -319,6 +319,106 @@ static void tpb_aux_record(tpb_payload *w, uint32_t i, const void *rec, size_t r
                rec_size, w->aux_record_size);
 }
 
+/* ---- the compact track table (2.2) ----------------------------------- */
+
+static void tpb_u8(tpb_buf *b, uint32_t v)
+{
+    const uint8_t byte = (uint8_t)v;
+    tpb_buf_put(b, &byte, 1);
+}
+
+static void tpb_varint(tpb_buf *b, uint32_t v)
+{
+    for (; v >= 0x80u; v >>= 7)
+        tpb_u8(b, 0x80u | (v & 0x7Fu));
+    tpb_u8(b, v);
+}
+
+static uint32_t tpb_zigzag(int64_t v)
+{
+    return v < 0 ? (uint32_t)(-2 * v - 1) : (uint32_t)(2 * v);
+}
+
+void tpb_compact_tracks(tpb_pack *p)
+{
+    tpb_section *s = tpb_find(p, SKP_TAG_CLIPS);
+    skp_payload_header ph;
+    tpb_buf out = {0};
+    skp_track *t;
+    size_t records_end, old_blobs, new_blobs, i;
+    uint32_t c, k;
+
+    if (!s || s->payload.size < sizeof ph)
+        return;
+    memcpy(&ph, s->payload.data, sizeof ph);
+    if (ph.aux_count == 0 || ph.aux_record_size < sizeof(skp_track))
+        return;
+    t = (skp_track *)calloc(ph.aux_count, sizeof *t);
+    if (!t)
+        tpb_die("out of memory");
+    records_end =
+        16 + (size_t)ph.count * ph.record_size + (size_t)ph.aux_count * ph.aux_record_size;
+    old_blobs = (records_end + 15) / 16 * 16;
+    for (i = 0; i < ph.aux_count; ++i)
+        memcpy(&t[i],
+               s->payload.data + 16 + (size_t)ph.count * ph.record_size + i * ph.aux_record_size,
+               sizeof t[i]);
+    ph.aux_record_size = 0;
+    tpb_buf_put(&out, &ph, sizeof ph);
+    tpb_buf_put(&out, s->payload.data + 16, (size_t)ph.count * ph.record_size);
+    /* The columns, in the order of the spec's table. */
+    for (i = 0; i < ph.aux_count; ++i)
+        tpb_varint(&out, tpb_zigzag((int64_t)t[i].joint - (i ? (int64_t)t[i - 1].joint : 0)));
+    for (i = 0; i < ph.aux_count; ++i)
+        tpb_u8(&out,
+               (uint32_t)t[i].kind | ((uint32_t)t[i].encoding << 2) | ((uint32_t)t[i].flags << 4));
+    for (i = 0; i < ph.aux_count; ++i)
+        if (t[i].encoding != SKP_TRACK_QUANTIZED)
+            tpb_varint(&out, (uint32_t)((t[i].data - old_blobs) / 16));
+    for (i = 0; i < ph.aux_count; ++i)
+        if (t[i].encoding == SKP_TRACK_QUANTIZED)
+            tpb_u8(&out, t[i].key_bits);
+    for (k = 0; k < 4; ++k)
+        for (i = 0; i < ph.aux_count; ++i)
+            if (t[i].encoding == SKP_TRACK_QUANTIZED) {
+                uint8_t bytes[4];
+                memcpy(bytes, &t[i].step, 4);
+                tpb_u8(&out, bytes[k]);
+            }
+    for (i = 0; i < ph.aux_count; ++i)
+        if (t[i].encoding == SKP_TRACK_QUANTIZED)
+            for (c = 0; c < ((t[i].flags & SKP_TRACK_FOUR_COMPONENTS) ? 4u : 3u); ++c)
+                tpb_varint(&out, tpb_zigzag(t[i].base[c]));
+    for (i = 0; i < ph.aux_count; ++i)
+        if (t[i].encoding == SKP_TRACK_QUANTIZED) {
+            tpb_u8(&out, t[i].shifts & 0xFFu);
+            tpb_u8(&out, t[i].shifts >> 8);
+        }
+    for (i = 0; i < ph.aux_count; ++i)
+        if (t[i].encoding == SKP_TRACK_QUANTIZED) {
+            tpb_u8(&out, t[i].key_shifts & 0xFFu);
+            tpb_u8(&out, (t[i].key_shifts >> 8) & 0xFFu);
+        }
+    new_blobs = tpb_buf_align(&out);
+    if (s->payload.size > old_blobs)
+        tpb_buf_put(&out, s->payload.data + old_blobs, s->payload.size - old_blobs);
+    /* The clips' streams moved with the blobs. */
+    for (c = 0; c < ph.count; ++c) {
+        uint32_t stream;
+        memcpy(&stream, out.data + 16 + (size_t)c * ph.record_size + offsetof(skp_clip, stream), 4);
+        if (stream) {
+            stream = (uint32_t)(stream - old_blobs + new_blobs);
+            memcpy(out.data + 16 + (size_t)c * ph.record_size + offsetof(skp_clip, stream), &stream,
+                   4);
+        }
+    }
+    tpb_buf_free(&s->payload);
+    s->payload = out;
+    if (p->version_major == 2 && p->version_minor < SKP_VERSION_MINOR_TRACK_TABLE)
+        p->version_minor = SKP_VERSION_MINOR_TRACK_TABLE;
+    free(t);
+}
+
 static uint32_t tpb_string(tpb_buf *strs, const char *s)
 {
     const uint32_t at = (uint32_t)strs->size;

@@ -174,6 +174,14 @@ typedef struct tpb_clip_desc {
 void tpb_make_clips(tpb_pack *p, const tpb_joint_desc *joints, uint32_t joint_count,
                     const tpb_clip_desc *clips, uint32_t clip_count);
 
+/* Rewrites p's CLIP section (2.2) with the compact track table instead of
+ * track records, written here from the spec (formats/pack.md, "The compact
+ * track table"), independently of the converter's writer: the same clips,
+ * tracks and values, the blobs moved as one block to just after the table
+ * (every stream and data offset moved with them). A pack without CLIP, or
+ * without tracks, is left as it is. */
+void tpb_compact_tracks(tpb_pack *p);
+
 /* tpb_assemble() and skr_pack_load_memory(); aborts if the pack does not
  * load. Free with skr_pack_free(). */
 skr_pack *tpb_load(const tpb_pack *p);

@@ -37,6 +37,9 @@ struct skr_track_data {
     uint32_t key_offset; /* bit of the track's first index within a key row */
     uint32_t slot;       /* index among the clip's quantized tracks */
     uint32_t owner;      /* loader scratch: index of the clip that claimed it */
+    uint32_t data;       /* loader scratch: encodings 1, 2: the payload offset of the values */
+    uint32_t record_at;  /* loader scratch: the payload offset of the track's record, or of
+                            its kind byte in the compact track table, for reports */
 };
 
 struct skr_clip_stream {

@@ -73,6 +73,23 @@ static uint32_t skr_min_aux_record(int k, uint16_t major)
     return major < 2 ? skr_known[k].aux_record_size_v1 : skr_known[k].aux_record_size;
 }
 
+/* 2.2: CLIP may keep its tracks in the compact track table, which the
+ * payload header marks with aux_record_size 0. */
+static int skr_track_table_allowed(const skr_ctx *ctx, int k)
+{
+    return k == SKR_K_CLIP &&
+           (ctx->file_major > 2 ||
+            (ctx->file_major == 2 && ctx->file_minor >= SKP_VERSION_MINOR_TRACK_TABLE));
+}
+
+/* The fewest bytes one auxiliary record of section k may take: a compact
+ * track takes at least SKP_TRACK_TABLE_MIN_BYTES. */
+static uint32_t skr_min_aux_bytes(const skr_ctx *ctx, int k)
+{
+    return skr_track_table_allowed(ctx, k) ? SKP_TRACK_TABLE_MIN_BYTES
+                                           : skr_min_aux_record(k, ctx->file_major);
+}
+
 static int skr_known_index(uint32_t tag)
 {
     int k;
@@ -152,7 +169,7 @@ static skr_result skr_scan_known(const skr_ctx *ctx, int k, const skp_section_en
     /* Counts are bounded by the limits, so this cannot wrap. */
     min_raw = sizeof(skp_payload_header) +
               (uint64_t)e->item_count * skr_min_record(k, ctx->file_major) +
-              (uint64_t)e->aux_count * skr_min_aux_record(k, ctx->file_major);
+              (uint64_t)e->aux_count * skr_min_aux_bytes(ctx, k);
     if (e->raw_size < min_raw)
         return skr_fail(ctx, SKR_ERR_OUT_OF_RANGE, e->tag, entry_at + 24);
     return SKR_OK;
@@ -341,7 +358,8 @@ static skr_result skr_payload_open(const skr_ctx *ctx, const skr_plan *plan, con
     if (ks->aux_record_size == 0) {
         if (ph.aux_record_size != 0)
             return skr_payload_fail(ctx, SKR_ERR_CORRUPT_SECTION, p, 12);
-    } else if (!(ph.aux_count == 0 && ph.aux_record_size == 0) &&
+    } else if (!(ph.aux_record_size == 0 &&
+                 (ph.aux_count == 0 || skr_track_table_allowed(ctx, k))) &&
                (ph.aux_record_size < skr_min_aux_record(k, ctx->file_major) ||
                 ph.aux_record_size % 4 != 0)) {
         return skr_payload_fail(ctx, SKR_ERR_CORRUPT_SECTION, p, 12);
@@ -352,6 +370,8 @@ static skr_result skr_payload_open(const skr_ctx *ctx, const skr_plan *plan, con
     p->aux_record_size = ph.aux_record_size;
     /* count and aux_count are bounded by the limits and the record sizes
      * by 2^32, so the products stay below 2^53. */
+    /* With the compact track table, the CLIP loader moves records_end to
+     * the table's end once it has walked it. */
     p->records_end = sizeof ph + (uint64_t)p->count * p->record_size +
                      (uint64_t)p->aux_count * p->aux_record_size;
     if (p->records_end > p->size)

@@ -1,7 +1,9 @@
 /* skr_pack_clip.c - the CLIP section's rules (formats/pack.md): clip and
- * track records of versions 1 and 2, float values, and each quantized
- * clip's stream (whose layout skr_clip_decode.c checks). */
+ * track records of versions 1 and 2, the compact track table of 2.2, float
+ * values, and each quantized clip's stream (whose layout
+ * skr_clip_decode.c checks). */
 #include "skr_clip_internal.h"
+#include "skr_track_table.h"
 
 #include <float.h>
 #include <math.h>
@@ -87,17 +89,28 @@ static int skr_shifts_ok(const skr_ctx *ctx, uint32_t shifts, uint32_t comps)
     return shifts == 0 || (skr_file_2_1(ctx) && (shifts >> (4u * comps)) == 0);
 }
 
-static skr_result skr_load_tracks(const skr_ctx *ctx, const skr_payload *p, uint32_t joint_count,
-                                  skr_track *tracks, skr_track_data *data)
+/* ---- tracks ---------------------------------------------------------------- */
+
+static skr_result skr_load_tracks(const skr_ctx *ctx, const skr_payload *p, const skr_table *tb,
+                                  uint32_t joint_count, skr_track *tracks, skr_track_data *data)
 {
+    skr_table_cursor cu;
     uint32_t i;
 
+    memset(&cu, 0, sizeof cu);
+    if (tb)
+        skr_table_begin(tb, &cu);
     for (i = 0; i < p->aux_count; ++i) {
-        const uint64_t at = skr_aux_record_at(p, i);
+        const uint64_t at = tb ? tb->kind + i : skr_aux_record_at(p, i);
         skp_track t;
         skr_track_data *d = &data[i];
 
-        skr_read_record(p, at, p->aux_record_size, &t, sizeof t);
+        if (tb)
+            SKR_REQUIRE(skr_table_track(p, tb, &cu, i, &t), SKR_ERR_OUT_OF_RANGE, p, at);
+        else
+            skr_read_record(p, at, p->aux_record_size, &t, sizeof t);
+        d->record_at = (uint32_t)at;
+        d->data = t.data;
         SKR_REQUIRE(t.joint < joint_count, SKR_ERR_OUT_OF_RANGE, p, at);
         SKR_REQUIRE(t.kind >= SKP_TRACK_TRANSLATION && t.kind <= SKP_TRACK_SCALE,
                     SKR_ERR_CORRUPT_SECTION, p, at + 2);
@@ -134,17 +147,16 @@ static skr_result skr_load_tracks(const skr_ctx *ctx, const skr_payload *p, uint
 }
 
 /* Values of a float track of clip c, once its frame count is known. */
-static skr_result skr_load_float_track(const skr_ctx *ctx, const skr_payload *p, uint32_t ti,
+static skr_result skr_load_float_track(const skr_ctx *ctx, const skr_payload *p,
                                        uint32_t frame_count, skr_track *t, skr_track_data *d)
 {
-    const uint64_t tat = skr_aux_record_at(p, ti);
+    const uint64_t tat = d->record_at;
     const uint64_t comps = t->kind == SKP_TRACK_ROTATION ? 4 : 3;
     const uint64_t values = t->encoding == SKP_TRACK_CONSTANT ? 1 : frame_count;
-    uint32_t data;
+    const uint32_t data = d->data;
     const void *blob;
     uint64_t v;
 
-    memcpy(&data, p->data + tat + 4, sizeof data);
     SKR_CHECK(skr_blob(ctx, p, data, values * comps * 4, tat + 4, &blob));
     d->floats = (const float *)blob;
     SKR_REQUIRE(skr_finite_all(d->floats, values * comps), SKR_ERR_CORRUPT_SECTION, p, data);
@@ -175,7 +187,7 @@ static skr_result skr_load_stream(const skr_ctx *ctx, const skr_payload *p, uint
             continue;
         /* Slots and key offsets are per clip: a quantized track belongs to
          * exactly one. */
-        SKR_REQUIRE(d->owner == SKP_NONE, SKR_ERR_CORRUPT_SECTION, p, skr_aux_record_at(p, ti));
+        SKR_REQUIRE(d->owner == SKP_NONE, SKR_ERR_CORRUPT_SECTION, p, d->record_at);
         d->owner = ci;
         d->slot = quantized++;
         d->key_offset = (uint32_t)row_bits;
@@ -204,15 +216,26 @@ static skr_result skr_load_stream(const skr_ctx *ctx, const skr_payload *p, uint
     return SKR_OK;
 }
 
-skr_result skr_load_clips(const skr_ctx *ctx, const skr_payload *strs, const skr_payload *p,
+skr_result skr_load_clips(const skr_ctx *ctx, const skr_payload *strs, const skr_payload *section,
                           uint32_t joint_count, skr_clip *out, skr_track *tracks,
                           skr_track_data *track_data, skr_clip_stream *streams)
 {
+    skr_payload table_payload = *section;
+    const skr_payload *p = section;
+    skr_table table;
     uint32_t i, j;
 
+    /* 2.2: the compact track table (skr_pack.c admitted it only in a 2.2
+     * file); the records end, and the blobs may start, where it ends. */
+    if (section->aux_count > 0 && section->aux_record_size == 0) {
+        SKR_CHECK(skr_table_walk(ctx, section, &table));
+        table_payload.records_end = table.end;
+        p = &table_payload;
+    }
     /* Track records on their own; their values need the owning clip's
      * frame count, so they are checked per clip below. */
-    SKR_CHECK(skr_load_tracks(ctx, p, joint_count, tracks, track_data));
+    SKR_CHECK(
+        skr_load_tracks(ctx, p, p == section ? NULL : &table, joint_count, tracks, track_data));
 
     for (i = 0; i < p->count; ++i) {
         const uint64_t at = skr_record_at(p, i);
@@ -251,10 +274,10 @@ skr_result skr_load_clips(const skr_ctx *ctx, const skr_payload *strs, const skr
                 const skr_track *prev = t - 1;
                 SKR_REQUIRE(prev->joint < t->joint ||
                                 (prev->joint == t->joint && prev->kind < t->kind),
-                            SKR_ERR_CORRUPT_SECTION, p, skr_aux_record_at(p, ti));
+                            SKR_ERR_CORRUPT_SECTION, p, track_data[ti].record_at);
             }
             if (t->encoding != SKP_TRACK_QUANTIZED)
-                SKR_CHECK(skr_load_float_track(ctx, p, ti, c.frame_count, t, &track_data[ti]));
+                SKR_CHECK(skr_load_float_track(ctx, p, c.frame_count, t, &track_data[ti]));
         }
         SKR_CHECK(skr_load_stream(ctx, p, i, &c, tracks, track_data, &streams[i]));
         o->duration = c.duration;
@@ -271,7 +294,7 @@ skr_result skr_load_clips(const skr_ctx *ctx, const skr_payload *strs, const skr
     /* A quantized track no clip claimed has no stream to be read from. */
     for (i = 0; i < p->aux_count; ++i)
         SKR_REQUIRE(tracks[i].encoding != SKP_TRACK_QUANTIZED || track_data[i].owner != SKP_NONE,
-                    SKR_ERR_CORRUPT_SECTION, p, skr_aux_record_at(p, i));
+                    SKR_ERR_CORRUPT_SECTION, p, track_data[i].record_at);
     for (i = 1; i < p->count; ++i) {
         for (j = 0; j < i; ++j)
             SKR_REQUIRE(strcmp(out[i].name, out[j].name) != 0, SKR_ERR_CORRUPT_SECTION, p,

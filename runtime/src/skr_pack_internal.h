@@ -79,7 +79,7 @@ skr_result skr_load_meshes(const skr_ctx *ctx, const skr_payload *strs, const sk
 /* CLIP (skr_pack_clip.c): clip records into out[p->count] and
  * streams[p->count], track records into tracks[p->aux_count] and
  * track_data[p->aux_count] (skr_clip_internal.h). */
-skr_result skr_load_clips(const skr_ctx *ctx, const skr_payload *strs, const skr_payload *p,
+skr_result skr_load_clips(const skr_ctx *ctx, const skr_payload *strs, const skr_payload *section,
                           uint32_t joint_count, skr_clip *out, skr_track *tracks,
                           skr_track_data *track_data, skr_clip_stream *streams);
 

@@ -163,6 +163,9 @@ int main(int argc, char **argv)
             shifted_clips[0].short_end = shifted_clips[1].short_end = 1;
             tpb_make_clips(&p, joints, 2, shifted_clips, 2);
             failed |= write_seed(argv[1], "builder_raw_shifted_clips.pack", &p);
+            /* 2.2: the same with the compact track table. */
+            tpb_compact_tracks(&p);
+            failed |= write_seed(argv[1], "builder_raw_table_clips.pack", &p);
             tpb_pack_free(&p);
         }
     }
