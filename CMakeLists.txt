@@ -118,6 +118,7 @@ if(SKELCONV_BUILD_CONVERTER)
     tools/skelconv/skc_mesh_encode.c
     tools/skelconv/skc_parallel.c
     tools/skelconv/skc_sections.c
+    tools/skelconv/skc_track_table.c
     tools/skelconv/skc_write.c
     tools/skelconv/skc_dump.c
     tools/skelconv/skc_json_scan.c

@@ -28,6 +28,7 @@ static const expected_pack k_packs[] = {
     {"sample.pack", 1, 0, 21, 1, 1, "sample_root", {{"wave", 2.0f}, {"walk", 2.2f}}, 2, 0},
     {"sample-2.0.pack", 2, 0, 21, 1, 1, "sample_root", {{"wave", 2.0f}, {"walk", 2.2f}}, 2, 2},
     {"sample-2.1.pack", 2, 1, 21, 1, 1, "sample_root", {{"wave", 2.0f}, {"walk", 2.2f}}, 2, 2},
+    {"sample-2.2.pack", 2, 2, 21, 1, 1, "sample_root", {{"wave", 2.0f}, {"walk", 2.2f}}, 2, 2},
 };
 
 static void check_pack(const char *dir, const expected_pack *e)

@@ -7,14 +7,12 @@
  * its error with (tools/skelconv/skc_anim_encode.c, frame_sample: (base +
  * n) * step, w rebuilt, the bind rotation, skr_quat_normalize_f). At every
  * whole sample the decoder must give the same bits; between samples the
- * reference blend (in double) within float rounding. On baked/sample-2.0.pack
- * and sample-2.1.pack
- * (made by skelconv) and on packs from the test pack builder with many
- * tracks (more than one batch), every segment length, both segment modes,
- * three- and four-component, relative and absolute rotations, scale
- * tracks, float tracks among quantized ones, tracks with and without width
- * shifts (2.1), clips whose last segment ends at their last frame (2.1),
- * and clips of 1 and 2 frames.
+ * reference blend (in double) within float rounding. On baked/sample-2.0.pack,
+ * sample-2.1.pack and sample-2.2.pack (made by skelconv) and on packs from the test pack builder
+ * with many tracks (more than one batch), every segment length, both segment modes, three- and
+ * four-component, relative and absolute rotations, scale tracks, float tracks among quantized ones,
+ * tracks with and without width shifts (2.1), clips whose last segment ends at their last frame
+ * (2.1), and clips of 1 and 2 frames.
  *
  * White-box: it reads the clip's stream and track records through the
  * runtime's private skr_clip_internal.h, and calls skr_clip_decode_all()
@@ -611,9 +609,12 @@ int main(int argc, char **argv)
         /* 2.1: most of its tracks have width shifts. */
         snprintf(path, sizeof path, "%s/baked/sample-2.1.pack", dir);
         test_file(path, 1);
+        /* 2.2: its tracks come from the compact track table. */
+        snprintf(path, sizeof path, "%s/baked/sample-2.2.pack", dir);
+        test_file(path, 1);
     } else {
-        printf("SKIP: SKELCONV_SOURCE_DIR is not set: baked/sample-2.0.pack and sample-2.1.pack "
-               "not checked\n");
+        printf("SKIP: SKELCONV_SOURCE_DIR is not set: baked/sample-2.0.pack, sample-2.1.pack and "
+               "sample-2.2.pack not checked\n");
     }
     for (int i = 1; i < argc; ++i)
         test_file(argv[i], 0);

@@ -50,7 +50,11 @@ if(SKELCONV_BUILD_TESTS)
   # And over baked/sample-2.1.pack, whose clip tracks have width shifts.
   add_test(NAME test_pack_every_byte_2_1 COMMAND test_pack_every_byte
            ${CMAKE_SOURCE_DIR}/baked/sample-2.1.pack)
+  # And over baked/sample-2.2.pack, whose CLIP section has the compact track table.
+  add_test(NAME test_pack_every_byte_2_2 COMMAND test_pack_every_byte
+           ${CMAKE_SOURCE_DIR}/baked/sample-2.2.pack)
   set_tests_properties(test_pack_every_byte test_pack_every_byte_2_0 test_pack_every_byte_2_1
+                       test_pack_every_byte_2_2
                        PROPERTIES
                        SKIP_RETURN_CODE 77)
 

@@ -31,6 +31,7 @@
 #include "skc_mesh_encode.h"
 #include "skc_mesh_error.h"
 #include "skc_sections.h"
+#include "skc_track_table.h"
 #include "skc_validate.h"
 #include "skelpack.h"
 #include "skr.h"
@@ -270,56 +271,93 @@ static size_t clips_track_total(const skc_model *m)
     return n;
 }
 
+static size_t align16(size_t n)
+{
+    return (n + SKP_ALIGN - 1) / SKP_ALIGN * SKP_ALIGN;
+}
+
+/* The CLIP payload (format 2.2): the clip records, the compact track table
+ * (skc_track_table.c), then every clip's stream and float values as blobs,
+ * clip by clip. The table gives float values from B, the first multiple of
+ * 16 after it, so the blobs' places are known before it is written. */
 static void build_clips(skc_buf *b, skc_strtab *st, const skc_model *m)
 {
-    size_t total = clips_track_total(m);
-    payload_header(b, (uint32_t)m->clip_count, sizeof(skp_clip), (uint32_t)total,
-                   sizeof(skp_track));
-    size_t clip_records = skc_buf_zeros(b, m->clip_count * sizeof(skp_clip));
-    size_t track_records = skc_buf_zeros(b, total * sizeof(skp_track));
-    size_t first = 0;
-    for (size_t i = 0; i < m->clip_count && !b->failed; ++i) {
+    const size_t total = clips_track_total(m);
+    payload_header(b, (uint32_t)m->clip_count, sizeof(skp_clip), (uint32_t)total, 0);
+    const size_t clip_records = skc_buf_zeros(b, m->clip_count * sizeof(skp_clip));
+    skp_track *tracks = calloc(total ? total : 1, sizeof(*tracks));
+    skp_clip *clips = calloc(m->clip_count ? m->clip_count : 1, sizeof(*clips));
+    if (!tracks || !clips) {
+        b->failed = 1;
+        free(tracks);
+        free(clips);
+        return;
+    }
+    size_t first = 0, rel = 0; /* rel: the next blob's offset from B */
+    for (size_t i = 0; i < m->clip_count; ++i) {
         const skc_clip *cl = &m->clips[i];
-        skp_clip r;
-        memset(&r, 0, sizeof(r));
-        r.name = skc_strtab_add(st, cl->name);
-        r.duration = cl->duration;
-        r.sample_rate = cl->sample_rate;
-        r.frame_count = cl->frame_count;
-        r.first_track = (uint32_t)first;
-        r.track_count = (uint32_t)cl->track_count;
-        r.root_joint = cl->root_joint;
-        r.flags = cl->flags;
+        skp_clip *r = &clips[i];
+        r->name = skc_strtab_add(st, cl->name);
+        r->duration = cl->duration;
+        r->sample_rate = cl->sample_rate;
+        r->frame_count = cl->frame_count;
+        r->first_track = (uint32_t)first;
+        r->track_count = (uint32_t)cl->track_count;
+        r->root_joint = cl->root_joint;
+        r->flags = cl->flags;
         if (cl->stream) {
-            r.stream = skc_buf_blob(b, cl->stream, cl->stream_size);
-            r.stream_size = (uint32_t)cl->stream_size;
-            r.segment_log2 = cl->segment_log2;
+            r->stream = (uint32_t)rel; /* from B until B is known */
+            r->stream_size = (uint32_t)cl->stream_size;
+            r->segment_log2 = cl->segment_log2;
+            rel += align16(cl->stream_size);
         }
-        r.max_error = cl->max_error;
-        skc_buf_put(b, clip_records + i * sizeof(r), &r, sizeof(r));
-        for (size_t t = 0; t < cl->track_count && !b->failed; ++t) {
+        r->max_error = cl->max_error;
+        for (size_t t = 0; t < cl->track_count; ++t) {
             const skc_track *tr = &cl->tracks[t];
-            size_t width = tr->kind == SKP_TRACK_ROTATION ? 4 : 3;
-            size_t count = tr->encoding == SKP_TRACK_UNIFORM ? cl->frame_count : 1;
-            skp_track tk;
-            memset(&tk, 0, sizeof(tk));
-            tk.joint = tr->joint;
-            tk.kind = tr->kind;
-            tk.encoding = tr->encoding;
+            skp_track *tk = &tracks[first + t];
+            tk->joint = tr->joint;
+            tk->kind = tr->kind;
+            tk->encoding = tr->encoding;
             if (tr->encoding == SKP_TRACK_QUANTIZED) {
-                tk.step = tr->step;
-                memcpy(tk.base, tr->base, sizeof(tk.base));
-                tk.key_bits = tr->key_bits;
-                tk.flags = tr->flags;
-                tk.shifts = tr->shifts;
-                tk.key_shifts = tr->key_shifts;
+                tk->step = tr->step;
+                memcpy(tk->base, tr->base, sizeof(tk->base));
+                tk->key_bits = tr->key_bits;
+                tk->flags = tr->flags;
+                tk->shifts = tr->shifts;
+                tk->key_shifts = tr->key_shifts;
             } else {
-                tk.data = skc_buf_blob(b, tr->values, width * count * sizeof(float));
+                const size_t width = tr->kind == SKP_TRACK_ROTATION ? 4 : 3;
+                const size_t count = tr->encoding == SKP_TRACK_UNIFORM ? cl->frame_count : 1;
+                tk->data = (uint32_t)rel;
+                rel += align16(width * count * sizeof(float));
             }
-            skc_buf_put(b, track_records + (first + t) * sizeof(tk), &tk, sizeof(tk));
         }
         first += cl->track_count;
     }
+    skc_track_table_write(b, tracks, total);
+    skc_buf_align(b);
+    const size_t base = b->size;
+    for (size_t i = 0; i < m->clip_count && !b->failed; ++i) {
+        const skc_clip *cl = &m->clips[i];
+        skp_clip *r = &clips[i];
+        if (cl->stream) {
+            r->stream = skc_buf_blob(b, cl->stream, cl->stream_size);
+        }
+        for (size_t t = 0; t < cl->track_count && !b->failed; ++t) {
+            const skc_track *tr = &cl->tracks[t];
+            if (tr->encoding != SKP_TRACK_QUANTIZED) {
+                const size_t width = tr->kind == SKP_TRACK_ROTATION ? 4 : 3;
+                const size_t count = tr->encoding == SKP_TRACK_UNIFORM ? cl->frame_count : 1;
+                const uint32_t at = skc_buf_blob(b, tr->values, width * count * sizeof(float));
+                if (at != base + tracks[r->first_track + t].data) {
+                    b->failed = 1; /* the table's offsets and the blobs disagree */
+                }
+            }
+        }
+        skc_buf_put(b, clip_records + i * sizeof(*r), r, sizeof(*r));
+    }
+    free(tracks);
+    free(clips);
 }
 
 /* ---- assembly -------------------------------------------------------------- */
@@ -333,11 +371,6 @@ static const char *tag_name(uint32_t tag, char out[5])
     }
     out[4] = '\0';
     return out;
-}
-
-static size_t align16(size_t n)
-{
-    return (n + SKP_ALIGN - 1) / SKP_ALIGN * SKP_ALIGN;
 }
 
 static int write_memory(const skc_model *model, uint8_t **out, size_t *out_size, skc_logger *log,
