@@ -271,8 +271,9 @@ typedef struct skp_texture {
  * the bind pose. Sample i of a clip lies at time i / sample_rate seconds;
  * (frame_count - 1) / sample_rate equals duration to float precision. */
 enum skp_clip_flags {
-    SKP_CLIP_LOOP = 1u << 0,     /* meant to loop */
-    SKP_CLIP_SHORT_END = 1u << 1 /* 2.1: the last segment ends at the last frame */
+    SKP_CLIP_LOOP = 1u << 0,       /* meant to loop */
+    SKP_CLIP_SHORT_END = 1u << 1,  /* 2.1: the last segment ends at the last frame */
+    SKP_CLIP_CLOSING_KEY = 1u << 2 /* 2.2: the last key may be coded against the first */
 };
 
 typedef struct skp_clip {
@@ -357,6 +358,12 @@ typedef struct skp_track {
 #define SKP_TRACK_TABLE_ENCODING_OF(b) (((uint32_t)(b) >> 2) & 3u)
 #define SKP_TRACK_TABLE_FLAGS_OF(b) (((uint32_t)(b) >> 4) & 3u)
 #define SKP_TRACK_TABLE_RESERVED_BITS 0xC0u
+
+/* 2.2, clip flag bit 2 (SKP_CLIP_CLOSING_KEY): the stream's closing widths,
+ * one byte per quantized track, 0 .. SKP_MAX_RESIDUAL_BITS, padded to a
+ * multiple of 4 bytes. */
+#define SKP_VERSION_MINOR_CLOSING_KEY 2
+#define SKP_CLOSING_WIDTHS_BYTES(quantized) (((quantized) + 3u) / 4u * 4u)
 
 /* A version 1 track record is the first 8 bytes of skp_track. */
 #define SKP_TRACK_V1_SIZE 8u

@@ -62,7 +62,7 @@ static void make_motion(uint32_t frames, int big_turn)
 static const uint32_t k_shifts[4] = {0x520u, 0x7301u, 0x206u, 0x044u};
 
 static skr_pack *build(uint32_t frames, uint32_t g, int keys_mode, int relative, int four,
-                       int shifted, int short_end, float step)
+                       int shifted, int short_end, int closing, float step)
 {
     const tpb_track_desc tracks[4] = {
         {0, SKP_TRACK_TRANSLATION, SKP_TRACK_QUANTIZED, &g_t[0][0], 0, 0,
@@ -79,7 +79,8 @@ static skr_pack *build(uint32_t frames, uint32_t g, int keys_mode, int relative,
                                 SKP_CLIP_LOOP, 0,
                                 tracks,        4,
                                 step,          g,
-                                keys_mode,     short_end};
+                                keys_mode,     short_end,
+                                closing};
     return tpb_load_clips(k_joints, JOINTS, &clip, 1);
 }
 
@@ -203,18 +204,20 @@ static void test_sampling(void)
     for (uint32_t g = 1; g <= SKP_MAX_SEGMENT_LOG2; ++g) {
         for (size_t fc = 0; fc < sizeof frame_counts / sizeof frame_counts[0]; ++fc) {
             for (int keys = 0; keys <= 1; ++keys) {
-                for (int variant = 0; variant < 12; ++variant) {
+                for (int variant = 0; variant < 24; ++variant) {
                     const uint32_t frames = frame_counts[fc];
                     const int relative = variant % 3 >= 1, four = variant % 3 == 2;
-                    const int shifted = variant % 6 >= 3, short_end = variant >= 6;
+                    const int shifted = variant % 6 >= 3, short_end = variant % 12 >= 6;
+                    const int closing = variant >= 12;
                     char what[160];
                     skr_pack *pack;
                     make_motion(frames, four);
-                    pack = build(frames, g, keys, relative, four, shifted, short_end, step);
-                    snprintf(what, sizeof what, "g %u, %u frames, %s, %s%s%s%s", g, frames,
+                    pack =
+                        build(frames, g, keys, relative, four, shifted, short_end, closing, step);
+                    snprintf(what, sizeof what, "g %u, %u frames, %s, %s%s%s%s%s", g, frames,
                              keys ? "keys" : "levels", relative ? "relative" : "absolute",
                              four ? ", four components" : "", shifted ? ", width shifts" : "",
-                             short_end ? ", short end" : "");
+                             short_end ? ", short end" : "", closing ? ", closing key" : "");
                     bad = 0;
                     check_lattice(pack, frames, relative, four, step, what, &bad);
                     check_clip(pack, what, &bad);
@@ -397,8 +400,10 @@ static void test_rules(void)
     CASE("shifts in a 2.0 file", SKR_ERR_CORRUPT_SECTION, q.version_minor = 0);
     CASE("a short end on a stream laid out without it", SKR_ERR_CORRUPT_SECTION,
          wr32(&q, CLIP_AT(0, flags), SKP_CLIP_LOOP | SKP_CLIP_SHORT_END));
-    CASE("clip flag bit 2", SKR_ERR_CORRUPT_SECTION,
-         wr32(&q, CLIP_AT(1, flags), SKP_CLIP_SHORT_END | 4u));
+    CASE("clip flag bit 3", SKR_ERR_CORRUPT_SECTION,
+         wr32(&q, CLIP_AT(1, flags), SKP_CLIP_SHORT_END | 8u));
+    CASE("a closing key on a stream laid out without it", SKR_ERR_CORRUPT_SECTION,
+         wr32(&q, CLIP_AT(1, flags), SKP_CLIP_SHORT_END | SKP_CLIP_CLOSING_KEY));
     CASE("key shift on a fourth component of a translation", SKR_ERR_CORRUPT_SECTION,
          wr8(&q, TRACK_AT(2, 4, key_shifts) + 1, 0x10));
     CASE("a key shift the key rows were not laid out for", SKR_ERR_CORRUPT_SECTION,
@@ -452,6 +457,51 @@ static void test_rules(void)
         tpb_pack_free(&q);
     }
     tpb_pack_free(&base);
+}
+
+/* Clip flag bit 2 (2.2): the closing widths. Three quantized tracks, so
+ * one zero byte pads the widths to four; the builder gives the third track
+ * (slot 2) its last key in full. */
+static void test_closing_rules(void)
+{
+    const float step = 1.0f / 4096.0f;
+    tpb_pack base, q;
+    printf("reader rules for closing keys\n");
+    make_motion(20, 0);
+    {
+        const tpb_track_desc tracks[3] = {
+            {0, SKP_TRACK_TRANSLATION, SKP_TRACK_QUANTIZED, &g_t[0][0], 0, 0, 0x520u, 1},
+            {1, SKP_TRACK_ROTATION, SKP_TRACK_QUANTIZED, &g_r[0][0], 1, 0, 0, 0},
+            {2, SKP_TRACK_SCALE, SKP_TRACK_QUANTIZED, &g_s[0][0], 0, 0, 0, 0},
+        };
+        const tpb_clip_desc clip = {
+            "a", 19.0f / 30.0f, 30.0f, 20, SKP_CLIP_LOOP, 0, tracks, 3, step, 3, 0, 1, 1};
+        tpb_make_clips(&base, k_joints, JOINTS, &clip, 1);
+    }
+    /* N = 3: the widths at stream bytes 12 .. 14, the pad at 15. */
+    expect("unchanged", &base, SKR_OK);
+    CHECK(*stream_byte(&base, 12) > 0 && *stream_byte(&base, 13) > 0 &&
+              *stream_byte(&base, 14) == 0,
+          "closing widths %u %u %u", *stream_byte(&base, 12), *stream_byte(&base, 13),
+          *stream_byte(&base, 14));
+    CASE("a closing key in a 2.1 file", SKR_ERR_CORRUPT_SECTION, q.version_minor = 1);
+    CASE("closing width 26", SKR_ERR_CORRUPT_SECTION, *stream_byte(&q, 12) = 26);
+    CASE("a closing width the key row was not laid out for", SKR_ERR_CORRUPT_SECTION,
+         *stream_byte(&q, 13) += 1);
+    CASE("the closing widths' pad byte set", SKR_ERR_CORRUPT_SECTION, *stream_byte(&q, 15) = 1);
+    CASE("no closing key on a stream laid out with one", SKR_ERR_CORRUPT_SECTION,
+         wr32(&q, CLIP_AT(0, flags), SKP_CLIP_LOOP | SKP_CLIP_SHORT_END));
+    tpb_pack_free(&base);
+    /* A clip of one frame has no segments, and so no last key of its own. */
+    {
+        const tpb_track_desc one[1] = {
+            {0, SKP_TRACK_TRANSLATION, SKP_TRACK_QUANTIZED, &g_t[0][0], 0, 0, 0, 0}};
+        const tpb_clip_desc clip = {"one", 0.0f, 30.0f, 1, 0, 0, one, 1, step, 3, 0, 0, 0};
+        tpb_make_clips(&base, k_joints, JOINTS, &clip, 1);
+        CASE("a closing key on a clip of one frame", SKR_ERR_CORRUPT_SECTION,
+             wr32(&q, CLIP_AT(0, flags), SKP_CLIP_CLOSING_KEY));
+        tpb_pack_free(&base);
+    }
 }
 
 /* ---- every byte of a quantized payload ------------------------------------- */
@@ -518,7 +568,7 @@ static void test_every_byte(void)
         };
         const tpb_clip_desc clips[2] = {
             {"a", 12.0f / 30.0f, 30.0f, 13, SKP_CLIP_LOOP, 0, tracks, 4, step, 2, 0},
-            {"b", 12.0f / 30.0f, 30.0f, 13, 0, 0, shifted, 4, step, 3, 1, 1},
+            {"b", 12.0f / 30.0f, 30.0f, 13, 0, 0, shifted, 4, step, 3, 1, 1, 1},
         };
         tpb_make_clips(&base, k_joints, JOINTS, clips, 2);
     }
@@ -553,6 +603,7 @@ int main(void)
     test_sampling();
     test_shifts_smaller();
     test_rules();
+    test_closing_rules();
     test_every_byte();
     return tc_summary("test_clip_decode");
 }

@@ -85,8 +85,29 @@ typedef struct ref_layout {
     const uint8_t *p;
     uint32_t F, g, S, N, R, hb;
     int short_end;    /* clip flag bit 1 (2.1) */
+    int closing;      /* clip flag bit 2 (2.2): closing widths after the segment offsets */
+    uint64_t rows;    /* bit of key row 0 */
+    uint64_t RN;      /* bits of key row N */
     uint64_t headers; /* byte offset of the header block */
 } ref_layout;
+
+/* Clip flag bit 2 (2.2): the bits of components 0 .. c - 1's residuals in
+ * key row N for closing width v: v each, none where the indices take no
+ * bits. */
+static uint64_t ref_closing_bits(const skr_track_data *d, uint32_t v, uint32_t c)
+{
+    uint64_t bits = 0;
+    for (uint32_t k = 0; k < c; ++k)
+        bits += ref_key_bits(d, k) ? v : 0u;
+    return bits;
+}
+
+/* Clip flag bit 2 (2.2): the closing width of the quantized track in slot
+ * slot, read from the stream. */
+static uint32_t ref_closing(const ref_layout *l, uint32_t slot)
+{
+    return l->closing ? l->p[4u * l->N + slot] : 0u;
+}
 
 static ref_layout ref_layout_of(const skr_clip *clip)
 {
@@ -97,14 +118,27 @@ static ref_layout ref_layout_of(const skr_clip *clip)
     l.g = clip->stream->log2;
     l.S = 1u << l.g;
     l.N = l.F > 1 ? (l.F - 2u) / l.S + 1u : 0u;
+    l.closing = (clip->flags & SKP_CLIP_CLOSING_KEY) != 0;
     l.R = 0;
+    l.RN = 0;
+    uint32_t Q = 0;
     for (uint32_t t = 0; t < clip->track_count; ++t) {
         const skr_track *tr = &clip->tracks[t];
         if (tr->encoding == SKP_TRACK_QUANTIZED)
-            l.R += ref_key_offset(tr->data, tr->data->comps);
+            ++Q;
     }
+    for (uint32_t t = 0, slot = 0; t < clip->track_count; ++t) {
+        const skr_track *tr = &clip->tracks[t];
+        if (tr->encoding != SKP_TRACK_QUANTIZED)
+            continue;
+        const uint32_t bits = ref_key_offset(tr->data, tr->data->comps);
+        const uint32_t v = ref_closing(&l, slot++);
+        l.R += bits;
+        l.RN += v ? ref_closing_bits(tr->data, v, tr->data->comps) : bits;
+    }
+    l.rows = 32u * (uint64_t)l.N + (l.closing ? 8u * ((Q + 3u) / 4u * 4u) : 0u);
     l.hb = SKP_SEGMENT_HEADER_BYTES(l.g);
-    l.headers = (32u * (uint64_t)l.N + ((uint64_t)l.N + 1u) * l.R + 7u) / 8u;
+    l.headers = (l.rows + (uint64_t)l.N * l.R + l.RN + 7u) / 8u;
     return l;
 }
 
@@ -184,10 +218,14 @@ static void ref_position(const skr_clip *clip, uint32_t ti, uint32_t f, float po
     const skr_track_data *d = clip->tracks[ti].data;
     const uint32_t C = d->comps;
     uint32_t slot = 0, koff = 0;
+    uint64_t noff = 0; /* the track's offset in key row N */
     for (uint32_t t = 0; t < ti; ++t) {
         if (clip->tracks[t].encoding == SKP_TRACK_QUANTIZED) {
+            const skr_track_data *dt = clip->tracks[t].data;
+            const uint32_t v = ref_closing(&l, slot);
             ++slot;
-            koff += ref_key_offset(clip->tracks[t].data, clip->tracks[t].data->comps);
+            koff += ref_key_offset(dt, dt->comps);
+            noff += v ? ref_closing_bits(dt, v, dt->comps) : ref_key_offset(dt, dt->comps);
         }
     }
     if (l.N == 0) {
@@ -200,10 +238,25 @@ static void ref_position(const skr_clip *clip, uint32_t ti, uint32_t f, float po
         s = l.N - 1u;
     const uint32_t u = f - s * l.S, L = ref_length(&l, s), end = ref_end(&l, s);
     int64_t K0[4], K1[4];
+    const uint32_t v = s + 1u == l.N ? ref_closing(&l, slot) : 0u;
     for (uint32_t c = 0; c < C; ++c) {
         const uint32_t at = koff + ref_key_offset(d, c), bc = ref_key_bits(d, c);
-        K0[c] = (int64_t)ref_field(l.p, 32u * l.N + (uint64_t)s * l.R + at, bc);
-        K1[c] = (int64_t)ref_field(l.p, 32u * l.N + (uint64_t)(s + 1u) * l.R + at, bc);
+        K0[c] = (int64_t)ref_field(l.p, l.rows + (uint64_t)s * l.R + at, bc);
+        if (s + 1u < l.N || !l.closing) {
+            K1[c] = (int64_t)ref_field(l.p, l.rows + (uint64_t)(s + 1u) * l.R + at, bc);
+        } else if (!v) {
+            K1[c] = (int64_t)ref_field(
+                l.p, l.rows + (uint64_t)l.N * l.R + noff + ref_key_offset(d, c), bc);
+        } else {
+            /* Key 0 plus a residual of v bits, clamped into the range. */
+            const int64_t first = (int64_t)ref_field(l.p, l.rows + at, bc);
+            const int64_t top = ((int64_t)1 << bc) - 1;
+            int64_t n =
+                first +
+                ref_residual(l.p, l.rows + (uint64_t)l.N * l.R + noff + ref_closing_bits(d, v, c),
+                             bc ? v : 0u);
+            K1[c] = n < 0 ? 0 : n > top ? top : n;
+        }
     }
     uint64_t bit = 0;
     for (uint32_t k = 0; k < 4; ++k)
@@ -492,7 +545,7 @@ enum { JOINTS = 75, MAX_FRAMES = 71 };
  * relative to its bind rotation), every fourth a translation, every
  * seventh a scale; joint 10's rotation and joint 12's translation are float
  * tracks. 75 rotations: more than one batch of the decoder. */
-static skr_pack *build_many(uint32_t frames, uint32_t g, int keys_mode, int short_end)
+static skr_pack *build_many(uint32_t frames, uint32_t g, int keys_mode, int short_end, int closing)
 {
     static char names[JOINTS][16];
     static float r[JOINTS][MAX_FRAMES][4], tr[JOINTS][MAX_FRAMES][3], sc[JOINTS][MAX_FRAMES][3];
@@ -551,7 +604,8 @@ static skr_pack *build_many(uint32_t frames, uint32_t g, int keys_mode, int shor
                                     SKP_CLIP_LOOP,  0,
                                     tracks,         n,
                                     1.0f / 8192.0f, g,
-                                    keys_mode,      short_end};
+                                    keys_mode,      short_end,
+                                    closing};
         return tpb_load_clips(joints, JOINTS, &clip, 1);
     }
 }
@@ -564,12 +618,14 @@ static void test_builder_packs(void)
     printf("the decoder against the reference on builder packs (%u joints)\n", JOINTS);
     for (uint32_t g = 1; g <= SKP_MAX_SEGMENT_LOG2; ++g) {
         for (size_t fc = 0; fc < sizeof frame_counts / sizeof frame_counts[0]; ++fc) {
-            for (int variant = 0; variant < 4; ++variant) {
-                const int keys = variant & 1, short_end = variant >= 2;
+            for (int variant = 0; variant < 8; ++variant) {
+                const int keys = variant & 1, short_end = (variant & 2) != 0;
+                const int closing = (variant & 4) != 0;
                 char what[96];
-                skr_pack *pack = build_many(frame_counts[fc], g, keys, short_end);
-                snprintf(what, sizeof what, "g %u, %u frames, %s%s", g, frame_counts[fc],
-                         keys ? "keys" : "levels", short_end ? ", short end" : "");
+                skr_pack *pack = build_many(frame_counts[fc], g, keys, short_end, closing);
+                snprintf(what, sizeof what, "g %u, %u frames, %s%s%s", g, frame_counts[fc],
+                         keys ? "keys" : "levels", short_end ? ", short end" : "",
+                         closing ? ", closing key" : "");
                 check_pack(pack, what, &st);
                 skr_pack_free(pack);
                 ++cases;

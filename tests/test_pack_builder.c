@@ -795,13 +795,38 @@ static void tpb_stream(tpb_buf *out, const tpb_clip_desc *c, const tpb_qtrack *q
         for (i = 0; i < q[t].comps; ++i)
             row_bits += q[t].key_bits_of[i];
     tpb_buf_zeros(out, 4u * (size_t)N);
+    /* 2.2, clip flag bit 2: closing widths, every third track (slots 2, 5,
+     * ...) keeping its last key in full, the others the width their key N
+     * less key 0 needs (1 when it is 0). */
+    uint8_t closing[256] = {0};
+    if (c->closing && N > 0) {
+        if (count > sizeof closing)
+            tpb_die("too many quantized tracks for closing widths");
+        for (t = 0; t < count; ++t) {
+            uint32_t v = 1;
+            for (i = 0; i < q[t].comps; ++i) {
+                const int64_t dlt = q[t].n[N * S][i] - q[t].n[0][i];
+                const uint32_t need = tpb_width(dlt, dlt);
+                v = need > v ? need : v;
+            }
+            closing[t] = t % 3 == 2 || v > SKP_MAX_RESIDUAL_BITS ? 0 : (uint8_t)v;
+        }
+        tpb_buf_put(out, closing, count);
+        tpb_buf_zeros(out, (4u - count % 4u) % 4u);
+    }
     w.b = out;
     w.start = 0;
-    w.bit = 32u * (uint64_t)N;
+    w.bit = 8u * (uint64_t)out->size;
     for (k = 0; k <= N; ++k)
         for (t = 0; t < count; ++t)
-            for (i = 0; i < q[t].comps; ++i)
-                tpb_put_bits(&w, (uint64_t)q[t].n[k * S][i], q[t].key_bits_of[i]);
+            for (i = 0; i < q[t].comps; ++i) {
+                if (k == N && closing[t]) {
+                    /* None for a component whose indices take no bits. */
+                    if (q[t].key_bits_of[i])
+                        tpb_put_residual(&w, q[t].n[N * S][i] - q[t].n[0][i], closing[t]);
+                } else
+                    tpb_put_bits(&w, (uint64_t)q[t].n[k * S][i], q[t].key_bits_of[i]);
+            }
     (void)row_bits;
     /* The key block ends at a byte; the header block (track-major) follows. */
     const size_t headers = out->size;
@@ -942,7 +967,8 @@ void tpb_make_clips(tpb_pack *p, const tpb_joint_desc *joints, uint32_t joint_co
         rec.first_track = first;
         rec.track_count = cd->track_count;
         rec.root_joint = cd->root_joint;
-        rec.flags = cd->flags | (cd->short_end && N > 0 ? SKP_CLIP_SHORT_END : 0u);
+        rec.flags = cd->flags | (cd->short_end && N > 0 ? SKP_CLIP_SHORT_END : 0u) |
+                    (cd->closing && N > 0 ? SKP_CLIP_CLOSING_KEY : 0u);
         for (t = 0; t < cd->track_count; ++t) {
             const tpb_track_desc *td = &cd->tracks[t];
             const uint32_t comps = td->kind == SKP_TRACK_ROTATION ? 4u : 3u;

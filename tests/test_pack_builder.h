@@ -169,6 +169,8 @@ typedef struct tpb_clip_desc {
     uint32_t segment_log2; /* 0: 3 */
     int keys_mode;         /* segments in keys mode, every frame a key */
     int short_end;         /* 2.1: the last segment ends at the last frame (clip flag bit 1) */
+    int closing;           /* 2.2: the last key coded against the first (clip flag bit 2), on
+                              every track but every third (slots 2, 5, ...) */
 } tpb_clip_desc;
 
 void tpb_make_clips(tpb_pack *p, const tpb_joint_desc *joints, uint32_t joint_count,

@@ -111,11 +111,16 @@ static uint64_t skr_header_bits(uint64_t H, uint32_t g, uint32_t L, int short_en
     }
 }
 
+/* The bit where the key block ends: rows 0 .. N - 1 of R bits, then row N
+ * (2.2: of other bits with closing widths). */
+static uint64_t skr_key_block_bits(const skr_clip_stream *st)
+{
+    return st->key_base + (uint64_t)st->segment_count * st->row_bits + st->last_row_bits;
+}
+
 static uint64_t skr_key_block_end(const skr_clip_stream *st)
 {
-    const uint64_t bits =
-        32u * (uint64_t)st->segment_count + ((uint64_t)st->segment_count + 1u) * st->row_bits;
-    return (bits + 7u) / 8u;
+    return (skr_key_block_bits(st) + 7u) / 8u;
 }
 
 /* L, the real intervals of segment s. */
@@ -150,8 +155,7 @@ uint64_t skr_clip_stream_check(const skr_clip_stream *st, uint32_t frame_count,
         return 4u * (uint64_t)st->segment_count + 1;
     /* Padding bits of the key block's last byte. */
     {
-        const uint64_t bits =
-            32u * (uint64_t)st->segment_count + ((uint64_t)st->segment_count + 1u) * st->row_bits;
+        const uint64_t bits = skr_key_block_bits(st);
         if ((bits & 7u) && (p[at - 1] >> (bits & 7u)) != 0)
             return at;
     }
@@ -226,6 +230,8 @@ uint64_t skr_clip_stream_check(const skr_clip_stream *st, uint32_t frame_count,
 typedef struct skr_cursor {
     const uint8_t *p;
     uint64_t row0, row1;    /* bit offsets of key rows s and s + 1 */
+    uint64_t first_row;     /* of key row 0 */
+    int closing;            /* 2.2: row s + 1 is row N, laid out with closing widths */
     const uint8_t *headers; /* the first track's header for this segment */
     uint64_t header_stride; /* bytes from one track's headers to the next's */
     uint64_t data;          /* bit offset of the next quantized track's data */
@@ -275,8 +281,10 @@ static void skr_cursor_open(const skr_clip *clip, uint32_t f, int blend, skr_cur
         s = st->segment_count - 1u;
     cur->u0 = f - (s << st->log2);
     cur->u1 = cur->u0 + (f1 - f);
-    cur->row0 = 32u * (uint64_t)st->segment_count + (uint64_t)s * st->row_bits;
+    cur->first_row = st->key_base;
+    cur->row0 = st->key_base + (uint64_t)s * st->row_bits;
     cur->row1 = cur->row0 + st->row_bits;
+    cur->closing = st->closing && s + 1u == st->segment_count;
     cur->headers = st->bytes + skr_key_block_end(st) + (uint64_t)s * st->header_bytes;
     cur->header_stride = (uint64_t)st->segment_count * st->header_bytes;
     cur->data = 8u * (uint64_t)skr_u32(st->bytes + 4 * (size_t)s);
@@ -475,6 +483,22 @@ SKR_INLINE skr_v4i skr_key_fields(const uint8_t *p, uint64_t bit, const skr_trac
                                  d->key_lane_bits[2], top);
 }
 
+/* 2.2: track d's indices in key N, laid out with closing widths: in full,
+ * or key 0's indices plus residuals of closing_width bits. */
+static skr_v4i skr_closing_key(const skr_cursor *cur, const skr_track_data *d, skr_v4i top)
+{
+    const uint64_t bit = cur->row1 + d->closing_offset;
+    const uint32_t v = d->closing_width;
+    if (!v)
+        return skr_key_fields(cur->p, bit, d, top);
+    return skr_v4i_clamp(
+        skr_v4i_add(skr_key_fields(cur->p, cur->first_row + d->key_offset, d, top),
+                    skr_v4i_residuals_shifted(cur->p, bit, v, skr_v4i_load(d->closing_lane_shift),
+                                              d->closing_lane_bits[0], d->closing_lane_bits[1],
+                                              d->closing_lane_bits[2])),
+        top);
+}
+
 SKR_INLINE void skr_track_positions(skr_cursor *cur, const skr_track_data *d, skr_v4f *n0,
                                     skr_v4f *n1)
 {
@@ -482,7 +506,8 @@ SKR_INLINE void skr_track_positions(skr_cursor *cur, const skr_track_data *d, sk
     const skr_v4i K0 = skr_key_fields(cur->p, cur->row0 + d->key_offset, d, top);
 
     if (cur->segments) {
-        const skr_v4i K1 = skr_key_fields(cur->p, cur->row1 + d->key_offset, d, top);
+        const skr_v4i K1 = cur->closing ? skr_closing_key(cur, d, top)
+                                        : skr_key_fields(cur->p, cur->row1 + d->key_offset, d, top);
         const uint64_t H = skr_track_header(cur, d);
         if (H & 1u)
             skr_keys(cur, H, cur->data, K0, K1, top, d, n0, n1);
@@ -878,6 +903,8 @@ skr_result skr_track_stored_bits(const skr_clip *clip, uint32_t track_index, uin
     }
     st = clip->stream;
     total = ((uint64_t)st->segment_count + 1u) * t->data->key_row_bits;
+    if (st->closing && t->data->closing_width)
+        total = total - t->data->key_row_bits + t->data->closing_row_bits;
     for (s = 0; s < st->segment_count; ++s) {
         skr_cursor cur;
         skr_cursor_open(clip, s << st->log2, 0, &cur);

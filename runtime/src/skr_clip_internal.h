@@ -35,11 +35,21 @@ struct skr_track_data {
      * header width w: the sum over c of max(0, w - shift c). */
     uint8_t node_bits[SKP_MAX_RESIDUAL_BITS + 1];
     uint32_t key_offset; /* bit of the track's first index within a key row */
-    uint32_t slot;       /* index among the clip's quantized tracks */
-    uint32_t owner;      /* loader scratch: index of the clip that claimed it */
-    uint32_t data;       /* loader scratch: encodings 1, 2: the payload offset of the values */
-    uint32_t record_at;  /* loader scratch: the payload offset of the track's record, or of
-                            its kind byte in the compact track table, for reports */
+    /* 2.2, clip flag bit 2: the closing width v (0: the last key in full),
+     * the bit of the track's first field within the last key row; per
+     * lane, 0 for a component with key bits and 31 for one without (or one
+     * the track lacks), and the bits of its residual (v or 0); and their
+     * sum. */
+    uint32_t closing_width;
+    uint32_t closing_offset;
+    int32_t closing_lane_shift[4];
+    uint32_t closing_lane_bits[4];
+    uint32_t closing_row_bits;
+    uint32_t slot;      /* index among the clip's quantized tracks */
+    uint32_t owner;     /* loader scratch: index of the clip that claimed it */
+    uint32_t data;      /* loader scratch: encodings 1, 2: the payload offset of the values */
+    uint32_t record_at; /* loader scratch: the payload offset of the track's record, or of
+                           its kind byte in the compact track table, for reports */
 };
 
 struct skr_clip_stream {
@@ -51,6 +61,9 @@ struct skr_clip_stream {
     uint32_t quantized;     /* quantized tracks in the clip */
     uint32_t header_bytes;  /* hb: header bytes per track and segment */
     uint32_t short_end;     /* 2.1, clip flag bit 1: the last segment ends at the last frame */
+    uint32_t closing;       /* 2.2, clip flag bit 2: the last key may be coded against key 0 */
+    uint64_t key_base;      /* bit of key row 0: 32 N, and 8 Z more with closing widths */
+    uint32_t last_row_bits; /* bits of key row N (R without closing widths) */
 };
 
 /* The stream of a clip, validated against its tracks (tracks[0 ..

@@ -50,6 +50,64 @@ static int skr_file_2_1(const skr_ctx *ctx)
            (ctx->file_major == 2 && ctx->file_minor >= SKP_VERSION_MINOR_SHIFTS);
 }
 
+/* The file is 2.2 or later: clip flag bit 2. */
+static int skr_file_2_2(const skr_ctx *ctx)
+{
+    return ctx->file_major > 2 ||
+           (ctx->file_major == 2 && ctx->file_minor >= SKP_VERSION_MINOR_CLOSING_KEY);
+}
+
+/* The clip flags a file of this version may set. */
+static uint32_t skr_clip_flags_known(const skr_ctx *ctx)
+{
+    return SKP_CLIP_LOOP | (skr_file_2_1(ctx) ? SKP_CLIP_SHORT_END : 0u) |
+           (skr_file_2_2(ctx) ? SKP_CLIP_CLOSING_KEY : 0u);
+}
+
+/* 2.2, clip flag bit 2: the closing widths after the segment offsets, each
+ * quantized track's width and place in the last key row, and that row's
+ * bits. Returns 0, or 1 + the stream offset of what is wrong. */
+static uint64_t skr_closing_widths(skr_clip_stream *st, const skp_clip *c, const skr_track *tracks,
+                                   skr_track_data *data)
+{
+    const uint64_t at = 4u * (uint64_t)st->segment_count;
+    const uint64_t z = SKP_CLOSING_WIDTHS_BYTES((uint64_t)st->quantized);
+    uint64_t bits = 0, i;
+    uint32_t j, slot = 0;
+
+    if (st->segment_count == 0 || st->size < SKP_STREAM_TAIL || z > st->size - SKP_STREAM_TAIL ||
+        at > st->size - SKP_STREAM_TAIL - z)
+        return 1;
+    for (j = 0; j < c->track_count; ++j) {
+        skr_track_data *d = &data[c->first_track + j];
+        uint32_t v, k;
+
+        if (tracks[c->first_track + j].encoding != SKP_TRACK_QUANTIZED)
+            continue;
+        v = st->bytes[at + slot];
+        if (v > SKP_MAX_RESIDUAL_BITS)
+            return at + slot + 1;
+        ++slot;
+        d->closing_width = v;
+        d->closing_offset = (uint32_t)bits;
+        /* A component whose indices take no bits has no residual. */
+        d->closing_row_bits = 0;
+        for (k = 0; k < 4; ++k) {
+            d->closing_lane_shift[k] = k < d->comps && d->key_lane_bits[k] ? 0 : 31;
+            d->closing_lane_bits[k] = d->closing_lane_shift[k] ? 0u : v;
+            d->closing_row_bits += d->closing_lane_bits[k];
+        }
+        bits += v ? d->closing_row_bits : d->key_row_bits;
+    }
+    for (i = at + st->quantized; i < at + z; ++i) {
+        if (st->bytes[i] != 0)
+            return i + 1;
+    }
+    st->key_base += 8u * z;
+    st->last_row_bits = (uint32_t)bits; /* at most 4096 * 3 * 4 * 25 */
+    return 0;
+}
+
 /* A quantized track's shifts and, for each header width, the bits of one
  * node's residuals. */
 static void skr_node_bits(skr_track_data *d, uint32_t shifts)
@@ -195,7 +253,7 @@ static skr_result skr_load_stream(const skr_ctx *ctx, const skr_payload *p, uint
     }
     if (quantized == 0) {
         SKR_REQUIRE(c->stream == 0 && c->stream_size == 0 && c->segment_log2 == 0 &&
-                        !(c->flags & SKP_CLIP_SHORT_END),
+                        !(c->flags & (SKP_CLIP_SHORT_END | SKP_CLIP_CLOSING_KEY)),
                     SKR_ERR_CORRUPT_SECTION, p, at + 32);
         return SKR_OK;
     }
@@ -211,6 +269,13 @@ static skr_result skr_load_stream(const skr_ctx *ctx, const skr_payload *p, uint
     st->quantized = quantized;
     st->header_bytes = SKP_SEGMENT_HEADER_BYTES(c->segment_log2);
     st->short_end = (c->flags & SKP_CLIP_SHORT_END) != 0;
+    st->closing = (c->flags & SKP_CLIP_CLOSING_KEY) != 0;
+    st->key_base = 32u * (uint64_t)st->segment_count;
+    st->last_row_bits = st->row_bits;
+    if (st->closing) {
+        bad = skr_closing_widths(st, c, tracks, data);
+        SKR_REQUIRE(bad == 0, SKR_ERR_CORRUPT_SECTION, p, c->stream + (bad ? bad - 1 : 0));
+    }
     bad = skr_clip_stream_check(st, c->frame_count, tracks + c->first_track, c->track_count);
     SKR_REQUIRE(bad == 0, SKR_ERR_CORRUPT_SECTION, p, c->stream + (bad ? bad - 1 : 0));
     return SKR_OK;
@@ -258,9 +323,8 @@ skr_result skr_load_clips(const skr_ctx *ctx, const skr_payload *strs, const skr
                     SKR_ERR_OUT_OF_RANGE, p, at + 16);
         SKR_REQUIRE(c.root_joint == SKP_NONE || c.root_joint < joint_count, SKR_ERR_OUT_OF_RANGE, p,
                     at + 24);
-        SKR_REQUIRE((c.flags & ~(uint32_t)(SKP_CLIP_LOOP |
-                                           (skr_file_2_1(ctx) ? SKP_CLIP_SHORT_END : 0u))) == 0,
-                    SKR_ERR_CORRUPT_SECTION, p, at + 28);
+        SKR_REQUIRE((c.flags & ~skr_clip_flags_known(ctx)) == 0, SKR_ERR_CORRUPT_SECTION, p,
+                    at + 28);
         SKR_REQUIRE(c.reserved0[0] == 0 && c.reserved0[1] == 0 && c.reserved0[2] == 0,
                     SKR_ERR_CORRUPT_SECTION, p, at + 41);
         SKR_REQUIRE(isfinite(c.max_error) && c.max_error >= 0.0f, SKR_ERR_CORRUPT_SECTION, p,

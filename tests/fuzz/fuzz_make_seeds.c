@@ -163,7 +163,11 @@ int main(int argc, char **argv)
             shifted_clips[0].short_end = shifted_clips[1].short_end = 1;
             tpb_make_clips(&p, joints, 2, shifted_clips, 2);
             failed |= write_seed(argv[1], "builder_raw_shifted_clips.pack", &p);
-            /* 2.2: the same with the compact track table. */
+            tpb_pack_free(&p);
+            /* 2.2: the same with closing keys, and the compact track
+             * table. */
+            shifted_clips[0].closing = shifted_clips[1].closing = 1;
+            tpb_make_clips(&p, joints, 2, shifted_clips, 2);
             tpb_compact_tracks(&p);
             failed |= write_seed(argv[1], "builder_raw_table_clips.pack", &p);
             tpb_pack_free(&p);
