@@ -162,6 +162,82 @@ static void build(skc_model *m)
     }
 }
 
+static skr_pack *bake(skc_model *m, const skc_compress_desc *desc, uint8_t **bytes, size_t *size);
+static double measure(const skr_pack *pack, const skr_pack *ref, double shell);
+
+/* A cycle: three joints that turn through one period of a sine over the
+ * clip, so that the last frame is the first, under a root that travels in
+ * a line. With the closing key (format 2.2) the rotations' last keys cost
+ * a few bits: the clip is stored with clip flag bit 2, and it samples
+ * within the tolerance. */
+static void build_cycle(skc_model *m, int close_loop)
+{
+    static const float k_offset[3] = {0.0f, 0.4f, 0.4f};
+    skc_clip *c = chain_model(m, 3, "cycle", k_offset, "cycle", 4);
+    c->flags = SKP_CLIP_LOOP;
+    /* Tracks by joint, then kind: the root's travel first. */
+    for (int k = 0; k < 4; ++k) {
+        const int j = k == 0 ? 3 : k - 1;
+        skc_track *t = &c->tracks[c->track_count++];
+        const int n = j == 3 ? 3 : 4;
+        t->joint = (uint16_t)(j == 3 ? 0 : j);
+        t->kind = j == 3 ? SKP_TRACK_TRANSLATION : SKP_TRACK_ROTATION;
+        t->encoding = SKP_TRACK_UNIFORM;
+        t->values = malloc(sizeof(float) * (size_t)n * FRAMES);
+        for (int f = 0; f < FRAMES; ++f) {
+            /* One period over frames 0 .. FRAMES - 1, or a period that
+             * ends a third of a turn later. */
+            const double phase =
+                2.0 * 3.14159265358979 * f / (FRAMES - 1) * (close_loop ? 1 : 1.33);
+            float *v = t->values + n * f;
+            if (j == 3) {
+                v[0] = 0.0f;
+                v[1] = 0.0f;
+                v[2] = 0.02f * (float)f;
+            } else {
+                const double a = 0.6 * sin(phase + j);
+                v[0] = (float)sin(a / 2);
+                v[1] = 0.0f;
+                v[2] = 0.0f;
+                v[3] = (float)cos(a / 2);
+            }
+        }
+    }
+}
+
+static void test_closing_key(void)
+{
+    skc_compress_desc lossless = {0}, desc = {0};
+    lossless.lossless = 1;
+    for (int close_loop = 1; close_loop >= 0; --close_loop) {
+        skc_model m, r;
+        uint8_t *bytes = NULL, *ref_bytes = NULL;
+        size_t size = 0, ref_size = 0;
+        build_cycle(&m, close_loop);
+        build_cycle(&r, close_loop);
+        const double height = skc_model_height(&r);
+        skr_pack *ref = bake(&r, &lossless, &ref_bytes, &ref_size);
+        skr_pack *pack = bake(&m, &desc, &bytes, &size);
+        if (pack && ref) {
+            const skr_clip *c = &pack->clips[0];
+            const double eps = SKC_DEFAULT_MAX_ERROR * height;
+            const double err = measure(pack, ref, SKC_DEFAULT_SHELL * height);
+            printf("cycle %s: %u stream bytes, closing key %s, error %.3f of the tolerance\n",
+                   close_loop ? "that ends where it began" : "that ends elsewhere", c->stream_size,
+                   (c->flags & SKP_CLIP_CLOSING_KEY) ? "yes" : "no", err / eps);
+            CHECK(err <= eps * 1.0001, "cycle: error %g above the tolerance %g", err, eps);
+            if (close_loop)
+                CHECK(c->flags & SKP_CLIP_CLOSING_KEY, "a closed cycle has no closing key");
+        }
+        skr_pack_free(pack);
+        skr_pack_free(ref);
+        free(bytes);
+        free(ref_bytes);
+        skc_model_free(&m);
+        skc_model_free(&r);
+    }
+}
+
 static skr_pack *bake(skc_model *m, const skc_compress_desc *desc, uint8_t **bytes, size_t *size)
 {
     skc_logger log;
@@ -440,5 +516,6 @@ int main(void)
     free(ref_bytes);
     skc_model_free(&ref_model);
     test_compensation();
+    test_closing_key();
     return tc_summary("test_anim_encode");
 }

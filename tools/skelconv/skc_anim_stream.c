@@ -26,6 +26,46 @@ static void put_bits(bitw *w, uint64_t v, uint32_t n)
     }
 }
 
+/* The fewest bits of a residual that holds d (at least 1). */
+static uint32_t residual_width(int64_t d)
+{
+    uint32_t w = 1;
+    while (d < -((int64_t)1 << (w - 1)) || d > ((int64_t)1 << (w - 1)) - 1)
+        ++w;
+    return w;
+}
+
+/* Format 2.2's closing widths (clip flag bit 2): for each quantized track,
+ * the width of the residuals of key N from key 0 when C of them take fewer
+ * bits than the key's indices, else 0 (the key in full). Returns the bits
+ * key row N then saves, less the closing widths' own bytes; closing[] has
+ * one entry per quantized track. */
+static int64_t closing_widths(const skc_enc_clip *e, uint8_t *closing)
+{
+    int64_t saved = 0;
+    size_t slot = 0;
+    for (size_t i = 0; i < e->J * 3; ++i) {
+        const skc_enc_track *t = &e->tracks[i];
+        if (t->status != SKC_ENC_QUANT)
+            continue;
+        const uint32_t C = t->code.comps;
+        uint32_t v = 1, coded = 0;
+        for (uint32_t c = 0; c < C; ++c) {
+            const int64_t d = (int64_t)t->code.keys[(size_t)C * e->N + c] - t->code.keys[c];
+            const uint32_t w = residual_width(d);
+            v = w > v ? w : v;
+            coded += t->code.key_bits_of[c] > 0; /* the others have no residual */
+        }
+        closing[slot] = 0;
+        if (v <= SKP_MAX_RESIDUAL_BITS && (uint64_t)v * coded < t->code.key_row_bits) {
+            closing[slot] = (uint8_t)v;
+            saved += (int64_t)t->code.key_row_bits - (int64_t)(v * coded);
+        }
+        ++slot;
+    }
+    return saved - 8 * (int64_t)SKP_CLOSING_WIDTHS_BYTES((uint64_t)slot);
+}
+
 /* Replace the clip's tracks with what was chosen and lay out its stream. */
 int skc_enc_clip_store(const skc_enc_clip *e, skc_clip *cl)
 {
@@ -84,11 +124,35 @@ int skc_enc_clip_store(const skc_enc_clip *e, skc_clip *cl)
     }
     uint8_t *stream = NULL;
     size_t size = 0;
+    uint8_t *closing = calloc(quantized ? quantized : 1, 1);
+    int use_closing = 0;
+    if (!closing) {
+        for (size_t i = 0; i < out; ++i)
+            free(tracks[i].values);
+        free(tracks);
+        return -1;
+    }
+    if (quantized && e->N > 0)
+        use_closing = closing_widths(e, closing) > 0;
     if (quantized) {
-        /* Sizes first: offsets table, key block, header block, data
-         * blocks, tail. */
+        /* Sizes first: offsets table, closing widths, key block, header
+         * block, data blocks, tail. */
         const size_t N = e->N;
-        const uint64_t key_bits = 32u * (uint64_t)N + (uint64_t)(N + 1) * row_bits;
+        const uint64_t z = use_closing ? SKP_CLOSING_WIDTHS_BYTES((uint64_t)quantized) : 0;
+        uint64_t last_row = 0;
+        size_t slot = 0;
+        for (size_t i = 0; i < e->J * 3; ++i) {
+            const skc_enc_track *t = &e->tracks[i];
+            if (t->status != SKC_ENC_QUANT)
+                continue;
+            const uint8_t v = use_closing ? closing[slot] : 0;
+            uint64_t coded = 0;
+            for (uint32_t c = 0; c < t->code.comps; ++c)
+                coded += t->code.key_bits_of[c] > 0;
+            last_row += v ? (uint64_t)v * coded : t->code.key_row_bits;
+            ++slot;
+        }
+        const uint64_t key_bits = 32u * (uint64_t)N + 8u * z + (uint64_t)N * row_bits + last_row;
         const uint64_t headers = (key_bits + 7) / 8;
         uint64_t at = headers + (uint64_t)quantized * N * hb;
         uint64_t *offsets = malloc((N ? N : 1) * sizeof(uint64_t));
@@ -96,6 +160,7 @@ int skc_enc_clip_store(const skc_enc_clip *e, skc_clip *cl)
             for (size_t i = 0; i < out; ++i)
                 free(tracks[i].values);
             free(tracks);
+            free(closing);
             return -1;
         }
         for (size_t s = 0; s < N; ++s) {
@@ -114,23 +179,40 @@ int skc_enc_clip_store(const skc_enc_clip *e, skc_clip *cl)
             for (size_t i = 0; i < out; ++i)
                 free(tracks[i].values);
             free(tracks);
+            free(closing);
             return -1;
         }
         bitw w = {stream, 0};
         for (size_t s = 0; s < N; ++s)
             put_bits(&w, offsets[s], 32);
+        if (use_closing)
+            memcpy(stream + 4 * N, closing, quantized);
+        w.bit += 8u * z;
         for (size_t k = 0; k <= N; ++k) {
+            slot = 0;
             for (size_t i = 0; i < e->J * 3; ++i) {
                 const skc_enc_track *t = &e->tracks[i];
                 if (t->status != SKC_ENC_QUANT)
                     continue;
-                for (uint32_t c = 0; c < t->code.comps; ++c)
-                    put_bits(&w, (uint64_t)t->code.keys[(size_t)t->code.comps * k + c],
-                             t->code.key_bits_of[c]);
+                const uint32_t C = t->code.comps;
+                const uint8_t v = k == N && use_closing ? closing[slot] : 0;
+                ++slot;
+                for (uint32_t c = 0; c < C; ++c) {
+                    if (v && !t->code.key_bits_of[c])
+                        continue; /* a component with no key bits has no residual */
+                    if (v)
+                        put_bits(&w,
+                                 (uint64_t)((int64_t)t->code.keys[(size_t)C * k + c] -
+                                            t->code.keys[c] + ((int64_t)1 << (v - 1))),
+                                 v);
+                    else
+                        put_bits(&w, (uint64_t)t->code.keys[(size_t)C * k + c],
+                                 t->code.key_bits_of[c]);
+                }
             }
         }
         for (size_t s = 0; s < N; ++s) {
-            size_t slot = 0;
+            slot = 0;
             w.bit = 8u * offsets[s];
             for (size_t i = 0; i < e->J * 3; ++i) {
                 const skc_enc_track *t = &e->tracks[i];
@@ -158,6 +240,7 @@ int skc_enc_clip_store(const skc_enc_clip *e, skc_clip *cl)
         }
         free(offsets);
     }
+    free(closing);
     for (size_t i = 0; i < cl->track_count; ++i)
         free(cl->tracks[i].values);
     free(cl->tracks);
@@ -167,9 +250,11 @@ int skc_enc_clip_store(const skc_enc_clip *e, skc_clip *cl)
     cl->stream = stream;
     cl->stream_size = size;
     cl->segment_log2 = quantized ? (uint8_t)e->g : 0;
-    cl->flags &= ~(uint32_t)SKP_CLIP_SHORT_END;
+    cl->flags &= ~(uint32_t)(SKP_CLIP_SHORT_END | SKP_CLIP_CLOSING_KEY);
     if (quantized && e->short_end)
         cl->flags |= SKP_CLIP_SHORT_END;
+    if (quantized && use_closing)
+        cl->flags |= SKP_CLIP_CLOSING_KEY;
     cl->max_error = (float)e->err;
     return 0;
 }

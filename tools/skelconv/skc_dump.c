@@ -380,6 +380,8 @@ static int dump_text(const char *path, const skr_pack *p, FILE *out)
                     ", %.3g bits per quantized track and frame (min %.3g, max %.3g), %u with "
                     "width shifts",
                     s.bits_mean, s.bits_min, s.bits_max, s.shifted);
+        if (c->flags & SKP_CLIP_CLOSING_KEY)
+            fprintf(out, ", closing key");
         fprintf(out, ", error %.3g, root joint %s%s\n", c->max_error, root ? root : "(none)",
                 (c->flags & SKP_CLIP_LOOP) ? ", loops" : "");
     }
@@ -531,6 +533,7 @@ static cJSON *pack_to_json(const skr_pack *p)
         cJSON_AddNumberToObject(o, "frames", c->frame_count);
         cJSON_AddNumberToObject(o, "quantized_tracks", s.quantized);
         cJSON_AddNumberToObject(o, "shifted_tracks", s.shifted);
+        cJSON_AddBoolToObject(o, "closing_key", (c->flags & SKP_CLIP_CLOSING_KEY) != 0);
         cJSON_AddNumberToObject(o, "float_tracks", s.uniform);
         cJSON_AddNumberToObject(o, "constant_tracks", s.constant);
         cJSON_AddNumberToObject(o, "bytes", (double)s.bytes);

@@ -356,8 +356,8 @@ static void check_clips(skc_check *c, const skc_model *m)
             refuse(c, "%s: root joint %u out of range (%zu joints)", what, cl->root_joint,
                    m->joint_count);
         }
-        if ((cl->flags & ~(uint32_t)(SKP_CLIP_LOOP | SKP_CLIP_SHORT_END)) ||
-            ((cl->flags & SKP_CLIP_SHORT_END) && !cl->stream)) {
+        if ((cl->flags & ~(uint32_t)(SKP_CLIP_LOOP | SKP_CLIP_SHORT_END | SKP_CLIP_CLOSING_KEY)) ||
+            ((cl->flags & (SKP_CLIP_SHORT_END | SKP_CLIP_CLOSING_KEY)) && !cl->stream)) {
             refuse(c, "%s: unknown flags 0x%x", what, cl->flags);
         }
         if (cl->track_count && !cl->tracks) {
