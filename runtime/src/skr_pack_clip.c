@@ -6,6 +6,7 @@
 #include "skr_track_table.h"
 
 #include <float.h>
+#include <stddef.h>
 #include <math.h>
 #include <string.h>
 
@@ -159,7 +160,10 @@ static skr_result skr_load_tracks(const skr_ctx *ctx, const skr_payload *p, cons
     if (tb)
         skr_table_begin(tb, &cu);
     for (i = 0; i < p->aux_count; ++i) {
+        /* Reports name the record's field; in the table, the track's kind
+         * byte. */
         const uint64_t at = tb ? tb->kind + i : skr_aux_record_at(p, i);
+#define SKR_FIELD_AT(field) (tb ? at : at + offsetof(skp_track, field))
         skp_track t;
         skr_track_data *d = &data[i];
 
@@ -171,35 +175,36 @@ static skr_result skr_load_tracks(const skr_ctx *ctx, const skr_payload *p, cons
         d->data = t.data;
         SKR_REQUIRE(t.joint < joint_count, SKR_ERR_OUT_OF_RANGE, p, at);
         SKR_REQUIRE(t.kind >= SKP_TRACK_TRANSLATION && t.kind <= SKP_TRACK_SCALE,
-                    SKR_ERR_CORRUPT_SECTION, p, at + 2);
+                    SKR_ERR_CORRUPT_SECTION, p, SKR_FIELD_AT(kind));
         SKR_REQUIRE(t.encoding >= SKP_TRACK_CONSTANT &&
                         t.encoding <=
                             (ctx->file_major < 2 ? SKP_TRACK_UNIFORM : SKP_TRACK_QUANTIZED),
-                    SKR_ERR_CORRUPT_SECTION, p, at + 3);
+                    SKR_ERR_CORRUPT_SECTION, p, SKR_FIELD_AT(encoding));
         if (t.encoding == SKP_TRACK_QUANTIZED) {
-            SKR_REQUIRE(skr_lattice_ok(&t), SKR_ERR_CORRUPT_SECTION, p, at + 4);
+            SKR_REQUIRE(skr_lattice_ok(&t), SKR_ERR_CORRUPT_SECTION, p, SKR_FIELD_AT(step));
             d->step = t.step;
             memcpy(d->base, t.base, sizeof d->base);
             d->key_bits = t.key_bits;
             d->flags = t.flags;
             d->comps = (t.flags & SKP_TRACK_FOUR_COMPONENTS) ? 4u : 3u;
             SKR_REQUIRE(skr_shifts_ok(ctx, t.key_shifts, d->comps), SKR_ERR_CORRUPT_SECTION, p,
-                        at + 4);
+                        SKR_FIELD_AT(key_shifts));
             SKR_REQUIRE(skr_shifts_ok(ctx, t.shifts, d->comps), SKR_ERR_CORRUPT_SECTION, p,
-                        at + 30);
+                        SKR_FIELD_AT(shifts));
             skr_key_lanes(d, t.key_shifts);
             skr_node_bits(d, t.shifts);
         } else {
             SKR_REQUIRE(t.step == 0.0f && t.base[0] == 0 && t.base[1] == 0 && t.base[2] == 0 &&
                             t.base[3] == 0 && t.key_bits == 0 && t.flags == 0,
-                        SKR_ERR_CORRUPT_SECTION, p, at + 8);
-            SKR_REQUIRE(t.shifts == 0, SKR_ERR_CORRUPT_SECTION, p, at + 30);
+                        SKR_ERR_CORRUPT_SECTION, p, SKR_FIELD_AT(step));
+            SKR_REQUIRE(t.shifts == 0, SKR_ERR_CORRUPT_SECTION, p, SKR_FIELD_AT(shifts));
         }
         d->owner = SKP_NONE;
         tracks[i].joint = t.joint;
         tracks[i].kind = t.kind;
         tracks[i].encoding = t.encoding;
         tracks[i].data = d;
+#undef SKR_FIELD_AT
     }
     return SKR_OK;
 }
