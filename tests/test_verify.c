@@ -410,6 +410,27 @@ static void test_sample(const char *src_dir)
         check_codec("sample --max-error 5e-3", doc, 1);
         cJSON_Delete(doc);
     }
+    /* Skin is judged per vertex: each vertex's allowance lies between the
+     * origin's and the largest, which one vertex reaches. */
+    {
+        skr_pack *lp = NULL;
+        CHECK(skr_pack_load_file(loose, NULL, &lp) == SKR_OK, "%s does not load", loose);
+        if (lp) {
+            const skc_verify_codec_allowance a = skc_verify_codec_allow(lp, 0.03);
+            double lo = INFINITY, hi = 0.0;
+            for (uint32_t m = 0; m < lp->mesh_count; ++m) {
+                for (uint32_t i = 0; i < lp->meshes[m].vertex_count; ++i) {
+                    const double x = skc_verify_codec_skin_allow(lp, &a, m, i);
+                    lo = fmin(lo, x);
+                    hi = fmax(hi, x);
+                }
+            }
+            printf("  per-vertex skin allowance %.3g .. %.3g (origin %.3g)\n", lo, hi, a.position);
+            CHECK(a.lossy && lo >= a.position && lo < hi && fabs(hi - a.skin) <= 1e-6 * a.skin,
+                  "skin allowance %g .. %g, origin %g, largest %g", lo, hi, a.position, a.skin);
+            skr_pack_free(lp);
+        }
+    }
     r = RUN("--verify", loose, sample, "--tolerance", "rotation=2");
     CHECK(r.status == 1 && strstr(r.out, "FAIL"), "loose codec, rotation=2 given: status %d",
           r.status);

@@ -200,6 +200,14 @@ typedef struct vctx {
     uint8_t *claimed; /* per pack clip */
 
     fvec acc[2][SKC_VERIFY_METRIC_COUNT];
+    /* A lossy pack with the default skin tolerance: each vertex is judged
+     * against that tolerance plus the codec's allowance at the vertex
+     * (skin_allow[m][v], model units); skin_excess is the largest error
+     * less its vertex's allowance, at keys and between, in the current
+     * clip, and skin_base the tolerance without allowance. */
+    float **skin_allow;
+    double skin_excess[2];
+    double skin_base[2];
 } vctx;
 
 static void vctx_oom(vctx *v, const char *file)
@@ -356,10 +364,14 @@ static void measure_full(vctx *v, int between, const uint8_t *use)
             continue;
         }
         for (uint32_t i = 0; i < mesh->vertex_count; ++i) {
-            if (fvec_push(&v->acc[between][SKC_VERIFY_SKIN],
-                          dist3(&v->skin_p[i * 3], &v->skin_s[i * 3]))) {
+            const float dv = dist3(&v->skin_p[i * 3], &v->skin_s[i * 3]);
+            if (fvec_push(&v->acc[between][SKC_VERIFY_SKIN], dv)) {
                 v->oom = 1;
                 return;
+            }
+            if (v->skin_allow) {
+                const double x = (double)dv - v->skin_allow[m][i];
+                v->skin_excess[between] = fmax(v->skin_excess[between], x);
             }
         }
     }
@@ -466,7 +478,13 @@ static void finish_clip(vctx *v, skc_verify_clip *c)
             if (s.count && !(s.max <= limit)) {
                 c->within_tolerance = 0;
             }
+            /* Skin, per vertex: its error less its own allowance. */
+            if (m == SKC_VERIFY_SKIN && v->skin_allow && s.count &&
+                !(v->skin_excess[b] <= v->skin_base[b])) {
+                c->within_tolerance = 0;
+            }
         }
+        v->skin_excess[b] = -INFINITY;
     }
     c->pass = c->within_tolerance;
 }
@@ -1012,6 +1030,34 @@ static void widen_for_codec(vctx *v)
             r->between.value[m] += add[m];
         }
     }
+    /* Skin with its default tolerance is judged per vertex, against the
+     * allowance at the vertex's own distance from its joints: the reported
+     * limit (the largest allowance) holds them all. */
+    if (v->desc->keys.value[SKC_VERIFY_SKIN] > 0.0 ||
+        v->desc->between.value[SKC_VERIFY_SKIN] > 0.0 || v->pack->mesh_count == 0) {
+        return;
+    }
+    v->skin_allow = calloc(v->pack->mesh_count, sizeof(*v->skin_allow));
+    if (!v->skin_allow) {
+        vctx_oom(v, v->desc->pack);
+        return;
+    }
+    for (uint32_t m = 0; m < v->pack->mesh_count; ++m) {
+        const uint32_t n = v->pack->meshes[m].vertex_count;
+        v->skin_allow[m] = malloc((n ? n : 1) * sizeof(float));
+        if (!v->skin_allow[m]) {
+            vctx_oom(v, v->desc->pack);
+            return;
+        }
+        for (uint32_t i = 0; i < n; ++i) {
+            v->skin_allow[m][i] = (float)skc_verify_codec_skin_allow(v->pack, &r->allowance, m, i);
+        }
+    }
+    for (int b = 0; b < 2; ++b) {
+        v->skin_base[b] = (b ? r->between : r->keys).value[SKC_VERIFY_SKIN] * r->height / 100.0 -
+                          r->allowance.skin;
+        v->skin_excess[b] = -INFINITY;
+    }
 }
 
 static void owns_free(vown *owns, size_t count)
@@ -1318,6 +1364,10 @@ done:
     free(v.pal_s);
     free(v.skin_p);
     free(v.skin_s);
+    for (uint32_t m = 0; v.skin_allow && m < v.pack->mesh_count; ++m) {
+        free(v.skin_allow[m]);
+    }
+    free(v.skin_allow);
     free(v.claimed);
     skc_source_free(own);
     owns_free(owns, own_count);
@@ -1524,11 +1574,13 @@ void skc_verify_print(const skc_verify_report *r, FILE *out, int json)
     fprintf(out, "\n");
     if (r->allowance.lossy) {
         const skc_verify_codec_allowance *a = &r->allowance;
-        fprintf(out,
-                "  (each default includes what the codec's tolerance allows: position %.3g%%, "
-                "rotation %.3g deg, vertex %.3g%%, skin %.3g%%)\n",
-                100.0 * a->position / r->height, a->rotation, 100.0 * a->vertex / r->height,
-                100.0 * a->skin / r->height);
+        fprintf(
+            out,
+            "  (each default includes what the codec's tolerance allows: position %.3g%%, "
+            "rotation %.3g deg, vertex %.3g%%, skin up to %.3g%%, each vertex at its own distance "
+            "from its joints)\n",
+            100.0 * a->position / r->height, a->rotation, 100.0 * a->vertex / r->height,
+            100.0 * a->skin / r->height);
     }
     for (size_t i = 0; i < r->clip_count; ++i) {
         const skc_verify_clip *c = &r->clips[i];

@@ -62,36 +62,49 @@ static int bind_origin(const float m[16], double out[3])
     return 1;
 }
 
-/* The largest weighted distance, over every skinned vertex of pack, from
- * the vertex to the bind positions of the joints that weigh it: a vertex
- * skinned by weights w_k moves by at most the sum of w_k times what joint k
- * moves a point that far from it. */
+/* The weighted distance from vertex v of mesh to the bind positions of
+ * the joints that weigh it: a vertex skinned by weights w_k moves by at
+ * most the sum of w_k times what joint k moves a point that far from it. */
+static double vertex_reach(const skr_pack *pack, const skr_mesh *mesh, uint32_t v)
+{
+    double r = 0.0;
+    if (!mesh->joints || !mesh->weights || !mesh->positions || v >= mesh->vertex_count) {
+        return 0.0;
+    }
+    for (int k = 0; k < 4; ++k) {
+        const uint32_t j = mesh->joints[v * 4 + k];
+        const double w = mesh->weights[v * 4 + k];
+        double o[3];
+        if (!(w > 0.0) || j >= pack->joint_count || !bind_origin(pack->joints[j].inverse_bind, o)) {
+            continue;
+        }
+        const float *p = &mesh->positions[v * 3];
+        const double dx = p[0] - o[0], dy = p[1] - o[1], dz = p[2] - o[2];
+        r += w * sqrt(dx * dx + dy * dy + dz * dz);
+    }
+    return isfinite(r) ? r : 0.0;
+}
+
+/* The largest of vertex_reach over every skinned vertex of pack. */
 static double skin_reach(const skr_pack *pack)
 {
     double reach = 0.0;
     for (uint32_t m = 0; m < pack->mesh_count; ++m) {
-        const skr_mesh *mesh = &pack->meshes[m];
-        if (!mesh->joints || !mesh->weights || !mesh->positions) {
-            continue;
-        }
-        for (uint32_t v = 0; v < mesh->vertex_count; ++v) {
-            double r = 0.0;
-            for (int k = 0; k < 4; ++k) {
-                const uint32_t j = mesh->joints[v * 4 + k];
-                const double w = mesh->weights[v * 4 + k];
-                double o[3];
-                if (!(w > 0.0) || j >= pack->joint_count ||
-                    !bind_origin(pack->joints[j].inverse_bind, o)) {
-                    continue;
-                }
-                const float *p = &mesh->positions[v * 3];
-                const double dx = p[0] - o[0], dy = p[1] - o[1], dz = p[2] - o[2];
-                r += w * sqrt(dx * dx + dy * dy + dz * dz);
-            }
-            reach = isfinite(r) && r > reach ? r : reach;
+        for (uint32_t v = 0; v < pack->meshes[m].vertex_count; ++v) {
+            const double r = vertex_reach(pack, &pack->meshes[m], v);
+            reach = r > reach ? r : reach;
         }
     }
     return reach;
+}
+
+double skc_verify_codec_skin_allow(const skr_pack *pack, const skc_verify_codec_allowance *a,
+                                   uint32_t m, uint32_t v)
+{
+    if (!a->lossy || m >= pack->mesh_count) {
+        return 0.0;
+    }
+    return a->position + a->angle * vertex_reach(pack, &pack->meshes[m], v);
 }
 
 skc_verify_codec_allowance skc_verify_codec_allow(const skr_pack *pack, double vertex_distance)
@@ -108,6 +121,7 @@ skc_verify_codec_allowance skc_verify_codec_allow(const skr_pack *pack, double v
      * move (at most e) takes back: the chord is at most 2e. */
     const double angle = 2.0 * asin(fmin(1.0, e / shell));
     a.lossy = 1;
+    a.angle = angle;
     a.position = e;
     a.rotation = angle * 180.0 / 3.14159265358979323846;
     a.vertex = e + angle * vertex_distance;

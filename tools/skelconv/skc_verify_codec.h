@@ -55,6 +55,7 @@ typedef struct skc_verify_codec_allowance {
     double rotation; /* degrees */
     double vertex;   /* at the report's virtual vertices, vertex_distance from each joint */
     double skin;     /* at the farthest skinned vertex from a joint that weighs it */
+    double angle;    /* the rotation, radians */
 } skc_verify_codec_allowance;
 
 /* The allowance of pack, whose virtual vertices lie vertex_distance from
@@ -62,6 +63,12 @@ typedef struct skc_verify_codec_allowance {
  * compression.max_error and compression.shell (the codec part then
  * reports that). */
 skc_verify_codec_allowance skc_verify_codec_allow(const skr_pack *pack, double vertex_distance);
+
+/* The allowance a at vertex v of mesh m: e plus a's angle times the
+ * vertex's weighted distance to the joints that weigh it (model units; the
+ * largest over every vertex is a->skin). */
+double skc_verify_codec_skin_allow(const skr_pack *pack, const skc_verify_codec_allowance *a,
+                                   uint32_t m, uint32_t v);
 
 /* The sources of the bake, as skc_verify_desc has them, and the settings
  * the pack's META records. */
