@@ -17,6 +17,7 @@
 #include "skr_math.h"
 #include "skr_pose.h"
 #include "test_check.h"
+#include "test_clip_damage.h"
 #include "test_pack_builder.h"
 
 static const float k_pi = 3.14159265358979f;
@@ -294,15 +295,6 @@ static void test_shifts_smaller(void)
 
 /* ---- the reader's rules ---------------------------------------------------- */
 
-static skr_result load_pack(const tpb_pack *p, skr_pack **out)
-{
-    size_t size = 0;
-    uint8_t *file = tpb_assemble(p, &size);
-    skr_result r = skr_pack_load_memory(file, size, NULL, out);
-    free(file);
-    return r;
-}
-
 #define CLIP_AT(i, field) (16 + (i) * sizeof(skp_clip) + offsetof(skp_clip, field))
 #define TRACK_AT(clips, i, field)                                                                  \
     (16 + (clips) * sizeof(skp_clip) + (i) * sizeof(skp_track) + offsetof(skp_track, field))
@@ -338,7 +330,7 @@ static uint8_t *stream_byte(tpb_pack *p, size_t at)
 static void expect(const char *what, const tpb_pack *p, skr_result want)
 {
     skr_pack *pack = NULL;
-    const skr_result r = load_pack(p, &pack);
+    const skr_result r = tcd_load(p, &pack);
     CHECK(r == want, "%s: %s, expected %s", what, skr_result_str(r), skr_result_str(want));
     printf("  %-52s -> %s\n", what, skr_result_str(r));
     skr_pack_free(pack);
@@ -506,51 +498,11 @@ static void test_closing_rules(void)
 
 /* ---- every byte of a quantized payload ------------------------------------- */
 
-/* A loaded (possibly damaged) pack samples to finite values inside the
- * ranges its tracks declare, at many times, for every clip. */
-static int sane(const skr_pack *pack)
-{
-    skr_transform pose[JOINTS];
-    for (uint32_t c = 0; c < pack->clip_count; ++c) {
-        const skr_clip *clip = &pack->clips[c];
-        for (int i = 0; i <= 40; ++i) {
-            skr_sample_job job = {pack,           clip, clip->duration * (float)i / 40.0f,
-                                  SKR_WRAP_CLAMP, pose, JOINTS};
-            if (skr_sample_job_run(&job) != SKR_OK)
-                return 0;
-            for (uint32_t t = 0; t < clip->track_count; ++t) {
-                const skr_track *tr = &clip->tracks[t];
-                skr_track_lattice lat;
-                const float *v = tr->kind == SKP_TRACK_TRANSLATION ? pose[tr->joint].translation
-                                 : tr->kind == SKP_TRACK_ROTATION  ? pose[tr->joint].rotation
-                                                                   : pose[tr->joint].scale;
-                if (tr->kind == SKP_TRACK_ROTATION) {
-                    const float len = sqrtf(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
-                    if (!(fabsf(len - 1.0f) < 1e-3f))
-                        return 0;
-                    continue;
-                }
-                if (skr_track_quantization(clip, t, &lat) != SKR_OK)
-                    continue;
-                for (int k = 0; k < 3; ++k) {
-                    const float lo = (float)lat.base[k] * lat.step;
-                    const float hi = (float)(lat.base[k] + ((1 << lat.key_bits) - 1)) * lat.step;
-                    const float tol = 1e-5f * (fabsf(lo) + fabsf(hi) + 1.0f);
-                    if (!(v[k] >= lo - tol && v[k] <= hi + tol))
-                        return 0;
-                }
-            }
-        }
-    }
-    return 1;
-}
-
 static void test_every_byte(void)
 {
     const float step = 1.0f / 2048.0f;
-    tpb_pack base, q;
-    size_t size, pos, loaded = 0, refused = 0;
-    int insane = 0;
+    tpb_pack base;
+    size_t size, loaded = 0, refused = 0, insane;
     printf("every byte of a quantized CLIP payload, checksums recomputed\n");
     make_motion(13, 1);
     {
@@ -573,26 +525,8 @@ static void test_every_byte(void)
         tpb_make_clips(&base, k_joints, JOINTS, clips, 2);
     }
     size = tpb_find(&base, SKP_TAG_CLIPS)->payload.size;
-    for (pos = 0; pos < size; ++pos) {
-        for (int flip = 0; flip < 2; ++flip) {
-            skr_pack *pack = NULL;
-            tpb_pack_copy(&q, &base);
-            *(uint8_t *)tpb_at(&q, SKP_TAG_CLIPS, pos) ^= flip ? 0x80u : 0x01u;
-            if (load_pack(&q, &pack) == SKR_OK) {
-                ++loaded;
-                if (!sane(pack)) {
-                    ++insane;
-                    printf("  byte %zu ^ 0x%02x: loads but samples outside its ranges\n", pos,
-                           flip ? 0x80u : 0x01u);
-                }
-                skr_pack_free(pack);
-            } else {
-                ++refused;
-            }
-            tpb_pack_free(&q);
-        }
-    }
-    CHECK(insane == 0, "%d damaged packs sample outside their declared ranges", insane);
+    insane = tcd_every_clip_byte(&base, JOINTS, 40, &refused, &loaded);
+    CHECK(insane == 0, "%zu damaged packs sample outside their declared ranges", insane);
     printf("  %zu bytes x 2 changes: %zu refused, %zu load and sample inside their ranges\n", size,
            refused, loaded);
     tpb_pack_free(&base);

@@ -16,6 +16,7 @@
 #include "skr_math.h"
 #include "skr_pose.h"
 #include "test_check.h"
+#include "test_clip_damage.h"
 #include "test_pack_builder.h"
 
 enum { JOINTS = 3, FRAMES = 21 };
@@ -76,15 +77,6 @@ static void make_clips(tpb_pack *p)
         {"c", d, 30.0f, FRAMES, 0, SKP_NONE, c, 2, step, 0, 0, 0},
     };
     tpb_make_clips(p, k_joints, JOINTS, clips, 3);
-}
-
-static skr_result load_pack(const tpb_pack *p, skr_pack **out)
-{
-    size_t size = 0;
-    uint8_t *file = tpb_assemble(p, &size);
-    skr_result r = skr_pack_load_memory(file, size, NULL, out);
-    free(file);
-    return r;
 }
 
 /* The same tracks (fields and lattices) and bit-identical samples. */
@@ -159,7 +151,7 @@ static void test_same(void)
               "%s: not compacted (%zu bytes against %zu)", cases[k].what, sb->payload.size,
               sa->payload.size);
         skr_pack *pa = NULL, *pb = NULL;
-        const skr_result ra = load_pack(&base, &pa), rb = load_pack(&compact, &pb);
+        const skr_result ra = tcd_load(&base, &pa), rb = tcd_load(&compact, &pb);
         CHECK(ra == SKR_OK && rb == SKR_OK, "%s: records %s, table %s", cases[k].what,
               skr_result_str(ra), skr_result_str(rb));
         if (pa && pb)
@@ -183,7 +175,7 @@ static uint8_t *clip_byte(tpb_pack *p, size_t at)
 static void expect(const char *what, const tpb_pack *p, skr_result want)
 {
     skr_pack *pack = NULL;
-    const skr_result r = load_pack(p, &pack);
+    const skr_result r = tcd_load(p, &pack);
     CHECK(r == want, "%s: %s, expected %s", what, skr_result_str(r), skr_result_str(want));
     printf("  %-56s -> %s\n", what, skr_result_str(r));
     skr_pack_free(pack);
@@ -272,77 +264,16 @@ static void test_rules(void)
     tpb_pack_free(&base);
 }
 
-/* Every sample finite, rotations unit, and each quantized translation or
- * scale inside its lattice's range. */
-static int sane(const skr_pack *pack)
-{
-    skr_transform pose[JOINTS];
-    for (uint32_t c = 0; c < pack->clip_count; ++c) {
-        const skr_clip *clip = &pack->clips[c];
-        for (int i = 0; i <= 20; ++i) {
-            skr_sample_job job = {pack,           clip, clip->duration * (float)i / 20.0f,
-                                  SKR_WRAP_CLAMP, pose, JOINTS};
-            if (skr_sample_job_run(&job) != SKR_OK)
-                return 0;
-            for (uint32_t t = 0; t < clip->track_count; ++t) {
-                const skr_track *tr = &clip->tracks[t];
-                skr_track_lattice lat;
-                const float *v = tr->kind == SKP_TRACK_TRANSLATION ? pose[tr->joint].translation
-                                 : tr->kind == SKP_TRACK_ROTATION  ? pose[tr->joint].rotation
-                                                                   : pose[tr->joint].scale;
-                for (int k = 0; k < (tr->kind == SKP_TRACK_ROTATION ? 4 : 3); ++k)
-                    if (!isfinite(v[k]))
-                        return 0;
-                if (tr->kind == SKP_TRACK_ROTATION) {
-                    const float len = sqrtf(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
-                    if (!(fabsf(len - 1.0f) < 1e-3f))
-                        return 0;
-                    continue;
-                }
-                if (skr_track_quantization(clip, t, &lat) != SKR_OK)
-                    continue;
-                for (int k = 0; k < 3; ++k) {
-                    const float lo = (float)lat.base[k] * lat.step;
-                    const float hi = (float)(lat.base[k] + ((1 << lat.key_bits) - 1)) * lat.step;
-                    const float tol = 1e-5f * (fabsf(lo) + fabsf(hi) + 1.0f);
-                    if (!(v[k] >= lo - tol && v[k] <= hi + tol))
-                        return 0;
-                }
-            }
-        }
-    }
-    return 1;
-}
-
 static void test_every_byte(void)
 {
-    tpb_pack base, q;
-    size_t loaded = 0, refused = 0;
-    int insane = 0;
+    tpb_pack base;
+    size_t loaded = 0, refused = 0, insane;
     printf("every byte of a CLIP payload with the compact track table, checksums recomputed\n");
     make_clips(&base);
     tpb_compact_tracks(&base);
     const size_t size = tpb_find(&base, SKP_TAG_CLIPS)->payload.size;
-    for (size_t pos = 0; pos < size; ++pos) {
-        for (int flip = 0; flip < 2; ++flip) {
-            skr_pack *pack = NULL;
-            tpb_pack_copy(&q, &base);
-            *clip_byte(&q, pos) ^= flip ? 0x80u : 0x01u;
-            if (load_pack(&q, &pack) == SKR_OK) {
-                ++loaded;
-                if (!sane(pack)) {
-                    ++insane;
-                    printf("  byte %zu ^ 0x%02x: loads but samples outside its ranges\n", pos,
-                           flip ? 0x80u : 0x01u);
-                }
-                skr_pack_free(pack);
-            } else {
-                ++refused;
-            }
-            tpb_pack_free(&q);
-        }
-    }
-    CHECK(insane == 0, "%d damaged packs sample outside their declared ranges", insane);
+    insane = tcd_every_clip_byte(&base, JOINTS, 20, &refused, &loaded);
+    CHECK(insane == 0, "%zu damaged packs sample outside their declared ranges", insane);
     CHECK(refused > 0 && loaded > 0, "every change refused (%zu) or none (%zu)", refused, loaded);
     printf("  %zu bytes x 2 changes: %zu refused, %zu load and sample inside their ranges\n", size,
            refused, loaded);
