@@ -26,23 +26,14 @@ static void put_bits(bitw *w, uint64_t v, uint32_t n)
     }
 }
 
-/* The fewest bits of a residual that holds d (at least 1). */
-static uint32_t residual_width(int64_t d)
-{
-    uint32_t w = 1;
-    while (d < -((int64_t)1 << (w - 1)) || d > ((int64_t)1 << (w - 1)) - 1)
-        ++w;
-    return w;
-}
-
 /* Format 2.2's closing widths (clip flag bit 2): for each quantized track,
- * the width of the residuals of key N from key 0 when C of them take fewer
- * bits than the key's indices, else 0 (the key in full). Returns the bits
- * key row N then saves, less the closing widths' own bytes; closing[] has
- * one entry per quantized track. */
-static int64_t closing_widths(const skc_enc_clip *e, uint8_t *closing)
+ * the width of the residuals of key N from key 0 when they take fewer bits
+ * than the key's indices, else 0 (the key in full). Returns the bits key
+ * row N then saves (the closing widths' own bytes not counted); closing[]
+ * has one entry per quantized track. */
+static uint64_t closing_widths(const skc_enc_clip *e, uint8_t *closing)
 {
-    int64_t saved = 0;
+    uint64_t saved = 0;
     size_t slot = 0;
     for (size_t i = 0; i < e->J * 3; ++i) {
         const skc_enc_track *t = &e->tracks[i];
@@ -52,18 +43,18 @@ static int64_t closing_widths(const skc_enc_clip *e, uint8_t *closing)
         uint32_t v = 1, coded = 0;
         for (uint32_t c = 0; c < C; ++c) {
             const int64_t d = (int64_t)t->code.keys[(size_t)C * e->N + c] - t->code.keys[c];
-            const uint32_t w = residual_width(d);
+            const uint32_t w = skc_enc_residual_width(d, d);
             v = w > v ? w : v;
             coded += t->code.key_bits_of[c] > 0; /* the others have no residual */
         }
         closing[slot] = 0;
         if (v <= SKP_MAX_RESIDUAL_BITS && (uint64_t)v * coded < t->code.key_row_bits) {
             closing[slot] = (uint8_t)v;
-            saved += (int64_t)t->code.key_row_bits - (int64_t)(v * coded);
+            saved += t->code.key_row_bits - (uint64_t)v * coded;
         }
         ++slot;
     }
-    return saved - 8 * (int64_t)SKP_CLOSING_WIDTHS_BYTES((uint64_t)slot);
+    return saved;
 }
 
 /* Replace the clip's tracks with what was chosen and lay out its stream. */
@@ -132,26 +123,17 @@ int skc_enc_clip_store(const skc_enc_clip *e, skc_clip *cl)
         free(tracks);
         return -1;
     }
-    if (quantized && e->N > 0)
-        use_closing = closing_widths(e, closing) > 0;
+    /* Key row N with closing widths takes what they save less; they pay
+     * when that passes their own bytes. */
+    const uint64_t saved = quantized && e->N > 0 ? closing_widths(e, closing) : 0;
+    use_closing = saved > 8u * SKP_CLOSING_WIDTHS_BYTES((uint64_t)quantized);
     if (quantized) {
         /* Sizes first: offsets table, closing widths, key block, header
          * block, data blocks, tail. */
         const size_t N = e->N;
         const uint64_t z = use_closing ? SKP_CLOSING_WIDTHS_BYTES((uint64_t)quantized) : 0;
-        uint64_t last_row = 0;
+        const uint64_t last_row = row_bits - (use_closing ? saved : 0);
         size_t slot = 0;
-        for (size_t i = 0; i < e->J * 3; ++i) {
-            const skc_enc_track *t = &e->tracks[i];
-            if (t->status != SKC_ENC_QUANT)
-                continue;
-            const uint8_t v = use_closing ? closing[slot] : 0;
-            uint64_t coded = 0;
-            for (uint32_t c = 0; c < t->code.comps; ++c)
-                coded += t->code.key_bits_of[c] > 0;
-            last_row += v ? (uint64_t)v * coded : t->code.key_row_bits;
-            ++slot;
-        }
         const uint64_t key_bits = 32u * (uint64_t)N + 8u * z + (uint64_t)N * row_bits + last_row;
         const uint64_t headers = (key_bits + 7) / 8;
         uint64_t at = headers + (uint64_t)quantized * N * hb;
