@@ -20,16 +20,6 @@
 
 /* ---- bits --------------------------------------------------------------- */
 
-static uint64_t skr_le(const uint8_t *p, uint32_t bytes)
-{
-    uint64_t v = 0;
-    uint32_t i;
-
-    for (i = 0; i < bytes; ++i)
-        v |= (uint64_t)p[i] << (8 * i);
-    return v;
-}
-
 static uint32_t skr_u32(const uint8_t *p)
 {
     return (uint32_t)skr_le(p, 4);

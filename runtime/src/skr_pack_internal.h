@@ -54,6 +54,17 @@ skr_result skr_string(const skr_ctx *ctx, const skr_payload *strs, const skr_pay
 int skr_finite_all(const float *v, uint64_t n);
 int skr_unit_quat(const float q[4]);
 
+/* The little-endian number in p[0 .. bytes), bytes <= 8. */
+static inline uint64_t skr_le(const uint8_t *p, uint32_t bytes)
+{
+    uint64_t v = 0;
+    uint32_t i;
+
+    for (i = 0; i < bytes; ++i)
+        v |= (uint64_t)p[i] << (8 * i);
+    return v;
+}
+
 #define SKR_CHECK(expr)                                                                            \
     do {                                                                                           \
         const skr_result r_ = (expr);                                                              \

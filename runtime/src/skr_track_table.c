@@ -86,11 +86,6 @@ skr_result skr_table_walk(const skr_ctx *ctx, const skr_payload *p, skr_table *t
     return SKR_OK;
 }
 
-static uint16_t skr_u16_at(const skr_payload *p, uint64_t at)
-{
-    return (uint16_t)(p->data[at] | (p->data[at + 1] << 8));
-}
-
 void skr_table_begin(const skr_table *tb, skr_table_cursor *cu)
 {
     cu->joint = tb->joint;
@@ -139,9 +134,9 @@ int skr_table_track(const skr_payload *p, const skr_table *tb, skr_table_cursor 
         (void)skr_varint(p, &cu->base, tb->shifts, &v);
         t->base[c] = (int32_t)skr_unzigzag(v);
     }
-    t->shifts = skr_u16_at(p, cu->shifts);
+    t->shifts = (uint16_t)skr_le(p->data + cu->shifts, 2);
     cu->shifts += 2;
-    t->key_shifts = skr_u16_at(p, cu->key_shifts);
+    t->key_shifts = (uint32_t)skr_le(p->data + cu->key_shifts, 2);
     cu->key_shifts += 2;
     return 1;
 }
