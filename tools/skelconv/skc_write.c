@@ -276,6 +276,14 @@ static size_t align16(size_t n)
     return (n + SKP_ALIGN - 1) / SKP_ALIGN * SKP_ALIGN;
 }
 
+/* Bytes of a float track's values: one value, or one per frame. */
+static size_t float_track_bytes(const skc_clip *cl, const skc_track *tr)
+{
+    const size_t width = tr->kind == SKP_TRACK_ROTATION ? 4 : 3;
+    const size_t count = tr->encoding == SKP_TRACK_UNIFORM ? cl->frame_count : 1;
+    return width * count * sizeof(float);
+}
+
 /* The CLIP payload (format 2.2): the clip records, the compact track table
  * (skc_track_table.c), then every clip's stream and float values as blobs,
  * clip by clip. The table gives float values from B, the first multiple of
@@ -326,10 +334,8 @@ static void build_clips(skc_buf *b, skc_strtab *st, const skc_model *m)
                 tk->shifts = tr->shifts;
                 tk->key_shifts = tr->key_shifts;
             } else {
-                const size_t width = tr->kind == SKP_TRACK_ROTATION ? 4 : 3;
-                const size_t count = tr->encoding == SKP_TRACK_UNIFORM ? cl->frame_count : 1;
                 tk->data = (uint32_t)rel;
-                rel += align16(width * count * sizeof(float));
+                rel += align16(float_track_bytes(cl, tr));
             }
         }
         first += cl->track_count;
@@ -346,9 +352,7 @@ static void build_clips(skc_buf *b, skc_strtab *st, const skc_model *m)
         for (size_t t = 0; t < cl->track_count && !b->failed; ++t) {
             const skc_track *tr = &cl->tracks[t];
             if (tr->encoding != SKP_TRACK_QUANTIZED) {
-                const size_t width = tr->kind == SKP_TRACK_ROTATION ? 4 : 3;
-                const size_t count = tr->encoding == SKP_TRACK_UNIFORM ? cl->frame_count : 1;
-                const uint32_t at = skc_buf_blob(b, tr->values, width * count * sizeof(float));
+                const uint32_t at = skc_buf_blob(b, tr->values, float_track_bytes(cl, tr));
                 if (at != base + tracks[r->first_track + t].data) {
                     b->failed = 1; /* the table's offsets and the blobs disagree */
                 }
