@@ -77,9 +77,7 @@ static uint32_t skr_min_aux_record(int k, uint16_t major)
  * payload header marks with aux_record_size 0. */
 static int skr_track_table_allowed(const skr_ctx *ctx, int k)
 {
-    return k == SKR_K_CLIP &&
-           (ctx->file_major > 2 ||
-            (ctx->file_major == 2 && ctx->file_minor >= SKP_VERSION_MINOR_TRACK_TABLE));
+    return k == SKR_K_CLIP && skr_file_at_least_2(ctx, SKP_VERSION_MINOR_TRACK_TABLE);
 }
 
 /* The fewest bytes one auxiliary record of section k may take: a compact

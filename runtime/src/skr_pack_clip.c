@@ -47,22 +47,14 @@ static int skr_lattice_ok(const skp_track *t)
 /* The file is 2.1 or later: width and key shifts, and clip flag bit 1. */
 static int skr_file_2_1(const skr_ctx *ctx)
 {
-    return ctx->file_major > 2 ||
-           (ctx->file_major == 2 && ctx->file_minor >= SKP_VERSION_MINOR_SHIFTS);
-}
-
-/* The file is 2.2 or later: clip flag bit 2. */
-static int skr_file_2_2(const skr_ctx *ctx)
-{
-    return ctx->file_major > 2 ||
-           (ctx->file_major == 2 && ctx->file_minor >= SKP_VERSION_MINOR_CLOSING_KEY);
+    return skr_file_at_least_2(ctx, SKP_VERSION_MINOR_SHIFTS);
 }
 
 /* The clip flags a file of this version may set. */
 static uint32_t skr_clip_flags_known(const skr_ctx *ctx)
 {
     return SKP_CLIP_LOOP | (skr_file_2_1(ctx) ? SKP_CLIP_SHORT_END : 0u) |
-           (skr_file_2_2(ctx) ? SKP_CLIP_CLOSING_KEY : 0u);
+           (skr_file_at_least_2(ctx, SKP_VERSION_MINOR_CLOSING_KEY) ? SKP_CLIP_CLOSING_KEY : 0u);
 }
 
 /* 2.2, clip flag bit 2: the closing widths after the segment offsets, each

@@ -22,6 +22,13 @@ typedef struct skr_ctx {
     uint16_t file_major, file_minor;
 } skr_ctx;
 
+/* The file is version 2.minor or later: it may use what that minor
+ * version defined (formats/pack.md, "Compatibility rules"). */
+static inline int skr_file_at_least_2(const skr_ctx *ctx, uint16_t minor)
+{
+    return ctx->file_major > 2 || (ctx->file_major == 2 && ctx->file_minor >= minor);
+}
+
 /* Fill the report (when there is one) and return result. */
 skr_result skr_fail(const skr_ctx *ctx, skr_result result, uint32_t tag, uint64_t offset);
 
